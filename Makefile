@@ -1,0 +1,37 @@
+# confiner: every set-up step lives here. `make demo` and `make test` work on a fresh machine.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+PYTEST_ARGS ?=
+
+.PHONY: demo test test-all bench lint verify clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev,fast]"
+	touch $(STAMP)
+
+demo: $(STAMP)  ## default simulation with plot and ParaView files into out/
+	mkdir -p out
+	$(BIN)/confiner simulate --plot out/demo.png --vtu out/demo.pvd --json > out/demo.json
+	$(BIN)/python -c "import json; d = json.load(open('out/demo.json')); print('status', d['status'], '| lambda_d', round(d['lambda_d'], 5), '| height', round(d['height'], 5), '| %.1f s' % d['wall_time_s'])"
+	@echo "wrote out/demo.json, out/demo.png, out/demo.pvd (+ VTU per load step)"
+
+test: $(STAMP)  ## fast suite (slow studies deselected)
+	$(BIN)/python -m pytest -m "not slow" $(PYTEST_ARGS)
+
+test-all: $(STAMP)
+	$(BIN)/python -m pytest $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/mypy
+
+clean:
+	rm -rf out .pytest_cache build *.egg-info src/*.egg-info

@@ -1,0 +1,28 @@
+"""Exceptions raised by confiner."""
+
+from __future__ import annotations
+
+
+class ConfinerError(Exception):
+    """Base class of confiner's errors."""
+
+
+class ConfigError(ConfinerError, ValueError):
+    """A configuration value is missing, unknown or out of range.
+
+    The message names the key, the value given and what is allowed.
+    """
+
+
+class ConvergenceError(ConfinerError, RuntimeError):
+    """The nonlinear solve did not reach a valid equilibrium.
+
+    Attributes
+    ----------
+    result : Result or None
+        The failed result, with ``status`` and ``reason`` filled in.
+    """
+
+    def __init__(self, message: str, result: object | None = None) -> None:
+        super().__init__(message)
+        self.result = result

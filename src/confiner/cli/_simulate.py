@@ -1,0 +1,90 @@
+"""``confiner simulate``: one forward solve from a config file and/or --set overrides."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+from confiner.config import Config, load_config, parse_assignments
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the sub-command."""
+    p = subparsers.add_parser(
+        "simulate",
+        help="run the forward model once",
+        description=(
+            "Run the confiner forward model. Keys are section.key as in the TOML config "
+            "(e.g. cell.modulus_ratio=0.3, model.kinematics=plane_strain, load.mode=pressure)."
+        ),
+    )
+    p.add_argument("--config", metavar="FILE.toml", help="configuration file")
+    p.add_argument(
+        "--set", metavar="KEY=VALUE", action="append", default=[], dest="assignments",
+        help="override one configuration value (repeatable)",
+    )
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)")
+    p.add_argument("--plot", metavar="PATH", help="plot the deformed configuration (png/svg/pdf)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(run=run)
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``confiner simulate``; returns the exit code."""
+    from confiner import __version__
+    from confiner.model import simulate
+    from confiner.plots import plot_deformed
+    from confiner.results import write_vtu
+
+    config = load_config(args.config) if args.config else Config()
+    if args.assignments:
+        config = config.with_updates(parse_assignments(args.assignments))
+
+    def progress(step: Any) -> None:
+        if not (args.quiet or args.json):
+            print(
+                f"  travel {step.load:.4f} D0: {step.iterations} Newton iterations, "
+                f"piston force {step.piston_force:.5g}",
+                file=sys.stderr,
+            )
+
+    result = simulate(config, callback=progress)
+    if args.vtu and result.steps:
+        write_vtu(result, args.vtu)
+    if args.plot and result.steps:
+        plot_deformed(result, args.plot)
+    if args.json:
+        data = result.to_dict()
+        data["confiner_version"] = __version__
+        print(json.dumps(_clean(data)))
+    else:
+        print(f"status          {result.status} ({result.reason})")
+        print(f"E_cell/E_gel    {config.modulus_ratio:g}")
+        print(f"lambda_d        {result.lambda_d:.6f}")
+        print(f"height / D0     {result.height:.6f}")
+        print(f"contact radius  {result.contact_radius:.6f} D0")
+        print(f"piston travel   {result.displacement:.6f} D0")
+        print(f"piston pressure {result.piston_pressure:.6g} E_gel")
+        print(f"cell V/V0       {result.volume_ratio:.6f}")
+        print(f"energy          {result.energy:.9g} E_gel D0^3")
+        print(f"min J           {result.min_jacobian:.4f}")
+        print(f"penetration     {result.max_penetration:.3g} D0")
+        print(
+            f"solve           {result.newton_iterations} Newton iterations, "
+            f"{result.wall_time_s:.2f} s, {result.n_nodes} nodes"
+        )
+    return 0 if result.converged else 1

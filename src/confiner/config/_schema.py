@@ -1,0 +1,255 @@
+"""The simulation configuration: immutable, validated once, dimensionless inside.
+
+Keys are grouped in sections (``geometry``, ``cell``, ``gel``, ``model``, ``load``,
+``mesh``, ``contact``, ``solver``) and addressed as ``section.key`` in the CLI.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from confiner._errors import ConfigError
+
+
+def _check_range(
+    key: str, value: float, low: float | None, high: float | None, *, open_low: bool = False,
+    open_high: bool = False,
+) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{key} must be a number, got {value!r}")
+    too_low = low is not None and (value <= low if open_low else value < low)
+    too_high = high is not None and (value >= high if open_high else value > high)
+    if too_low or too_high:
+        lo = "-inf" if low is None else f"{low:g}"
+        hi = "inf" if high is None else f"{high:g}"
+        brackets = ("(" if open_low else "[") + f"{lo}, {hi}" + (")" if open_high else "]")
+        raise ConfigError(f"{key} = {value!r} is outside the allowed range {brackets}")
+
+
+def _check_choice(key: str, value: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise ConfigError(f"{key} = {value!r} is not one of {', '.join(map(repr, choices))}")
+
+
+@dataclass(frozen=True)
+class GeometryConfig:
+    """Cell shape and gel size (lengths in initial cell diameters D0)."""
+
+    cell_shape: str = "attached_hemisphere"
+    cell_base: str = "bonded"
+    gel_height: float = 39.0
+    gel_radius: float = 50.0
+
+    def __post_init__(self) -> None:
+        _check_choice("geometry.cell_shape", self.cell_shape, ("attached_hemisphere",))
+        _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
+        _check_range("geometry.gel_height", self.gel_height, 2.0, 1000.0)
+        _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
+
+
+@dataclass(frozen=True)
+class CellConfig:
+    """Cell material: ratio E_cell/E_gel (or a physical modulus) and Poisson's ratio."""
+
+    modulus_ratio: float | None = None
+    nu: float = 0.49
+    E_pa: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.modulus_ratio is not None:
+            _check_range("cell.modulus_ratio", self.modulus_ratio, 0.0, 1e4, open_low=True)
+        if self.E_pa is not None:
+            _check_range("cell.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
+        _check_range("cell.nu", self.nu, 0.0, 0.5, open_high=True)
+
+
+@dataclass(frozen=True)
+class GelConfig:
+    """Gel material: Poisson's ratio (and optionally a physical modulus)."""
+
+    nu: float = 0.49
+    E_pa: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.E_pa is not None:
+            _check_range("gel.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
+        _check_range("gel.nu", self.nu, 0.0, 0.5, open_high=True)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """Kinematics of the 2D model."""
+
+    kinematics: str = "axisymmetric"
+
+    def __post_init__(self) -> None:
+        _check_choice("model.kinematics", self.kinematics, ("axisymmetric", "plane_strain"))
+
+
+@dataclass(frozen=True)
+class LoadConfig:
+    """Piston load: travel delta/D0, or pressure P/E_gel on the piston."""
+
+    mode: str = "displacement"
+    displacement: float = 0.5
+    pressure_ratio: float = 0.05
+
+    def __post_init__(self) -> None:
+        _check_choice("load.mode", self.mode, ("displacement", "pressure"))
+        _check_range("load.displacement", self.displacement, 0.0, 2.0, open_low=True)
+        _check_range("load.pressure_ratio", self.pressure_ratio, 0.0, 10.0, open_low=True)
+
+
+@dataclass(frozen=True)
+class MeshConfig:
+    """Mesh preset and an extra refinement factor."""
+
+    preset: str = "default"
+    refinement: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_choice("mesh.preset", self.preset, ("coarse", "default", "fine", "seed"))
+        _check_range("mesh.refinement", self.refinement, 0.25, 4.0)
+
+
+@dataclass(frozen=True)
+class ContactConfig:
+    """Augmented-Lagrangian contact.
+
+    ``penalty`` is dimensionless: the penalty of a point is penalty * E / h with E
+    the stiffer modulus of the pair and h the slave edge length. The converged
+    result does not depend on it (the multipliers close the gaps).
+    """
+
+    penalty: float = 10.0
+    gap_tolerance: float = 1e-4
+    max_augmentations: int = 30
+
+    def __post_init__(self) -> None:
+        _check_range("contact.penalty", self.penalty, 0.0, 1e6, open_low=True)
+        _check_range("contact.gap_tolerance", self.gap_tolerance, 0.0, 1e-2, open_low=True)
+        _check_range("contact.max_augmentations", self.max_augmentations, 1, 1000)
+
+
+@dataclass(frozen=True)
+class SolverConfig:
+    """Newton and load-stepping controls."""
+
+    linear_solver: str = "auto"
+    residual_rtol: float = 1e-9
+    increment_atol: float = 1e-6
+    max_iterations: int = 30
+    initial_step: float = 0.1
+    min_step: float = 1e-4
+    max_step: float = 0.25
+
+    def __post_init__(self) -> None:
+        _check_choice("solver.linear_solver", self.linear_solver, ("auto", "superlu", "pardiso"))
+        _check_range("solver.residual_rtol", self.residual_rtol, 0.0, 1e-3, open_low=True)
+        _check_range("solver.increment_atol", self.increment_atol, 0.0, 1e-2, open_low=True)
+        _check_range("solver.max_iterations", self.max_iterations, 1, 500)
+        _check_range("solver.initial_step", self.initial_step, 0.0, 1.0, open_low=True)
+        _check_range("solver.min_step", self.min_step, 0.0, 0.5, open_low=True)
+        _check_range("solver.max_step", self.max_step, 0.0, 1.0, open_low=True)
+
+
+_SECTIONS: dict[str, type] = {
+    "geometry": GeometryConfig,
+    "cell": CellConfig,
+    "gel": GelConfig,
+    "model": ModelConfig,
+    "load": LoadConfig,
+    "mesh": MeshConfig,
+    "contact": ContactConfig,
+    "solver": SolverConfig,
+}
+
+
+@dataclass(frozen=True)
+class Config:
+    """Complete, validated simulation configuration.
+
+    Build it with ``Config()`` (defaults), ``Config.from_dict({...})``,
+    :func:`confiner.load_config` (TOML) or ``config.with_updates({"cell.nu": 0.45})``.
+    """
+
+    geometry: GeometryConfig = field(default_factory=GeometryConfig)
+    cell: CellConfig = field(default_factory=CellConfig)
+    gel: GelConfig = field(default_factory=GelConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    load: LoadConfig = field(default_factory=LoadConfig)
+    mesh: MeshConfig = field(default_factory=MeshConfig)
+    contact: ContactConfig = field(default_factory=ContactConfig)
+    solver: SolverConfig = field(default_factory=SolverConfig)
+
+    def __post_init__(self) -> None:
+        ratio, e_cell, e_gel = self.cell.modulus_ratio, self.cell.E_pa, self.gel.E_pa
+        if e_cell is not None and e_gel is None:
+            raise ConfigError("cell.E_pa is set but gel.E_pa is not; give both or cell.modulus_ratio")
+        if e_cell is not None and e_gel is not None and ratio is not None:
+            if abs(ratio - e_cell / e_gel) > 1e-9 * ratio:
+                raise ConfigError(
+                    f"cell.modulus_ratio = {ratio!r} contradicts cell.E_pa / gel.E_pa = "
+                    f"{e_cell / e_gel!r}; give one or the other"
+                )
+
+    @property
+    def modulus_ratio(self) -> float:
+        """E_cell / E_gel, from the ratio or the physical moduli (default 1)."""
+        if self.cell.modulus_ratio is not None:
+            return self.cell.modulus_ratio
+        if self.cell.E_pa is not None and self.gel.E_pa is not None:
+            return self.cell.E_pa / self.gel.E_pa
+        return 1.0
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Config:
+        """Build from nested ``{section: {key: value}}``; unknown keys are errors."""
+        if not isinstance(data, dict):
+            raise ConfigError(f"configuration must be a table of sections, got {type(data).__name__}")
+        kwargs = {}
+        for section, values in data.items():
+            if section not in _SECTIONS:
+                raise ConfigError(
+                    f"unknown section {section!r}; expected one of {', '.join(_SECTIONS)}"
+                )
+            if not isinstance(values, dict):
+                raise ConfigError(f"section {section!r} must be a table, got {values!r}")
+            section_cls = _SECTIONS[section]
+            names = {f.name for f in dataclasses.fields(section_cls)}
+            for key in values:
+                if key not in names:
+                    raise ConfigError(
+                        f"unknown key {section}.{key}; {section} has {', '.join(sorted(names))}"
+                    )
+            kwargs[section] = section_cls(**values)
+        return cls(**kwargs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Nested plain-data form (round-trips through :meth:`from_dict`)."""
+        return dataclasses.asdict(self)
+
+    def with_updates(self, updates: dict[str, Any]) -> Config:
+        """A copy with dotted keys replaced, e.g. ``{"cell.modulus_ratio": 0.3}``."""
+        data = self.to_dict()
+        for dotted, value in updates.items():
+            section, _, key = dotted.partition(".")
+            if not key:
+                raise ConfigError(f"key {dotted!r} must be of the form section.key")
+            if section not in data:
+                raise ConfigError(f"unknown section {section!r} in {dotted!r}")
+            if key not in data[section]:
+                raise ConfigError(
+                    f"unknown key {dotted}; {section} has {', '.join(sorted(data[section]))}"
+                )
+            data[section][key] = value
+        return Config.from_dict(data)
+
+    def digest(self) -> str:
+        """Short hash of the configuration (provenance)."""
+        text = json.dumps(self.to_dict(), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -1,0 +1,105 @@
+"""Frictionless contact constraints treated by an augmented Lagrangian.
+
+Each contact point i with reference weight w_i, penalty p_i and multiplier
+lambda_i >= 0 (a contact pressure) adds the energy
+
+    Phi_i = w_i / (2 p_i) * <lambda_i - p_i g_i>_+^2
+
+to the total potential. For fixed multipliers this is a smooth-enough energy that
+Newton minimises; the Uzawa update lambda_i <- <lambda_i - p_i g_i>_+ between
+solves drives the gaps to zero, so the converged answer does not depend on p.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.contact._surface import SurfacePoints
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass
+class ContactContribution:
+    """Energy and its derivatives for one contact set, in global DOF numbering.
+
+    ``blocks`` holds (dofs (k, d), grad (k, d), hess (k, d, d)) triples; blocks of
+    different stencil widths are kept apart.
+    """
+
+    energy: float
+    blocks: list[tuple[IntArray, Array, Array]]
+
+
+def _stencil_dofs(nodes: IntArray) -> IntArray:
+    return (2 * nodes[:, :, None] + np.arange(2)).reshape(len(nodes), 2 * nodes.shape[1])
+
+
+def _al_terms(
+    gap: Array, weight: Array, penalty: Array, multiplier: Array
+) -> tuple[Array, Array, Array, NDArray[np.bool_]]:
+    """Energy and its first/second derivatives w.r.t. the gap, per point."""
+    zeta = multiplier - penalty * gap
+    active = zeta > 0.0
+    zp = np.where(active, zeta, 0.0)
+    energy = weight / (2.0 * penalty) * zp**2
+    d_gap = -weight * zp
+    d2_gap = np.where(active, weight * penalty, 0.0)
+    return energy, d_gap, d2_gap, active
+
+
+@dataclass
+class PlaneContact:
+    """Contact of surface points with the rigid plane ``x[axis] >= level`` (the glass)."""
+
+    name: str
+    surface: SurfacePoints
+    penalty: Array
+    axis: int = 1
+    level: float = 0.0
+    multiplier: Array = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.multiplier = np.zeros(len(self.surface))
+
+    def gaps(self, x: Array) -> Array:
+        """Current gaps of all points."""
+        return self.surface.positions(x)[:, self.axis] - self.level
+
+    def contribution(self, x: Array, geometric: bool = True) -> ContactContribution:
+        """Energy and derivatives at nodal positions ``x``."""
+        g = self.gaps(x)
+        energy, d_gap, d2_gap, active = _al_terms(
+            g, self.surface.weight, self.penalty, self.multiplier
+        )
+        nodes = self.surface.nodes[active][:, None]
+        dg = np.zeros((len(nodes), 2))
+        dg[:, self.axis] = 1.0
+        grad = d_gap[active, None] * dg
+        hess = d2_gap[active, None, None] * dg[:, :, None] * dg[:, None, :]
+        return ContactContribution(float(energy.sum()), [(_stencil_dofs(nodes), grad, hess)])
+
+    def point_gaps(self, x: Array) -> Array:
+        """Gaps at the contact points (the nodes)."""
+        return self.gaps(x)
+
+    def positions(self, x: Array) -> Array:
+        """Current positions of the contact nodes."""
+        return self.surface.positions(x)
+
+    def pressure(self, x: Array) -> Array:
+        """Contact pressure <lambda - p g>_+ at every point."""
+        return np.maximum(self.multiplier - self.penalty * self.gaps(x), 0.0)
+
+    def update_multipliers(self, x: Array) -> None:
+        """Uzawa update of the multipliers."""
+        self.multiplier = self.pressure(x)
+
+
+from confiner.contact._mortar import MortarContact  # noqa: E402
+
+ContactSet = PlaneContact | MortarContact

@@ -1,0 +1,176 @@
+"""A solid body: mesh region + kinematics + material, with vectorised element integrals."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.fem._kinematics import Kinematics
+from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
+from confiner.materials import Hyperelastic
+from confiner.materials._tensor import det2, det3, inv2
+
+Array = NDArray[np.float64]
+
+
+class SolidBody:
+    """Hyperelastic body discretised by quad9 elements.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n_points, 2)
+        Reference coordinates of all nodes of the problem (global numbering).
+    cells : ndarray, shape (n_cells, 9)
+        Quad9 connectivity of this body in global node numbers, counter-clockwise.
+    material : Hyperelastic
+        Material law.
+    kinematics : Kinematics
+        Axisymmetric or plane strain.
+    quadrature_order : int
+        Gauss points per direction (3 integrates the quad9 mass matrix exactly).
+    name : str
+        Label used in messages.
+    """
+
+    def __init__(
+        self,
+        points: Array,
+        cells: NDArray[np.int64],
+        material: Hyperelastic,
+        kinematics: Kinematics,
+        quadrature_order: int = 3,
+        name: str = "body",
+    ) -> None:
+        self.name = name
+        self.cells = np.asarray(cells, dtype=np.int64)
+        self.material = material
+        self.kinematics = kinematics
+        self.reference = np.asarray(points, dtype=float)[self.cells]  # (E, 9, 2)
+        qp, qw = gauss_legendre_2d(quadrature_order)
+        N, dN = shape_functions(qp)
+        jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
+        inv_jac, det = inv2(jac)
+        if np.any(det <= 0.0):
+            bad = int(np.argmin(det.min(axis=1)))
+            raise ValueError(
+                f"{name}: element {bad} has a non-positive reference Jacobian; "
+                "the mesh is tangled or not counter-clockwise"
+            )
+        dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv_jac)
+        radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
+        self.dV = det * qw[None, :] * kinematics.volume_factor(radius)
+        self.B = kinematics.operator(N, dNdX, radius)  # (E, Q, C, 18)
+        self._B_flat = self.B.reshape(len(self.cells), -1, self.B.shape[-1])
+        self._Bt_flat = np.ascontiguousarray(np.swapaxes(self._B_flat, 1, 2))
+        self.dofs = (2 * self.cells[:, :, None] + np.arange(2)).reshape(len(self.cells), -1)
+        comps = kinematics.components
+        self._ci = comps[:, 0]
+        self._cj = comps[:, 1]
+        self._delta = (self._ci == self._cj).astype(float)
+        samples = sample_grid(5)
+        _, self._dN_samples = shape_functions(samples)
+        self._N_samples, _ = shape_functions(samples)
+        R_s = self.reference[:, :, 0] @ self._N_samples.T
+        self._on_axis_samples = np.abs(R_s) < 1e-12
+        self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
+        self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
+
+    @property
+    def n_cells(self) -> int:
+        """Number of elements."""
+        return len(self.cells)
+
+    def deformation_gradient(self, u: Array) -> Array:
+        """Deformation gradient at the quadrature points, shape (E, Q, 3, 3).
+
+        Parameters
+        ----------
+        u : ndarray, shape (n_points * 2,)
+            Global displacement vector (node-major).
+        """
+        n_elem, n_qp, n_comp, n_dof = self.B.shape
+        ue = u[self.dofs]
+        Fc = np.matmul(self._B_flat, ue[:, :, None]).reshape(n_elem, n_qp, n_comp) + self._delta
+        F = np.zeros((n_elem, n_qp, 3, 3))
+        F[:, :, 2, 2] = 1.0
+        F[:, :, self._ci, self._cj] = Fc
+        return F
+
+    def energy(self, u: Array) -> float:
+        """Total strain energy of the body."""
+        F = self.deformation_gradient(u)
+        return float(np.sum(self.material.energy(F) * self.dV))
+
+    def element_forces(self, u: Array) -> Array:
+        """Element internal-force vectors, shape (E, 18)."""
+        F = self.deformation_gradient(u)
+        P = self.material.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
+        return np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
+
+    def element_stiffness(self, u: Array) -> Array:
+        """Element tangent matrices, shape (E, 18, 18)."""
+        F = self.deformation_gradient(u)
+        A = self.material.tangent(F)
+        ci, cj = self._ci, self._cj
+        Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]] * self.dV[:, :, None, None]
+        n_elem, n_qp, n_comp, n_dof = self.B.shape
+        BA = np.matmul(np.swapaxes(self.B, -1, -2), Ac)  # (E, Q, 18, C)
+        left = np.swapaxes(BA, 1, 2).reshape(n_elem, n_dof, n_qp * n_comp)
+        right = self.B.reshape(n_elem, n_qp * n_comp, n_dof)
+        return np.matmul(left, right)
+
+    def jacobian_at_samples(self, u: Array) -> Array:
+        """Volume ratio J at a 5x5 grid of points per element (nodes included).
+
+        Returns
+        -------
+        ndarray, shape (E, 25)
+            det(dx/dxi)/det(dX/dxi) times the out-of-plane stretch. A valid
+            mesh has every value positive.
+        """
+        current = self.reference + u[self.dofs].reshape(self.reference.shape)
+        jac = np.tensordot(current, self._dN_samples, axes=([1], [1]))  # (E, I, q, j)
+        det = jac[:, 0, :, 0] * jac[:, 1, :, 1] - jac[:, 0, :, 1] * jac[:, 1, :, 0]
+        ratio = det / self._ref_det_samples
+        if self.kinematics.name == "axisymmetric":
+            r_s = current[:, :, 0] @ self._N_samples.T
+            ratio = ratio * np.where(self._on_axis_samples, 1.0, r_s / self._R_samples)
+        return ratio
+
+    def volume(self, u: Array) -> float:
+        """Current volume (integral of J over the reference volume, Gauss rule)."""
+        F = self.deformation_gradient(u)
+        return float(np.sum(det3(F) * self.dV))
+
+    def reference_volume(self) -> float:
+        """Reference volume."""
+        return float(np.sum(self.dV))
+
+    def cauchy_stress_at_nodes(self, u: Array, n_points: int) -> Array:
+        """Nodal Cauchy stress (3x3), averaged over the elements sharing a node."""
+        from confiner.fem._quad9 import NODE_XI
+
+        N, dN = shape_functions(NODE_XI)
+        jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
+        dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv2(jac)[0])
+        radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
+        on_axis = radius < 1e-12
+        B = self.kinematics.operator(N, dNdX, np.where(on_axis, 1.0, radius))
+        ue = u[self.dofs]
+        Fc = np.einsum("eqcd,ed->eqc", B, ue) + self._delta
+        F = np.broadcast_to(np.eye(3), Fc.shape[:2] + (3, 3)).copy()
+        F[:, :, self._ci, self._cj] = Fc
+        if len(self._ci) == 5:
+            # On the axis u_r/r -> du_r/dr (L'Hospital).
+            F[:, :, 2, 2] = np.where(on_axis, F[:, :, 0, 0], F[:, :, 2, 2])
+        sigma = self.material.cauchy_stress(F) if hasattr(self.material, "cauchy_stress") else None
+        if sigma is None:
+            P = self.material.stress(F)
+            sigma = np.einsum("...iJ,...kJ->...ik", P, F) / det3(F)[..., None, None]
+        out = np.zeros((n_points, 3, 3))
+        count = np.zeros(n_points)
+        np.add.at(out, self.cells.ravel(), sigma.reshape(-1, 3, 3))
+        np.add.at(count, self.cells.ravel(), 1.0)
+        used = count > 0
+        out[used] /= count[used, None, None]
+        return out

@@ -1,0 +1,101 @@
+"""Two-dimensional kinematics of a 3D body: axisymmetric or plane strain.
+
+The kinematics is a *type*, not a flag: it says which components of the 3x3
+deformation gradient are active, how nodal displacements map onto them and how
+a 2D area element becomes a volume element.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PlaneStrain:
+    """Plane strain in the (x, y) plane; F_33 = 1, volumes per unit depth."""
+
+    name: str = "plane_strain"
+    components: NDArray[np.int64] = field(
+        default_factory=lambda: np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
+    )
+
+    def volume_factor(self, radius: Array) -> Array:
+        """Factor turning dA into dV (unit depth)."""
+        return np.ones_like(radius)
+
+    def operator(self, N: Array, dNdX: Array, radius: Array) -> Array:
+        """Map from element nodal displacements to active F components.
+
+        Parameters
+        ----------
+        N : ndarray, shape (Q, 9)
+        dNdX : ndarray, shape (E, Q, 9, 2)
+        radius : ndarray, shape (E, Q)
+
+        Returns
+        -------
+        ndarray, shape (E, Q, C, 18)
+        """
+        return _in_plane_operator(dNdX, self.components)
+
+    def hoop_ratio(self, x_current: Array, x_reference: Array) -> Array:
+        """Out-of-plane stretch at given points (1 in plane strain)."""
+        return np.ones(x_current.shape[:-1])
+
+
+@dataclass(frozen=True)
+class Axisymmetric:
+    """Axisymmetric kinematics; coordinate 0 is the radius r, coordinate 1 the axis z.
+
+    The hoop stretch is F_thth = 1 + u_r / r and dV = 2 pi r dA.
+    """
+
+    name: str = "axisymmetric"
+    components: NDArray[np.int64] = field(
+        default_factory=lambda: np.array([[0, 0], [0, 1], [1, 0], [1, 1], [2, 2]])
+    )
+
+    def volume_factor(self, radius: Array) -> Array:
+        """Factor 2 pi r turning dA into dV."""
+        return 2.0 * np.pi * radius
+
+    def operator(self, N: Array, dNdX: Array, radius: Array) -> Array:
+        """Map from element nodal displacements to active F components (see PlaneStrain)."""
+        B = _in_plane_operator(dNdX, self.components)
+        n_nodes = N.shape[1]
+        hoop = N[None, :, :] / radius[:, :, None]  # (E, Q, 9)
+        B[:, :, 4, 0 : 2 * n_nodes : 2] = hoop
+        return B
+
+    def hoop_ratio(self, x_current: Array, x_reference: Array) -> Array:
+        """Hoop stretch r / R (1 where R is on the axis)."""
+        r_ref = x_reference[..., 0]
+        on_axis = np.abs(r_ref) < 1e-12
+        safe = np.where(on_axis, 1.0, r_ref)
+        return np.where(on_axis, 1.0, x_current[..., 0] / safe)
+
+
+def _in_plane_operator(dNdX: Array, components: NDArray[np.int64]) -> Array:
+    n_elem, n_qp, n_nodes, _ = dNdX.shape
+    B = np.zeros((n_elem, n_qp, len(components), 2 * n_nodes))
+    for c, (i, J) in enumerate(components):
+        if i < 2 and J < 2:
+            B[:, :, c, i : 2 * n_nodes : 2] = dNdX[:, :, :, J]
+    return B
+
+
+Kinematics = PlaneStrain | Axisymmetric
+
+
+def kinematics_from_name(name: str) -> Kinematics:
+    """Return the kinematics object for ``'axisymmetric'`` or ``'plane_strain'``."""
+    if name == "axisymmetric":
+        return Axisymmetric()
+    if name == "plane_strain":
+        return PlaneStrain()
+    raise ValueError(f"unknown kinematics {name!r}; expected 'axisymmetric' or 'plane_strain'")

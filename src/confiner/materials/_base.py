@@ -1,0 +1,35 @@
+"""The interface every hyperelastic material implements."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+@runtime_checkable
+class Hyperelastic(Protocol):
+    """A hyperelastic material law, evaluated on batches of 3x3 deformation gradients.
+
+    All inputs ``F`` have shape ``(..., 3, 3)``. Implementations are stateless and
+    dimensionless (stresses in units of the gel modulus inside confiner).
+    """
+
+    def energy(self, F: Array) -> Array:
+        """Strain-energy density Psi(F), shape ``(...)``; zero at F = I."""
+        ...
+
+    def stress(self, F: Array) -> Array:
+        """First Piola-Kirchhoff stress P = dPsi/dF, shape ``(..., 3, 3)``."""
+        ...
+
+    def tangent(self, F: Array) -> Array:
+        """Material tangent A_iJkL = dP_iJ/dF_kL, shape ``(..., 3, 3, 3, 3)``."""
+        ...
+
+    def scaled(self, factor: float) -> Hyperelastic:
+        """The same law with every modulus multiplied by ``factor``."""
+        ...

@@ -1,0 +1,81 @@
+"""Compressible neo-Hookean material (seed thesis eq. 5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from confiner.materials._base import Array
+from confiner.materials._tensor import det3, inv3
+
+
+def lame_parameters(youngs_modulus: float, poisson_ratio: float) -> tuple[float, float]:
+    """Lamé parameters (mu, lambda) from Young's modulus and Poisson's ratio."""
+    mu = youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+    lmbda = youngs_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio))
+    return mu, lmbda
+
+
+_IDENTITY4 = np.einsum("ik,JL->iJkL", np.eye(3), np.eye(3))
+
+
+@dataclass(frozen=True)
+class NeoHooke:
+    r"""Compressible neo-Hooke law of the seed thesis, eq. (5).
+
+    .. math::
+        \Psi = \frac{\mu}{2}(I_C - 3) - \mu \ln J + \frac{\lambda}{2} (\ln J)^2
+
+    Parameters
+    ----------
+    mu : float
+        Shear modulus (in units of the gel's Young's modulus inside confiner).
+    lmbda : float
+        First Lamé parameter (same units).
+
+    Notes
+    -----
+    First Piola-Kirchhoff stress :math:`P = \mu (F - F^{-T}) + \lambda \ln J F^{-T}`,
+    tangent :math:`A_{iJkL} = \mu \delta_{ik}\delta_{JL} + (\mu - \lambda \ln J)
+    F^{-1}_{Li} F^{-1}_{Jk} + \lambda F^{-1}_{Ji} F^{-1}_{Lk}`.
+    """
+
+    mu: float
+    lmbda: float
+
+    @classmethod
+    def from_youngs(cls, youngs_modulus: float, poisson_ratio: float) -> NeoHooke:
+        """Build from Young's modulus E and Poisson's ratio nu."""
+        mu, lmbda = lame_parameters(youngs_modulus, poisson_ratio)
+        return cls(mu=mu, lmbda=lmbda)
+
+    def scaled(self, factor: float) -> NeoHooke:
+        """The same law with both moduli multiplied by ``factor``."""
+        return NeoHooke(mu=self.mu * factor, lmbda=self.lmbda * factor)
+
+    def energy(self, F: Array) -> Array:
+        """Strain-energy density, zero in the undeformed state."""
+        log_j = np.log(det3(F))
+        trace_c = np.einsum("...iJ,...iJ->...", F, F)
+        return 0.5 * self.mu * (trace_c - 3.0) - self.mu * log_j + 0.5 * self.lmbda * log_j**2
+
+    def stress(self, F: Array) -> Array:
+        """First Piola-Kirchhoff stress."""
+        F_inv, J = inv3(F)
+        F_inv_t = np.swapaxes(F_inv, -1, -2)
+        return self.mu * (F - F_inv_t) + (self.lmbda * np.log(J))[..., None, None] * F_inv_t
+
+    def tangent(self, F: Array) -> Array:
+        """Material tangent dP/dF."""
+        F_inv, J = inv3(F)
+        c = (self.mu - self.lmbda * np.log(J))[..., None, None, None, None]
+        F_inv_t = np.swapaxes(F_inv, -1, -2)
+        # term_geo[iJkL] = F^-T_iL F^-1_Jk ; term_vol[iJkL] = F^-T_iJ F^-T_kL
+        term_geo = F_inv_t[..., :, None, None, :] * F_inv[..., None, :, :, None]
+        term_vol = F_inv_t[..., :, :, None, None] * F_inv_t[..., None, None, :, :]
+        return c * term_geo + self.lmbda * term_vol + self.mu * _IDENTITY4
+
+    def cauchy_stress(self, F: Array) -> Array:
+        """Cauchy stress sigma = P F^T / J."""
+        return np.einsum("...iJ,...kJ->...ik", self.stress(F), F) / det3(F)[..., None, None]

@@ -1,0 +1,54 @@
+"""Closed-form determinants and inverses of batches of small matrices.
+
+``numpy.linalg`` calls LAPACK once per 3x3 matrix, which dominates the cost of
+element routines with ~10^5 quadrature points; these formulas are vectorised.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+def det2(A: Array) -> Array:
+    """Determinant of (..., 2, 2) matrices."""
+    return A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+
+
+def det3(A: Array) -> Array:
+    """Determinant of (..., 3, 3) matrices."""
+    return (
+        A[..., 0, 0] * (A[..., 1, 1] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 1])
+        - A[..., 0, 1] * (A[..., 1, 0] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 0])
+        + A[..., 0, 2] * (A[..., 1, 0] * A[..., 2, 1] - A[..., 1, 1] * A[..., 2, 0])
+    )
+
+
+def inv3(A: Array) -> tuple[Array, Array]:
+    """Inverse and determinant of (..., 3, 3) matrices (adjugate formula)."""
+    a = A
+    cof = np.empty_like(a)
+    cof[..., 0, 0] = a[..., 1, 1] * a[..., 2, 2] - a[..., 1, 2] * a[..., 2, 1]
+    cof[..., 0, 1] = a[..., 0, 2] * a[..., 2, 1] - a[..., 0, 1] * a[..., 2, 2]
+    cof[..., 0, 2] = a[..., 0, 1] * a[..., 1, 2] - a[..., 0, 2] * a[..., 1, 1]
+    cof[..., 1, 0] = a[..., 1, 2] * a[..., 2, 0] - a[..., 1, 0] * a[..., 2, 2]
+    cof[..., 1, 1] = a[..., 0, 0] * a[..., 2, 2] - a[..., 0, 2] * a[..., 2, 0]
+    cof[..., 1, 2] = a[..., 0, 2] * a[..., 1, 0] - a[..., 0, 0] * a[..., 1, 2]
+    cof[..., 2, 0] = a[..., 1, 0] * a[..., 2, 1] - a[..., 1, 1] * a[..., 2, 0]
+    cof[..., 2, 1] = a[..., 0, 1] * a[..., 2, 0] - a[..., 0, 0] * a[..., 2, 1]
+    cof[..., 2, 2] = a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
+    det = a[..., 0, 0] * cof[..., 0, 0] + a[..., 0, 1] * cof[..., 1, 0] + a[..., 0, 2] * cof[..., 2, 0]
+    return cof / det[..., None, None], det
+
+
+def inv2(A: Array) -> tuple[Array, Array]:
+    """Inverse and determinant of (..., 2, 2) matrices."""
+    det = det2(A)
+    out = np.empty_like(A)
+    out[..., 0, 0] = A[..., 1, 1]
+    out[..., 0, 1] = -A[..., 0, 1]
+    out[..., 1, 0] = -A[..., 1, 0]
+    out[..., 1, 1] = A[..., 0, 0]
+    return out / det[..., None, None], det

@@ -1,0 +1,84 @@
+"""Turn a validated Config into a Problem (mesh, bodies, contact, constraints)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.config import Config
+from confiner.contact import MortarContact, PlaneContact, mortar_surface, surface_nodes
+from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem._kinematics import Kinematics
+from confiner.materials import NeoHooke
+from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
+from confiner.model._problem import Problem
+
+Array = NDArray[np.float64]
+
+
+@dataclass
+class Model:
+    """A built model: the problem plus the pieces results are read from."""
+
+    config: Config
+    mesh: ConfinerMesh
+    kinematics: Kinematics
+    problem: Problem
+    cell: SolidBody
+    gel: SolidBody
+    gel_cell: MortarContact
+    cell_glass: PlaneContact
+    gel_glass: PlaneContact
+
+
+def build_model(config: Config) -> Model:
+    """Build the confiner model of ``config`` (dimensionless: D0 = 1, E_gel = 1)."""
+    spec = MESH_PRESETS[config.mesh.preset]
+    if config.mesh.refinement != 1.0:
+        spec = spec.refined(config.mesh.refinement)
+    mesh = build_confiner_mesh(
+        spec, gel_height=config.geometry.gel_height, gel_radius=config.geometry.gel_radius
+    )
+    kin = kinematics_from_name(config.model.kinematics)
+    e_cell = config.modulus_ratio
+    cell = SolidBody(
+        mesh.points, mesh.cell_cells, NeoHooke.from_youngs(e_cell, config.cell.nu), kin, name="cell"
+    )
+    gel = SolidBody(
+        mesh.points, mesh.gel_cells, NeoHooke.from_youngs(1.0, config.gel.nu), kin, name="gel"
+    )
+
+    n_dofs = 2 * mesh.n_points
+    prescribed = np.zeros(n_dofs, dtype=bool)
+    pattern = np.zeros(n_dofs)
+    prescribed[2 * mesh.cell_axis] = True
+    prescribed[2 * mesh.gel_axis] = True
+    prescribed[2 * mesh.cell_base + 1] = True
+    if config.geometry.cell_base == "bonded":
+        prescribed[2 * mesh.cell_base] = True
+    prescribed[2 * mesh.gel_top] = True
+    prescribed[2 * mesh.gel_top + 1] = True
+    pattern[2 * mesh.gel_top + 1] = -1.0
+
+    cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kin)
+    gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kin)
+    kappa = config.contact.penalty
+    e_pair = max(e_cell, 1.0)
+    # The gel bottom is the (weighted-gap) slave, the convex cell surface the C1 master.
+    gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kin)
+    gel_cell = MortarContact(
+        "gel-cell", gel_mortar, mesh.cell_surface_edges, kappa * e_pair / gel_mortar.size
+    )
+    cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_cell / cell_pts.size)
+    gel_glass = PlaneContact("gel-glass", gel_pts, kappa * 1.0 / gel_pts.size)
+    problem = Problem(
+        mesh.points,
+        [cell, gel],
+        [gel_cell, cell_glass, gel_glass],
+        prescribed,
+        pattern,
+        loaded_dofs=2 * mesh.gel_top + 1,
+    )
+    return Model(config, mesh, kin, problem, cell, gel, gel_cell, cell_glass, gel_glass)

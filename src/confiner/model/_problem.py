@@ -1,0 +1,178 @@
+"""The assembled confiner problem: bodies, contact sets, constraints and load."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from confiner.contact import ContactSet
+from confiner.fem import ReducedAssembler, SolidBody
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class EnergyParts:
+    """Total potential energy split by source."""
+
+    elastic: float
+    contact: float
+
+    @property
+    def total(self) -> float:
+        """Sum of the parts."""
+        return self.elastic + self.contact
+
+
+class Problem:
+    """Bodies + contact + Dirichlet constraints with one scalar load parameter.
+
+    Displacements are ``u = u_load * load + scatter(q)`` where ``q`` are the free
+    DOFs and ``u_load`` is the pattern of prescribed displacements per unit load.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+        Reference nodal coordinates.
+    bodies : sequence of SolidBody
+    contacts : sequence of ContactSet
+    prescribed : ndarray of bool, shape (2 n,)
+        DOFs with prescribed displacement.
+    load_pattern : ndarray, shape (2 n,)
+        Prescribed displacement per unit load (zero where fixed).
+    loaded_dofs : ndarray of int
+        DOFs whose reaction is the piston force (the gel top, z direction).
+    """
+
+    def __init__(
+        self,
+        points: Array,
+        bodies: Sequence[SolidBody],
+        contacts: Sequence[ContactSet],
+        prescribed: NDArray[np.bool_],
+        load_pattern: Array,
+        loaded_dofs: IntArray,
+    ) -> None:
+        self.points = np.asarray(points, dtype=float)
+        self.bodies = list(bodies)
+        self.contacts = list(contacts)
+        self.n_dofs = 2 * len(self.points)
+        self.prescribed = np.asarray(prescribed, dtype=bool)
+        self.load_pattern = np.where(self.prescribed, load_pattern, 0.0)
+        self.loaded_dofs = np.asarray(loaded_dofs, dtype=np.int64)
+        reduced = np.full(self.n_dofs, -1, dtype=np.int64)
+        free = ~self.prescribed
+        reduced[free] = np.arange(int(free.sum()))
+        self.reduced_index = reduced
+        self.free_dofs = np.flatnonzero(free)
+        zones = [c.coupled_dofs() for c in self.contacts if hasattr(c, "coupled_dofs")]
+        self.assembler = ReducedAssembler(reduced, [b.dofs for b in self.bodies], zones)
+
+    @property
+    def n_free(self) -> int:
+        """Number of unknowns."""
+        return len(self.free_dofs)
+
+    def displacement(self, q: Array, load: float) -> Array:
+        """Global displacement vector from free DOFs and load parameter."""
+        u = self.load_pattern * load
+        u[self.free_dofs] = q
+        return u
+
+    def positions(self, u: Array) -> Array:
+        """Current nodal positions, shape (n, 2)."""
+        return self.points + u.reshape(-1, 2)
+
+    def energy(self, u: Array) -> EnergyParts:
+        """Elastic and contact energy."""
+        x = self.positions(u)
+        elastic = sum(b.energy(u) for b in self.bodies)
+        contact = sum(c.contribution(x).energy for c in self.contacts)
+        return EnergyParts(float(elastic), float(contact))
+
+    def internal_force(self, u: Array) -> Array:
+        """Global (all-DOF) elastic internal-force vector."""
+        return self.assembler.full_vector([b.element_forces(u) for b in self.bodies], self.n_dofs)
+
+    def contact_force(self, u: Array) -> Array:
+        """Global contact force vector (gradient of the contact energy)."""
+        x = self.positions(u)
+        out = np.zeros(self.n_dofs)
+        for c in self.contacts:
+            for dofs, grad, _ in c.contribution(x, geometric=False).blocks:
+                out += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=self.n_dofs)
+        return out
+
+    def gradient(self, u: Array) -> tuple[Array, Array]:
+        """Reduced gradient of the total energy and the full elastic force vector."""
+        f_int = self.internal_force(u)
+        total = f_int + self.contact_force(u)
+        return total[self.free_dofs], f_int
+
+    def tangent(self, u: Array, geometric: bool = True) -> sp.csr_matrix:
+        """Reduced tangent matrix (Hessian of the total energy)."""
+        x = self.positions(u)
+        rows, cols, vals = [], [], []
+        for c in self.contacts:
+            for dofs, _, hess in c.contribution(x, geometric=geometric).blocks:
+                if len(dofs) == 0:
+                    continue
+                n = dofs.shape[1]
+                rows.append(np.repeat(dofs, n, axis=1).ravel())
+                cols.append(np.tile(dofs, (1, n)).ravel())
+                vals.append(hess.ravel())
+        coo = (np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)) if rows else None
+        return self.assembler.matrix([b.element_stiffness(u) for b in self.bodies], coo)
+
+    def min_jacobian(self, u: Array) -> float:
+        """Smallest volume ratio J over nodes and a 5x5 grid in every element."""
+        return float(min(b.jacobian_at_samples(u).min() for b in self.bodies))
+
+    def max_penetration(self, u: Array) -> float:
+        """Largest penetration (negative gap) over all contact points, >= 0."""
+        x = self.positions(u)
+        worst = 0.0
+        for c in self.contacts:
+            g = c.gaps(x)
+            if len(g):
+                worst = max(worst, float(-g.min()))
+        return worst
+
+    def max_point_penetration(self, u: Array) -> float:
+        """Largest pointwise penetration (quadrature points of weighted-gap pairs), >= 0."""
+        x = self.positions(u)
+        worst = 0.0
+        for c in self.contacts:
+            g = c.point_gaps(x)
+            if len(g):
+                worst = max(worst, float(-g.min()))
+        return worst
+
+    def piston_force(self, f_int: Array) -> float:
+        """Compressive force the piston exerts on the gel (positive pushing down)."""
+        return float(-f_int[self.loaded_dofs].sum())
+
+    def multipliers(self) -> list[Array]:
+        """Copies of the contact multipliers (for step cut-backs)."""
+        return [c.multiplier.copy() for c in self.contacts]
+
+    def set_multipliers(self, values: Sequence[Array]) -> None:
+        """Restore contact multipliers."""
+        for c, v in zip(self.contacts, values, strict=True):
+            c.multiplier = v.copy()
+
+    def update_multipliers(self, u: Array) -> float:
+        """Uzawa update of every contact set; returns the largest multiplier change."""
+        x = self.positions(u)
+        change = 0.0
+        for c in self.contacts:
+            old = c.multiplier
+            c.update_multipliers(x)
+            if len(old):
+                change = max(change, float(np.abs(c.multiplier - old).max()))
+        return change

@@ -1,0 +1,17 @@
+"""Simulation results, derived quantities and file output."""
+
+from confiner.results._measure import cell_height, contact_radius, lateral_diameter, sample_edges
+from confiner.results._result import STATUS_CONVERGED, STATUS_FAILED, STATUS_INVALID, Result
+from confiner.results._vtu import write_vtu
+
+__all__ = [
+    "STATUS_CONVERGED",
+    "STATUS_FAILED",
+    "STATUS_INVALID",
+    "Result",
+    "cell_height",
+    "contact_radius",
+    "lateral_diameter",
+    "sample_edges",
+    "write_vtu",
+]

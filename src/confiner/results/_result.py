@@ -1,0 +1,97 @@
+"""The result of one forward simulation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from confiner.config import Config
+
+if TYPE_CHECKING:
+    from confiner.model._build import Model
+    from confiner.solver import StepRecord
+
+STATUS_CONVERGED = "converged"
+STATUS_FAILED = "failed"
+STATUS_INVALID = "invalid"
+
+
+@dataclass
+class Result:
+    """Outcome of :func:`confiner.simulate`; dimensionless (D0, E_gel).
+
+    Attributes
+    ----------
+    status : str
+        ``"converged"`` (a valid equilibrium), ``"failed"`` (no equilibrium was
+        reached) or ``"invalid"`` (an equilibrium that fails a validity check).
+    reason : str
+        Why, in words.
+    lambda_d : float
+        Largest lateral cell diameter / D0 (what the microscope measures).
+    height : float
+        Cell height / D0.
+    contact_radius : float
+        Radius of the gel-cell contact zone / D0.
+    piston_force : float
+        Force on the piston / (E_gel D0^2); axisymmetric: total, plane strain:
+        per unit depth and for the half model x >= 0.
+    piston_pressure : float
+        Piston force over the piston area, / E_gel.
+    displacement : float
+        Piston travel / D0 (the load in displacement mode, the answer in pressure mode).
+    volume_ratio : float
+        Cell volume / initial volume.
+    energy : float
+        Total potential energy (elastic + contact) for comparing branches.
+    min_jacobian : float
+        Smallest volume ratio J at any node or sample point (> 0 when valid).
+    max_penetration : float
+        Largest penetration of any contact pair / D0.
+    """
+
+    config: Config
+    status: str
+    reason: str
+    lambda_d: float = float("nan")
+    height: float = float("nan")
+    contact_radius: float = float("nan")
+    piston_force: float = float("nan")
+    piston_pressure: float = float("nan")
+    displacement: float = float("nan")
+    volume_ratio: float = float("nan")
+    energy: float = float("nan")
+    min_jacobian: float = float("nan")
+    max_penetration: float = float("nan")
+    newton_iterations: int = 0
+    load_steps: int = 0
+    augmentations: int = 0
+    wall_time_s: float = 0.0
+    n_nodes: int = 0
+    n_elements: int = 0
+    n_dofs: int = 0
+    timings: dict[str, float] = field(default_factory=dict)
+    history: list[dict[str, float]] = field(default_factory=list)
+    model: Model | None = field(default=None, repr=False)
+    steps: list[StepRecord] = field(default_factory=list, repr=False)
+
+    @property
+    def converged(self) -> bool:
+        """True when the result is a valid equilibrium."""
+        return self.status == STATUS_CONVERGED
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data summary (JSON-ready): scalars, history and the configuration."""
+        keys = (
+            "status reason lambda_d height contact_radius piston_force piston_pressure "
+            "displacement volume_ratio energy min_jacobian max_penetration newton_iterations "
+            "load_steps augmentations wall_time_s n_nodes n_elements n_dofs"
+        ).split()
+        out: dict[str, Any] = {k: getattr(self, k) for k in keys}
+        out["converged"] = self.converged
+        out["modulus_ratio"] = self.config.modulus_ratio
+        out["timings"] = dict(self.timings)
+        out["history"] = list(self.history)
+        out["config"] = self.config.to_dict()
+        out["config_hash"] = self.config.digest()
+        return out

@@ -1,0 +1,26 @@
+"""Nonlinear solution: linear solvers, Newton-Raphson, load stepping."""
+
+from confiner.solver._linear import LinearSolver, PardisoSolver, SuperLUSolver, make_linear_solver
+from confiner.solver._newton import NewtonResult, NewtonSettings, Timings, newton_solve
+from confiner.solver._stepping import (
+    RampResult,
+    SteppingSettings,
+    StepRecord,
+    ramp,
+    ramp_to_force,
+)
+
+__all__ = [
+    "LinearSolver",
+    "NewtonResult",
+    "NewtonSettings",
+    "PardisoSolver",
+    "RampResult",
+    "StepRecord",
+    "SteppingSettings",
+    "SuperLUSolver",
+    "make_linear_solver",
+    "newton_solve",
+    "ramp",
+    "ramp_to_force",
+]

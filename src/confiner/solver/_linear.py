@@ -1,0 +1,90 @@
+"""Sparse direct linear solvers behind one small interface."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+class LinearSolver(Protocol):
+    """Solves K x = b for a symmetric sparse K (possibly indefinite)."""
+
+    name: str
+
+    def solve(self, K: sp.csr_matrix, b: Array) -> Array:
+        """Factorise K and solve."""
+        ...
+
+
+class SuperLUSolver:
+    """SciPy's SuperLU with a symmetric (minimum-degree on A^T + A) ordering."""
+
+    name = "superlu"
+
+    def solve(self, K: sp.csr_matrix, b: Array) -> Array:
+        """Factorise K and solve."""
+        lu = spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        return lu.solve(b)
+
+
+class PardisoSolver:
+    """Intel MKL PARDISO (symmetric indefinite, upper triangle) via pypardiso."""
+
+    name = "pardiso"
+
+    def __init__(self) -> None:
+        import pypardiso
+
+        self._solver = pypardiso.PyPardisoSolver(mtype=-2)
+        self._pattern: tuple[NDArray[np.int32], NDArray[np.int32]] | None = None
+        self._upper: sp.csr_matrix | None = None
+        self._upper_mask: NDArray[np.bool_] | None = None
+
+    def _same_pattern(self, K: sp.csr_matrix) -> bool:
+        if self._pattern is None:
+            return False
+        indptr, indices = self._pattern
+        return (
+            indptr.shape == K.indptr.shape
+            and indices.shape == K.indices.shape
+            and np.array_equal(indptr, K.indptr)
+            and np.array_equal(indices, K.indices)
+        )
+
+    def solve(self, K: sp.csr_matrix, b: Array) -> Array:
+        """Factorise K and solve; the symbolic analysis is reused while the pattern holds."""
+        if not self._same_pattern(K):
+            K.sort_indices()
+            rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
+            self._upper_mask = K.indices >= rows
+            self._upper = sp.triu(K, format="csr")
+            self._upper.sort_indices()
+            self._pattern = (K.indptr.copy(), K.indices.copy())
+            self._solver.free_memory(everything=True)
+            self._solver.set_phase(11)
+            self._solver._check_A(self._upper)
+            self._solver._call_pardiso(self._upper, np.zeros((K.shape[0], 1)))
+        assert self._upper is not None and self._upper_mask is not None
+        self._upper.data[:] = K.data[self._upper_mask]
+        self._solver.set_phase(23)
+        rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
+        return np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
+
+
+def make_linear_solver(name: str = "auto") -> LinearSolver:
+    """Return a solver: ``'superlu'``, ``'pardiso'`` or ``'auto'`` (pardiso if installed)."""
+    if name == "superlu":
+        return SuperLUSolver()
+    if name in ("pardiso", "auto"):
+        try:
+            return PardisoSolver()
+        except ImportError:
+            if name == "pardiso":
+                raise
+    return SuperLUSolver()

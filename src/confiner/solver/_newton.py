@@ -1,0 +1,154 @@
+"""Newton-Raphson with an energy line search and validity checks."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.solver._linear import LinearSolver
+
+if TYPE_CHECKING:
+    from confiner.model._problem import Problem
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class NewtonSettings:
+    """Convergence criteria and limits of one Newton solve.
+
+    Parameters
+    ----------
+    residual_rtol : float
+        Converged when ||R|| <= residual_rtol * ||f_int|| (all DOFs, reactions included)
+        or ||R|| <= residual_atol ...
+    residual_atol : float
+        Absolute residual tolerance (units E_gel D0^2), above the round-off floor of
+        the assembled forces ...
+    increment_atol : float
+        ... and the last increment's largest component is below this (in D0).
+    max_iterations : int
+        Iterations before the solve is declared failed.
+    min_jacobian : float
+        Smallest admissible volume ratio at any node or sample point.
+    line_search_steps : int
+        Halvings of the step before the line search gives up.
+    """
+
+    residual_rtol: float = 1e-9
+    residual_atol: float = 1e-9
+    increment_atol: float = 1e-6
+    max_iterations: int = 30
+    min_jacobian: float = 1e-3
+    line_search_steps: int = 14
+
+
+@dataclass
+class Timings:
+    """Wall-time split of a solve (seconds)."""
+
+    assembly: float = 0.0
+    solve: float = 0.0
+    contact: float = 0.0
+    line_search: float = 0.0
+
+    def add(self, other: Timings) -> None:
+        """Accumulate another record."""
+        self.assembly += other.assembly
+        self.solve += other.solve
+        self.contact += other.contact
+        self.line_search += other.line_search
+
+
+@dataclass
+class NewtonResult:
+    """Outcome of a Newton solve at fixed load and multipliers."""
+
+    q: Array
+    converged: bool
+    iterations: int
+    residual: float
+    reason: str
+    timings: Timings = field(default_factory=Timings)
+
+
+def newton_solve(
+    problem: Problem,
+    q0: Array,
+    load: float,
+    linear_solver: LinearSolver,
+    settings: NewtonSettings,
+    log: Callable[[str], None] | None = None,
+) -> NewtonResult:
+    """Minimise the total energy at fixed load from the start point ``q0``."""
+    timings = Timings()
+    q = q0.copy()
+    u = problem.displacement(q, load)
+    if problem.min_jacobian(u) <= settings.min_jacobian:
+        return NewtonResult(q, False, 0, np.inf, "start point has an inverted element", timings)
+    energy = problem.energy(u).total
+    t0 = time.perf_counter()
+    R, f_int = problem.gradient(u)
+    timings.assembly += time.perf_counter() - t0
+    res_norm = float(np.linalg.norm(R))
+    for iteration in range(1, settings.max_iterations + 1):
+        t0 = time.perf_counter()
+        K = problem.tangent(u, geometric=True)
+        timings.assembly += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        try:
+            dq = -linear_solver.solve(K, R)
+        except RuntimeError as exc:  # singular factorisation
+            return NewtonResult(q, False, iteration, res_norm, f"linear solve failed: {exc}", timings)
+        slope = float(R @ dq)
+        if not np.isfinite(slope) or slope >= 0.0:
+            K = problem.tangent(u, geometric=False)
+            dq = -linear_solver.solve(K, R)
+            slope = float(R @ dq)
+        timings.solve += time.perf_counter() - t0
+        if not np.isfinite(slope) or slope >= 0.0:
+            return NewtonResult(q, False, iteration, res_norm, "no descent direction", timings)
+        t0 = time.perf_counter()
+        accepted = False
+        alpha = 1.0
+        for _ in range(settings.line_search_steps):
+            q_try = q + alpha * dq
+            u_try = problem.displacement(q_try, load)
+            if problem.min_jacobian(u_try) > settings.min_jacobian:
+                e_try = problem.energy(u_try).total
+                roundoff = 1e-12 * max(1.0, abs(energy))
+                if e_try <= energy + 1e-4 * alpha * slope + roundoff:
+                    accepted = True
+                    break
+                R_try, f_try = problem.gradient(u_try)
+                if np.linalg.norm(R_try) < 0.5 * res_norm and e_try <= energy + roundoff:
+                    accepted = True
+                    break
+            alpha *= 0.5
+        timings.line_search += time.perf_counter() - t0
+        if log is not None:
+            log(
+                f"newton {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
+                f"alpha {alpha:.3g} accepted {accepted} energy {energy:.12e}"
+            )
+        if not accepted:
+            return NewtonResult(q, False, iteration, res_norm, "line search failed", timings)
+        q, u, energy = q_try, u_try, e_try
+        t0 = time.perf_counter()
+        R, f_int = problem.gradient(u)
+        timings.assembly += time.perf_counter() - t0
+        res_norm = float(np.linalg.norm(R))
+        scale = max(float(np.linalg.norm(f_int)), 1e-14)
+        step = alpha * float(np.abs(dq).max())
+        small = res_norm <= max(settings.residual_rtol * scale, settings.residual_atol)
+        if small and step <= settings.increment_atol:
+            return NewtonResult(q, True, iteration, res_norm / scale, "converged", timings)
+        if not np.isfinite(res_norm):
+            return NewtonResult(q, False, iteration, res_norm, "residual is not finite", timings)
+    return NewtonResult(q, False, settings.max_iterations, res_norm, "too many iterations", timings)

@@ -1,0 +1,275 @@
+"""Adaptive load stepping along the physical path (the piston ramp at fixed moduli)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.solver._linear import LinearSolver
+from confiner.solver._newton import NewtonSettings, Timings, newton_solve
+
+if TYPE_CHECKING:
+    from confiner.model._problem import Problem
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SteppingSettings:
+    """Load-step control and augmented-Lagrangian contact settings.
+
+    Parameters
+    ----------
+    initial_step : float
+        First load increment as a fraction of the final load.
+    min_step : float
+        Smallest increment (fraction of the final load) before the ramp fails.
+    max_step : float
+        Largest increment (fraction of the final load).
+    grow : float
+        Step growth after an easy step.
+    easy_iterations : int
+        Newton iterations at or below which a step counts as easy.
+    gap_tolerance : float
+        Largest penetration accepted at the final state (D0).
+    max_augmentations : int
+        Augmented-Lagrangian (Uzawa) updates at the final load.
+    extrapolate : bool
+        Start each step from the linear extrapolation of the last two states.
+    force_rtol : float
+        Relative tolerance on the piston force in pressure mode.
+    """
+
+    initial_step: float = 0.1
+    min_step: float = 1e-4
+    max_step: float = 0.25
+    grow: float = 1.5
+    easy_iterations: int = 6
+    gap_tolerance: float = 1e-4
+    max_augmentations: int = 30
+    extrapolate: bool = True
+    force_rtol: float = 1e-5
+
+
+@dataclass
+class StepRecord:
+    """One converged load step."""
+
+    load: float
+    iterations: int
+    piston_force: float
+    energy: float
+    u: Array
+
+
+@dataclass
+class RampResult:
+    """Outcome of a load ramp."""
+
+    q: Array
+    load: float
+    converged: bool
+    reason: str
+    newton_iterations: int = 0
+    steps: list[StepRecord] = field(default_factory=list)
+    augmentations: int = 0
+    timings: Timings = field(default_factory=Timings)
+
+
+StepCallback = Callable[[StepRecord], None]
+
+
+@dataclass
+class _Solver:
+    """Shared state of one ramp: the problem, settings and running totals."""
+
+    problem: Problem
+    linear_solver: LinearSolver
+    newton: NewtonSettings
+    stepping: SteppingSettings
+    callback: StepCallback | None
+    iterations: int = 0
+    augmentations: int = 0
+    timings: Timings = field(default_factory=Timings)
+    steps: list[StepRecord] = field(default_factory=list)
+
+    def solve(self, start: Array, load: float):  # noqa: ANN201 - NewtonResult
+        result = newton_solve(self.problem, start, load, self.linear_solver, self.newton)
+        self.iterations += result.iterations
+        self.timings.add(result.timings)
+        return result
+
+    def record(self, q: Array, load: float, iterations: int) -> StepRecord:
+        problem = self.problem
+        u = problem.displacement(q, load)
+        _, f_int = problem.gradient(u)
+        rec = StepRecord(load, iterations, problem.piston_force(f_int), problem.energy(u).total, u)
+        self.steps.append(rec)
+        if self.callback is not None:
+            self.callback(rec)
+        return rec
+
+    def result(self, q: Array, load: float, ok: bool, reason: str) -> RampResult:
+        return RampResult(
+            q, load, ok, reason, self.iterations, self.steps, self.augmentations, self.timings
+        )
+
+    def advance(
+        self,
+        q: Array,
+        load0: float,
+        load1: float,
+        stop: Callable[[StepRecord], bool] | None = None,
+    ) -> tuple[Array, float, str | None]:
+        """Step from ``load0`` to ``load1``; returns (q, load reached, failure reason or None)."""
+        problem, st = self.problem, self.stepping
+        span = load1 - load0
+        q_prev: Array | None = None
+        t, dt, dt_prev = 0.0, st.initial_step, st.initial_step
+        while t < 1.0 - 1e-12:
+            dt = min(dt, 1.0 - t)
+            load = load0 + (t + dt) * span
+            saved = problem.multipliers()
+            start = q
+            if st.extrapolate and q_prev is not None:
+                guess = q + (dt / dt_prev) * (q - q_prev)
+                if problem.min_jacobian(problem.displacement(guess, load)) > self.newton.min_jacobian:
+                    start = guess
+            result = self.solve(start, load)
+            if not result.converged and start is not q:
+                result = self.solve(q, load)
+            if not result.converged:
+                problem.set_multipliers(saved)
+                dt *= 0.5
+                if dt < st.min_step:
+                    reason = (
+                        f"load step fell below {st.min_step:g} of the load at load "
+                        f"{load0 + t * span:.6g}: {result.reason}"
+                    )
+                    return q, load0 + t * span, reason
+                continue
+            q_prev, q = q, result.q
+            t += dt
+            dt_prev = dt
+            problem.update_multipliers(problem.displacement(q, load))
+            rec = self.record(q, load, result.iterations)
+            if stop is not None and stop(rec):
+                return q, load, None
+            if result.iterations <= st.easy_iterations:
+                dt = min(dt * st.grow, st.max_step)
+        return q, load1, None
+
+    def equilibrate(self, q: Array, load: float) -> tuple[Array, str | None]:
+        """Uzawa iterations at fixed load until the largest penetration is small."""
+        problem, st = self.problem, self.stepping
+        for _ in range(st.max_augmentations):
+            self.augmentations += 1
+            result = self.solve(q, load)
+            if not result.converged:
+                return q, f"augmented-Lagrangian re-solve failed: {result.reason}"
+            q = result.q
+            u = problem.displacement(q, load)
+            if problem.max_penetration(u) <= st.gap_tolerance:
+                return q, None
+            problem.update_multipliers(u)
+        return q, (
+            f"penetration above {st.gap_tolerance:g} after {st.max_augmentations} augmentations"
+        )
+
+
+def ramp(
+    problem: Problem,
+    final_load: float,
+    linear_solver: LinearSolver,
+    newton: NewtonSettings,
+    stepping: SteppingSettings,
+    callback: StepCallback | None = None,
+) -> RampResult:
+    """Ramp the piston travel from 0 to ``final_load`` with adaptive steps and cut-backs.
+
+    After every converged step the contact multipliers get one Uzawa update; at
+    the final load they are updated until the largest penetration is below
+    ``stepping.gap_tolerance``, re-equilibrating each time.
+    """
+    s = _Solver(problem, linear_solver, newton, stepping, callback)
+    q, load, failure = s.advance(np.zeros(problem.n_free), 0.0, final_load)
+    if failure is not None:
+        return s.result(q, load, False, failure)
+    q, failure = s.equilibrate(q, final_load)
+    if failure is not None:
+        return s.result(q, final_load, False, failure)
+    if s.steps:
+        s.steps.pop()
+    s.record(q, final_load, 0)
+    return s.result(q, final_load, True, "converged")
+
+
+def ramp_to_force(
+    problem: Problem,
+    target_force: float,
+    max_load: float,
+    linear_solver: LinearSolver,
+    newton: NewtonSettings,
+    stepping: SteppingSettings,
+    callback: StepCallback | None = None,
+    max_secant: int = 30,
+    chunk: float = 0.5,
+) -> RampResult:
+    """Find the piston travel at which the piston force equals ``target_force``.
+
+    The piston is driven in displacement control (stable even before the gel
+    touches anything), in chunks of ``chunk`` D0, until the force passes the
+    target; the travel is then
+    refined by the Illinois variant of regula falsi, each trial re-solved from the
+    bracketing state below it and equilibrated, to ``stepping.force_rtol``.
+    """
+    s = _Solver(problem, linear_solver, newton, stepping, callback)
+    q, load = np.zeros(problem.n_free), 0.0
+    while load < max_load - 1e-12 and not (s.steps and s.steps[-1].piston_force >= target_force):
+        chunk_end = min(load + chunk, max_load)
+        q, load, failure = s.advance(
+            q, load, chunk_end, stop=lambda r: r.piston_force >= target_force
+        )
+        if failure is not None:
+            return s.result(q, load, False, failure)
+    if not s.steps or s.steps[-1].piston_force < target_force:
+        return s.result(
+            q, load, False,
+            f"piston force {s.steps[-1].piston_force if s.steps else 0.0:.6g} stays below the target "
+            f"{target_force:.6g} up to the largest travel {max_load:g} D0",
+        )
+    hi = s.steps[-1]
+    lo = s.steps[-2] if len(s.steps) > 1 else StepRecord(0.0, 0, 0.0, 0.0, np.zeros(problem.n_dofs))
+    q_lo = lo.u[problem.free_dofs]
+    mult_lo = problem.multipliers()  # multipliers near the upper state; good start for trials
+    f_lo, f_hi = lo.piston_force - target_force, hi.piston_force - target_force
+    side = 0
+    for _ in range(max_secant):
+        trial = lo.load + f_lo * (lo.load - hi.load) / (f_hi - f_lo)
+        problem.set_multipliers(mult_lo)
+        result = s.solve(q_lo, trial)
+        if not result.converged:
+            return s.result(q_lo, lo.load, False, f"pressure search: {result.reason}")
+        q_t, failure = s.equilibrate(result.q, trial)
+        if failure is not None:
+            return s.result(q_t, trial, False, f"pressure search: {failure}")
+        rec = s.record(q_t, trial, result.iterations)
+        f_t = rec.piston_force - target_force
+        if abs(f_t) <= stepping.force_rtol * target_force:
+            return s.result(q_t, trial, True, "converged")
+        if f_t < 0:
+            lo, q_lo, f_lo = rec, q_t, f_t
+            mult_lo = problem.multipliers()
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = rec, f_t
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+    return s.result(q_lo, lo.load, False, "pressure search did not converge")

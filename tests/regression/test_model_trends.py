@@ -1,0 +1,39 @@
+"""Golden numbers and physical trends of the small model (regenerate golden values
+only with a reason in the commit message)."""
+
+import pytest
+
+from confiner import simulate
+
+from tests.conftest import small_config
+
+# Small model (coarse mesh, 10 x 10 D0 gel), E_cell/E_gel = 1, nu = 0.49, delta = 0.5.
+# Deterministic computation; Newton tolerance 1e-9 -> reproducible to ~1e-9 (rel 1e-6 here
+# to absorb BLAS/LAPACK differences between machines).
+GOLDEN_LAMBDA_D = 1.0911254741
+GOLDEN_HEIGHT = 0.3921888561
+
+
+def test_golden_small_model(small_result) -> None:
+    assert small_result.lambda_d == pytest.approx(GOLDEN_LAMBDA_D, rel=1e-6)
+    assert small_result.height == pytest.approx(GOLDEN_HEIGHT, rel=1e-6)
+
+
+def test_softer_cell_spreads_more(small_result) -> None:
+    soft = simulate(small_config(**{"cell.modulus_ratio": 0.5}))
+    assert soft.status == "converged", soft.reason
+    assert soft.lambda_d > small_result.lambda_d + 0.05
+    assert soft.height < small_result.height
+    assert soft.volume_ratio < small_result.volume_ratio
+
+
+def test_plane_strain_spreads_less_than_axisymmetric(small_result) -> None:
+    ps = simulate(small_config(**{"model.kinematics": "plane_strain"}))
+    assert ps.status == "converged", ps.reason
+    assert 1.0 < ps.lambda_d < small_result.lambda_d
+
+
+def test_sliding_base_spreads_more_than_bonded(small_result) -> None:
+    sliding = simulate(small_config(**{"geometry.cell_base": "sliding"}))
+    assert sliding.status == "converged", sliding.reason
+    assert sliding.lambda_d > small_result.lambda_d

@@ -1,0 +1,30 @@
+"""Fixed-pattern reduced assembly against SciPy's COO assembly."""
+
+import numpy as np
+import scipy.sparse as sp
+
+from confiner.fem import ReducedAssembler
+
+
+def test_matches_coo_assembly_with_prescribed_dofs() -> None:
+    rng = np.random.default_rng(0)
+    n_dofs, n_elem, n_loc = 40, 15, 6
+    dofs = np.array([rng.choice(n_dofs, n_loc, replace=False) for _ in range(n_elem)])
+    Ke = rng.normal(size=(n_elem, n_loc, n_loc))
+    Ke = Ke + np.swapaxes(Ke, 1, 2)
+    reduced = np.arange(n_dofs)
+    fixed = np.array([0, 5, 17])
+    free = np.setdiff1d(np.arange(n_dofs), fixed)
+    reduced[fixed] = -1
+    reduced[free] = np.arange(len(free))
+    asm = ReducedAssembler(reduced, [dofs], extra_blocks=[np.array([1, 2, 3])])
+    extra = (np.array([1, 2]), np.array([3, 1]), np.array([2.5, -1.0]))
+    K = asm.matrix([Ke], extra).toarray()
+    rows = np.repeat(dofs, n_loc, axis=1).ravel()
+    cols = np.tile(dofs, (1, n_loc)).ravel()
+    full = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n_dofs, n_dofs)).toarray()
+    full[1, 3] += 2.5
+    full[2, 1] += -1.0
+    assert np.allclose(K, full[np.ix_(free, free)], atol=1e-13)
+    f = asm.full_vector([rng.normal(size=(n_elem, n_loc))], n_dofs)
+    assert np.allclose(asm.reduce_vector(f), f[free])

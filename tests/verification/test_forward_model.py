@@ -1,0 +1,86 @@
+"""Checks every forward result must pass (verification.md 5.2, 5.8-5.10) on the small model."""
+
+import numpy as np
+import pytest
+
+from confiner import simulate
+from confiner.model import build_model
+from confiner.results import lateral_diameter
+from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver, ramp
+
+from tests.conftest import small_config
+
+
+def test_result_is_a_valid_equilibrium(small_result) -> None:
+    r = small_result
+    assert r.status == "converged", r.reason
+    assert r.min_jacobian > 0.5  # E_cell/E_gel = 1: mild strains everywhere
+    assert r.max_penetration < 1e-3  # issue 2 validity bound
+    # nu = 0.49 body at ~20% compression: small but real volume loss (< 3%)
+    assert 0.97 < r.volume_ratio < 1.0
+    model = r.model
+    x = model.problem.positions(r.steps[-1].u)
+    assert np.all(model.gel_cell.pressure(x) >= 0.0)
+    assert r.history[-1]["displacement"] == pytest.approx(0.5)
+    forces = [h["piston_force"] for h in r.history]
+    assert np.all(np.diff(forces) > 0)  # the piston force grows along the ramp
+
+
+def test_newton_converges_quadratically() -> None:
+    """Residual norms in the last iterations of a step fall at least quadratically.
+
+    Order estimate p = log(r3 / r2) / log(r2 / r1) over the last three residuals;
+    a consistent tangent gives p ~ 2 (a wrong one gives p ~ 1).
+    """
+    model = build_model(small_config())
+    log: list[float] = []
+    from confiner.solver import newton_solve
+
+    q = np.zeros(model.problem.n_free)
+    result = newton_solve(
+        model.problem, q, 0.05, make_linear_solver(), NewtonSettings(),
+        log=lambda line: log.append(float(line.split("|R| ")[1].split()[0])),
+    )
+    assert result.converged
+    r1, r2, r3 = log[-3:]
+    assert np.log(r3 / r2) / np.log(r2 / r1) > 1.8
+
+
+def test_rerun_is_reproducible(small_result) -> None:
+    again = simulate(small_config())
+    assert again.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-9)
+    assert again.energy == pytest.approx(small_result.energy, rel=1e-9)
+
+
+def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result) -> None:
+    """Multiply both materials and every contact penalty by k: same deformation, k x energy."""
+    k = 7.0
+    model = build_model(small_config())
+    for body in model.problem.bodies:
+        body.material = body.material.scaled(k)
+    for contact in model.problem.contacts:
+        contact.penalty = contact.penalty * k
+    res = ramp(
+        model.problem, 0.5, make_linear_solver(),
+        NewtonSettings(residual_atol=1e-9 * k), SteppingSettings(),
+    )
+    assert res.converged, res.reason
+    u = model.problem.displacement(res.q, 0.5)
+    lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges)
+    # same path, same iterates up to round-off: 1e-8 (verification.md 5.8)
+    assert lam == pytest.approx(small_result.lambda_d, rel=1e-8)
+    assert model.problem.energy(u).total == pytest.approx(k * small_result.energy, rel=1e-7)
+
+
+def test_pressure_mode_recovers_the_displacement_solution() -> None:
+    """Displacement control at 0.6 D0 -> piston pressure P; pressure control at P -> 0.6 D0."""
+    disp = simulate(small_config(**{"load.displacement": 0.6}))
+    pres = simulate(
+        small_config(**{"load.mode": "pressure", "load.pressure_ratio": disp.piston_pressure})
+    )
+    assert pres.status == "converged", pres.reason
+    assert pres.piston_pressure == pytest.approx(disp.piston_pressure, rel=1e-5)
+    # The far-field gel rests on the glass: F(delta) is stiff (~M pi R^2 / H), so the
+    # 1e-4 D0 contact gap tolerance shows up as ~1e-3 in travel but ~1e-5 in lambda_d.
+    assert pres.displacement == pytest.approx(0.6, rel=2e-3)
+    assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=2e-5)

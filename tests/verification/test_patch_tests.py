@@ -1,0 +1,78 @@
+"""Homogeneous deformations reproduced exactly on distorted meshes (verification.md 1, 5.1).
+
+Every case solves the full nonlinear FE problem; the exact field lies in the
+quad9 space, so the error is round-off: tolerance 1e-8 (verification.md 5.1).
+"""
+
+import numpy as np
+import pytest
+
+from confiner.fem import Axisymmetric, PlaneStrain
+
+from ._patch import distorted_block, solve_patch
+
+TOL = 1e-8
+
+
+def _boundary(points: np.ndarray) -> np.ndarray:
+    x, y = points[:, 0], points[:, 1]
+    return (np.abs(x) < 1e-12) | (np.abs(x - 1) < 1e-12) | (np.abs(y) < 1e-12) | (np.abs(y - 1) < 1e-12)
+
+
+@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
+@pytest.mark.parametrize(("nu", "s", "szz"), [(0.3, 0.8, -0.33399775), (0.49, 0.5, -23.29812876)])
+def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float) -> None:
+    """The seed's 1D confined gel (section 2.3.1): u_z = -d z / H is the solution."""
+    points, cells = distorted_block()
+    exact = np.zeros_like(points)
+    exact[:, 1] = (s - 1.0) * points[:, 1]
+    bnd = _boundary(points)
+    prescribed = np.zeros(2 * len(points), dtype=bool)
+    prescribed[0::2] = bnd
+    prescribed[1::2] = bnd
+    u, body = solve_patch(points, cells, kin, nu, prescribed, exact.ravel())
+    assert np.abs(u - exact.ravel()).max() < TOL
+    sigma = body.material.cauchy_stress(body.deformation_gradient(u))
+    assert np.abs(sigma[..., 1, 1] - szz).max() < TOL * 10  # values given to 8 decimals
+
+
+@pytest.mark.parametrize(
+    ("kin", "nu", "s", "a", "pzz"),
+    [
+        (Axisymmetric(), 0.49, 0.7, 1.1901599026, -0.4441421830),
+        (Axisymmetric(), 0.3, 0.5, 1.2107673905, -0.9353520569),
+        (PlaneStrain(), 0.49, 0.7, 1.4007920601, -0.70576146),
+        (PlaneStrain(), 0.3, 0.7, 1.1507960463, -0.45842392),
+    ],
+)
+def test_uniaxial_stress_with_free_lateral_surface(kin, nu, s, a, pzz) -> None:
+    """Only u_z on top/bottom and the symmetry axis are prescribed; the side is traction-free."""
+    points, cells = distorted_block(seed=1)
+    x, y = points[:, 0], points[:, 1]
+    top, bottom, axis = np.abs(y - 1) < 1e-12, np.abs(y) < 1e-12, np.abs(x) < 1e-12
+    prescribed = np.zeros(2 * len(points), dtype=bool)
+    prescribed[0::2] = axis
+    prescribed[1::2] = top | bottom
+    values = np.zeros(2 * len(points))
+    values[1::2] = np.where(top, s - 1.0, 0.0)
+    u, body = solve_patch(points, cells, kin, nu, prescribed, values)
+    exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
+    assert np.abs(u - exact).max() < 1e-8  # table values carry 10 digits
+    P = body.material.stress(body.deformation_gradient(u))
+    assert np.abs(P[..., 1, 1] - pzz).max() < 1e-7
+    assert np.abs(P[..., 0, 0]).max() < 1e-9
+
+
+def test_simple_shear_plane_strain() -> None:
+    points, cells = distorted_block(seed=2)
+    gamma = 0.4
+    exact = np.column_stack([gamma * points[:, 1], np.zeros(len(points))]).ravel()
+    bnd = _boundary(points)
+    prescribed = np.repeat(bnd, 2)
+    u, body = solve_patch(points, cells, PlaneStrain(), 0.49, prescribed, exact)
+    assert np.abs(u - exact).max() < TOL
+    sigma = body.material.cauchy_stress(body.deformation_gradient(u))
+    mu = body.material.mu
+    assert np.abs(sigma[..., 0, 1] - mu * gamma).max() < TOL
+    assert np.abs(sigma[..., 0, 0] - mu * gamma**2).max() < TOL
+    assert np.abs(sigma[..., 1, 1]).max() < TOL
