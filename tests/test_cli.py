@@ -7,7 +7,14 @@ import pytest
 from confiner import __version__
 from confiner.cli import main
 
-SMALL = ["--set", "mesh.preset=coarse", "--set", "geometry.gel_radius=10", "--set", "geometry.gel_height=10"]
+SMALL = [
+    "--set",
+    "mesh.preset=coarse",
+    "--set",
+    "geometry.gel_radius=10",
+    "--set",
+    "geometry.gel_height=10",
+]
 
 
 def test_version(capsys) -> None:
@@ -19,13 +26,28 @@ def test_version(capsys) -> None:
 
 def test_simulate_json_plot_and_vtu(capsys, tmp_path) -> None:
     code = main(
-        ["simulate", *SMALL, "--json", "--plot", str(tmp_path / "p.png"), "--vtu", str(tmp_path / "s.pvd")]
+        [
+            "simulate",
+            *SMALL,
+            "--json",
+            "--plot",
+            str(tmp_path / "p.png"),
+            "--vtu",
+            str(tmp_path / "s.pvd"),
+        ]
     )
     assert code == 0
     data = json.loads(capsys.readouterr().out)
     for key in (
-        "lambda_d", "height", "contact_radius", "energy", "converged", "status",
-        "newton_iterations", "wall_time_s", "n_nodes",
+        "lambda_d",
+        "height",
+        "contact_radius",
+        "energy",
+        "converged",
+        "status",
+        "newton_iterations",
+        "wall_time_s",
+        "n_nodes",
     ):
         assert key in data
     assert data["converged"] is True
@@ -49,7 +71,9 @@ def test_config_file_and_bad_input(tmp_path, capsys) -> None:
 
 def test_unconverged_run_exits_nonzero(capsys) -> None:
     # Two Newton iterations cannot reach the 1e-9 residual: a reported failure, exit 1.
-    code = main(["simulate", *SMALL, "--set", "solver.max_iterations=2", "--set", "solver.min_step=0.05"])
+    code = main(
+        ["simulate", *SMALL, "--set", "solver.max_iterations=2", "--set", "solver.min_step=0.05"]
+    )
     out = capsys.readouterr().out
     assert code == 1
     assert "failed" in out

@@ -4,7 +4,6 @@ only with a reason in the commit message)."""
 import pytest
 
 from confiner import simulate
-
 from tests.conftest import small_config
 
 # Small model (coarse mesh, 10 x 10 D0 gel), E_cell/E_gel = 1, nu = 0.49, delta = 0.5.

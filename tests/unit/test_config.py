@@ -41,7 +41,7 @@ def test_physical_moduli_reduce_to_the_ratio() -> None:
     assert c.modulus_ratio == pytest.approx(0.25)
     with pytest.raises(ConfigError, match="contradicts"):
         c.with_updates({"cell.modulus_ratio": 0.3})
-    with pytest.raises(ConfigError, match="gel.E_pa is not"):
+    with pytest.raises(ConfigError, match=r"gel\.E_pa is not"):
         Config().with_updates({"cell.E_pa": 500.0})
 
 

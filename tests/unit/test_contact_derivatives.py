@@ -31,8 +31,12 @@ def test_gap_gradient_and_hessian_match_finite_differences() -> None:
         if abs(res.gap[k]) > 0.15:
             continue
         d = rng.normal(size=x.shape)
-        plus = point_curve_gap(x[slaves[k]][None] + eps * d[slaves[k]], slaves[k : k + 1], x + eps * d, curve)
-        minus = point_curve_gap(x[slaves[k]][None] - eps * d[slaves[k]], slaves[k : k + 1], x - eps * d, curve)
+        plus = point_curve_gap(
+            x[slaves[k]][None] + eps * d[slaves[k]], slaves[k : k + 1], x + eps * d, curve
+        )
+        minus = point_curve_gap(
+            x[slaves[k]][None] - eps * d[slaves[k]], slaves[k : k + 1], x - eps * d, curve
+        )
         if plus.segment[0] != res.segment[k] or minus.segment[0] != res.segment[k]:
             continue
         dv = d[res.nodes[k]].ravel()
@@ -54,7 +58,9 @@ def test_gap_is_distance_to_the_curve() -> None:
     xs = np.linspace(0, 1, 4001)
     best = np.full(len(P), np.inf)
     for s in range(curve.n_segments):
-        w = _edge_weights(xs, np.full_like(xs, curve.has_prev[s]), np.full_like(xs, curve.has_next[s]))[0]
+        w = _edge_weights(
+            xs, np.full_like(xs, curve.has_prev[s]), np.full_like(xs, curve.has_next[s])
+        )[0]
         c = w @ np.einsum("kij,kj->ki", curve.maps[s], x[curve.ids[s]])
         best = np.minimum(best, np.linalg.norm(P[:, None] - c[None], axis=2).min(axis=1))
     near = np.abs(res.gap) < 0.1

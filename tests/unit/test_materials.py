@@ -7,7 +7,7 @@ from confiner.materials import NeoHooke, lame_parameters
 from confiner.materials._tensor import det3, inv3
 
 
-def _random_F(n: int = 6, seed: int = 0) -> np.ndarray:
+def _random_f(n: int = 6, seed: int = 0) -> np.ndarray:
     rng = np.random.default_rng(seed)
     return np.eye(3) + 0.2 * rng.normal(size=(n, 3, 3))
 
@@ -28,7 +28,7 @@ def test_energy_zero_and_stress_free_at_identity() -> None:
 
 def test_stress_is_energy_gradient() -> None:
     m = NeoHooke.from_youngs(1.0, 0.45)
-    F = _random_F()
+    F = _random_f()
     eps = 1e-6
     num = np.zeros_like(F)
     for k in range(3):
@@ -42,7 +42,7 @@ def test_stress_is_energy_gradient() -> None:
 
 def test_tangent_is_stress_gradient() -> None:
     m = NeoHooke.from_youngs(1.0, 0.49)
-    F = _random_F(seed=1)
+    F = _random_f(seed=1)
     eps = 1e-6
     num = np.zeros((len(F), 3, 3, 3, 3))
     for k in range(3):
@@ -70,7 +70,7 @@ def test_uniaxial_strain_cauchy_stress(nu: float, s: float, szz: float, sxx: flo
 
 
 def test_closed_form_inverse_and_determinant() -> None:
-    F = _random_F(50, seed=3)
+    F = _random_f(50, seed=3)
     inv, det = inv3(F)
     assert np.allclose(inv, np.linalg.inv(F), rtol=0, atol=1e-12)
     assert np.allclose(det, np.linalg.det(F), rtol=0, atol=1e-12)
@@ -79,5 +79,5 @@ def test_closed_form_inverse_and_determinant() -> None:
 
 def test_scaled_multiplies_stress() -> None:
     m = NeoHooke.from_youngs(1.0, 0.4)
-    F = _random_F()
+    F = _random_f()
     assert np.allclose(m.scaled(7.0).stress(F), 7.0 * m.stress(F), rtol=1e-14, atol=0)

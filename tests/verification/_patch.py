@@ -17,8 +17,12 @@ def distorted_block(n: int = 3, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """Quad9 mesh of [0, 1]^2 with interior corner nodes moved by up to 20% of h."""
     edges = np.linspace(0, 1, n + 1)
     block = transfinite_block(
-        line((0, 0), (1, 0)), line((1, 0), (1, 1)), line((0, 1), (1, 1)), line((0, 0), (0, 1)),
-        edges, edges,
+        line((0, 0), (1, 0)),
+        line((1, 0), (1, 1)),
+        line((0, 1), (1, 1)),
+        line((0, 0), (0, 1)),
+        edges,
+        edges,
     )
     g = block.grid
     rng = np.random.default_rng(seed)
@@ -45,7 +49,9 @@ def solve_patch(
     body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu), kinematics)
     problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
     result = ramp(
-        problem, 1.0, make_linear_solver("superlu"),
+        problem,
+        1.0,
+        make_linear_solver("superlu"),
         NewtonSettings(residual_rtol=1e-12, residual_atol=1e-13, increment_atol=1e-12),
         SteppingSettings(initial_step=0.25),
     )

@@ -7,7 +7,6 @@ from confiner import simulate
 from confiner.model import build_model
 from confiner.results import lateral_diameter
 from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver, ramp
-
 from tests.conftest import small_config
 
 
@@ -38,7 +37,11 @@ def test_newton_converges_quadratically() -> None:
 
     q = np.zeros(model.problem.n_free)
     result = newton_solve(
-        model.problem, q, 0.05, make_linear_solver(), NewtonSettings(),
+        model.problem,
+        q,
+        0.05,
+        make_linear_solver(),
+        NewtonSettings(),
         log=lambda line: log.append(float(line.split("|R| ")[1].split()[0])),
     )
     assert result.converged
@@ -61,8 +64,11 @@ def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result) -> None:
     for contact in model.problem.contacts:
         contact.penalty = contact.penalty * k
     res = ramp(
-        model.problem, 0.5, make_linear_solver(),
-        NewtonSettings(residual_atol=1e-9 * k), SteppingSettings(),
+        model.problem,
+        0.5,
+        make_linear_solver(),
+        NewtonSettings(residual_atol=1e-9 * k),
+        SteppingSettings(),
     )
     assert res.converged, res.reason
     u = model.problem.displacement(res.q, 0.5)

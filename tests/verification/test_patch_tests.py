@@ -16,7 +16,12 @@ TOL = 1e-8
 
 def _boundary(points: np.ndarray) -> np.ndarray:
     x, y = points[:, 0], points[:, 1]
-    return (np.abs(x) < 1e-12) | (np.abs(x - 1) < 1e-12) | (np.abs(y) < 1e-12) | (np.abs(y - 1) < 1e-12)
+    return (
+        (np.abs(x) < 1e-12)
+        | (np.abs(x - 1) < 1e-12)
+        | (np.abs(y) < 1e-12)
+        | (np.abs(y - 1) < 1e-12)
+    )
 
 
 @pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])

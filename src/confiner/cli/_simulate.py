@@ -23,11 +23,17 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--config", metavar="FILE.toml", help="configuration file")
     p.add_argument(
-        "--set", metavar="KEY=VALUE", action="append", default=[], dest="assignments",
+        "--set",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        dest="assignments",
         help="override one configuration value (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    p.add_argument("--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)")
+    p.add_argument(
+        "--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)"
+    )
     p.add_argument("--plot", metavar="PATH", help="plot the deformed configuration (png/svg/pdf)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(run=run)

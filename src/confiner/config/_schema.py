@@ -16,7 +16,12 @@ from confiner._errors import ConfigError
 
 
 def _check_range(
-    key: str, value: float, low: float | None, high: float | None, *, open_low: bool = False,
+    key: str,
+    value: float,
+    low: float | None,
+    high: float | None,
+    *,
+    open_low: bool = False,
     open_high: bool = False,
 ) -> None:
     if isinstance(value, bool) or not isinstance(value, int | float):
@@ -189,13 +194,19 @@ class Config:
     def __post_init__(self) -> None:
         ratio, e_cell, e_gel = self.cell.modulus_ratio, self.cell.E_pa, self.gel.E_pa
         if e_cell is not None and e_gel is None:
-            raise ConfigError("cell.E_pa is set but gel.E_pa is not; give both or cell.modulus_ratio")
-        if e_cell is not None and e_gel is not None and ratio is not None:
-            if abs(ratio - e_cell / e_gel) > 1e-9 * ratio:
-                raise ConfigError(
-                    f"cell.modulus_ratio = {ratio!r} contradicts cell.E_pa / gel.E_pa = "
-                    f"{e_cell / e_gel!r}; give one or the other"
-                )
+            raise ConfigError(
+                "cell.E_pa is set but gel.E_pa is not; give both or cell.modulus_ratio"
+            )
+        if (
+            e_cell is not None
+            and e_gel is not None
+            and ratio is not None
+            and abs(ratio - e_cell / e_gel) > 1e-9 * ratio
+        ):
+            raise ConfigError(
+                f"cell.modulus_ratio = {ratio!r} contradicts cell.E_pa / gel.E_pa = "
+                f"{e_cell / e_gel!r}; give one or the other"
+            )
 
     @property
     def modulus_ratio(self) -> float:
@@ -210,7 +221,9 @@ class Config:
     def from_dict(cls, data: dict[str, Any]) -> Config:
         """Build from nested ``{section: {key: value}}``; unknown keys are errors."""
         if not isinstance(data, dict):
-            raise ConfigError(f"configuration must be a table of sections, got {type(data).__name__}")
+            raise ConfigError(
+                f"configuration must be a table of sections, got {type(data).__name__}"
+            )
         kwargs = {}
         for section, values in data.items():
             if section not in _SECTIONS:

@@ -64,7 +64,11 @@ def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, A
             axis=-1,
         )
 
-    return combine(*L, pa, pb), combine(*dL, dpa, dpb), combine(*d2L, d2pa, d2pb)
+    return (
+        combine(L[0], L[1], L[2], pa, pb),
+        combine(dL[0], dL[1], dL[2], dpa, dpb),
+        combine(d2L[0], d2L[1], d2L[2], d2pa, d2pb),
+    )
 
 
 @dataclass(frozen=True)
@@ -165,12 +169,18 @@ def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Arr
     P_all = np.einsum("skij,skj->ski", curve.maps, x[curve.ids])
     a, e = P_all[:, 2], P_all[:, 4] - P_all[:, 2]
     rel = points[:, None, :] - a[None]
-    t = np.clip((rel[..., 0] * e[:, 0] + rel[..., 1] * e[:, 1]) / (e[:, 0] ** 2 + e[:, 1] ** 2), 0, 1)
+    t = np.clip(
+        (rel[..., 0] * e[:, 0] + rel[..., 1] * e[:, 1]) / (e[:, 0] ** 2 + e[:, 1] ** 2), 0, 1
+    )
     dx = rel[..., 0] - t * e[:, 0]
     dy = rel[..., 1] - t * e[:, 1]
     chord = dx * dx + dy * dy
     k = min(2, n_s)
-    cand = np.argpartition(chord, k - 1, axis=1)[:, :k] if n_s > k else np.tile(np.arange(n_s), (n_p, 1))
+    cand = (
+        np.argpartition(chord, k - 1, axis=1)[:, :k]
+        if n_s > k
+        else np.tile(np.arange(n_s), (n_p, 1))
+    )
     seg = cand.ravel()
     pts = np.repeat(points, k, axis=0)
     xi = t[np.repeat(np.arange(n_p), k), seg]
@@ -194,7 +204,7 @@ def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Arr
     return cand[rows, best].astype(np.int64), xi.reshape(n_p, k)[rows, best]
 
 
-def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterCurve) -> CurveGap:  # noqa: E501
+def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterCurve) -> CurveGap:
     """Signed gap of slave nodes to the master curve, with exact derivatives.
 
     Parameters
@@ -239,7 +249,7 @@ def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterC
 
     grad = np.einsum("nia,ni->na", N, normal)
     # Projection: phi = r . c' = 0 -> xi_y = -phi_y / phi_xi.
-    phi_xi = -speed**2 + np.einsum("ni,ni->n", r, d2c)
+    phi_xi = -(speed**2) + np.einsum("ni,ni->n", r, d2c)
     phi_y = np.einsum("nia,ni->na", N, dc) + np.einsum("nia,ni->na", C_y, r)
     xi_y = -phi_y / phi_xi[:, None]
     proj = (np.eye(2)[None] - normal[:, :, None] * normal[:, None, :]) / speed[:, None, None]
@@ -261,7 +271,11 @@ def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterC
         safe = np.maximum(dist, 1e-300)
         m = r / safe[:, None]
         grad_v = sign[:, None] * np.einsum("nia,ni->na", N, m)
-        block = sign[:, None, None] * (np.eye(2)[None] - m[:, :, None] * m[:, None, :]) / safe[:, None, None]
+        block = (
+            sign[:, None, None]
+            * (np.eye(2)[None] - m[:, :, None] * m[:, None, :])
+            / safe[:, None, None]
+        )
         hess_v = np.einsum("nia,nij,njb->nab", N, block, N)
         line_gap = np.where(end, sign * dist, line_gap)
         grad = np.where(end[:, None], grad_v, grad)

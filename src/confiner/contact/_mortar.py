@@ -124,7 +124,9 @@ def _chord_distance(points: Array, x: Array, edges: IntArray) -> Array:
     a = x[chain[:-1]]
     e = x[chain[1:]] - a
     rel = points[:, None, :] - a[None]
-    t = np.clip((rel[..., 0] * e[:, 0] + rel[..., 1] * e[:, 1]) / (e[:, 0] ** 2 + e[:, 1] ** 2), 0, 1)
+    t = np.clip(
+        (rel[..., 0] * e[:, 0] + rel[..., 1] * e[:, 1]) / (e[:, 0] ** 2 + e[:, 1] ** 2), 0, 1
+    )
     dx = rel[..., 0] - t * e[:, 0]
     dy = rel[..., 1] - t * e[:, 1]
     return np.sqrt((dx * dx + dy * dy).min(axis=1))
@@ -203,8 +205,10 @@ class MortarContact:
             h_pp, h_pc, h_cc = H[:, :2, :2], H[:, :2, 2:], H[:, 2:, 2:]
             block = np.zeros((len(idx), 20, 20))
             block[:, :6, :6] = (
-                N[:, :, None, None, None] * N[:, None, None, :, None] * h_pp[:, None, :, None, :]
-            ).transpose(0, 1, 2, 3, 4).reshape(len(idx), 6, 6)
+                (N[:, :, None, None, None] * N[:, None, None, :, None] * h_pp[:, None, :, None, :])
+                .transpose(0, 1, 2, 3, 4)
+                .reshape(len(idx), 6, 6)
+            )
             block[:, :6, 6:] = (N[:, :, None, None] * h_pc[:, None, :, :]).reshape(len(idx), 6, 14)
             block[:, 6:, :6] = np.swapaxes(block[:, :6, 6:], 1, 2)
             block[:, 6:, 6:] = h_cc
@@ -224,7 +228,7 @@ class MortarContact:
         """Gaps at the quadrature points (for penetration checks)."""
         return self._point_gaps(x).gap
 
-    def contribution(self, x: Array, geometric: bool = True):  # noqa: ANN201
+    def contribution(self, x: Array, geometric: bool = True):
         """Energy and derivatives at nodal positions ``x``."""
         from confiner.contact._pairs import ContactContribution, _al_terms, _stencil_dofs
 
@@ -232,7 +236,9 @@ class MortarContact:
         pg = self._point_gaps(x)
         coef = surf.node_coef
         g_node = np.einsum("nt,nt->n", coef, pg.gap[surf.node_points])
-        energy, d_gap, d2_gap, active = _al_terms(g_node, surf.weight, self.penalty, self.multiplier)
+        energy, d_gap, d2_gap, active = _al_terms(
+            g_node, surf.weight, self.penalty, self.multiplier
+        )
         # Per point: a_q = sum_j dPhi/dg_j * coef_jq.
         a = np.bincount(
             surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)

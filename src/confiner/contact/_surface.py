@@ -57,8 +57,12 @@ def surface_nodes(points: Array, edges: IntArray, kinematics: Kinematics) -> Sur
     dA = jac * w[None, :] * kinematics.volume_factor(pos[..., 0])
     dS = jac * w[None, :]
     n_points = len(points)
-    weight = np.bincount(edges.ravel(), weights=np.einsum("gk,mg->mk", N, dA).ravel(), minlength=n_points)
-    size = np.bincount(edges.ravel(), weights=np.einsum("gk,mg->mk", N, dS).ravel(), minlength=n_points)
+    weight = np.bincount(
+        edges.ravel(), weights=np.einsum("gk,mg->mk", N, dA).ravel(), minlength=n_points
+    )
+    size = np.bincount(
+        edges.ravel(), weights=np.einsum("gk,mg->mk", N, dS).ravel(), minlength=n_points
+    )
     ordered = np.concatenate([edges[:, :2].ravel(), edges[-1:, 2]])
     keep = weight[ordered] > 1e-14 * weight.max()
     nodes = ordered[keep]

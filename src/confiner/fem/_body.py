@@ -88,7 +88,7 @@ class SolidBody:
         u : ndarray, shape (n_points * 2,)
             Global displacement vector (node-major).
         """
-        n_elem, n_qp, n_comp, n_dof = self.B.shape
+        n_elem, n_qp, n_comp, _ = self.B.shape
         ue = u[self.dofs]
         Fc = np.matmul(self._B_flat, ue[:, :, None]).reshape(n_elem, n_qp, n_comp) + self._delta
         F = np.zeros((n_elem, n_qp, 3, 3))
@@ -158,7 +158,7 @@ class SolidBody:
         B = self.kinematics.operator(N, dNdX, np.where(on_axis, 1.0, radius))
         ue = u[self.dofs]
         Fc = np.einsum("eqcd,ed->eqc", B, ue) + self._delta
-        F = np.broadcast_to(np.eye(3), Fc.shape[:2] + (3, 3)).copy()
+        F = np.broadcast_to(np.eye(3), (*Fc.shape[:2], 3, 3)).copy()
         F[:, :, self._ci, self._cj] = Fc
         if len(self._ci) == 5:
             # On the axis u_r/r -> du_r/dr (L'Hospital).

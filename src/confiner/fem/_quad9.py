@@ -35,7 +35,7 @@ def _lagrange_1d(x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[n
 
 
 def _node_1d_index(coordinate: float) -> int:
-    return int(round(coordinate)) + 1
+    return round(coordinate) + 1
 
 
 _IX = np.array([_node_1d_index(c) for c in NODE_XI[:, 0]])

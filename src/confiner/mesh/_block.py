@@ -75,8 +75,8 @@ def arc(center: Sequence[float], radius: float, angle0: float, angle1: float) ->
 def block_cells(block_ids: IntArray) -> IntArray:
     """Quad9 connectivity (VTK order) of a grid of global node ids."""
     n_s, n_t = (block_ids.shape[0] - 1) // 2, (block_ids.shape[1] - 1) // 2
-    i, j = np.meshgrid(np.arange(n_s), np.arange(n_t), indexing="ij")
-    i, j = 2 * i.ravel(), 2 * j.ravel()
+    grid_i, grid_j = np.meshgrid(np.arange(n_s), np.arange(n_t), indexing="ij")
+    i, j = 2 * grid_i.ravel(), 2 * grid_j.ravel()
     g = block_ids
     return np.column_stack(
         [

@@ -62,8 +62,8 @@ class MeshSpec:
     def refined(self, factor: float) -> MeshSpec:
         """A spec with element sizes divided by ``factor`` (counts multiplied)."""
         return MeshSpec(
-            cell_core=max(1, int(round(self.cell_core * factor))),
-            cell_shell=max(1, int(round(self.cell_shell * factor))),
+            cell_core=max(1, round(self.cell_core * factor)),
+            cell_shell=max(1, round(self.cell_shell * factor)),
             core_fraction=self.core_fraction,
             shell_ratio=self.shell_ratio ** (1.0 / factor),
             base_ratio=self.base_ratio ** (1.0 / factor),
@@ -79,8 +79,13 @@ MESH_PRESETS: dict[str, MeshSpec] = {
     # Coarse keeps the gel finer than the cell along the contact (slave finer than
     # master) and grows the gel fast: quick, still valid (penetration < 1e-3 D0).
     "coarse": MeshSpec(
-        cell_core=4, cell_shell=4, gel_size=0.05, gel_near_radius=1.2, gel_near_depth=0.4,
-        gel_growth=1.5, gel_max_size=8.0,
+        cell_core=4,
+        cell_shell=4,
+        gel_size=0.05,
+        gel_near_radius=1.2,
+        gel_near_depth=0.4,
+        gel_growth=1.5,
+        gel_max_size=8.0,
     ),
     "default": MeshSpec(),
     "fine": MeshSpec().refined(1.5),
@@ -146,16 +151,28 @@ def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
     t_base = geometric(spec.cell_core, spec.base_ratio)  # fine near the base
     s_shell = geometric(spec.cell_shell, spec.shell_ratio)  # fine near the surface
     core = transfinite_block(
-        line((0, 0), (a, 0)), line((a, 0), (a, a)), line((0, a), (a, a)), line((0, 0), (0, a)),
-        s_core, t_base,
+        line((0, 0), (a, 0)),
+        line((a, 0), (a, a)),
+        line((0, a), (a, a)),
+        line((0, 0), (0, a)),
+        s_core,
+        t_base,
     )
     lower = transfinite_block(
-        line((a, 0), (R, 0)), arc((0, 0), R, 0.0, np.pi / 4), line((a, a), diag),
-        line((a, 0), (a, a)), s_shell, t_base,
+        line((a, 0), (R, 0)),
+        arc((0, 0), R, 0.0, np.pi / 4),
+        line((a, a), diag),
+        line((a, 0), (a, a)),
+        s_shell,
+        t_base,
     )
     upper = transfinite_block(
-        line((0, a), (a, a)), line((a, a), diag), arc((0, 0), R, np.pi / 2, np.pi / 4),
-        line((0, a), (0, R)), s_core, s_shell,
+        line((0, a), (a, a)),
+        line((a, a), diag),
+        arc((0, 0), R, np.pi / 2, np.pi / 4),
+        line((0, a), (0, R)),
+        s_core,
+        s_shell,
     )
     points, (g_core, g_low, g_up) = merge_blocks([core, lower, upper])
     cells = np.concatenate([block_cells(g) for g in (g_core, g_low, g_up)])

@@ -29,7 +29,7 @@ def uniform_then_geometric(
     if near_length >= length:
         n = max(1, int(np.ceil(length / near_size)))
         return np.linspace(0.0, length, n + 1)
-    n_near = max(1, int(round(near_length / near_size)))
+    n_near = max(1, round(near_length / near_size))
     edges = list(np.linspace(0.0, near_length, n_near + 1))
     size = near_length / n_near
     while edges[-1] < length:

@@ -141,11 +141,18 @@ def simulate(
     newton, stepping = _settings(config)
     solver = make_linear_solver(config.solver.linear_solver)
     if config.load.mode == "displacement":
-        ramp_result = ramp(model.problem, config.load.displacement, solver, newton, stepping, callback)
+        ramp_result = ramp(
+            model.problem, config.load.displacement, solver, newton, stepping, callback
+        )
     else:
         target = config.load.pressure_ratio * piston_area(config)
         ramp_result = ramp_to_force(
-            model.problem, target, 0.5 * config.geometry.gel_height, solver, newton, stepping,
+            model.problem,
+            target,
+            0.5 * config.geometry.gel_height,
+            solver,
+            newton,
+            stepping,
             callback,
         )
     mesh = model.mesh

@@ -46,7 +46,7 @@ def plot_deformed(result: Result, path: str | Path | None = None) -> Figure:
     )
     vmax = float(mag.max()) or 1.0
     for ax, zoom in zip(axes, (True, False), strict=True):
-        for cells, edge in ((model.mesh.gel_cells, "0.5"), (model.mesh.cell_cells, "k")):
+        for cells in (model.mesh.gel_cells, model.mesh.cell_cells):
             tri = _triangles(cells)
             for sign in (1.0, -1.0):
                 t = Triangulation(sign * x[:, 0], x[:, 1], tri)
@@ -69,7 +69,8 @@ def plot_deformed(result: Result, path: str | Path | None = None) -> Figure:
             )
         else:
             ax.set_title(
-                f"whole model ({model.kinematics.name}), piston travel {result.displacement:.3g} D0",
+                f"whole model ({model.kinematics.name}), "
+                f"piston travel {result.displacement:.3g} D0",
                 fontsize=10,
             )
     fig.colorbar(pc, ax=axes, label="|u| / D0", shrink=0.9)

@@ -82,11 +82,12 @@ class Result:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-data summary (JSON-ready): scalars, history and the configuration."""
-        keys = (
-            "status reason lambda_d height contact_radius piston_force piston_pressure "
-            "displacement volume_ratio energy min_jacobian max_penetration newton_iterations "
-            "load_steps augmentations wall_time_s n_nodes n_elements n_dofs"
-        ).split()
+        keys = [
+            "status", "reason", "lambda_d", "height", "contact_radius", "piston_force",
+            "piston_pressure", "displacement", "volume_ratio", "energy", "min_jacobian",
+            "max_penetration", "newton_iterations", "load_steps", "augmentations",
+            "wall_time_s", "n_nodes", "n_elements", "n_dofs",
+        ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["converged"] = self.converged
         out["modulus_ratio"] = self.config.modulus_ratio

@@ -19,6 +19,7 @@ __all__ = [
     "StepRecord",
     "SteppingSettings",
     "SuperLUSolver",
+    "Timings",
     "make_linear_solver",
     "newton_solve",
     "ramp",

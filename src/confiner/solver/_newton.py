@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -105,7 +104,9 @@ def newton_solve(
         try:
             dq = -linear_solver.solve(K, R)
         except RuntimeError as exc:  # singular factorisation
-            return NewtonResult(q, False, iteration, res_norm, f"linear solve failed: {exc}", timings)
+            return NewtonResult(
+                q, False, iteration, res_norm, f"linear solve failed: {exc}", timings
+            )
         slope = float(R @ dq)
         if not np.isfinite(slope) or slope >= 0.0:
             K = problem.tangent(u, geometric=False)
@@ -126,7 +127,7 @@ def newton_solve(
                 if e_try <= energy + 1e-4 * alpha * slope + roundoff:
                     accepted = True
                     break
-                R_try, f_try = problem.gradient(u_try)
+                R_try, _ = problem.gradient(u_try)
                 if np.linalg.norm(R_try) < 0.5 * res_norm and e_try <= energy + roundoff:
                     accepted = True
                     break

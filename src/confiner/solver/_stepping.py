@@ -97,7 +97,7 @@ class _Solver:
     timings: Timings = field(default_factory=Timings)
     steps: list[StepRecord] = field(default_factory=list)
 
-    def solve(self, start: Array, load: float):  # noqa: ANN201 - NewtonResult
+    def solve(self, start: Array, load: float):
         result = newton_solve(self.problem, start, load, self.linear_solver, self.newton)
         self.iterations += result.iterations
         self.timings.add(result.timings)
@@ -137,7 +137,10 @@ class _Solver:
             start = q
             if st.extrapolate and q_prev is not None:
                 guess = q + (dt / dt_prev) * (q - q_prev)
-                if problem.min_jacobian(problem.displacement(guess, load)) > self.newton.min_jacobian:
+                if (
+                    problem.min_jacobian(problem.displacement(guess, load))
+                    > self.newton.min_jacobian
+                ):
                     start = guess
             result = self.solve(start, load)
             if not result.converged and start is not q:
@@ -238,8 +241,11 @@ def ramp_to_force(
             return s.result(q, load, False, failure)
     if not s.steps or s.steps[-1].piston_force < target_force:
         return s.result(
-            q, load, False,
-            f"piston force {s.steps[-1].piston_force if s.steps else 0.0:.6g} stays below the target "
+            q,
+            load,
+            False,
+            f"piston force {s.steps[-1].piston_force if s.steps else 0.0:.6g} stays below "
+            "the target "
             f"{target_force:.6g} up to the largest travel {max_load:g} D0",
         )
     hi = s.steps[-1]
