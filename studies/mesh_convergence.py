@@ -26,8 +26,7 @@ QUANTITIES = ("lambda_d", "height", "contact_radius")
 def richardson(h: np.ndarray, f: np.ndarray) -> tuple[float, float]:
     """Order and extrapolated value from three (h, f) pairs, h decreasing."""
     (h1, h2, h3), (f1, f2, f3) = h, f
-    r12, r23 = h1 / h2, h2 / h3
-    # Solve (f1 - f2)/(f2 - f3) = (r12^p - 1) / (1 - r23^-p) * r23^-p ... by bisection on p.
+    # f(h) = f_inf + c h^p: solve (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p) for p.
     target = (f1 - f2) / (f2 - f3) if f2 != f3 else np.inf
 
     def g(p: float) -> float:

@@ -42,6 +42,9 @@ class SteppingSettings:
         Start each step from the linear extrapolation of the last two states.
     force_rtol : float
         Relative tolerance on the piston force in pressure mode.
+    augment_each_step : bool
+        One Uzawa update of the contact multipliers after every converged step
+        (otherwise only at the final load).
     """
 
     initial_step: float = 0.1
@@ -53,6 +56,7 @@ class SteppingSettings:
     max_augmentations: int = 30
     extrapolate: bool = True
     force_rtol: float = 1e-5
+    augment_each_step: bool = True
 
 
 @dataclass
@@ -158,7 +162,8 @@ class _Solver:
             q_prev, q = q, result.q
             t += dt
             dt_prev = dt
-            problem.update_multipliers(problem.displacement(q, load))
+            if st.augment_each_step:
+                problem.update_multipliers(problem.displacement(q, load))
             rec = self.record(q, load, result.iterations)
             if stop is not None and stop(rec):
                 return q, load, None
