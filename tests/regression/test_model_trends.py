@@ -9,8 +9,8 @@ from tests.conftest import small_config
 # Small model (coarse mesh, 10 x 10 D0 gel), E_cell/E_gel = 1, nu = 0.49, delta = 0.5.
 # Deterministic computation; Newton tolerance 1e-9 -> reproducible to ~1e-9 (rel 1e-6 here
 # to absorb BLAS/LAPACK differences between machines).
-GOLDEN_LAMBDA_D = 1.0911254741
-GOLDEN_HEIGHT = 0.3921888561
+GOLDEN_LAMBDA_D = 1.0938048967
+GOLDEN_HEIGHT = 0.3900076890
 
 
 def test_golden_small_model(small_result) -> None:
@@ -36,3 +36,12 @@ def test_sliding_base_spreads_more_than_bonded(small_result) -> None:
     sliding = simulate(small_config(**{"geometry.cell_base": "sliding"}))
     assert sliding.status == "converged", sliding.reason
     assert sliding.lambda_d > small_result.lambda_d
+
+
+def test_very_soft_cell_converges_to_a_valid_state() -> None:
+    """E_cell/E_gel = 0.01 (issue 2 range): bonded corner stays valid, volume really drops."""
+    soft = simulate(small_config(**{"cell.modulus_ratio": 0.01}))
+    assert soft.status == "converged", soft.reason
+    assert soft.lambda_d > 2.0
+    assert soft.min_jacobian > 0.1
+    assert 0.75 < soft.volume_ratio < 0.9  # nu = 0.49 under strong confinement

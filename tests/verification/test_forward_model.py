@@ -75,7 +75,7 @@ def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result) -> None:
     lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges)
     # same path, same iterates up to round-off: 1e-8 (verification.md 5.8)
     assert lam == pytest.approx(small_result.lambda_d, rel=1e-8)
-    assert model.problem.energy(u).total == pytest.approx(k * small_result.energy, rel=1e-7)
+    assert model.problem.energy(u).elastic == pytest.approx(k * small_result.energy, rel=1e-7)
 
 
 def test_pressure_mode_recovers_the_displacement_solution() -> None:

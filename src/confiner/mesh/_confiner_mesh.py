@@ -28,16 +28,12 @@ class MeshSpec:
     Parameters
     ----------
     cell_core : int
-        Elements per side of the square core of the cell O-grid.
+        Elements along the core's top edge (and the arc from 45 to 90 degrees).
     cell_shell : int
-        Elements across each curved shell block of the cell (core to surface).
+        Elements per half-edge in the lower region: the arc from 0 to 45 degrees
+        has 2 cell_shell elements, the upper shell 2 cell_shell radially.
     core_fraction : float
         Side of the core square as a fraction of the cell radius.
-    shell_ratio : float
-        Size ratio of successive shell elements toward the surface (< 1 refines).
-    base_ratio : float
-        Size ratio of successive elements away from the base (> 1 refines at the
-        bonded corner).
     gel_size : float
         Element size of the gel near the cell.
     gel_near_radius, gel_near_depth : float
@@ -49,10 +45,8 @@ class MeshSpec:
     """
 
     cell_core: int = 6
-    cell_shell: int = 6
+    cell_shell: int = 3
     core_fraction: float = 0.55
-    shell_ratio: float = 0.85
-    base_ratio: float = 1.12
     gel_size: float = 0.05
     gel_near_radius: float = 1.4
     gel_near_depth: float = 0.5
@@ -65,8 +59,6 @@ class MeshSpec:
             cell_core=max(1, round(self.cell_core * factor)),
             cell_shell=max(1, round(self.cell_shell * factor)),
             core_fraction=self.core_fraction,
-            shell_ratio=self.shell_ratio ** (1.0 / factor),
-            base_ratio=self.base_ratio ** (1.0 / factor),
             gel_size=self.gel_size / factor,
             gel_near_radius=self.gel_near_radius,
             gel_near_depth=self.gel_near_depth,
@@ -80,7 +72,7 @@ MESH_PRESETS: dict[str, MeshSpec] = {
     # master) and grows the gel fast: quick, still valid (penetration < 1e-3 D0).
     "coarse": MeshSpec(
         cell_core=4,
-        cell_shell=4,
+        cell_shell=2,
         gel_size=0.05,
         gel_near_radius=1.2,
         gel_near_depth=0.4,
@@ -144,42 +136,95 @@ def _edges(ordered: IntArray) -> IntArray:
 
 
 def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
+    """Quarter disc of the cell: a core, an upper shell and a lower region in six quads.
+
+    The lower region (core edge to arc, 0 to 45 degrees) is cut along the line from
+    the bonded corner C = (R, 0) to the core corner K into two triangles, each split
+    into three quads through its centroid. C is then shared by two elements whose
+    angles (about 50 and 40 degrees) can open as the surface rolls onto the glass;
+    with a single element at C its 90-degree corner goes to 180 degrees and the
+    element degenerates (the limit of soft bonded cells).
+    """
     R = CELL_RADIUS
     a = spec.core_fraction * R
-    diag = arc((0.0, 0.0), R, np.pi / 4, np.pi / 4)(np.array([0.0]))[0]
-    s_core = geometric(spec.cell_core, 1.0)
-    t_base = geometric(spec.cell_core, spec.base_ratio)  # fine near the base
-    s_shell = geometric(spec.cell_shell, spec.shell_ratio)  # fine near the surface
+    n = spec.cell_shell
+    m = spec.cell_core
+    O, A0, C, K = (0.0, 0.0), (a, 0.0), (R, 0.0), (a, a)
+    Q = (R / np.sqrt(2.0), R / np.sqrt(2.0))
+
+    def mid(p: tuple[float, float], q: tuple[float, float]) -> tuple[float, float]:
+        return (0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]))
+
+    def centroid(*pts: tuple[float, float]) -> tuple[float, float]:
+        return (sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts))
+
+    m1, m2, m3 = mid(A0, C), mid(C, K), mid(K, A0)
+    m4 = (R * np.cos(np.pi / 8), R * np.sin(np.pi / 8))
+    m5 = mid(Q, K)
+    G1 = centroid(A0, C, K)
+    G2 = centroid(C, Q, K, m4)
+    u_n = geometric(n, 1.0)
+
+    def quad(p0, p1, p2, p3, bottom=None, right=None, top=None, left=None):  # noqa: ANN001, ANN202
+        return transfinite_block(
+            bottom or line(p0, p1),
+            right or line(p1, p2),
+            top or line(p3, p2),
+            left or line(p0, p3),
+            u_n,
+            u_n,
+        )
+
+    lower = [
+        quad(A0, m1, G1, m3),
+        quad(m1, C, m2, G1),
+        quad(G1, m2, K, m3),
+        quad(C, m4, G2, m2, bottom=arc(O, R, 0.0, np.pi / 8)),
+        quad(m4, Q, m5, G2, bottom=arc(O, R, np.pi / 8, np.pi / 4)),
+        quad(G2, m5, K, m2),
+    ]
     core = transfinite_block(
-        line((0, 0), (a, 0)),
-        line((a, 0), (a, a)),
-        line((0, a), (a, a)),
-        line((0, 0), (0, a)),
-        s_core,
-        t_base,
-    )
-    lower = transfinite_block(
-        line((a, 0), (R, 0)),
-        arc((0, 0), R, 0.0, np.pi / 4),
-        line((a, a), diag),
-        line((a, 0), (a, a)),
-        s_shell,
-        t_base,
+        line(O, A0),
+        line(A0, K),
+        line((0, a), K),
+        line(O, (0, a)),
+        geometric(m, 1.0),
+        geometric(2 * n, 1.0),
     )
     upper = transfinite_block(
-        line((0, a), (a, a)),
-        line((a, a), diag),
-        arc((0, 0), R, np.pi / 2, np.pi / 4),
+        line((0, a), K),
+        line(K, Q),
+        arc(O, R, np.pi / 2, np.pi / 4),
         line((0, a), (0, R)),
-        s_core,
-        s_shell,
+        geometric(m, 1.0),
+        geometric(2 * n, 1.0),
     )
-    points, (g_core, g_low, g_up) = merge_blocks([core, lower, upper])
-    cells = np.concatenate([block_cells(g) for g in (g_core, g_low, g_up)])
-    surface = np.concatenate([g_low[-1, :], g_up[::-1, -1][1:]])
-    base = np.concatenate([g_core[:, 0], g_low[1:, 0]])
-    axis = np.concatenate([g_core[0, :], g_up[0, 1:]])
+    blocks = [core, upper, *lower]
+    points, grids = merge_blocks(blocks)
+    cells = np.concatenate([block_cells(g) for g in grids])
+    cells = _counter_clockwise(points, cells)
+    radius = np.hypot(points[:, 0], points[:, 1])
+    on_arc = np.flatnonzero(np.abs(radius - R) < 1e-9)
+    surface = on_arc[np.argsort(np.arctan2(points[on_arc, 1], points[on_arc, 0]))]
+    on_base = np.flatnonzero(np.abs(points[:, 1]) < 1e-12)
+    base = on_base[np.argsort(points[on_base, 0])]
+    on_axis = np.flatnonzero(np.abs(points[:, 0]) < 1e-12)
+    axis = on_axis[np.argsort(points[on_axis, 1])]
     return points, cells, {"surface": surface, "base": base, "axis": axis}
+
+
+_FLIP = np.array([0, 3, 2, 1, 7, 6, 5, 4, 8])
+
+
+def _counter_clockwise(points: Array, cells: IntArray) -> IntArray:
+    """Reorder quad9 connectivity so every element is counter-clockwise."""
+    p = points[cells[:, :4]]
+    area = 0.5 * np.sum(
+        p[:, :, 0] * np.roll(p[:, :, 1], -1, 1) - np.roll(p[:, :, 0], -1, 1) * p[:, :, 1], axis=1
+    )
+    out = cells.copy()
+    out[area < 0] = cells[area < 0][:, _FLIP]
+    return out
 
 
 def _gel_block(

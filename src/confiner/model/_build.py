@@ -64,6 +64,8 @@ def build_model(config: Config) -> Model:
 
     cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kin)
     gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kin)
+    # Penalties scale with the stiffer modulus: the contact pressures are set by the
+    # gel even on a soft cell (a soft-cell penalty let the bulge sink into the glass).
     kappa = config.contact.penalty
     e_pair = max(e_cell, 1.0)
     # The gel bottom is the (weighted-gap) slave, the convex cell surface the C1 master.
@@ -71,8 +73,8 @@ def build_model(config: Config) -> Model:
     gel_cell = MortarContact(
         "gel-cell", gel_mortar, mesh.cell_surface_edges, kappa * e_pair / gel_mortar.size
     )
-    cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_cell / cell_pts.size)
-    gel_glass = PlaneContact("gel-glass", gel_pts, kappa * 1.0 / gel_pts.size)
+    cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_pair / cell_pts.size)
+    gel_glass = PlaneContact("gel-glass", gel_pts, kappa * e_pair / gel_pts.size)
     problem = Problem(
         mesh.points,
         [cell, gel],

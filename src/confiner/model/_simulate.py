@@ -80,7 +80,11 @@ def _measure(model: Model, ramp_result: RampResult, result: Result) -> None:
     result.piston_pressure = result.piston_force / piston_area(model.config)
     result.displacement = ramp_result.load
     result.volume_ratio = model.cell.volume(u) / model.cell.reference_volume()
-    result.energy = problem.energy(u).total
+    # Physical potential energy: strain energy, minus the piston work in pressure mode
+    # (the augmented-Lagrangian term is a numerical device, ~0 at closed gaps).
+    result.energy = problem.energy(u).elastic
+    if model.config.load.mode == "pressure":
+        result.energy -= result.piston_force * result.displacement
     result.min_jacobian = problem.min_jacobian(u)
     result.max_penetration = _penetration(model, u)
 

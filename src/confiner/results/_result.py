@@ -43,7 +43,8 @@ class Result:
     volume_ratio : float
         Cell volume / initial volume.
     energy : float
-        Total potential energy (elastic + contact) for comparing branches.
+        Potential energy for comparing equilibrium branches: the strain energy
+        (pressure mode: minus the piston work), / (E_gel D0^3).
     min_jacobian : float
         Smallest volume ratio J at any node or sample point (> 0 when valid).
     max_penetration : float

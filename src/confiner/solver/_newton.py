@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from confiner.solver._linear import LinearSolver
@@ -109,9 +110,14 @@ def newton_solve(
             )
         slope = float(R @ dq)
         if not np.isfinite(slope) or slope >= 0.0:
-            K = problem.tangent(u, geometric=False)
-            dq = -linear_solver.solve(K, R)
-            slope = float(R @ dq)
+            # Indefinite tangent (a soft compressed body, or contact curvature): shift
+            # it by tau * diag(|K|) until the step descends (Levenberg-Marquardt).
+            diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
+            for tau in (1e-6, 1e-4, 1e-2, 1.0):
+                dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
+                slope = float(R @ dq)
+                if np.isfinite(slope) and slope < 0.0:
+                    break
         timings.solve += time.perf_counter() - t0
         if not np.isfinite(slope) or slope >= 0.0:
             return NewtonResult(q, False, iteration, res_norm, "no descent direction", timings)
