@@ -19,7 +19,7 @@ import numpy as np
 
 from confiner import Config, __version__, simulate
 
-MESHES = [("coarse", 1.0), ("default", 1.0), ("fine", 1.0), ("seed", 1.0), ("default", 2.0)]
+MESHES = [("coarse", 1.0), ("default", 1.0), ("seed", 1.0), ("fine", 1.0)]
 QUANTITIES = ("lambda_d", "height", "contact_radius")
 
 

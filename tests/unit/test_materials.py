@@ -81,3 +81,11 @@ def test_scaled_multiplies_stress() -> None:
     m = NeoHooke.from_youngs(1.0, 0.4)
     F = _random_f()
     assert np.allclose(m.scaled(7.0).stress(F), 7.0 * m.stress(F), rtol=1e-14, atol=0)
+
+
+def test_tangent_components_match_full_tangent() -> None:
+    m = NeoHooke.from_youngs(1.0, 0.45)
+    F = _random_f(seed=4)
+    rows, cols = np.array([0, 0, 1, 1, 2]), np.array([0, 1, 0, 1, 2])
+    full = m.tangent(F)[:, rows[:, None], cols[:, None], rows[None, :], cols[None, :]]
+    assert np.allclose(m.tangent_components(F, rows, cols), full, rtol=0, atol=1e-13)

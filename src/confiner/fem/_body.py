@@ -110,9 +110,13 @@ class SolidBody:
     def element_stiffness(self, u: Array) -> Array:
         """Element tangent matrices, shape (E, 18, 18)."""
         F = self.deformation_gradient(u)
-        A = self.material.tangent(F)
         ci, cj = self._ci, self._cj
-        Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]] * self.dV[:, :, None, None]
+        if hasattr(self.material, "tangent_components"):
+            Ac = self.material.tangent_components(F, ci, cj)
+        else:
+            A = self.material.tangent(F)
+            Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]]
+        Ac = Ac * self.dV[:, :, None, None]
         n_elem, n_qp, n_comp, n_dof = self.B.shape
         BA = np.matmul(np.swapaxes(self.B, -1, -2), Ac)  # (E, Q, 18, C)
         left = np.swapaxes(BA, 1, 2).reshape(n_elem, n_dof, n_qp * n_comp)

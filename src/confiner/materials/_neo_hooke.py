@@ -76,6 +76,22 @@ class NeoHooke:
         term_vol = F_inv_t[..., :, :, None, None] * F_inv_t[..., None, None, :, :]
         return c * term_geo + self.lmbda * term_vol + self.mu * _IDENTITY4
 
+    def tangent_components(self, F: Array, rows: Array, cols: Array) -> Array:
+        """Tangent entries A[(i,J),(k,L)] for the component list (rows[p], cols[p]).
+
+        Same values as ``tangent(F)[..., i, J, k, L]`` but computed only for the
+        active components (4 in plane strain, 5 in axisymmetry), shape (..., C, C).
+        """
+        F_inv, J = inv3(F)
+        c = (self.mu - self.lmbda * np.log(J))[..., None, None]
+        i_p, j_p = rows[:, None], cols[:, None]
+        k_q, l_q = rows[None, :], cols[None, :]
+        geo = F_inv[..., l_q, i_p] * F_inv[..., j_p, k_q]
+        g = F_inv[..., cols, rows]
+        vol = g[..., :, None] * g[..., None, :]
+        eye = ((i_p == k_q) & (j_p == l_q)).astype(float)
+        return c * geo + self.lmbda * vol + self.mu * eye
+
     def cauchy_stress(self, F: Array) -> Array:
         """Cauchy stress sigma = P F^T / J."""
         return np.einsum("...iJ,...kJ->...ik", self.stress(F), F) / det3(F)[..., None, None]

@@ -47,7 +47,7 @@ class MeshSpec:
     cell_core: int = 6
     cell_shell: int = 3
     core_fraction: float = 0.55
-    gel_size: float = 0.05
+    gel_size: float = 0.04
     gel_near_radius: float = 1.4
     gel_near_depth: float = 0.5
     gel_growth: float = 1.35
@@ -80,8 +80,8 @@ MESH_PRESETS: dict[str, MeshSpec] = {
         gel_max_size=8.0,
     ),
     "default": MeshSpec(),
-    "fine": MeshSpec().refined(1.5),
-    "seed": MeshSpec().refined(1.65),  # ~16.6k nodes, ~4.1k quad9, as the seed thesis (fig. 5)
+    "fine": MeshSpec().refined(2.0),
+    "seed": MeshSpec().refined(1.45),  # ~16.6k nodes, ~4.1k quad9, as the seed thesis (fig. 5)
 }
 
 
@@ -165,7 +165,7 @@ def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
     G2 = centroid(C, Q, K, m4)
     u_n = geometric(n, 1.0)
 
-    def quad(p0, p1, p2, p3, bottom=None, right=None, top=None, left=None):  # noqa: ANN001, ANN202
+    def quad(p0, p1, p2, p3, bottom=None, right=None, top=None, left=None):
         return transfinite_block(
             bottom or line(p0, p1),
             right or line(p1, p2),
