@@ -96,7 +96,8 @@ def main() -> None:
         sel = [r for r in rows if r["ratio"] == ratio and r["status"] == "converged"]
         lines += [f"### E_cell/E_gel = {ratio:g}", ""]
         lines += [
-            "| mesh | nodes | lambda_d | height | contact radius | V/V0 | min J | iterations | time (s) |"
+            "| mesh | nodes | lambda_d | height | contact radius | V/V0 | min J "
+            "| iterations | time (s) |"
         ]
         lines += ["|---|---|---|---|---|---|---|---|---|"]
         for r in rows:

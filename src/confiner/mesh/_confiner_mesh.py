@@ -149,7 +149,7 @@ def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
     a = spec.core_fraction * R
     n = spec.cell_shell
     m = spec.cell_core
-    O, A0, C, K = (0.0, 0.0), (a, 0.0), (R, 0.0), (a, a)
+    origin, A0, C, K = (0.0, 0.0), (a, 0.0), (R, 0.0), (a, a)
     Q = (R / np.sqrt(2.0), R / np.sqrt(2.0))
 
     def mid(p: tuple[float, float], q: tuple[float, float]) -> tuple[float, float]:
@@ -179,22 +179,22 @@ def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
         quad(A0, m1, G1, m3),
         quad(m1, C, m2, G1),
         quad(G1, m2, K, m3),
-        quad(C, m4, G2, m2, bottom=arc(O, R, 0.0, np.pi / 8)),
-        quad(m4, Q, m5, G2, bottom=arc(O, R, np.pi / 8, np.pi / 4)),
+        quad(C, m4, G2, m2, bottom=arc(origin, R, 0.0, np.pi / 8)),
+        quad(m4, Q, m5, G2, bottom=arc(origin, R, np.pi / 8, np.pi / 4)),
         quad(G2, m5, K, m2),
     ]
     core = transfinite_block(
-        line(O, A0),
+        line(origin, A0),
         line(A0, K),
         line((0, a), K),
-        line(O, (0, a)),
+        line(origin, (0, a)),
         geometric(m, 1.0),
         geometric(2 * n, 1.0),
     )
     upper = transfinite_block(
         line((0, a), K),
         line(K, Q),
-        arc(O, R, np.pi / 2, np.pi / 4),
+        arc(origin, R, np.pi / 2, np.pi / 4),
         line((0, a), (0, R)),
         geometric(m, 1.0),
         geometric(2 * n, 1.0),
