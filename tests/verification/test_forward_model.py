@@ -90,3 +90,30 @@ def test_pressure_mode_recovers_the_displacement_solution() -> None:
     # 1e-4 D0 contact gap tolerance shows up as ~1e-3 in travel but ~1e-5 in lambda_d.
     assert pres.displacement == pytest.approx(0.6, rel=2e-3)
     assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=2e-5)
+
+
+def test_contact_gradient_and_hessian_match_finite_differences(small_result) -> None:
+    """Weighted-gap contact at a real contact state: exact derivatives vs central FD."""
+    model = small_result.model
+    problem = model.problem
+    u = small_result.steps[-1].u
+    contact = model.gel_cell
+
+    def grad(uu: np.ndarray, direction: np.ndarray | None = None) -> np.ndarray:
+        out = np.zeros(problem.n_dofs)
+        for dofs, g, h in contact.contribution(problem.positions(uu)).blocks:
+            values = g if direction is None else np.einsum("kab,kb->ka", h, direction[dofs])
+            out += np.bincount(dofs.ravel(), weights=values.ravel(), minlength=problem.n_dofs)
+        return out
+
+    d = np.zeros(problem.n_dofs)
+    d[problem.free_dofs] = np.random.default_rng(0).normal(size=problem.n_free) * 1e-3
+    h = 1e-5
+    e_plus = contact.contribution(problem.positions(u + h * d)).energy
+    e_minus = contact.contribution(problem.positions(u - h * d)).energy
+    slope = grad(u) @ d
+    # central differences, h = 1e-5 on a C1 energy with smooth active set: ~1e-8 relative
+    assert (e_plus - e_minus) / (2 * h) == pytest.approx(slope, rel=1e-6)
+    fd = (grad(u + h * d) - grad(u - h * d)) / (2 * h)
+    exact = grad(u, d)
+    assert np.abs(fd - exact).max() < 1e-6 * np.abs(exact).max()

@@ -55,10 +55,13 @@ class NeoHooke:
         return NeoHooke(mu=self.mu * factor, lmbda=self.lmbda * factor)
 
     def energy(self, F: Array) -> Array:
-        """Strain-energy density, zero in the undeformed state."""
-        log_j = np.log(det3(F))
+        """Strain-energy density, zero in the undeformed state; +inf where J <= 0."""
+        J = det3(F)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            log_j = np.log(J)
         trace_c = np.einsum("...iJ,...iJ->...", F, F)
-        return 0.5 * self.mu * (trace_c - 3.0) - self.mu * log_j + 0.5 * self.lmbda * log_j**2
+        psi = 0.5 * self.mu * (trace_c - 3.0) - self.mu * log_j + 0.5 * self.lmbda * log_j**2
+        return np.where(J > 0.0, psi, np.inf)
 
     def stress(self, F: Array) -> Array:
         """First Piola-Kirchhoff stress."""

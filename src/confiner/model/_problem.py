@@ -70,6 +70,7 @@ class Problem:
         reduced[free] = np.arange(int(free.sum()))
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
+        self.roundoff_floor = 0.0
         zones = [c.coupled_dofs() for c in self.contacts if hasattr(c, "coupled_dofs")]
         self.assembler = ReducedAssembler(reduced, [b.dofs for b in self.bodies], zones)
 
@@ -96,8 +97,16 @@ class Problem:
         return EnergyParts(float(elastic), float(contact))
 
     def internal_force(self, u: Array) -> Array:
-        """Global (all-DOF) elastic internal-force vector."""
-        return self.assembler.full_vector([b.element_forces(u) for b in self.bodies], self.n_dofs)
+        """Global (all-DOF) elastic internal-force vector.
+
+        Also records ``self.roundoff_floor``: the norm of the sum of the absolute
+        element contributions times machine epsilon, the level below which the
+        assembled residual is round-off.
+        """
+        parts = [b.element_forces(u) for b in self.bodies]
+        magnitude = self.assembler.full_vector([np.abs(p) for p in parts], self.n_dofs)
+        self.roundoff_floor = float(np.finfo(float).eps * np.linalg.norm(magnitude[self.free_dofs]))
+        return self.assembler.full_vector(parts, self.n_dofs)
 
     def contact_force(self, u: Array) -> Array:
         """Global contact force vector (gradient of the contact energy)."""

@@ -153,7 +153,10 @@ def newton_solve(
         res_norm = float(np.linalg.norm(R))
         scale = max(float(np.linalg.norm(f_int)), 1e-14)
         step = alpha * float(np.abs(dq).max())
-        small = res_norm <= max(settings.residual_rtol * scale, settings.residual_atol)
+        # Above round-off: 100 x eps x |sum of absolute element forces| (big far-field
+        # elements with 2 pi r weights put the floor near 1e-9 on fine meshes).
+        floor = 100.0 * problem.roundoff_floor
+        small = res_norm <= max(settings.residual_rtol * scale, settings.residual_atol, floor)
         if small and step <= settings.increment_atol:
             return NewtonResult(q, True, iteration, res_norm / scale, "converged", timings)
         if not np.isfinite(res_norm):
