@@ -220,6 +220,15 @@ class MortarContact:
         pg = self._point_gaps(x)
         return np.einsum("nt,nt->n", self.surface.node_coef, pg.gap[self.surface.node_points])
 
+    def energy(self, x: Array) -> float:
+        """Augmented-Lagrangian energy only (no Hessian blocks; line-search path)."""
+        from confiner.contact._pairs import _al_terms
+
+        e, _, _, _ = _al_terms(
+            self.weighted_gaps(x), self.surface.weight, self.penalty, self.multiplier
+        )
+        return float(e.sum())
+
     def gaps(self, x: Array) -> Array:
         """Weighted gaps (the constrained quantity)."""
         return self.weighted_gaps(x)

@@ -83,6 +83,11 @@ class PlaneContact:
         hess = d2_gap[active, None, None] * dg[:, :, None] * dg[:, None, :]
         return ContactContribution(float(energy.sum()), [(_stencil_dofs(nodes), grad, hess)])
 
+    def energy(self, x: Array) -> float:
+        """Augmented-Lagrangian energy only (no derivatives; line-search path)."""
+        e, _, _, _ = _al_terms(self.gaps(x), self.surface.weight, self.penalty, self.multiplier)
+        return float(e.sum())
+
     def point_gaps(self, x: Array) -> Array:
         """Gaps at the contact points (the nodes)."""
         return self.gaps(x)

@@ -93,7 +93,7 @@ class Problem:
         """Elastic and contact energy."""
         x = self.positions(u)
         elastic = sum(b.energy(u) for b in self.bodies)
-        contact = sum(c.contribution(x).energy for c in self.contacts)
+        contact = sum(c.energy(x) for c in self.contacts)
         return EnergyParts(float(elastic), float(contact))
 
     def internal_force(self, u: Array) -> Array:
