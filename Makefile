@@ -5,12 +5,12 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test test-all bench lint verify clean
+.PHONY: demo test test-all bench lint verify tables study clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev,fast]"
+	$(BIN)/python -m pip install --quiet -e ".[dev,fast,excel]"
 	touch $(STAMP)
 
 demo: $(STAMP)  ## default simulation with plot and ParaView files into out/
@@ -26,7 +26,20 @@ test-all: $(STAMP)
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 bench: $(STAMP)
+	$(BIN)/python benchmarks/lookup.py
 	$(BIN)/python benchmarks/run.py
+
+CURVES := src/confiner/data/curves
+TABLE_GRID := --low 0.0046 --per-decade 6 --workers 2
+
+tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes from build/tables/)
+	-$(BIN)/confiner curve build $(TABLE_GRID) --checkpoint build/tables/axisymmetric.jsonl \
+		--out $(CURVES)/axisymmetric-bonded-hemisphere-d0.5.tsv
+	-$(BIN)/confiner curve build $(TABLE_GRID) --set model.kinematics=plane_strain \
+		--checkpoint build/tables/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
+
+study: $(STAMP)  ## the seed thesis's identification study from the shipped curves
+	$(BIN)/confiner study seed --out docs/data/seed_study_tables.md
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples studies

@@ -23,3 +23,17 @@ def test_basic_simulation() -> None:
     assert ex.result.lambda_d == pytest.approx(
         float(ex.summary.split("lambda_d = ")[1][:6]), abs=1e-4
     )
+
+
+def test_identify_experiment() -> None:
+    ex = _load("identify_experiment")
+    status = dict(zip(ex.results["cell_id"], ex.results["status"], strict=True))
+    assert status["t5"] == "invalid_input: df_um missing or not a number"
+    assert all(s == "ok" for k, s in status.items() if k != "t5")
+    ok = ex.results[ex.results["status"] == "ok"]
+    # Same gel, wider cell -> softer; E_cell scales with E_gel at fixed lambda_d.
+    e = dict(zip(ok["cell_id"], ok["e_cell_pa"], strict=True))
+    assert e["t1"] < e["c1"] and e["t2"] < e["c2"]
+    assert (ok["e_cell_low_pa"] < ok["e_cell_pa"]).all()
+    assert (ok["e_cell_pa"] < ok["e_cell_high_pa"]).all()
+    assert {r.group for r in ex.adaptation} == {"control", "treated"}

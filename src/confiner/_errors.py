@@ -26,3 +26,11 @@ class ConvergenceError(ConfinerError, RuntimeError):
     def __init__(self, message: str, result: object | None = None) -> None:
         super().__init__(message)
         self.result = result
+
+
+class OutOfTableRangeWarning(UserWarning):
+    """A measurement lies outside the valid region of a master curve; the answer is NaN."""
+
+
+class ExtrapolationWarning(UserWarning):
+    """A master curve was extrapolated beyond its computed points (opt-in)."""

@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 
 from confiner._errors import ConfigError
-from confiner.cli import _simulate
+from confiner.cli import _chart, _curve, _identify, _simulate, _study
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -21,6 +21,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"confiner {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     _simulate.add_parser(sub)
+    _identify.add_parser(sub)
+    _curve.add_parser(sub)
+    _chart.add_parser(sub)
+    _study.add_parser(sub)
     return parser
 
 

@@ -1,0 +1,130 @@
+"""``confiner curve build|show``: compute, store and inspect master curves."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from confiner.cli._common import add_config_options, clean_json, config_from_args, float_list
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register ``curve`` and its sub-commands."""
+    p = subparsers.add_parser("curve", help="build or show a master curve (look-up table)")
+    sub = p.add_subparsers(dest="curve_command", metavar="ACTION")
+
+    b = sub.add_parser(
+        "build",
+        help="compute lambda_d(E_cell/E_gel): one load-ramp solve per ratio",
+        description=(
+            "Compute a master curve for the configuration given by --config/--set (its "
+            "moduli are ignored). Points run in parallel (--workers) and are checkpointed; "
+            "rerunning with the same --checkpoint resumes."
+        ),
+    )
+    b.add_argument("--out", required=True, metavar="FILE.tsv", help="table to write")
+    b.add_argument("--ratios", type=float_list, help="comma-separated E_cell/E_gel values")
+    b.add_argument("--high", type=float, default=100.0, help="stiffest ratio (default 100)")
+    b.add_argument("--low", type=float, default=0.01, help="softest ratio (default 0.01)")
+    b.add_argument("--per-decade", type=int, default=6, help="grid points per decade")
+    b.add_argument("--workers", type=int, default=1, help="parallel worker processes")
+    b.add_argument("--checkpoint", metavar="FILE.jsonl", help="resume file (default: OUT.jsonl)")
+    b.add_argument("--quiet", action="store_true")
+    add_config_options(b)
+    b.set_defaults(run=run_build)
+
+    s = sub.add_parser("show", help="print a master curve's metadata and points")
+    s.add_argument("file", nargs="?", metavar="FILE.tsv", help="table (default: shipped)")
+    s.add_argument("--plot", metavar="PATH", help="plot lambda_d against E_cell/E_gel")
+    s.add_argument("--json", action="store_true", help="metadata as JSON")
+    add_config_options(s)
+    s.set_defaults(run=run_show)
+    p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
+
+
+def run_build(args: argparse.Namespace) -> int:
+    """Execute ``confiner curve build``."""
+    from confiner.curves import build_curve, log_ratio_grid
+
+    config = config_from_args(args)
+    ratios = args.ratios or log_ratio_grid(args.high, args.low, args.per_decade)
+    checkpoint = args.checkpoint or f"{args.out}.jsonl"
+
+    def progress(point: dict[str, Any]) -> None:
+        if not args.quiet:
+            print(
+                f"  E_cell/E_gel {point['ratio']:<9g} {point['status']:<10} "
+                f"lambda_d {point.get('lambda_d', float('nan')):.6f}  "
+                f"{point.get('wall_time_s', float('nan')):.1f} s",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    curve = build_curve(
+        config, ratios, checkpoint=checkpoint, workers=args.workers, progress=progress
+    )
+    curve.save(args.out)
+    counts = curve.metadata["status_counts"]
+    print(f"wrote {args.out}: {len(curve)} points {counts}, table {curve.table_id}")
+    return 0 if counts.get("converged", 0) == len(curve) else 1
+
+
+def run_show(args: argparse.Namespace) -> int:
+    """Execute ``confiner curve show``."""
+    from confiner.curves import MasterCurve, default_curve
+
+    try:
+        curve = MasterCurve.load(args.file) if args.file else default_curve(config_from_args(args))
+    except (LookupError, ValueError, OSError) as exc:
+        print(f"confiner curve show: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(clean_json(curve.metadata)))
+    else:
+        m = curve.metadata
+        print(f"table        {curve.table_id}")
+        print(f"label        {m.get('label')}")
+        print(
+            f"built        {m.get('created_utc')} by confiner {m.get('confiner_version')} "
+            f"({m.get('git_commit')})"
+        )
+        print(f"mesh         {m.get('mesh_preset')} x{m.get('mesh_refinement')}")
+        print(f"points       {len(curve)} {m.get('status_counts')}")
+        if "valid_region" in m:
+            v = m["valid_region"]
+            print(
+                f"valid        E_cell/E_gel {v['ratio_min']:g}..{v['ratio_max']:g}, "
+                f"lambda_d {v['lambda_d_min']:.5f}..{v['lambda_d_max']:.5f}"
+            )
+        if "interpolation_error" in m:
+            e = m["interpolation_error"]
+            print(
+                f"interp. err  at most {e['lambda_d_max']:.2g} in lambda_d, "
+                f"{100 * e['ratio_rel_max']:.3g} % in E_cell (leave-one-out, upper estimate)"
+            )
+        local = {
+            round(q["ratio"], 9): q for q in m.get("interpolation_error", {}).get("per_point", [])
+        }
+        print(
+            f"\n{'E_cell/E_gel':>12} {'lambda_d':>9} {'height':>8} {'V/V0':>7} "
+            f"{'energy':>11} {'err lam':>8} {'err E %':>8}  status"
+        )
+        p = curve.points
+        for i in range(len(curve)):
+            q = local.get(round(float(p["ratio"][i]), 9))
+            err = (
+                f"{q['lambda_d']:>8.1e} {100 * (10 ** q['log10_ratio'] - 1):>8.3f}"
+                if q
+                else f"{'-':>8} {'-':>8}"
+            )
+            print(
+                f"{p['ratio'][i]:>12g} {p['lambda_d'][i]:>9.5f} {p['height'][i]:>8.5f} "
+                f"{p['volume_ratio'][i]:>7.4f} {p['energy'][i]:>11.5g} {err}  {p['status'][i]}"
+            )
+    if args.plot:
+        from confiner.charts import plot_curve
+
+        plot_curve(curve, args.plot)
+    return 0

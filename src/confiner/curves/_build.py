@@ -1,0 +1,163 @@
+"""Build a master curve: one independent load-ramp solve per modulus ratio.
+
+Every point is its own :func:`confiner.simulate` run from the undeformed state
+along the piston ramp, so each lies on the physical load-path branch (no
+continuation in the modulus ratio, which can end on metastable branches).
+Points are independent, so they run in parallel on any
+:class:`concurrent.futures.Executor` (processes by default; a Dask
+``Client.get_executor()`` works the same), and every finished point is
+appended to a JSON-lines checkpoint so an interrupted build resumes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import traceback
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from confiner.config import Config
+
+POINT_FIELDS = (
+    "lambda_d",
+    "height",
+    "contact_radius",
+    "piston_force",
+    "piston_pressure",
+    "displacement",
+    "volume_ratio",
+    "energy",
+    "min_jacobian",
+    "max_penetration",
+    "newton_iterations",
+    "wall_time_s",
+)
+
+
+def curve_base_config(config: Config) -> Config:
+    """The configuration of a curve: ``config`` with the cell and gel moduli removed."""
+    return config.with_updates({"cell.modulus_ratio": None, "cell.E_pa": None, "gel.E_pa": None})
+
+
+def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
+    """One curve point (runs in a worker): a full load-ramp solve at ``ratio``.
+
+    Never raises: an unexpected error becomes status ``"failed"`` with the
+    exception in the reason, so one bad point cannot stop a build.
+    """
+    from confiner.model import simulate  # imported in the worker
+
+    point: dict[str, Any] = {"ratio": ratio}
+    try:
+        config = Config.from_dict(config_data).with_updates({"cell.modulus_ratio": ratio})
+        result = simulate(config)
+        point["status"], point["reason"] = result.status, result.reason
+        point.update({name: getattr(result, name) for name in POINT_FIELDS})
+    except Exception as exc:  # pragma: no cover - defensive; reported, never hidden
+        point["status"] = "failed"
+        point["reason"] = f"error: {type(exc).__name__}: {exc}"
+        point["traceback"] = traceback.format_exc(limit=5)
+    return point
+
+
+def read_checkpoint(path: Path, config_hash: str) -> dict[float, dict[str, Any]]:
+    """Points already computed for ``config_hash`` in a JSON-lines checkpoint."""
+    done: dict[float, dict[str, Any]] = {}
+    if not path.exists():
+        return done
+    for line in path.read_text().splitlines():
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by an interruption: recomputed
+        if row.get("config_hash") == config_hash:
+            done[float(row["ratio"])] = row
+    return done
+
+
+@contextmanager
+def _single_threaded_workers() -> Iterator[None]:
+    """Worker processes each use one BLAS/MKL thread (they share the cores)."""
+    names = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    saved = {n: os.environ.get(n) for n in names}
+    os.environ.update({n: "1" for n in names})
+    try:
+        yield
+    finally:
+        for n, v in saved.items():
+            if v is None:
+                os.environ.pop(n, None)
+            else:
+                os.environ[n] = v
+
+
+def compute_points(
+    config: Config,
+    ratios: Iterable[float],
+    *,
+    checkpoint: str | os.PathLike[str] | None = None,
+    workers: int = 1,
+    executor: Executor | None = None,
+    progress: Callable[[dict[str, Any]], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Solve the curve points not yet in the checkpoint; return all points, stiff to soft.
+
+    Parameters
+    ----------
+    config : Config
+        Curve configuration; its modulus settings are ignored.
+    ratios : iterable of float
+        Modulus ratios E_cell/E_gel.
+    checkpoint : path, optional
+        JSON-lines file; existing points with the same configuration hash are
+        reused and each new point is appended as soon as it is done.
+    workers : int
+        Worker processes when no ``executor`` is given (1: run in this process).
+    executor : concurrent.futures.Executor, optional
+        Where to run the points (e.g. ``dask.distributed.Client(...).get_executor()``).
+    progress : callable, optional
+        Called with each newly finished point.
+    """
+    base = curve_base_config(config)
+    config_hash = base.digest()
+    data = base.to_dict()
+    wanted = [float(r) for r in ratios]
+    path = Path(checkpoint) if checkpoint is not None else None
+    done = read_checkpoint(path, config_hash) if path is not None else {}
+    todo = [r for r in wanted if r not in done]
+    # Softest (slowest) first keeps the workers busy to the end.
+    todo.sort()
+
+    def record(point: dict[str, Any]) -> None:
+        point["config_hash"] = config_hash
+        done[point["ratio"]] = point
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            with path.open("a") as fh:
+                fh.write(json.dumps(point) + "\n")
+        if progress is not None:
+            progress(point)
+
+    if todo and executor is None and workers <= 1:
+        for r in todo:
+            record(solve_point(data, r))
+    elif todo:
+        with _single_threaded_workers():
+            own = executor is None
+            pool = executor or ProcessPoolExecutor(max_workers=workers)
+            try:
+                futures: list[Future[dict[str, Any]]] = [
+                    pool.submit(solve_point, data, r) for r in todo
+                ]
+                for fut in as_completed(futures):
+                    record(fut.result())
+            finally:
+                if own:
+                    pool.shutdown(cancel_futures=True)
+    return sorted((done[r] for r in wanted), key=lambda p: -p["ratio"])

@@ -1,0 +1,146 @@
+"""Assemble computed points into a :class:`MasterCurve` with full provenance."""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import platform
+import subprocess
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from confiner._version import __version__
+from confiner.config import Config
+from confiner.curves._build import compute_points, curve_base_config
+from confiner.curves._grid import log_ratio_grid
+from confiner.curves._interpolate import leave_one_out_error, valid_run
+from confiner.curves._table import COLUMNS, FORMAT, FORMAT_VERSION, MasterCurve
+
+
+def curve_label(config: Config) -> str:
+    """Readable name of a curve configuration, e.g. ``axisymmetric-bonded-hemisphere-d0.5``."""
+    g, m, load = config.geometry, config.model, config.load
+    shape = {"attached_hemisphere": "hemisphere"}.get(g.cell_shape, g.cell_shape)
+    load_part = (
+        f"d{load.displacement:g}" if load.mode == "displacement" else f"p{load.pressure_ratio:g}"
+    )
+    return f"{m.kinematics}-{g.cell_base}-{shape}-{load_part}"
+
+
+def git_commit() -> str:
+    """Commit of the source tree confiner runs from (``+dirty`` if modified), or ``unknown``."""
+    here = Path(__file__).resolve().parent
+    try:
+        sha = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
+        )
+        if sha.returncode != 0:
+            return "unknown"
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+        return sha.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def curve_from_points(config: Config, points: list[dict[str, Any]]) -> MasterCurve:
+    """A :class:`MasterCurve` (with metadata and interpolation error) from computed points."""
+    base = curve_base_config(config)
+    columns: dict[str, np.ndarray] = {}
+    for name in COLUMNS:
+        values = [p.get(name, "" if name in ("status", "reason") else np.nan) for p in points]
+        if name in ("status", "reason"):
+            columns[name] = np.array(values, dtype=object)
+        elif name == "newton_iterations":
+            columns[name] = np.array([int(v) if np.isfinite(v) else 0 for v in values])
+        else:
+            columns[name] = np.array(values, dtype=float)
+    curve = MasterCurve(columns, {})
+    idx = valid_run(curve)
+    statuses, counts = np.unique(columns["status"].astype(str), return_counts=True)
+    metadata: dict[str, Any] = {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "table_id": "",
+        "label": curve_label(base),
+        "description": (
+            "lambda_d = Df/D0 against E_cell/E_gel; every point is an independent "
+            "load-ramp solve from the undeformed state (the physical load path)"
+        ),
+        "confiner_version": __version__,
+        "git_commit": git_commit(),
+        "created_utc": dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "platform": f"python {platform.python_version()}, numpy {np.__version__}",
+        "config_hash": base.digest(),
+        "config": base.to_dict(),
+        "mesh_preset": base.mesh.preset,
+        "mesh_refinement": base.mesh.refinement,
+        "units": dict(COLUMNS),
+        "status_counts": {str(s): int(c) for s, c in zip(statuses, counts, strict=True)},
+        "interpolation": (
+            "PCHIP (monotone cubic Hermite) in log10(ratio) over the longest run of "
+            "converged points; NaN outside unless extrapolation is asked for"
+        ),
+    }
+    if len(idx) >= 2:
+        metadata["valid_region"] = {
+            "ratio_min": float(columns["ratio"][idx].min()),
+            "ratio_max": float(columns["ratio"][idx].max()),
+            "lambda_d_min": float(columns["lambda_d"][idx].min()),
+            "lambda_d_max": float(columns["lambda_d"][idx].max()),
+        }
+    if len(idx) >= 3:
+        metadata["interpolation_error"] = leave_one_out_error(curve)
+    curve = MasterCurve(columns, metadata)
+    metadata["table_id"] = f"{metadata['label']}-{base.digest()[:8]}-{curve.content_hash()[:8]}"
+    return curve
+
+
+def build_curve(
+    config: Config | None = None,
+    ratios: Iterable[float] | None = None,
+    *,
+    checkpoint: str | os.PathLike[str] | None = None,
+    workers: int = 1,
+    executor: Executor | None = None,
+    progress: Callable[[dict[str, Any]], None] | None = None,
+) -> MasterCurve:
+    """Compute a master curve lambda_d(E_cell/E_gel) for one configuration.
+
+    Parameters
+    ----------
+    config : Config, optional
+        Everything but the moduli (load, shape, base, kinematics, nu, mesh,
+        solver). Default: ``Config()``.
+    ratios : iterable of float, optional
+        Modulus ratios; default :func:`log_ratio_grid` (100 to 0.01, 6 per decade).
+    checkpoint : path, optional
+        JSON-lines checkpoint: reused points are not recomputed (resume).
+    workers : int
+        Parallel worker processes (ignored when ``executor`` is given).
+    executor : concurrent.futures.Executor, optional
+        E.g. a Dask ``client.get_executor()`` to scale out.
+    progress : callable, optional
+        Called with each finished point (a dict).
+
+    Returns
+    -------
+    MasterCurve
+        Every point with its status; non-converged points are kept (NaN values,
+        status and reason) and excluded from interpolation.
+    """
+    config = config or Config()
+    grid = log_ratio_grid() if ratios is None else np.asarray(list(ratios), dtype=float)
+    points = compute_points(
+        config, grid, checkpoint=checkpoint, workers=workers, executor=executor, progress=progress
+    )
+    return curve_from_points(config, points)

@@ -1,0 +1,279 @@
+"""Identification on the look-up path: measured diameters -> E_cell, vectorised.
+
+Units at the edge: diameters in µm, gel modulus in kPa, cell modulus in Pa.
+Inside, only the dimensionless lambda_d = Df/D0 and E_cell/E_gel are used (the
+model is scale-invariant: lengths in D0, stresses in E_gel).
+
+Uncertainty
+-----------
+Both diameters carry an independent standard uncertainty ``sigma_d_um``; the
+gel modulus a relative one ``sigma_e_gel_rel``. The delta method propagates
+them through the local slope of the master curve in log space,
+
+    sigma_lambda^2 = (sigma_d / D0)^2 (1 + lambda_d^2)
+    sigma_lnE^2    = (ln 10 * dlog10(ratio)/dlambda_d)^2 sigma_lambda^2 + sigma_e_gel_rel^2
+
+and the interval is log-normal, ``E exp(+-z sigma_lnE)`` (always positive,
+asymmetric in Pa). ``method="monte_carlo"`` samples the inputs instead and
+takes percentiles of the identified moduli (no linearisation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.stats import norm
+
+from confiner.curves import CurveInterpolant, MasterCurve, default_curve
+
+STATUS_OK = "ok"
+STATUS_OUT_OF_RANGE = "out_of_range"
+STATUS_INVALID = "invalid_input"
+
+WIDE_INTERVAL_FACTOR = 10.0
+"""Intervals with high/low above this are flagged: the curve is flat there."""
+
+
+@dataclass
+class Identification:
+    """Identified cell moduli, one entry per cell (arrays of equal length).
+
+    Attributes
+    ----------
+    lambda_d : numpy.ndarray
+        Measured Df/D0.
+    modulus_ratio : numpy.ndarray
+        Identified E_cell/E_gel (NaN unless status is ``ok``).
+    e_cell_pa, e_cell_low_pa, e_cell_high_pa : numpy.ndarray
+        Cell modulus and its interval (Pa) at ``confidence``.
+    status : numpy.ndarray of str
+        ``ok``, ``out_of_range`` or ``invalid_input: <reason>``.
+    note : numpy.ndarray of str
+        Details: why out of range, ``wide_interval`` flags, extrapolation.
+    metadata : dict
+        Table identifier, method, confidence.
+    """
+
+    lambda_d: np.ndarray
+    modulus_ratio: np.ndarray
+    e_cell_pa: np.ndarray
+    e_cell_low_pa: np.ndarray
+    e_cell_high_pa: np.ndarray
+    status: np.ndarray
+    note: np.ndarray
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.lambda_d)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The output columns, in file order."""
+        return {
+            "lambda_d": self.lambda_d,
+            "e_cell_pa": self.e_cell_pa,
+            "e_cell_low_pa": self.e_cell_low_pa,
+            "e_cell_high_pa": self.e_cell_high_pa,
+            "status": self.status,
+            "note": self.note,
+        }
+
+
+def _as_interpolant(curve: MasterCurve | CurveInterpolant | None) -> CurveInterpolant:
+    if isinstance(curve, CurveInterpolant):
+        return curve
+    return CurveInterpolant(curve if curve is not None else default_curve())
+
+
+def _broadcast(*values: Any) -> list[np.ndarray]:
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+    return [np.atleast_1d(a).astype(float, copy=True).ravel() for a in arrays]
+
+
+def identify_cells(
+    d0_um: Any,
+    df_um: Any,
+    e_gel_kpa: Any,
+    *,
+    sigma_d_um: Any = 0.0,
+    sigma_e_gel_rel: Any = 0.0,
+    curve: MasterCurve | CurveInterpolant | None = None,
+    confidence: float = 0.95,
+    method: str = "delta",
+    n_samples: int = 2000,
+    seed: int | None = 0,
+    extrapolate: bool = False,
+) -> Identification:
+    """Identify cell moduli from measured diameters by master-curve look-up.
+
+    Parameters
+    ----------
+    d0_um, df_um : array_like
+        Initial and confined diameters (µm), any matching shapes.
+    e_gel_kpa : array_like
+        Gel Young's modulus (kPa).
+    sigma_d_um : array_like
+        Standard uncertainty of each diameter measurement (µm).
+    sigma_e_gel_rel : array_like
+        Relative standard uncertainty of the gel modulus (e.g. 0.1 for 10 %).
+    curve : MasterCurve or CurveInterpolant, optional
+        Default: the shipped curve of the default configuration.
+    confidence : float
+        Level of the interval (default 0.95).
+    method : {"delta", "monte_carlo"}
+        Linearised propagation through the local curve slope, or sampling.
+    n_samples : int
+        Monte Carlo samples per cell.
+    seed : int or None
+        Monte Carlo random seed (reproducible by default).
+    extrapolate : bool
+        Extrapolate beyond the table (warns) instead of returning NaN.
+
+    Returns
+    -------
+    Identification
+        Invalid rows and out-of-range cells are reported in ``status``; the
+        others are still computed.
+
+    Examples
+    --------
+    >>> ident = identify_cells([15.0], [18.0], [5.0])
+    >>> ident.status[0], round(float(ident.lambda_d[0]), 3)
+    ('ok', 1.2)
+    """
+    if method not in ("delta", "monte_carlo"):
+        raise ValueError(f"method must be 'delta' or 'monte_carlo', got {method!r}")
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    interp = _as_interpolant(curve)
+    d0, df, egel, sd, se = _broadcast(d0_um, df_um, e_gel_kpa, sigma_d_um, sigma_e_gel_rel)
+    n = len(d0)
+    reasons = _invalid_reasons(d0, df, egel, sd, se)
+    bad = reasons != ""
+    # Invalid rows are masked below; their arithmetic may warn harmlessly.
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+        x, inside = interp.log10_ratio(lam, extrapolate=extrapolate, warn=False)
+        ok = ~bad & (inside | extrapolate)
+        ratio = np.where(ok, 10.0**x, np.nan)
+        e_gel_pa = 1e3 * egel
+        e_cell = ratio * e_gel_pa
+        z = float(norm.ppf(0.5 + 0.5 * confidence))
+        if method == "delta":
+            sigma_lam = sd / d0 * np.sqrt(1.0 + lam**2)
+            slope = np.log(10.0) * interp.slope(lam)
+            sigma_ln = np.sqrt((slope * sigma_lam) ** 2 + se**2)
+            low, high = e_cell * np.exp(-z * sigma_ln), e_cell * np.exp(z * sigma_ln)
+            mc_outside = np.zeros(n)
+        else:
+            low, high, mc_outside = _monte_carlo(
+                interp, d0, df, egel, sd, se, ok, confidence, n_samples, seed, extrapolate
+            )
+    low, high = np.where(ok, low, np.nan), np.where(ok, high, np.nan)
+
+    status = np.full(n, STATUS_OK, dtype=object)
+    note = np.full(n, "", dtype=object)
+    out = ~bad & ~ok
+    status[out] = STATUS_OUT_OF_RANGE
+    lam_lo, lam_hi = interp.lambda_range
+    stiff = out & (lam < lam_lo)
+    soft = out & (lam > lam_hi)
+    note[stiff] = (
+        f"lambda_d below {lam_lo:.5g}: stiffer than E_cell/E_gel = "
+        f"{10 ** interp.log_ratio_range[1]:g}, or shrank"
+    )
+    note[soft] = f"lambda_d above {lam_hi:.5g}: softer than E_cell/E_gel = " + (
+        f"{10 ** interp.log_ratio_range[0]:g}"
+    )
+    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
+    if extrapolate:
+        note[~bad & ~inside] = "extrapolated beyond the table"
+    wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
+    note[wide] = np.char.add(
+        note[wide].astype(str),
+        "wide_interval: the curve is flat here (lambda_d near 1), the modulus is poorly resolved",
+    ).astype(object)
+    if method == "monte_carlo":
+        partial = ok & (mc_outside > 0)
+        for i in np.flatnonzero(partial):
+            note[i] += f"{'; ' if note[i] else ''}{mc_outside[i]:.0%} of samples outside the table"
+    return Identification(
+        lambda_d=lam,
+        modulus_ratio=ratio,
+        e_cell_pa=e_cell,
+        e_cell_low_pa=low,
+        e_cell_high_pa=high,
+        status=status,
+        note=note,
+        metadata={
+            "table_id": interp.curve.table_id,
+            "method": method,
+            "confidence": confidence,
+            "n_samples": n_samples if method == "monte_carlo" else 0,
+            "extrapolate": extrapolate,
+        },
+    )
+
+
+def _invalid_reasons(
+    d0: np.ndarray, df: np.ndarray, egel: np.ndarray, sd: np.ndarray, se: np.ndarray
+) -> np.ndarray:
+    """Per-row reasons (empty string: valid), joined with '; '."""
+    reasons = np.full(len(d0), "", dtype=object)
+    checks = (
+        (d0, "d0_um", "> 0", lambda v: v > 0),
+        (df, "df_um", "> 0", lambda v: v > 0),
+        (egel, "e_gel_kpa", "> 0", lambda v: v > 0),
+        (sd, "sigma_d_um", ">= 0", lambda v: v >= 0),
+        (se, "sigma_e_gel_rel", ">= 0", lambda v: v >= 0),
+    )
+    for values, name, rule, test in checks:
+        missing = ~np.isfinite(values)
+        with np.errstate(invalid="ignore"):
+            wrong = ~missing & ~test(values)
+        for mask, text in (
+            (missing, f"{name} missing or not a number"),
+            (wrong, f"{name} must be {rule}"),
+        ):
+            if mask.any():
+                sep = np.where(reasons[mask] == "", "", "; ")
+                reasons[mask] = reasons[mask] + sep + text
+    return reasons
+
+
+def _monte_carlo(
+    interp: CurveInterpolant,
+    d0: np.ndarray,
+    df: np.ndarray,
+    egel: np.ndarray,
+    sd: np.ndarray,
+    se: np.ndarray,
+    ok: np.ndarray,
+    confidence: float,
+    n_samples: int,
+    seed: int | None,
+    extrapolate: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Percentile interval of E_cell from sampled inputs (chunked to bound memory)."""
+    rng = np.random.default_rng(seed)
+    n = len(d0)
+    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
+    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
+    rows = np.flatnonzero(ok)
+    chunk = max(1, 2_000_000 // max(n_samples, 1))
+    for start in range(0, len(rows), chunk):
+        idx = rows[start : start + chunk]
+        shape = (len(idx), n_samples)
+        d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+        df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+        # Log-normal gel modulus: positive, relative spread sigma_e_gel_rel.
+        egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
+        x_s, inside = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
+        e_s = 10.0**x_s * 1e3 * egel_s
+        outside[idx] = 1.0 - inside.mean(axis=1)
+        has = np.isfinite(e_s).any(axis=1)
+        if has.any():
+            pct = np.nanpercentile(e_s[has], q, axis=1)
+            low[idx[has]], high[idx[has]] = pct[0], pct[1]
+    return low, high, outside
