@@ -50,7 +50,9 @@ class GeometryConfig:
     gel_radius: float = 50.0
 
     def __post_init__(self) -> None:
-        _check_choice("geometry.cell_shape", self.cell_shape, ("attached_hemisphere",))
+        _check_choice(
+            "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
+        )
         _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
         _check_range("geometry.gel_height", self.gel_height, 2.0, 1000.0)
         _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
@@ -87,12 +89,14 @@ class GelConfig:
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """Kinematics of the 2D model."""
+    """Kinematics of the 2D model and the element formulation."""
 
     kinematics: str = "axisymmetric"
+    formulation: str = "displacement"
 
     def __post_init__(self) -> None:
         _check_choice("model.kinematics", self.kinematics, ("axisymmetric", "plane_strain"))
+        _check_choice("model.formulation", self.formulation, ("displacement", "mixed"))
 
 
 @dataclass(frozen=True)

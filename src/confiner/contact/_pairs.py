@@ -44,7 +44,9 @@ def _al_terms(
 ) -> tuple[Array, Array, Array, NDArray[np.bool_]]:
     """Energy and its first/second derivatives w.r.t. the gap, per point."""
     zeta = multiplier - penalty * gap
-    active = zeta > 0.0
+    # Points just touching (zeta = 0) carry no force but keep their stiffness: a
+    # body held only by contact (the suspended sphere) is then not free at the start.
+    active = zeta >= 0.0
     zp = np.where(active, zeta, 0.0)
     energy = weight / (2.0 * penalty) * zp**2
     d_gap = -weight * zp

@@ -49,9 +49,13 @@ def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
     Never raises: an unexpected error becomes status ``"failed"`` with the
     exception in the reason, so one bad point cannot stop a build.
     """
+    from confiner._version import __version__
+    from confiner.curves._curve import git_commit
     from confiner.model import simulate  # imported in the worker
 
-    point: dict[str, Any] = {"ratio": ratio}
+    # Provenance of the code that computed this point (a checkpoint may mix runs).
+    point: dict[str, Any] = {"ratio": ratio, "confiner_version": __version__}
+    point["git_commit"] = git_commit()
     try:
         config = Config.from_dict(config_data).with_updates({"cell.modulus_ratio": ratio})
         result = simulate(config)

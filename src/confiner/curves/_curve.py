@@ -24,11 +24,11 @@ from confiner.curves._table import COLUMNS, FORMAT, FORMAT_VERSION, MasterCurve
 def curve_label(config: Config) -> str:
     """Readable name of a curve configuration, e.g. ``axisymmetric-bonded-hemisphere-d0.5``."""
     g, m, load = config.geometry, config.model, config.load
-    shape = {"attached_hemisphere": "hemisphere"}.get(g.cell_shape, g.cell_shape)
+    shape = f"{g.cell_base}-hemisphere" if g.cell_shape == "attached_hemisphere" else "sphere"
     load_part = (
         f"d{load.displacement:g}" if load.mode == "displacement" else f"p{load.pressure_ratio:g}"
     )
-    return f"{m.kinematics}-{g.cell_base}-{shape}-{load_part}"
+    return f"{m.kinematics}-{shape}-{load_part}"
 
 
 def git_commit() -> str:
@@ -78,6 +78,7 @@ def curve_from_points(config: Config, points: list[dict[str, Any]]) -> MasterCur
         ),
         "confiner_version": __version__,
         "git_commit": git_commit(),
+        "point_git_commits": sorted({str(p.get("git_commit", "not recorded")) for p in points}),
         "created_utc": dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "platform": f"python {platform.python_version()}, numpy {np.__version__}",
         "config_hash": base.digest(),

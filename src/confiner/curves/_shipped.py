@@ -14,12 +14,18 @@ _PACKAGE = "confiner.data.curves"
 
 @cache
 def shipped_curves() -> dict[str, MasterCurve]:
-    """The shipped master curves, by configuration hash (read once)."""
+    """The shipped master curves, by the configuration hash of the current code (read once).
+
+    A table's stored configuration is read back through :class:`Config`, so keys
+    added to confiner after the table was built take their defaults (which keep
+    the behaviour the table was computed with); the key is the hash of that.
+    """
     out: dict[str, MasterCurve] = {}
     for entry in resources.files(_PACKAGE).iterdir():
         if entry.name.endswith(".tsv"):
             curve = MasterCurve.from_text(entry.read_text(), source=entry.name)
-            out[str(curve.metadata["config_hash"])] = curve
+            config = curve_base_config(Config.from_dict(curve.metadata["config"]))
+            out[config.digest()] = curve
     return out
 
 

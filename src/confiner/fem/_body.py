@@ -6,8 +6,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.fem._kinematics import Kinematics
+from confiner.fem._mixed import ProjectedVolumetric, projection_matrices
 from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
-from confiner.materials import Hyperelastic
+from confiner.materials import Hyperelastic, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
 
 Array = NDArray[np.float64]
@@ -30,6 +31,12 @@ class SolidBody:
         Gauss points per direction (3 integrates the quad9 mass matrix exactly).
     name : str
         Label used in messages.
+    formulation : {"displacement", "mixed"}
+        ``"displacement"``: the whole energy at every Gauss point (fully
+        integrated quad9). ``"mixed"``: the material's volumetric part U(J) on
+        the element-wise linear projection of J (Q9/P1-disc, no volumetric
+        locking as nu -> 1/2; see :mod:`confiner.fem._mixed`). Needs a material
+        with ``split_volumetric()``.
     """
 
     def __init__(
@@ -40,8 +47,12 @@ class SolidBody:
         kinematics: Kinematics,
         quadrature_order: int = 3,
         name: str = "body",
+        formulation: str = "displacement",
     ) -> None:
+        if formulation not in ("displacement", "mixed"):
+            raise ValueError(f"formulation must be 'displacement' or 'mixed', got {formulation!r}")
         self.name = name
+        self.formulation = formulation
         self.cells = np.asarray(cells, dtype=np.int64)
         self.material = material
         self.kinematics = kinematics
@@ -74,6 +85,23 @@ class SolidBody:
         self._on_axis_samples = np.abs(R_s) < 1e-12
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
         self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
+        self._law = material  # the part evaluated at every Gauss point
+        self._volumetric: ProjectedVolumetric | None = None
+        if formulation == "mixed":
+            if not isinstance(material, SplitHyperelastic):
+                raise TypeError(
+                    f"{name}: formulation 'mixed' needs a material with split_volumetric()"
+                )
+            self._law, volumetric = material.split_volumetric()
+            P = projection_matrices(qp, self.dV)
+            self._volumetric = ProjectedVolumetric(volumetric, self.B, comps, P, self.dV)
+            from confiner.fem._quad9 import NODE_XI
+
+            def linear(xi: Array) -> Array:
+                return np.column_stack([np.ones(len(xi)), xi[:, 0], xi[:, 1]])
+
+            # A linear field's node values from its Gauss-point values (exact for P1).
+            self._linear_qp_to_nodes = linear(NODE_XI) @ np.linalg.pinv(linear(qp))
 
     @property
     def n_cells(self) -> int:
@@ -99,29 +127,38 @@ class SolidBody:
     def energy(self, u: Array) -> float:
         """Total strain energy of the body."""
         F = self.deformation_gradient(u)
-        return float(np.sum(self.material.energy(F) * self.dV))
+        total = float(np.sum(self._law.energy(F) * self.dV))
+        if self._volumetric is not None:
+            total += self._volumetric.energy(F)
+        return total
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
         F = self.deformation_gradient(u)
-        P = self.material.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
-        return np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
+        P = self._law.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
+        forces = np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
+        if self._volumetric is not None:
+            forces += self._volumetric.element_forces(F)
+        return forces
 
     def element_stiffness(self, u: Array) -> Array:
         """Element tangent matrices, shape (E, 18, 18)."""
         F = self.deformation_gradient(u)
         ci, cj = self._ci, self._cj
-        if hasattr(self.material, "tangent_components"):
-            Ac = self.material.tangent_components(F, ci, cj)
+        if hasattr(self._law, "tangent_components"):
+            Ac = self._law.tangent_components(F, ci, cj)
         else:
-            A = self.material.tangent(F)
+            A = self._law.tangent(F)
             Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]]
         Ac = Ac * self.dV[:, :, None, None]
         n_elem, n_qp, n_comp, n_dof = self.B.shape
         BA = np.matmul(np.swapaxes(self.B, -1, -2), Ac)  # (E, Q, 18, C)
         left = np.swapaxes(BA, 1, 2).reshape(n_elem, n_dof, n_qp * n_comp)
         right = self.B.reshape(n_elem, n_qp * n_comp, n_dof)
-        return np.matmul(left, right)
+        K = np.matmul(left, right)
+        if self._volumetric is not None:
+            K += self._volumetric.element_stiffness(F)
+        return K
 
     def jacobian_at_samples(self, u: Array) -> Array:
         """Volume ratio J at a 5x5 grid of points per element (nodes included).
@@ -167,10 +204,18 @@ class SolidBody:
         if len(self._ci) == 5:
             # On the axis u_r/r -> du_r/dr (L'Hospital).
             F[:, :, 2, 2] = np.where(on_axis, F[:, :, 0, 0], F[:, :, 2, 2])
-        sigma = self.material.cauchy_stress(F) if hasattr(self.material, "cauchy_stress") else None
+        law = self._law
+        sigma = law.cauchy_stress(F) if hasattr(law, "cauchy_stress") else None
         if sigma is None:
-            P = self.material.stress(F)
+            P = law.stress(F)
             sigma = np.einsum("...iJ,...kJ->...ik", P, F) / det3(F)[..., None, None]
+        if self._volumetric is not None:
+            # Volumetric Cauchy stress U'(J_bar) I, J_bar evaluated at the nodes from its
+            # element-wise linear field.
+            Jbar_q = self._volumetric.projected(self.deformation_gradient(u))
+            Jbar_nodes = Jbar_q @ self._linear_qp_to_nodes.T
+            _, dU, _ = self._volumetric.volumetric.values(Jbar_nodes)
+            sigma = sigma + dU[..., None, None] * np.eye(3)
         out = np.zeros((n_points, 3, 3))
         count = np.zeros(n_points)
         np.add.at(out, self.cells.ravel(), sigma.reshape(-1, 3, 3))

@@ -33,3 +33,21 @@ class Hyperelastic(Protocol):
     def scaled(self, factor: float) -> Hyperelastic:
         """The same law with every modulus multiplied by ``factor``."""
         ...
+
+
+@runtime_checkable
+class Volumetric(Protocol):
+    """A volumetric energy U(J) per reference volume, for mixed formulations."""
+
+    def values(self, J: Array) -> tuple[Array, Array, Array]:
+        """U(J), U'(J) and U''(J); U = +inf where J <= 0."""
+        ...
+
+
+@runtime_checkable
+class SplitHyperelastic(Hyperelastic, Protocol):
+    """A law written as W(F) = W_rest(F) + U(J), so U can be mixed-interpolated."""
+
+    def split_volumetric(self) -> tuple[Hyperelastic, Volumetric]:
+        """The law without its volumetric part, and that part."""
+        ...

@@ -50,6 +50,15 @@ class NeoHooke:
         mu, lmbda = lame_parameters(youngs_modulus, poisson_ratio)
         return cls(mu=mu, lmbda=lmbda)
 
+    def split_volumetric(self) -> tuple[NeoHooke, LogVolumetric]:
+        r"""W = [\mu/2 (I_C - 3) - \mu \ln J] + \lambda/2 (\ln J)^2: the bracket and U(J).
+
+        The bracket is this law with lambda = 0; the lambda term is the one that
+        stiffens without bound as nu -> 1/2 and is mixed-interpolated in
+        ``formulation="mixed"`` (see :class:`confiner.fem.SolidBody`).
+        """
+        return NeoHooke(mu=self.mu, lmbda=0.0), LogVolumetric(self.lmbda)
+
     def scaled(self, factor: float) -> NeoHooke:
         """The same law with both moduli multiplied by ``factor``."""
         return NeoHooke(mu=self.mu * factor, lmbda=self.lmbda * factor)
@@ -98,3 +107,20 @@ class NeoHooke:
     def cauchy_stress(self, F: Array) -> Array:
         """Cauchy stress sigma = P F^T / J."""
         return np.einsum("...iJ,...kJ->...ik", self.stress(F), F) / det3(F)[..., None, None]
+
+
+@dataclass(frozen=True)
+class LogVolumetric:
+    r"""Volumetric energy :math:`U(J) = \lambda/2 (\ln J)^2` of seed eq. (5)."""
+
+    lmbda: float
+
+    def values(self, J: Array) -> tuple[Array, Array, Array]:
+        """U, dU/dJ and d2U/dJ2; U = +inf where J <= 0."""
+        valid = J > 0.0
+        safe = np.where(valid, J, 1.0)
+        log_j = np.log(safe)
+        U = np.where(valid, 0.5 * self.lmbda * log_j**2, np.inf)
+        dU = self.lmbda * log_j / safe
+        d2U = self.lmbda * (1.0 - log_j) / safe**2
+        return U, dU, d2U

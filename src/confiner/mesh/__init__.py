@@ -3,6 +3,7 @@
 from confiner.mesh._block import Block, block_cells, merge_blocks, transfinite_block
 from confiner.mesh._confiner_mesh import (
     CELL_RADIUS,
+    CELL_SHAPES,
     MESH_PRESETS,
     ConfinerMesh,
     MeshSpec,
@@ -11,6 +12,7 @@ from confiner.mesh._confiner_mesh import (
 
 __all__ = [
     "CELL_RADIUS",
+    "CELL_SHAPES",
     "MESH_PRESETS",
     "Block",
     "ConfinerMesh",

@@ -1,8 +1,10 @@
 """The meshes of the confiner problem: cell (O-grid) and gel slab (graded grid).
 
-All lengths are in initial cell diameters D0. The cell is a hemisphere of radius
-0.5 on the glass plane z = 0; the gel occupies [0, gel_radius] x [0.5, 0.5 + gel_height]
-in the (r, z) meridian plane (or the (x, y) plane in plane strain).
+All lengths are in initial cell diameters D0. The attached cell is a hemisphere of
+radius 0.5 on the glass plane z = 0; the suspended cell a sphere of diameter 1
+resting on it (centre at z = 0.5). The gel occupies [0, gel_radius] x
+[h, h + gel_height] in the (r, z) meridian plane (or the (x, y) plane in plane
+strain), with h the cell height.
 """
 
 from __future__ import annotations
@@ -12,13 +14,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.mesh._block import arc, block_cells, line, merge_blocks, transfinite_block
+from confiner.mesh._block import (
+    Block,
+    arc,
+    block_cells,
+    line,
+    merge_blocks,
+    transfinite_block,
+)
 from confiner.mesh._grading import geometric, uniform_then_geometric
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 CELL_RADIUS = 0.5
+CELL_SHAPES = ("attached_hemisphere", "suspended_sphere")
 
 
 @dataclass(frozen=True)
@@ -135,7 +145,7 @@ def _edges(ordered: IntArray) -> IntArray:
     return np.column_stack([ordered[idx], ordered[idx + 1], ordered[idx + 2]])
 
 
-def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
+def _cell_blocks(spec: MeshSpec) -> list[Block]:
     """Quarter disc of the cell: a core, an upper shell and a lower region in six quads.
 
     The lower region (core edge to arc, 0 to 45 degrees) is cut along the line from
@@ -199,15 +209,35 @@ def _cell_blocks(spec: MeshSpec) -> tuple[Array, IntArray, dict[str, IntArray]]:
         geometric(m, 1.0),
         geometric(2 * n, 1.0),
     )
-    blocks = [core, upper, *lower]
+    return [core, upper, *lower]
+
+
+def _cell_mesh(spec: MeshSpec, shape: str) -> tuple[Array, IntArray, dict[str, IntArray]]:
+    """Cell nodes, elements and boundaries for either cell shape.
+
+    The sphere is the hemisphere's quarter disc and its mirror image about the
+    equator, lifted so that its lower pole touches the glass; its surface runs from
+    the lower pole to the upper pole, it has no base.
+    """
+    R = CELL_RADIUS
+    blocks = _cell_blocks(spec)
+    if shape == "suspended_sphere":
+        mirrored = [Block(b.grid * np.array([1.0, -1.0])) for b in blocks]
+        blocks = [Block(b.grid + np.array([0.0, R])) for b in [*blocks, *mirrored]]
+        centre = R
+    else:
+        centre = 0.0
     points, grids = merge_blocks(blocks)
     cells = np.concatenate([block_cells(g) for g in grids])
     cells = _counter_clockwise(points, cells)
-    radius = np.hypot(points[:, 0], points[:, 1])
+    radius = np.hypot(points[:, 0], points[:, 1] - centre)
     on_arc = np.flatnonzero(np.abs(radius - R) < 1e-9)
-    surface = on_arc[np.argsort(np.arctan2(points[on_arc, 1], points[on_arc, 0]))]
-    on_base = np.flatnonzero(np.abs(points[:, 1]) < 1e-12)
-    base = on_base[np.argsort(points[on_base, 0])]
+    surface = on_arc[np.argsort(np.arctan2(points[on_arc, 1] - centre, points[on_arc, 0]))]
+    if shape == "suspended_sphere":
+        base = np.zeros(0, dtype=np.int64)
+    else:
+        on_base = np.flatnonzero(np.abs(points[:, 1]) < 1e-12)
+        base = on_base[np.argsort(points[on_base, 0])]
     on_axis = np.flatnonzero(np.abs(points[:, 0]) < 1e-12)
     axis = on_axis[np.argsort(points[on_axis, 1])]
     return points, cells, {"surface": surface, "base": base, "axis": axis}
@@ -250,9 +280,13 @@ def _gel_block(
 
 
 def build_confiner_mesh(
-    spec: MeshSpec, gel_height: float = 39.0, gel_radius: float = 50.0, initial_gap: float = 0.0
+    spec: MeshSpec,
+    gel_height: float = 39.0,
+    gel_radius: float = 50.0,
+    initial_gap: float = 0.0,
+    cell_shape: str = "attached_hemisphere",
 ) -> ConfinerMesh:
-    """Mesh the attached hemispherical cell and the gel slab.
+    """Mesh the cell and the gel slab.
 
     Parameters
     ----------
@@ -262,11 +296,14 @@ def build_confiner_mesh(
         Gel slab size in D0.
     initial_gap : float
         Gap between the cell top and the gel bottom in D0 (0: touching).
+    cell_shape : {"attached_hemisphere", "suspended_sphere"}
+        Hemisphere of radius 0.5 on the glass, or sphere of diameter 1 resting on it.
     """
-    cell_pts, cell_cells, cell_sets = _cell_blocks(spec)
-    gel_pts, gel_cells, gel_sets = _gel_block(
-        spec, CELL_RADIUS + initial_gap, gel_height, gel_radius
-    )
+    if cell_shape not in CELL_SHAPES:
+        raise ValueError(f"cell_shape must be one of {CELL_SHAPES}, got {cell_shape!r}")
+    cell_pts, cell_cells, cell_sets = _cell_mesh(spec, cell_shape)
+    top = 2 * CELL_RADIUS if cell_shape == "suspended_sphere" else CELL_RADIUS
+    gel_pts, gel_cells, gel_sets = _gel_block(spec, top + initial_gap, gel_height, gel_radius)
     offset = len(cell_pts)
     return ConfinerMesh(
         points=np.concatenate([cell_pts, gel_pts]),

@@ -39,15 +39,29 @@ def build_model(config: Config) -> Model:
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
     mesh = build_confiner_mesh(
-        spec, gel_height=config.geometry.gel_height, gel_radius=config.geometry.gel_radius
+        spec,
+        gel_height=config.geometry.gel_height,
+        gel_radius=config.geometry.gel_radius,
+        cell_shape=config.geometry.cell_shape,
     )
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
+    form = config.model.formulation
     cell = SolidBody(
-        mesh.points, mesh.cell_cells, NeoHooke.from_youngs(e_cell, config.cell.nu), kin, name="cell"
+        mesh.points,
+        mesh.cell_cells,
+        NeoHooke.from_youngs(e_cell, config.cell.nu),
+        kin,
+        name="cell",
+        formulation=form,
     )
     gel = SolidBody(
-        mesh.points, mesh.gel_cells, NeoHooke.from_youngs(1.0, config.gel.nu), kin, name="gel"
+        mesh.points,
+        mesh.gel_cells,
+        NeoHooke.from_youngs(1.0, config.gel.nu),
+        kin,
+        name="gel",
+        formulation=form,
     )
 
     n_dofs = 2 * mesh.n_points
@@ -55,6 +69,8 @@ def build_model(config: Config) -> Model:
     pattern = np.zeros(n_dofs)
     prescribed[2 * mesh.cell_axis] = True
     prescribed[2 * mesh.gel_axis] = True
+    # Attached cell: the base stays on the glass (bonded: fixed). The suspended sphere
+    # has no base; only frictionless contact holds it on the glass.
     prescribed[2 * mesh.cell_base + 1] = True
     if config.geometry.cell_base == "bonded":
         prescribed[2 * mesh.cell_base] = True

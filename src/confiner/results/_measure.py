@@ -28,8 +28,9 @@ def lateral_diameter(x: Array, surface_edges: IntArray) -> float:
 
 
 def cell_height(x: Array, surface_edges: IntArray) -> float:
-    """Height of the cell above the glass / D0."""
-    return float(sample_edges(x, surface_edges)[:, 1].max())
+    """Height of the cell / D0: its top minus its lowest point (on the glass)."""
+    z = sample_edges(x, surface_edges)[:, 1]
+    return float(z.max() - z.min())
 
 
 def contact_radius(positions: Array, pressure: Array) -> float:

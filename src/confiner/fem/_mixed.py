@@ -1,0 +1,127 @@
+"""Mixed treatment of the volumetric energy: a projected dilatation (Q9/P1-disc).
+
+The volumetric part U(J) of the energy is evaluated on J_bar, the L2(dV)
+projection of J onto linear polynomials {1, xi, eta} in each element:
+
+    E_vol(u) = sum_e int_e U(J_bar) dV,    J_bar = Pi_e J.
+
+This is the displacement form of the three-field (u, p, theta) Hu-Washizu element
+with discontinuous linear pressure and dilatation statically condensed (the
+Q9/P3 element of Simo, Taylor and Pister, 1985): the incompressibility
+constraint is imposed at 3 points per element instead of 9, which removes the
+volumetric locking of fully integrated quad9 as nu -> 1/2. It is an energy of u
+alone, so the Newton tangent is its exact Hessian:
+
+    dE   = sum_q dV_q U'(Jb_q) dJb_q
+    d2E  = sum_q dV_q U''(Jb_q) dJb_q dJb_q^T + sum_q g_q d2J_q,
+    g_q  = sum_p dV_p U'(Jb_p) P_pq,    Jb = P J (P: the projection at the points).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.materials import Volumetric
+from confiner.materials._tensor import det3, inv3
+
+Array = NDArray[np.float64]
+
+
+def projection_matrices(qp: Array, dV: Array) -> Array:
+    """Per-element L2(dV) projection onto {1, xi, eta} at the quadrature points.
+
+    Parameters
+    ----------
+    qp : ndarray, shape (Q, 2)
+        Quadrature points in the parent square.
+    dV : ndarray, shape (E, Q)
+        Volume weights (reference).
+
+    Returns
+    -------
+    ndarray, shape (E, Q, Q)
+        P with (P f)_q = value at point q of the projection of the point values f.
+    """
+    phi = np.column_stack([np.ones(len(qp)), qp[:, 0], qp[:, 1]])  # (Q, 3)
+    mass = np.einsum("qk,eq,ql->ekl", phi, dV, phi)
+    rhs = np.einsum("ql,eq->elq", phi, dV)  # (E, 3, Q)
+    coeff = np.linalg.solve(mass, rhs)  # (E, 3, Q)
+    return np.einsum("qk,ekp->eqp", phi, coeff)
+
+
+class ProjectedVolumetric:
+    """The volumetric energy on the projected dilatation (see the module docstring).
+
+    Parameters
+    ----------
+    volumetric : Volumetric
+        U(J).
+    B : ndarray, shape (E, Q, C, D)
+        Map from element displacements to the active components of F.
+    components : ndarray, shape (C, 2)
+        (i, J) index of each active component.
+    P : ndarray, shape (E, Q, Q)
+        Projection matrices (:func:`projection_matrices`).
+    dV : ndarray, shape (E, Q)
+        Volume weights.
+    """
+
+    def __init__(
+        self,
+        volumetric: Volumetric,
+        B: Array,
+        components: NDArray[np.int64],
+        P: Array,
+        dV: Array,
+    ) -> None:
+        self.volumetric = volumetric
+        self.B = B
+        self.ci, self.cj = components[:, 0], components[:, 1]
+        self.P = P
+        self.dV = dV
+
+    def _dilatation(self, F: Array) -> tuple[Array, Array, Array, Array]:
+        Finv, J = inv3(F)
+        dJdF = J[..., None] * Finv[..., self.cj, self.ci]  # dJ/dF_iJ = J Finv_Ji, (E, Q, C)
+        dJdu = np.einsum("eqc,eqcd->eqd", dJdF, self.B)
+        return J, Finv, dJdu, np.einsum("eqp,ep->eq", self.P, J)
+
+    def projected(self, F: Array) -> Array:
+        """J_bar at the quadrature points, shape (E, Q)."""
+        return np.einsum("eqp,ep->eq", self.P, det3(F))
+
+    def energy(self, F: Array) -> float:
+        """sum dV U(J_bar); +inf if any J_bar <= 0."""
+        U, _, _ = self.volumetric.values(self.projected(F))
+        return float(np.sum(U * self.dV))
+
+    def element_forces(self, F: Array) -> Array:
+        """Element force vectors, shape (E, D)."""
+        _, _, dJdu, Jbar = self._dilatation(F)
+        _, dU, _ = self.volumetric.values(Jbar)
+        g = np.einsum("eq,eqp->ep", self.dV * dU, self.P)
+        return np.einsum("ep,epd->ed", g, dJdu)
+
+    def element_stiffness(self, F: Array) -> Array:
+        """Element Hessians, shape (E, D, D)."""
+        J, Finv, dJdu, Jbar = self._dilatation(F)
+        _, dU, d2U = self.volumetric.values(Jbar)
+        g = np.einsum("eq,eqp->ep", self.dV * dU, self.P)
+        dJbar = np.einsum("eqp,epd->eqd", self.P, dJdu)
+        K = np.einsum("eq,eqd,eqf->edf", self.dV * d2U, dJbar, dJbar)
+        # d2J/dF_iJ dF_kL = J (Finv_Ji Finv_Lk - Finv_Jk Finv_Li) on the active components.
+        ci, cj = self.ci, self.cj
+        a = Finv[..., cj, ci]  # (E, Q, C): Finv_Ji
+        cross = Finv[..., cj[:, None], ci[None, :]]  # (E, Q, C, C'): Finv_{J, k}
+        d2J = J[..., None, None] * (
+            a[..., :, None] * a[..., None, :] - cross * np.swapaxes(cross, -1, -2)
+        )
+        weighted = d2J * g[..., None, None]
+        K += np.einsum("eqca,eqcd,eqdb->eab", self.B, weighted, self.B)
+        return K
+
+    def pressure(self, F: Array) -> Array:
+        """Volumetric stress U'(J_bar) at the quadrature points (Kirchhoff-type / J)."""
+        _, dU, _ = self.volumetric.values(self.projected(F))
+        return dU

@@ -1,0 +1,77 @@
+"""Mixed (projected-dilatation) formulation: exact derivatives, patch test, no locking."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from confiner.fem import SolidBody, kinematics_from_name
+from confiner.materials import NeoHooke
+from tests.verification._lame import inner_force
+from tests.verification._patch import distorted_block
+
+
+def _body(kinematics: str, nu: float = 0.499) -> tuple[SolidBody, np.ndarray]:
+    points, cells = distorted_block(n=2, seed=4)
+    points = points + np.array([0.3, 0.0])  # off the axis
+    body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu),
+                     kinematics_from_name(kinematics), formulation="mixed")  # fmt: skip
+    rng = np.random.default_rng(7)
+    u = 0.05 * rng.standard_normal(2 * len(points))  # a finite, non-homogeneous state
+    return body, u
+
+
+def _assembled(body: SolidBody, u: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    f = np.zeros(n)
+    K = np.zeros((n, n))
+    np.add.at(f, body.dofs, body.element_forces(u))
+    k_el = body.element_stiffness(u)
+    for e, d in enumerate(body.dofs):
+        K[np.ix_(d, d)] += k_el[e]
+    return f, K
+
+
+@pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
+def test_forces_and_tangent_match_finite_differences(kinematics):
+    body, u = _body(kinematics)
+    n = len(u)
+    f, K = _assembled(body, u, n)
+    h = 1e-6
+    f_fd = np.array([(body.energy(u + h * e) - body.energy(u - h * e)) / (2 * h)
+                     for e in np.eye(n)])  # fmt: skip
+    K_fd = np.column_stack([(_assembled(body, u + h * e, n)[0] - _assembled(body, u - h * e, n)[0])
+                            / (2 * h) for e in np.eye(n)])  # fmt: skip
+    # Central differences: error ~h^2 |f'''| ~1e-10 relative to the entries' scale.
+    assert np.max(np.abs(f - f_fd)) < 1e-6 * np.max(np.abs(f))
+    assert np.max(np.abs(K - K_fd)) < 1e-6 * np.max(np.abs(K))
+    assert np.allclose(K, K.T, atol=1e-10 * np.max(np.abs(K)))
+
+
+@pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
+def test_homogeneous_state_equals_displacement_formulation(kinematics):
+    """J is constant, so its projection is exact: both formulations coincide."""
+    points, cells = distorted_block(n=2, seed=1)
+    points = points + np.array([0.3, 0.0])
+    F = np.array([[1.1, 0.05], [-0.02, 0.93]])
+    u = (points @ F.T) - points
+    if kinematics == "axisymmetric":
+        u = np.column_stack([0.07 * points[:, 0], -0.04 * points[:, 1]])  # uniform stretches
+    u = u.ravel()
+    mat, kin = NeoHooke.from_youngs(1.0, 0.49), kinematics_from_name(kinematics)
+    mixed = SolidBody(points, cells, mat, kin, formulation="mixed")
+    plain = SolidBody(points, cells, mat, kin)
+    assert mixed.energy(u) == pytest.approx(plain.energy(u), rel=1e-12)
+    np.testing.assert_allclose(mixed.element_forces(u), plain.element_forces(u), atol=1e-12)
+
+
+@pytest.mark.parametrize("kinematics", ["plane_strain", "axisymmetric"])
+def test_lame_no_locking_with_mixed_locking_without(kinematics):
+    """Thick cylinder / sphere, 4 x 8 elements. Measured (rel. error of the reaction):
+    displacement 1e-3 (ps) / 6e-3 (axi) at nu = 0.49, 1e-2 / 6e-2 at 0.499, x10 per
+    digit of nu; mixed 3.6e-5 / 2.3e-4 for every nu (h^4 convergence)."""
+    mixed = [inner_force(kinematics, nu, 4, "mixed") - 1 for nu in (0.3, 0.49, 0.499, 0.4999)]
+    plain = [inner_force(kinematics, nu, 4) - 1 for nu in (0.49, 0.499, 0.4999)]
+    assert max(abs(e) for e in mixed) < 3e-4
+    assert np.ptp(mixed) < 0.2 * abs(mixed[0])  # independent of nu
+    assert plain[2] > 50 * abs(mixed[3])  # the displacement element locks
+    assert plain[1] / plain[0] == pytest.approx(10, rel=0.1)  # error ~ lambda / mu

@@ -1,0 +1,34 @@
+"""The suspended sphere: held only by frictionless contact, in global equilibrium."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from confiner import simulate
+from tests.conftest import small_config
+
+
+@pytest.fixture(scope="module")
+def sphere():
+    return simulate(small_config(**{"geometry.cell_shape": "suspended_sphere"}))
+
+
+def test_sphere_reaches_a_valid_equilibrium(sphere):
+    assert sphere.status == "converged", sphere.reason
+    assert sphere.min_jacobian > 0.5 and sphere.max_penetration <= 1e-3
+    # Squeezed between gel and glass: shorter (from 1) and wider (from 1).
+    assert 0.5 < sphere.height < 1.0 and sphere.lambda_d > 1.05
+    assert 0.98 < sphere.volume_ratio < 1.0  # nu = 0.49: nearly incompressible
+
+
+def test_glass_carries_the_piston_force(sphere):
+    """At delta = 0.5 the gel does not reach the glass: all the piston force goes
+    through the cell into the glass contact (global equilibrium, to the Newton
+    tolerance)."""
+    model = sphere.model
+    x = model.problem.positions(sphere.steps[-1].u)
+    glass = model.cell_glass
+    reaction = float(np.sum(glass.surface.weight * glass.pressure(x)))
+    assert np.all(model.gel_glass.pressure(x) == 0.0)
+    assert reaction == pytest.approx(sphere.piston_force, rel=1e-6)
