@@ -12,6 +12,7 @@ with :class:`~confiner.ExtrapolationWarning`.
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -141,7 +142,7 @@ def _warn_outside(mask: np.ndarray, table_id: str, what: str) -> None:
         )
 
 
-def leave_one_out_error(curve: MasterCurve) -> dict[str, float]:
+def leave_one_out_error(curve: MasterCurve) -> dict[str, Any]:
     """Interpolation-error estimate: drop each interior point and predict it.
 
     Dropping a point doubles the local spacing, so for a smooth curve the
@@ -177,6 +178,6 @@ def leave_one_out_error(curve: MasterCurve) -> dict[str, float]:
         "log10_ratio_max": err_x,
         "ratio_rel_max": float(10.0**err_x - 1.0),
         "lambda_d_max": err_y,
-        "n_points": int(len(x)),
+        "n_points": len(x),
         "per_point": per_point,
     }
