@@ -40,6 +40,9 @@ def _check_choice(key: str, value: str, choices: tuple[str, ...]) -> None:
         raise ConfigError(f"{key} = {value!r} is not one of {', '.join(map(repr, choices))}")
 
 
+FORMULATIONS = ("displacement", "mixed")
+
+
 @dataclass(frozen=True)
 class GeometryConfig:
     """Cell shape and gel size (lengths in initial cell diameters D0)."""
@@ -60,13 +63,16 @@ class GeometryConfig:
 
 @dataclass(frozen=True)
 class CellConfig:
-    """Cell material: ratio E_cell/E_gel (or a physical modulus) and Poisson's ratio."""
+    """Cell material: ratio E_cell/E_gel (or a physical modulus), Poisson's ratio and
+    element formulation (``mixed``: locking-free volumetric term, for nu -> 1/2)."""
 
     modulus_ratio: float | None = None
     nu: float = 0.49
     E_pa: float | None = None
+    formulation: str = "displacement"
 
     def __post_init__(self) -> None:
+        _check_choice("cell.formulation", self.formulation, FORMULATIONS)
         if self.modulus_ratio is not None:
             _check_range("cell.modulus_ratio", self.modulus_ratio, 0.0, 1e4, open_low=True)
         if self.E_pa is not None:
@@ -76,12 +82,14 @@ class CellConfig:
 
 @dataclass(frozen=True)
 class GelConfig:
-    """Gel material: Poisson's ratio (and optionally a physical modulus)."""
+    """Gel material: Poisson's ratio, element formulation (optionally a physical modulus)."""
 
     nu: float = 0.49
     E_pa: float | None = None
+    formulation: str = "displacement"
 
     def __post_init__(self) -> None:
+        _check_choice("gel.formulation", self.formulation, FORMULATIONS)
         if self.E_pa is not None:
             _check_range("gel.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("gel.nu", self.nu, 0.0, 0.5, open_high=True)
@@ -89,14 +97,12 @@ class GelConfig:
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """Kinematics of the 2D model and the element formulation."""
+    """Kinematics of the 2D model."""
 
     kinematics: str = "axisymmetric"
-    formulation: str = "displacement"
 
     def __post_init__(self) -> None:
         _check_choice("model.kinematics", self.kinematics, ("axisymmetric", "plane_strain"))
-        _check_choice("model.formulation", self.formulation, ("displacement", "mixed"))
 
 
 @dataclass(frozen=True)

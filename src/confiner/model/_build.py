@@ -46,14 +46,13 @@ def build_model(config: Config) -> Model:
     )
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
-    form = config.model.formulation
     cell = SolidBody(
         mesh.points,
         mesh.cell_cells,
         NeoHooke.from_youngs(e_cell, config.cell.nu),
         kin,
         name="cell",
-        formulation=form,
+        formulation=config.cell.formulation,
     )
     gel = SolidBody(
         mesh.points,
@@ -61,7 +60,7 @@ def build_model(config: Config) -> Model:
         NeoHooke.from_youngs(1.0, config.gel.nu),
         kin,
         name="gel",
-        formulation=form,
+        formulation=config.gel.formulation,
     )
 
     n_dofs = 2 * mesh.n_points
