@@ -39,7 +39,7 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes
 		--checkpoint build/tables/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
 
 study: $(STAMP)  ## the seed thesis's identification study from the shipped curves
-	$(BIN)/confiner study seed --out docs/data/seed_study_tables.md
+	$(BIN)/confiner study seed --out docs/seed_study.md
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples studies

@@ -19,5 +19,5 @@ def test_seed_study_on_an_analytic_curve():
     # Displacement control: at fixed lambda_d, E_cell is proportional to E_gel.
     row = np.array(study["stiffness_pa"][1.5])
     np.testing.assert_allclose(row / row[0], SEED_GELS_KPA, rtol=1e-12)
-    text = seed_study_markdown({"axisymmetric": study})
-    assert "| 1.5 |" in text and "1133.3" in text
+    text = seed_study_markdown({"axisymmetric": study, "plane_strain": study})
+    assert "| 1.5 |" in text and "1133.3" in text and "## Plane strain" in text

@@ -15,6 +15,12 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("name", choices=("seed",), help="seed: the thesis's section 2.9 study")
     p.add_argument("--out", metavar="FILE.md", help="write the Markdown tables here")
     p.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
+    p.add_argument(
+        "--load-probe",
+        metavar="FILE.jsonl",
+        default="docs/data/seed_load_probe.jsonl",
+        help="forward solves at larger loads to include (if the file exists)",
+    )
     p.set_defaults(run=run)
 
 
@@ -41,7 +47,9 @@ def run(args: argparse.Namespace) -> int:
             )
         )
         return 0
-    text = seed_study_markdown(study)
+    from pathlib import Path
+
+    text = seed_study_markdown(study, Path(args.load_probe) if args.load_probe else None)
     if args.out:
         write_atomic(args.out, text)
         print(f"wrote {args.out}")

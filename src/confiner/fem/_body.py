@@ -54,7 +54,6 @@ class SolidBody:
         self.name = name
         self.formulation = formulation
         self.cells = np.asarray(cells, dtype=np.int64)
-        self.material = material
         self.kinematics = kinematics
         self.reference = np.asarray(points, dtype=float)[self.cells]  # (E, 9, 2)
         qp, qw = gauss_legendre_2d(quadrature_order)
@@ -85,15 +84,28 @@ class SolidBody:
         self._on_axis_samples = np.abs(R_s) < 1e-12
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
         self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
-        self._law = material  # the part evaluated at every Gauss point
+        self._qp = qp
+        self.material = material  # sets the per-Gauss-point law and the volumetric part
+
+    @property
+    def material(self) -> Hyperelastic:
+        """The material law (assigning a new one re-derives the mixed split)."""
+        return self._material
+
+    @material.setter
+    def material(self, material: Hyperelastic) -> None:
+        self._material = material
+        self._law: Hyperelastic = material  # the part evaluated at every Gauss point
         self._volumetric: ProjectedVolumetric | None = None
-        if formulation == "mixed":
+        if self.formulation == "mixed":
             if not isinstance(material, SplitHyperelastic):
                 raise TypeError(
-                    f"{name}: formulation 'mixed' needs a material with split_volumetric()"
+                    f"{self.name}: formulation 'mixed' needs a material with split_volumetric()"
                 )
             self._law, volumetric = material.split_volumetric()
+            qp = self._qp
             P = projection_matrices(qp, self.dV)
+            comps = self.kinematics.components
             self._volumetric = ProjectedVolumetric(volumetric, self.B, comps, P, self.dV)
             from confiner.fem._quad9 import NODE_XI
 
