@@ -50,12 +50,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ratios", type=float, nargs="+", default=[1.0, 0.3])
     ap.add_argument("--out", default="docs/data")
+    ap.add_argument(
+        "--meshes",
+        nargs="+",
+        default=[f"{m}:{r:g}" for m, r in MESHES],
+        help="preset:refinement pairs, e.g. coarse:1 default:1 default:1.25 seed:1",
+    )
     args = ap.parse_args()
+    meshes = [(m.split(":")[0], float(m.split(":")[1]) if ":" in m else 1.0) for m in args.meshes]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for ratio in args.ratios:
-        for preset, refine in MESHES:
+        for preset, refine in meshes:
             cfg = Config().with_updates(
                 {"cell.modulus_ratio": ratio, "mesh.preset": preset, "mesh.refinement": refine}
             )

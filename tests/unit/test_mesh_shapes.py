@@ -52,3 +52,16 @@ def test_sphere_boundaries():
 def test_config_accepts_both_shapes():
     c = Config().with_updates({"geometry.cell_shape": "suspended_sphere"})
     assert c.geometry.cell_shape == "suspended_sphere"
+
+
+def test_self_intersection_count():
+    from confiner.results._validity import polyline_self_intersections
+
+    t = np.linspace(0, np.pi, 50)
+    arc = np.column_stack([np.cos(t), np.sin(t)])
+    assert polyline_self_intersections(arc) == 0
+    loop = np.array([[0, 0], [2, 0], [2, 1], [1, -1]], dtype=float)  # last segment crosses first
+    assert polyline_self_intersections(loop) == 1
+    s = np.linspace(-2.5, 2.5, 101)
+    curl = np.column_stack([s - 2 * np.sin(s), 1 - 2 * np.cos(s)])  # prolate cycloid: one loop
+    assert polyline_self_intersections(curl) == 1

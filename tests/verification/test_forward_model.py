@@ -15,6 +15,7 @@ def test_result_is_a_valid_equilibrium(small_result) -> None:
     assert r.status == "converged", r.reason
     assert r.min_jacobian > 0.5  # E_cell/E_gel = 1: mild strains everywhere
     assert r.max_penetration < 1e-3  # issue 2 validity bound
+    assert r.self_intersections == 0  # the cell surface never folds into itself
     # nu = 0.49 body at ~20% compression: small but real volume loss (< 3%)
     assert 0.97 < r.volume_ratio < 1.0
     model = r.model

@@ -20,7 +20,11 @@ from confiner.results import (
     lateral_diameter,
     sample_edges,
 )
-from confiner.results._validity import MAX_PENETRATION, polyline_signed_distance
+from confiner.results._validity import (
+    MAX_PENETRATION,
+    polyline_self_intersections,
+    polyline_signed_distance,
+)
 from confiner.solver import (
     NewtonSettings,
     RampResult,
@@ -87,6 +91,8 @@ def _measure(model: Model, ramp_result: RampResult, result: Result) -> None:
         result.energy -= result.piston_force * result.displacement
     result.min_jacobian = problem.min_jacobian(u)
     result.max_penetration = _penetration(model, u)
+    surface = sample_edges(x, model.mesh.cell_surface_edges, per_edge=8)
+    result.self_intersections = polyline_self_intersections(surface)
 
 
 def _history(model: Model, steps: list[StepRecord]) -> list[dict[str, float]]:
@@ -189,6 +195,12 @@ def simulate(
             result.status = STATUS_INVALID
             result.reason = (
                 f"penetration {result.max_penetration:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
+            )
+        elif result.self_intersections:
+            result.status = STATUS_INVALID
+            result.reason = (
+                f"the cell surface crosses itself ({result.self_intersections} crossings): "
+                "self-contact would be needed"
             )
     result.wall_time_s = time.perf_counter() - start
     result.timings["total_s"] = result.wall_time_s

@@ -49,6 +49,9 @@ class Result:
         Smallest volume ratio J at any node or sample point (> 0 when valid).
     max_penetration : float
         Largest penetration of any contact pair / D0.
+    self_intersections : int
+        Crossings of the deformed cell surface with itself (0 when valid: the
+        model has no cell self-contact, so a folded surface is reported invalid).
     """
 
     config: Config
@@ -64,6 +67,7 @@ class Result:
     energy: float = float("nan")
     min_jacobian: float = float("nan")
     max_penetration: float = float("nan")
+    self_intersections: int = 0
     newton_iterations: int = 0
     load_steps: int = 0
     augmentations: int = 0
@@ -86,8 +90,8 @@ class Result:
         keys = [
             "status", "reason", "lambda_d", "height", "contact_radius", "piston_force",
             "piston_pressure", "displacement", "volume_ratio", "energy", "min_jacobian",
-            "max_penetration", "newton_iterations", "load_steps", "augmentations",
-            "wall_time_s", "n_nodes", "n_elements", "n_dofs",
+            "max_penetration", "self_intersections", "newton_iterations", "load_steps",
+            "augmentations", "wall_time_s", "n_nodes", "n_elements", "n_dofs",
         ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["converged"] = self.converged

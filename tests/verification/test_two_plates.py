@@ -1,0 +1,32 @@
+"""Symmetry check: a hemisphere on a frictionless base is half of a sphere between two plates.
+
+Under a gel 1000 times stiffer than the cell (nearly a rigid plate), the suspended
+sphere pressed by 2 d between the glass and the gel, and the sliding-base hemisphere
+pressed by d, are the same problem by symmetry about the sphere's equator: same
+lambda_d, same force. What separates them is the gel's compliance (of order
+E_cell/E_gel = 1e-3) and the two different contact discretisations at the sphere's
+poles (weighted gaps against the gel on top, nodes against the glass below), which
+also exercises the sphere's glass contact against the hemisphere's exact symmetry
+plane. Measured on the coarse small model at d = 0.1: lambda_d 4.3e-5, force 1.0e-3
+(at d = 0.05, where the contact spans only ~2 elements, the force differs by 1.2 %).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from confiner import simulate
+from tests.conftest import small_config
+
+
+def test_sliding_hemisphere_is_half_the_two_plate_sphere():
+    d = 0.1
+    common = {"cell.modulus_ratio": 1e-3}
+    half = simulate(small_config(**common, **{"geometry.cell_base": "sliding",
+                                              "load.displacement": d}))  # fmt: skip
+    whole = simulate(small_config(**common, **{"geometry.cell_shape": "suspended_sphere",
+                                               "load.displacement": 2 * d}))  # fmt: skip
+    assert half.converged and whole.converged, (half.reason, whole.reason)
+    assert whole.lambda_d == pytest.approx(half.lambda_d, rel=5e-4)
+    assert whole.piston_force == pytest.approx(half.piston_force, rel=5e-3)
+    assert whole.height == pytest.approx(2 * half.height, rel=1e-3)
