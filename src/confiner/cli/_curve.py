@@ -7,6 +7,8 @@ import json
 import sys
 from typing import Any
 
+import numpy as np
+
 from confiner.cli._common import add_config_options, clean_json, config_from_args, float_list
 
 
@@ -104,6 +106,14 @@ def run_show(args: argparse.Namespace) -> int:
                 f"interp. err  at most {e['lambda_d_max']:.2g} in lambda_d, "
                 f"{100 * e['ratio_rel_max']:.3g} % in E_cell (leave-one-out, upper estimate)"
             )
+            lam_of = dict(zip(np.round(curve.ratio, 9), curve.lambda_d, strict=True))
+            useful = [
+                q for q in e.get("per_point", []) if lam_of.get(round(q["ratio"], 9), 0) >= 1.05
+            ]
+            if useful:
+                worst = max(q["log10_ratio"] for q in useful)
+                print(f"             {100 * (10**worst - 1):.3g} % in E_cell where lambda_d >= 1.05 "
+                      "(below, the curve is flat and E_cell poorly resolved)")  # fmt: skip
         local = {
             round(q["ratio"], 9): q for q in m.get("interpolation_error", {}).get("per_point", [])
         }

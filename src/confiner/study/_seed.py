@@ -71,6 +71,8 @@ def seed_study(curves: dict[str, MasterCurve] | None = None) -> dict[str, Any]:
             "predicted_lambda_d": dict(zip(SEED_GELS_KPA, predicted.tolist(), strict=True)),
             "stiffness_pa": stiffness,
             "thesis_ratio_lambda_d": float(interp.lambda_d(SEED_THESIS_REFERENCE_PA / 1e3)[()]),
+            # The thesis's worked abacus example: 30 kPa gel, lambda_d = 1.8 -> ~2.1 kPa.
+            "example_e_cell_pa": 10.0 ** float(interp.log10_ratio(1.8)[0][()]) * 30e3,
         }
     return out
 
@@ -114,6 +116,9 @@ def seed_study_markdown(study: dict[str, Any], load_probe: Path | None = None) -
             f"{ps['reference_e_cell_pa']:.0f} Pa plane strain** (E_cell/E_gel = "
             f"{axi['reference_ratio']:.3f} and {ps['reference_ratio']:.3f}); the thesis found "
             f"{SEED_THESIS_REFERENCE_PA} Pa (ratio 1.133).",
+            f"- The thesis's worked example (30 kPa gel, lambda_d = 1.8, 'around 2.1 kPa' from "
+            f"its abacus): {axi['example_e_cell_pa']:.0f} Pa axisymmetric, "
+            f"{ps['example_e_cell_pa']:.0f} Pa plane strain here.",
             f"- At the thesis's ratio 1.133 this model gives lambda_d = "
             f"{_fmt(axi['thesis_ratio_lambda_d'], 4)} (axisymmetric) and "
             f"{_fmt(ps['thesis_ratio_lambda_d'], 4)} (plane strain), not 1.25.",
@@ -164,14 +169,20 @@ def seed_study_markdown(study: dict[str, Any], load_probe: Path | None = None) -
                 f"{_fmt(r['piston_pressure'], 3)} | {r['status']} |"
             )
         lines.append("")
+    softer = (
+        f"about {1 / axi['reference_ratio']:.1f} (axisymmetric) and "
+        f"{1 / ps['reference_ratio']:.1f} (plane strain) times"
+        if axi and ps
+        else "several times"
+    )
     lines += [
         "## Why the numbers differ from the thesis",
         "",
         "- The thesis does not state its load. With the piston travel fixed at 0.5 D0 (the",
         "  gel just reaching the glass far from the cell) a cell as stiff as the thesis's",
-        "  reference barely widens; lambda_d = 1.25 needs a cell about 3 (axisymmetric) to 7",
-        "  (plane strain) times softer than the gel. A larger travel or a fixed vacuum",
-        "  pressure presses the cell harder, so a stiffer cell reaches 1.25.",
+        f"  reference barely widens; lambda_d = 1.25 needs a cell {softer} softer than",
+        "  the gel. A larger travel or a fixed vacuum pressure presses the cell harder, so",
+        "  a stiffer cell reaches 1.25.",
         "- If the thesis applied the same pressure on every gel, P/E_gel differed between its",
         "  gels and its figure 11 curves are not E_gel-scaled copies of each other, unlike the",
         "  displacement-controlled curves here. Pressure-controlled master curves (a",
