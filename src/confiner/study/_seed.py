@@ -175,14 +175,30 @@ def seed_study_markdown(study: dict[str, Any], load_probe: Path | None = None) -
         if axi and ps
         else "several times"
     )
+    axi_probe = [
+        r for r in probe if r["kinematics"] == "axisymmetric" and r["status"] == "converged"
+    ]
+    if axi_probe:
+        far = max(axi_probe, key=lambda r: r["displacement"])
+        travel_text = (
+            f"  More travel does not close the gap: at ratio 1.133 lambda_d grows only to "
+            f"{far['lambda_d']:.4f} at {far['displacement']:g} D0 (table above), because once",
+            "  the far-field gel rests on the glass the extra travel compresses the whole slab",
+            "  and the glass carries it. We have not found the load that gives the thesis's",
+            "  1.25 at ratio 1.133; a much thinner gel or a different contact law would be",
+            "  candidates.",
+        )
+    else:
+        travel_text = ("  The effect of a larger travel is not computed here (run",
+                       "  studies/seed_load_probe.py).")  # fmt: skip
     lines += [
         "## Why the numbers differ from the thesis",
         "",
         "- The thesis does not state its load. With the piston travel fixed at 0.5 D0 (the",
         "  gel just reaching the glass far from the cell) a cell as stiff as the thesis's",
         f"  reference barely widens; lambda_d = 1.25 needs a cell {softer} softer than",
-        "  the gel. A larger travel or a fixed vacuum pressure presses the cell harder, so",
-        "  a stiffer cell reaches 1.25.",
+        "  the gel.",
+        *travel_text,
         "- If the thesis applied the same pressure on every gel, P/E_gel differed between its",
         "  gels and its figure 11 curves are not E_gel-scaled copies of each other, unlike the",
         "  displacement-controlled curves here. Pressure-controlled master curves (a",
