@@ -112,8 +112,10 @@ def run_show(args: argparse.Namespace) -> int:
             ]
             if useful:
                 worst = max(q["log10_ratio"] for q in useful)
-                print(f"             {100 * (10**worst - 1):.3g} % in E_cell where lambda_d >= 1.05 "
-                      "(below, the curve is flat and E_cell poorly resolved)")  # fmt: skip
+                print(
+                    f"             {100 * (10**worst - 1):.3g} % in E_cell where lambda_d >= 1.05 "
+                    "(below, the curve is flat and E_cell poorly resolved)"
+                )
         local = {
             round(q["ratio"], 9): q for q in m.get("interpolation_error", {}).get("per_point", [])
         }

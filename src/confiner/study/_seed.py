@@ -180,17 +180,19 @@ def seed_study_markdown(study: dict[str, Any], load_probe: Path | None = None) -
     ]
     if axi_probe:
         far = max(axi_probe, key=lambda r: r["displacement"])
-        travel_text = (
+        travel_text: list[str] = [
             f"  More travel does not close the gap: at ratio 1.133 lambda_d grows only to "
             f"{far['lambda_d']:.4f} at {far['displacement']:g} D0 (table above), because once",
             "  the far-field gel rests on the glass the extra travel compresses the whole slab",
             "  and the glass carries it. We have not found the load that gives the thesis's",
             "  1.25 at ratio 1.133; a much thinner gel or a different contact law would be",
             "  candidates.",
-        )
+        ]
     else:
-        travel_text = ("  The effect of a larger travel is not computed here (run",
-                       "  studies/seed_load_probe.py).")  # fmt: skip
+        travel_text = [
+            "  The effect of a larger travel is not computed here (run",
+            "  studies/seed_load_probe.py).",
+        ]  # fmt: skip
     lines += [
         "## Why the numbers differ from the thesis",
         "",

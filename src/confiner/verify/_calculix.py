@@ -99,17 +99,31 @@ def write_calculix_input(config: Config, path: Path, penalty: float = 100.0) -> 
     for k in range(nx - 1):
         eid += 1
         m = nx + k  # mid-side index along x
-        corners = [glass_nodes[(0, k)], glass_nodes[(0, k + 1)], glass_nodes[(2, k + 1)],
-                   glass_nodes[(2, k)]]  # fmt: skip
-        mids = [glass_nodes[(0, m)], glass_nodes[(1, k + 1)], glass_nodes[(2, m)],
-                glass_nodes[(1, k)]]  # fmt: skip
+        corners = [
+            glass_nodes[(0, k)],
+            glass_nodes[(0, k + 1)],
+            glass_nodes[(2, k + 1)],
+            glass_nodes[(2, k)],
+        ]
+        mids = [
+            glass_nodes[(0, m)],
+            glass_nodes[(1, k + 1)],
+            glass_nodes[(2, m)],
+            glass_nodes[(1, k)],
+        ]
         lines.append(f"{eid}, " + ", ".join(map(str, corners + mids)))
     used_glass = set()
     for k in range(nx - 1):
         used_glass.update({glass_nodes[(r, k)] for r in (0, 2)})
         used_glass.update({glass_nodes[(r, k + 1)] for r in (0, 2)})
-        used_glass.update({glass_nodes[(0, nx + k)], glass_nodes[(2, nx + k)],
-                           glass_nodes[(1, k)], glass_nodes[(1, k + 1)]})  # fmt: skip
+        used_glass.update(
+            {
+                glass_nodes[(0, nx + k)],
+                glass_nodes[(2, nx + k)],
+                glass_nodes[(1, k)],
+                glass_nodes[(1, k + 1)],
+            }
+        )
 
     def nset(name: str, ids: NDArray[np.int64] | list[int]) -> None:
         lines.append(f"*NSET, NSET={name}")
@@ -136,24 +150,39 @@ def write_calculix_input(config: Config, path: Path, penalty: float = 100.0) -> 
     lines.append(_material("MCELL", config.modulus_ratio, config.cell.nu).rstrip())
     lines.append(_material("MGEL", 1.0, config.gel.nu).rstrip())
     lines.append("*MATERIAL, NAME=MGLASS\n*ELASTIC\n1e4, 0.3")  # rigid next to the gel
-    lines += ["*SOLID SECTION, ELSET=CELL, MATERIAL=MCELL", "*SOLID SECTION, ELSET=GEL, MATERIAL=MGEL",
-              "*SOLID SECTION, ELSET=GLASS, MATERIAL=MGLASS"]  # fmt: skip
+    lines += [
+        "*SOLID SECTION, ELSET=CELL, MATERIAL=MCELL",
+        "*SOLID SECTION, ELSET=GEL, MATERIAL=MGEL",
+        "*SOLID SECTION, ELSET=GLASS, MATERIAL=MGLASS",
+    ]
     h = 0.05
     k_pen = penalty * max(config.modulus_ratio, 1.0) / h
     for name in ("SI",):
-        lines += [f"*SURFACE INTERACTION, NAME={name}", "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR",
-                  f"{k_pen:.6g}"]  # fmt: skip
+        lines += [
+            f"*SURFACE INTERACTION, NAME={name}",
+            "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR",
+            f"{k_pen:.6g}",
+        ]
     for slave, master in (("SGEL", "SCELL"), ("SCELL", "SGLASS"), ("SGEL", "SGLASS")):
         lines += ["*CONTACT PAIR, INTERACTION=SI, TYPE=SURFACE TO SURFACE", f"{slave}, {master}"]
     delta = config.load.displacement
     lines += [
-        "*BOUNDARY", "GLASSN, 1, 2", "AXIS, 1, 1", "BASE, 1, 2" if config.geometry.cell_base == "bonded" else "BASE, 2, 2",
+        "*BOUNDARY",
+        "GLASSN, 1, 2",
+        "AXIS, 1, 1",
+        "BASE, 1, 2" if config.geometry.cell_base == "bonded" else "BASE, 2, 2",
         "GELTOP, 1, 1",
-        "*STEP, NLGEOM, INC=2000", "*STATIC", "0.02, 1.0, 1e-7, 0.05",
-        "*BOUNDARY", f"GELTOP, 2, 2, {-delta:.10g}",
-        "*NODE PRINT, NSET=CELLSURF", "U", "*NODE PRINT, NSET=GELTOP, TOTALS=ONLY", "RF",
+        "*STEP, NLGEOM, INC=2000",
+        "*STATIC",
+        "0.02, 1.0, 1e-7, 0.05",
+        "*BOUNDARY",
+        f"GELTOP, 2, 2, {-delta:.10g}",
+        "*NODE PRINT, NSET=CELLSURF",
+        "U",
+        "*NODE PRINT, NSET=GELTOP, TOTALS=ONLY",
+        "RF",
         "*END STEP",
-    ]  # fmt: skip
+    ]
     path.write_text("\n".join(lines) + "\n")
     return {"model": model}
 
@@ -188,25 +217,38 @@ def _last_block(text: str, header: str) -> list[list[float]]:
     return rows
 
 
-def run_calculix(config: Config, workdir: Path, penalty: float = 100.0,
-                 timeout: float = 3600.0) -> CalculixResult:  # fmt: skip
+def run_calculix(
+    config: Config, workdir: Path, penalty: float = 100.0, timeout: float = 3600.0
+) -> CalculixResult:
     """Write, run and read one CalculiX solve of ``config`` in ``workdir``."""
     workdir.mkdir(parents=True, exist_ok=True)
     inp = workdir / "confiner.inp"
     info = write_calculix_input(config, inp, penalty)
     model = info["model"]
     t0 = time.perf_counter()
-    proc = subprocess.run(["ccx", "-i", "confiner"], cwd=workdir, capture_output=True, text=True,
-                          timeout=timeout, env={"OMP_NUM_THREADS": "2", "PATH": "/usr/bin:/bin"})  # fmt: skip
+    proc = subprocess.run(
+        ["ccx", "-i", "confiner"],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={"OMP_NUM_THREADS": "2", "PATH": "/usr/bin:/bin"},
+    )
     wall = time.perf_counter() - t0
     out = proc.stdout + proc.stderr
     dat = workdir / "confiner.dat"
     text = dat.read_text() if dat.exists() else ""
     finished = "Job finished" in out and "*ERROR" not in out
-    nan = float("nan")
     if not finished:
         tail = " ".join(out.strip().splitlines()[-3:])
+        nan = float("nan")
         return CalculixResult(False, f"ccx did not finish: {tail}", nan, nan, nan, wall)
+    return read_calculix(model, text, wall)
+
+
+def read_calculix(model: object, text: str, wall: float = float("nan")) -> CalculixResult:
+    """Measure a finished run's ``.dat`` text (last increment) with confiner's operators."""
+    nan = float("nan")
     disp = _last_block(text, "displacements (vx,vy,vz) for set CELLSURF")
     forces = _last_block(text, "total force (fx,fy,fz) for set GELTOP")
     u = np.zeros(2 * model.mesh.n_points)  # type: ignore[attr-defined]
@@ -216,4 +258,9 @@ def run_calculix(config: Config, workdir: Path, penalty: float = 100.0,
     x = model.problem.positions(u)  # type: ignore[attr-defined]
     edges = model.mesh.cell_surface_edges  # type: ignore[attr-defined]
     fz = -forces[-1][1] if forces else nan
-    return CalculixResult(True, "converged", lateral_diameter(x, edges), cell_height(x, edges), fz, wall)
+    if model.config.model.kinematics == "axisymmetric":  # type: ignore[attr-defined]
+        # CalculiX expands CAX elements into a 2-degree wedge and reports its forces.
+        fz *= 180.0
+    return CalculixResult(
+        True, "converged", lateral_diameter(x, edges), cell_height(x, edges), fz, wall
+    )
