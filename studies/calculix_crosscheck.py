@@ -43,7 +43,7 @@ def main(ratios: list[float]) -> None:
                     "height": ours.height,
                     "piston_force": ours.piston_force,
                     "wall_time_s": ours.wall_time_s,
-                },  # fmt: skip
+                },
                 "calculix": ccx,
             }
             print(json.dumps(row), flush=True)
