@@ -10,6 +10,7 @@ variant of regula falsi (superlinear, never leaves the bracket) until
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -119,8 +120,6 @@ def identify_one(
     -------
     ExactIdentification
     """
-    import time
-
     from confiner.model import simulate
 
     start = time.perf_counter()

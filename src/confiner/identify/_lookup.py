@@ -189,11 +189,12 @@ def identify_cells(
     status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
     if extrapolate:
         note[~bad & ~inside] = "extrapolated beyond the table"
-    wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-    note[wide] = np.char.add(
-        note[wide].astype(str),
-        "wide_interval: the curve is flat here (lambda_d near 1), the modulus is poorly resolved",
-    ).astype(object)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
+    flat = "wide_interval: the curve is flat here (lambda_d near 1), the modulus is poorly resolved"
+    if wide.any():
+        prior = note[wide].astype(str)
+        note[wide] = np.where(prior == "", flat, np.char.add(prior, "; " + flat)).astype(object)
     if method == "monte_carlo":
         partial = ok & (mc_outside > 0)
         for i in np.flatnonzero(partial):
