@@ -32,11 +32,11 @@ bench: $(STAMP)
 CURVES := src/confiner/data/curves
 TABLE_GRID := --low 0.0046 --per-decade 6 --workers 2
 
-tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes from build/tables/)
-	-$(BIN)/confiner curve build $(TABLE_GRID) --checkpoint build/tables/axisymmetric.jsonl \
+tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes from the checkpoints in data/curves/)
+	-$(BIN)/confiner curve build $(TABLE_GRID) --checkpoint data/curves/axisymmetric.jsonl \
 		--out $(CURVES)/axisymmetric-bonded-hemisphere-d0.5.tsv
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set model.kinematics=plane_strain \
-		--checkpoint build/tables/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
+		--checkpoint data/curves/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
 
 verify: $(STAMP)  ## slow verification studies -> docs/data/ (~1 h on 2 cores; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \
