@@ -39,8 +39,15 @@ POINT_FIELDS = (
 
 
 def curve_base_config(config: Config) -> Config:
-    """The configuration of a curve: ``config`` with the cell and gel moduli removed."""
-    return config.with_updates({"cell.modulus_ratio": None, "cell.E_pa": None, "gel.E_pa": None})
+    """The configuration of a curve: ``config`` with the cell and gel moduli removed.
+
+    Settings the model ignores are normalised too (the base condition of a suspended
+    sphere), so that equivalent configurations share one curve.
+    """
+    updates: dict[str, object] = {"cell.modulus_ratio": None, "cell.E_pa": None, "gel.E_pa": None}
+    if config.geometry.cell_shape == "suspended_sphere":
+        updates["geometry.cell_base"] = "bonded"
+    return config.with_updates(updates)
 
 
 def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
