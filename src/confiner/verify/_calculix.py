@@ -240,7 +240,10 @@ def run_calculix(
     text = dat.read_text() if dat.exists() else ""
     finished = "Job finished" in out and "*ERROR" not in out
     if not finished:
-        tail = " ".join(out.strip().splitlines()[-3:])
+        errors = [ln.strip() for ln in out.splitlines() if "ERROR" in ln]
+        tail = f"exit code {proc.returncode}; " + (
+            errors[-1] if errors else " ".join(out.strip().splitlines()[-3:])
+        )
         nan = float("nan")
         return CalculixResult(False, f"ccx did not finish: {tail}", nan, nan, nan, wall)
     return read_calculix(model, text, wall)
