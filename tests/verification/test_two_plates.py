@@ -7,8 +7,9 @@ lambda_d, same force. What separates them is the gel's compliance (of order
 E_cell/E_gel = 1e-3) and the two different contact discretisations at the sphere's
 poles (weighted gaps against the gel on top, nodes against the glass below), which
 also exercises the sphere's glass contact against the hemisphere's exact symmetry
-plane. Measured on the coarse small model at d = 0.1: lambda_d 4.3e-5, force 1.0e-3
-(at d = 0.05, where the contact spans only ~2 elements, the force differs by 1.2 %).
+plane. Measured on the coarse small model at d = 0.05 (the cheaper case run here):
+lambda_d 1.4e-4, force 1.2 % (the contact spans only ~2 elements; the force
+difference drops to 0.49 % on the default mesh, and to 1.0e-3 at d = 0.1 on coarse).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from tests.conftest import small_config
 
 
 def test_sliding_hemisphere_is_half_the_two_plate_sphere():
-    d = 0.1
+    d = 0.05
     common = {"cell.modulus_ratio": 1e-3}
     half = simulate(small_config(**common, **{"geometry.cell_base": "sliding",
                                               "load.displacement": d}))  # fmt: skip
@@ -28,5 +29,5 @@ def test_sliding_hemisphere_is_half_the_two_plate_sphere():
                                                "load.displacement": 2 * d}))  # fmt: skip
     assert half.converged and whole.converged, (half.reason, whole.reason)
     assert whole.lambda_d == pytest.approx(half.lambda_d, rel=5e-4)
-    assert whole.piston_force == pytest.approx(half.piston_force, rel=5e-3)
+    assert whole.piston_force == pytest.approx(half.piston_force, rel=2e-2)
     assert whole.height == pytest.approx(2 * half.height, rel=1e-3)
