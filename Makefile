@@ -37,6 +37,8 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes
 		--out $(CURVES)/axisymmetric-bonded-hemisphere-d0.5.tsv
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set model.kinematics=plane_strain \
 		--checkpoint data/curves/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
+	-$(BIN)/confiner curve build $(TABLE_GRID) --set geometry.cell_shape=suspended_sphere \
+		--checkpoint data/curves/axisymmetric-sphere.jsonl --out $(CURVES)/axisymmetric-sphere-d0.5.tsv
 
 verify: $(STAMP)  ## slow verification studies -> docs/data/ (~1 h on 2 cores; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \

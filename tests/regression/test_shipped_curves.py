@@ -15,17 +15,23 @@ from confiner import Config, simulate
 from confiner.curves import CurveInterpolant, default_curve, shipped_curves
 
 KINEMATICS = ("axisymmetric", "plane_strain")
+SPHERE = {"geometry.cell_shape": "suspended_sphere"}
+SHIPPED = [
+    {"model.kinematics": "axisymmetric"},
+    {"model.kinematics": "plane_strain"},
+    {"model.kinematics": "axisymmetric", **SPHERE},
+]
 
 
 def _curve(kinematics: str):
     return default_curve(Config().with_updates({"model.kinematics": kinematics}))
 
 
-@pytest.mark.parametrize("kinematics", KINEMATICS)
-def test_shipped_curve_is_complete_and_monotone(kinematics):
-    curve = _curve(kinematics)
+@pytest.mark.parametrize("updates", SHIPPED, ids=lambda u: "-".join(u.values()))
+def test_shipped_curve_is_complete_and_monotone(updates):
+    curve = default_curve(Config().with_updates(updates))
     meta = curve.metadata
-    assert meta["config"]["model"]["kinematics"] == kinematics
+    assert meta["config"]["model"]["kinematics"] == updates["model.kinematics"]
     assert curve.converged.all(), meta["status_counts"]
     assert curve.ratio.max() == 100.0 and curve.ratio.min() <= 0.01
     assert np.all(np.diff(curve.lambda_d) > 0)  # stiff -> soft: widening grows
@@ -33,7 +39,7 @@ def test_shipped_curve_is_complete_and_monotone(kinematics):
     assert np.all(curve.points["max_penetration"] <= 1e-3)
     assert meta["git_commit"] != "unknown" and meta["table_id"] == curve.table_id
     CurveInterpolant(curve)  # accepted by the look-up code
-    assert len(shipped_curves()) == len(KINEMATICS)
+    assert len(shipped_curves()) == len(SHIPPED)
 
 
 def test_table_reproduced_at_a_grid_point():
@@ -45,12 +51,15 @@ def test_table_reproduced_at_a_grid_point():
     assert fresh.energy == pytest.approx(curve.points["energy"][i], rel=1e-6)
 
 
-@pytest.mark.parametrize(("kinematics", "ratio"), [("axisymmetric", 1.8), ("plane_strain", 4.0)])
-def test_interpolant_agrees_with_fresh_solves_between_points(kinematics, ratio):
-    curve = _curve(kinematics)
+@pytest.mark.parametrize(
+    ("updates", "ratio"),
+    [(SHIPPED[0], 1.8), (SHIPPED[1], 4.0), (SHIPPED[2], 0.4)],
+    ids=["axisymmetric", "plane_strain", "sphere"],
+)
+def test_interpolant_agrees_with_fresh_solves_between_points(updates, ratio):
+    curve = default_curve(Config().with_updates(updates))
     assert not np.any(np.isclose(curve.ratio, ratio))
-    fresh = simulate(Config().with_updates({"model.kinematics": kinematics,
-                                            "cell.modulus_ratio": ratio}))  # fmt: skip
+    fresh = simulate(Config().with_updates({**updates, "cell.modulus_ratio": ratio}))
     assert fresh.converged
     table = float(CurveInterpolant(curve).lambda_d(ratio)[()])
     # Local stated error: the leave-one-out errors of the two neighbouring grid points.
