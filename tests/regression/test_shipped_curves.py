@@ -46,8 +46,8 @@ def test_table_reproduced_at_a_grid_point():
     curve = _curve("axisymmetric")
     i = int(np.flatnonzero(curve.ratio == 10.0)[0])
     fresh = simulate(Config().with_updates({"cell.modulus_ratio": 10.0}))
-    # Same code, same inputs: only the solver tolerances separate the two. lambda_d is
-    # stationary at equilibrium: within 1e-7. The strain energy moves to first order
+    # Same code, same inputs: only the solver tolerances separate the two (lambda_d
+    # measured within 1e-7 across runs). The strain energy moves to first order
     # with the gaps the augmented Lagrangian leaves (it stops at 1e-4 D0), and the
     # Uzawa path depends on round-off (threaded PARDISO is not bitwise reproducible
     # across runs): measured 1.1e-6 relative between two machines, so 1e-5 here.
