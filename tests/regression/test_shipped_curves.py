@@ -50,7 +50,7 @@ def test_table_reproduced_at_a_grid_point():
     # measured within 1e-7 across runs). The strain energy moves to first order
     # with the gaps the augmented Lagrangian leaves (it stops at 1e-4 D0), and the
     # Uzawa path depends on round-off (threaded PARDISO is not bitwise reproducible
-    # across runs): measured 1.1e-6 relative between two machines, so 1e-5 here.
+    # across runs): measured 1.1e-6 relative between two runs, so 1e-5 here.
     assert fresh.lambda_d == pytest.approx(curve.lambda_d[i], abs=1e-7)
     assert fresh.energy == pytest.approx(curve.points["energy"][i], rel=1e-5)
 
