@@ -89,3 +89,25 @@ def test_tangent_components_match_full_tangent() -> None:
     rows, cols = np.array([0, 0, 1, 1, 2]), np.array([0, 1, 0, 1, 2])
     full = m.tangent(F)[:, rows[:, None], cols[:, None], rows[None, :], cols[None, :]]
     assert np.allclose(m.tangent_components(F, rows, cols), full, rtol=0, atol=1e-13)
+
+
+def test_isochoric_neo_hooke_derivatives_and_small_strain_limit() -> None:
+    """The CalculiX/Abaqus law: P and A by central FD; same tangent as eq. (5) at F = I."""
+    from confiner.materials import IsochoricNeoHooke
+
+    m = IsochoricNeoHooke.from_youngs(1.0, 0.49)
+    F = _random_f(seed=3)
+    eps = 1e-6
+    num_p = np.zeros_like(F)
+    num_a = np.zeros((len(F), 3, 3, 3, 3))
+    for k in range(3):
+        for L in range(3):
+            d = np.zeros((3, 3))
+            d[k, L] = eps
+            num_p[:, k, L] = (m.energy(F + d) - m.energy(F - d)) / (2 * eps)
+            num_a[..., k, L] = (m.stress(F + d) - m.stress(F - d)) / (2 * eps)
+    assert np.abs(num_p - m.stress(F)).max() < 1e-7  # measured 7e-10
+    assert np.abs(num_a - m.tangent(F)).max() < 1e-6 * np.abs(num_a).max()  # measured 8e-11
+    eye = np.eye(3)[None]
+    seed_law = NeoHooke.from_youngs(1.0, 0.49)
+    np.testing.assert_allclose(m.tangent(eye), seed_law.tangent(eye), atol=1e-12)
