@@ -70,12 +70,16 @@ class IsochoricNeoHooke:
         F_kl = F[..., None, None, :, :]
         # F^-1_Jk F^-1_Li at [i, J, k, L]
         cross = np.einsum("...Jk,...Li->...iJkL", F_inv, F_inv)
-        iso = mu * a * (
-            _IDENTITY4
-            - 2.0 / 3.0 * cd * F_ij
-            - 2.0 / 3.0 * F_kl * ab
-            + 2.0 / 9.0 * i1 * cd * ab
-            + i1 / 3.0 * cross
+        iso = (
+            mu
+            * a
+            * (
+                _IDENTITY4
+                - 2.0 / 3.0 * cd * F_ij
+                - 2.0 / 3.0 * F_kl * ab
+                + 2.0 / 9.0 * i1 * cd * ab
+                + i1 / 3.0 * cross
+            )
         )
         k = 2.0 / self.d1
         Jx = J[..., None, None, None, None]
