@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import Any
 
-from confiner.config import Config, load_config, parse_assignments
+from confiner.cli._common import add_config_options, clean_json, config_from_args
 
 
 def add_parser(subparsers: Any) -> None:
@@ -21,15 +20,7 @@ def add_parser(subparsers: Any) -> None:
             "(e.g. cell.modulus_ratio=0.3, model.kinematics=plane_strain, load.mode=pressure)."
         ),
     )
-    p.add_argument("--config", metavar="FILE.toml", help="configuration file")
-    p.add_argument(
-        "--set",
-        metavar="KEY=VALUE",
-        action="append",
-        default=[],
-        dest="assignments",
-        help="override one configuration value (repeatable)",
-    )
+    add_config_options(p)
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument(
         "--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)"
@@ -39,16 +30,6 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
-def _clean(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_clean(v) for v in value]
-    return value
-
-
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner simulate``; returns the exit code."""
     from confiner import __version__
@@ -56,9 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from confiner.plots import plot_deformed
     from confiner.results import write_vtu
 
-    config = load_config(args.config) if args.config else Config()
-    if args.assignments:
-        config = config.with_updates(parse_assignments(args.assignments))
+    config = config_from_args(args)
 
     def progress(step: Any) -> None:
         if not (args.quiet or args.json):
@@ -76,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         data = result.to_dict()
         data["confiner_version"] = __version__
-        print(json.dumps(_clean(data)))
+        print(json.dumps(clean_json(data)))
     else:
         print(f"status          {result.status} ({result.reason})")
         print(f"E_cell/E_gel    {config.modulus_ratio:g}")
