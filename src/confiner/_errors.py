@@ -28,6 +28,10 @@ class ConvergenceError(ConfinerError, RuntimeError):
         self.result = result
 
 
+class MeasurementTableError(ConfinerError, ValueError):
+    """A measurement table as a whole cannot be used (unreadable, columns missing)."""
+
+
 class OutOfTableRangeWarning(UserWarning):
     """A measurement lies outside the valid region of a master curve; the answer is NaN."""
 

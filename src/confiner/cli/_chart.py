@@ -65,11 +65,7 @@ def run_chart(args: argparse.Namespace) -> int:
             return 2
         out = charts.plot_population(cells, args.out, by=args.by)
     else:
-        try:
-            curve = curve_from_args(args)
-        except LookupError as exc:
-            print(f"confiner chart: {exc}", file=sys.stderr)
-            return 2
+        curve = curve_from_args(args)
         if args.kind == "abacus":
             gels = args.gels_kpa or charts.DEFAULT_GELS_KPA
             out = charts.plot_abacus(curve, args.out, gels_kpa=gels, cells=cells)

@@ -93,7 +93,7 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner identify``; returns the exit code."""
-    from confiner.identify import MeasurementTableError, identify_file
+    from confiner.identify import identify_file
 
     single = (args.d0_um, args.df_um, args.e_gel_kpa)
     if args.table is None:
@@ -105,23 +105,19 @@ def run(args: argparse.Namespace) -> int:
             )
             return 2
         return _run_single(args)
-    try:
-        curve = curve_from_args(args)
-        sheet: str | int = int(args.sheet) if str(args.sheet).isdigit() else args.sheet
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # out-of-range rows are reported per row
-            frame, report = identify_file(
-                args.table,
-                args.out,
-                curve=curve,
-                column_map=_column_map(args),
-                sheet=sheet,
-                diameter_scale=args.diameter_scale,
-                **_options(args),
-            )
-    except (MeasurementTableError, LookupError) as exc:
-        print(f"confiner identify: {exc}", file=sys.stderr)
-        return 2
+    curve = curve_from_args(args)
+    sheet: str | int = int(args.sheet) if str(args.sheet).isdigit() else args.sheet
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # out-of-range rows are reported per row
+        frame, report = identify_file(
+            args.table,
+            args.out,
+            curve=curve,
+            column_map=_column_map(args),
+            sheet=sheet,
+            diameter_scale=args.diameter_scale,
+            **_options(args),
+        )
     summary = {"rows": report.n_rows, "counts": report.counts, "table_id": curve.table_id}
     if report.output is not None:
         summary["output"] = str(report.output)
@@ -179,11 +175,7 @@ def _run_single(args: argparse.Namespace) -> int:
         }
         ok = res.status == "ok"
     else:
-        try:
-            curve = curve_from_args(args)
-        except LookupError as exc:
-            print(f"confiner identify: {exc}", file=sys.stderr)
-            return 2
+        curve = curve_from_args(args)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             ident = identify_cells(

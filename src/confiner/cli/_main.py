@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from confiner._errors import ConfigError
+from confiner._errors import ConfigError, MeasurementTableError
 from confiner.cli import _chart, _curve, _identify, _simulate, _study
 
 
@@ -39,6 +39,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.run(args))
     except ConfigError as exc:
         print(f"confiner: configuration error: {exc}", file=sys.stderr)
+        return 2
+    except (LookupError, MeasurementTableError) as exc:
+        # No shipped curve for the configuration, or an unusable measurement table.
+        print(f"confiner {args.command}: {exc}", file=sys.stderr)
         return 2
 
 

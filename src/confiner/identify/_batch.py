@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from confiner._errors import ConfinerError
+from confiner._errors import MeasurementTableError
 from confiner._version import __version__
 from confiner.curves import CurveInterpolant, MasterCurve, write_atomic
 from confiner.identify._lookup import identify_cells
@@ -35,10 +35,6 @@ OUTPUT = ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", 
 
 IMAGEJ_MAPPING: dict[str, str] = {"Label": "cell_id", "Feret_0": "d0_um", "Feret_f": "df_um"}
 """Documented mapping for ImageJ/Fiji Results exports of two frames (see docs/identification.md)."""
-
-
-class MeasurementTableError(ConfinerError, ValueError):
-    """The measurement table as a whole cannot be used (unreadable, columns missing)."""
 
 
 @dataclass
