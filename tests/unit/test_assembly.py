@@ -28,3 +28,29 @@ def test_matches_coo_assembly_with_prescribed_dofs() -> None:
     assert np.allclose(K, full[np.ix_(free, free)], atol=1e-13)
     f = asm.full_vector([rng.normal(size=(n_elem, n_loc))], n_dofs)
     assert np.allclose(asm.reduce_vector(f), f[free])
+
+
+def test_contact_entries_grow_the_pattern_and_sum_on_the_local_index() -> None:
+    """Entries outside the element pattern extend it (once) and land where COO puts them."""
+    rng = np.random.default_rng(1)
+    n_dofs, n_loc = 30, 4
+    dofs = np.array([np.arange(i, i + n_loc) for i in range(0, 24, 3)])  # a banded chain
+    Ke = rng.normal(size=(len(dofs), n_loc, n_loc))
+    reduced = np.arange(n_dofs)
+    zone = np.array([0, 1, 2, 26, 27, 28, 29])
+    rows = np.array([0, 28, 28, 2, 0, 29])  # couples the two ends of the chain, repeats
+    cols = np.array([28, 0, 28, 29, 28, 2])
+    vals = rng.normal(size=len(rows))
+    expected = sp.coo_matrix(
+        (Ke.ravel(), (np.repeat(dofs, n_loc, axis=1).ravel(), np.tile(dofs, (1, n_loc)).ravel())),
+        shape=(n_dofs, n_dofs),
+    ).toarray()
+    np.add.at(expected, (rows, cols), vals)
+    for extra_dofs in (None, zone):
+        asm = ReducedAssembler(reduced, [dofs], extra_dofs=extra_dofs)
+        nnz0 = asm.nnz
+        K = asm.matrix([Ke], (rows, cols, vals))
+        assert asm.nnz > nnz0 and asm.pattern_changes == 1
+        assert np.allclose(K.toarray(), expected, atol=1e-13)
+        K2 = asm.matrix([Ke], (rows, cols, vals))  # same couplings: pattern kept
+        assert asm.pattern_changes == 1 and np.array_equal(K2.indices, K.indices)

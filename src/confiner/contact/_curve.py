@@ -204,6 +204,26 @@ def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Arr
     return cand[rows, best].astype(np.int64), xi.reshape(n_p, k)[rows, best]
 
 
+def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
+    """Signed gap of points to the master curve, without derivatives (line-search path).
+
+    Same values as ``point_curve_gap(...).gap``.
+    """
+    seg, xi = _project(curve, points, x)
+    P = np.einsum("nkij,nkj->nki", curve.maps[seg], x[curve.ids[seg]])
+    b, db, _ = _weights(curve, seg, xi)
+    c = np.einsum("nk,nki->ni", b, P)
+    dc = np.einsum("nk,nki->ni", db, P)
+    r = points - c
+    normal = dc @ _J.T / np.sqrt(np.einsum("ni,ni->n", dc, dc))[:, None]
+    line_gap = np.einsum("ni,ni->n", r, normal)
+    end = ((seg == 0) & (xi <= 0.0)) | ((seg == curve.n_segments - 1) & (xi >= 1.0))
+    if np.any(end):
+        dist = np.sqrt(np.einsum("ni,ni->n", r, r))
+        line_gap = np.where(end, np.where(line_gap >= 0.0, 1.0, -1.0) * dist, line_gap)
+    return line_gap
+
+
 def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterCurve) -> CurveGap:
     """Signed gap of slave nodes to the master curve, with exact derivatives.
 

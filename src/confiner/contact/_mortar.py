@@ -21,7 +21,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.contact._curve import MasterCurve, master_curve, point_curve_gap
+from confiner.contact._curve import (
+    MasterCurve,
+    master_curve,
+    point_curve_distance,
+    point_curve_gap,
+)
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._quad9 import edge_shape_functions, gauss_legendre_1d
 
@@ -164,6 +169,7 @@ class MortarContact:
     near: float = 0.25
     multiplier: Array = field(init=False)
     curve: MasterCurve = field(init=False)
+    _cache: tuple[Array, _PointGaps] | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
         self.multiplier = np.zeros(len(self.surface))
@@ -174,12 +180,32 @@ class MortarContact:
         nodes = np.unique(np.concatenate([self.surface.point_nodes.ravel(), self.master.ravel()]))
         return (2 * nodes[:, None] + np.arange(2)).ravel()
 
+    def _point_distances(self, x: Array) -> Array:
+        """Gaps of all quadrature points without derivatives (same values as ``_point_gaps``)."""
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            return self._cache[1].gap
+        p = self.surface.point_positions(x)
+        gap = _chord_distance(p, x, self.master)
+        idx = np.flatnonzero(gap < self.near)
+        if len(idx):
+            gap[idx] = point_curve_distance(p[idx], x, self.curve)
+        return gap
+
     def _point_gaps(self, x: Array) -> _PointGaps:
         """Gaps of all quadrature points; exact derivatives only near the master.
 
         Points farther than ``near`` from every master chord cannot be in
-        contact; they get their chord distance and zero derivatives.
+        contact; they get their chord distance and zero derivatives. The last
+        result is kept: the gradient and the tangent are evaluated at the same
+        positions in every Newton iteration.
         """
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            return self._cache[1]
+        result = self._compute_point_gaps(x)
+        self._cache = (x.copy(), result)
+        return result
+
+    def _compute_point_gaps(self, x: Array) -> _PointGaps:
         surf = self.surface
         p = surf.point_positions(x)
         n_q = len(p)
@@ -217,8 +243,8 @@ class MortarContact:
 
     def weighted_gaps(self, x: Array) -> Array:
         """Weighted gap of every slave node."""
-        pg = self._point_gaps(x)
-        return np.einsum("nt,nt->n", self.surface.node_coef, pg.gap[self.surface.node_points])
+        gap = self._point_distances(x)
+        return np.einsum("nt,nt->n", self.surface.node_coef, gap[self.surface.node_points])
 
     def energy(self, x: Array) -> float:
         """Augmented-Lagrangian energy only (no Hessian blocks; line-search path)."""
@@ -235,7 +261,7 @@ class MortarContact:
 
     def point_gaps(self, x: Array) -> Array:
         """Gaps at the quadrature points (for penetration checks)."""
-        return self._point_gaps(x).gap
+        return self._point_distances(x)
 
     def contribution(self, x: Array, geometric: bool = True):
         """Energy and derivatives at nodal positions ``x``."""

@@ -68,6 +68,10 @@ class PlaneContact:
     def __post_init__(self) -> None:
         self.multiplier = np.zeros(len(self.surface))
 
+    def coupled_dofs(self) -> IntArray:
+        """Every DOF this contact can couple (its slave nodes; the plane is rigid)."""
+        return _stencil_dofs(self.surface.nodes[:, None]).ravel()
+
     def gaps(self, x: Array) -> Array:
         """Current gaps of all points."""
         return self.surface.positions(x)[:, self.axis] - self.level

@@ -22,14 +22,23 @@ class ReducedAssembler:
     element_dofs : sequence of ndarray, each shape (E_b, n_b)
         Global DOFs of the elements of each body.
     extra_blocks : sequence of ndarray of int
-        Global DOF sets whose full coupling is added to the pattern (contact
-        zones), so that the pattern never changes while contact evolves.
+        Global DOF sets whose full coupling is added to the pattern up front.
+    extra_dofs : ndarray of int, optional
+        Every global DOF that extra (contact) entries can touch. The entries are
+        then summed on this small dense index before they are located in the
+        pattern (many contact entries share a position).
 
     Notes
     -----
-    The CSR pattern is built once from sorted ``row * n + col`` keys; each
-    assembly is one ``np.bincount`` over the element entries, so there is no
-    Python loop over elements and no COO-to-CSR conversion per Newton step.
+    The CSR pattern is kept as sorted ``row * n + col`` keys; each assembly is one
+    ``np.bincount`` over the element entries, so there is no Python loop over
+    elements and no COO-to-CSR conversion per Newton step. Extra (contact)
+    entries that fall outside the pattern *grow* it: the pattern is the union of
+    the element couplings and every contact coupling met so far. It changes only
+    when a contact stencil reaches new nodes, so the linear solver's symbolic
+    analysis is reused between those events. (Reserving the full coupling of the
+    whole contact zone instead made the default model's factorisation 1.6x
+    slower: a dense 276 x 276 block.)
     """
 
     def __init__(
@@ -37,9 +46,16 @@ class ReducedAssembler:
         reduced_index: IntArray,
         element_dofs: Sequence[IntArray],
         extra_blocks: Sequence[IntArray] = (),
+        extra_dofs: IntArray | None = None,
     ) -> None:
         self.reduced_index = np.asarray(reduced_index, dtype=np.int64)
         self.n_free = int(self.reduced_index.max()) + 1
+        self._local: IntArray | None = None
+        if extra_dofs is not None:
+            red = np.unique(self.reduced_index[np.asarray(extra_dofs)])
+            self._local_reduced = red[red >= 0]
+            self._local = np.full(self.n_free, -1, dtype=np.int64)
+            self._local[self._local_reduced] = np.arange(len(self._local_reduced))
         self._masks: list[NDArray[np.bool_]] = []
         keys = []
         for dofs in element_dofs:
@@ -49,49 +65,80 @@ class ReducedAssembler:
             mask = (rows >= 0) & (cols >= 0)
             self._masks.append(mask)
             keys.append(rows[mask] * self.n_free + cols[mask])
-        n_body_keys = sum(len(k) for k in keys)
+        self._body_keys = np.concatenate(keys)
         for block in extra_blocks:
             red = self.reduced_index[np.unique(block)]
             red = red[red >= 0]
             keys.append((red[:, None] * self.n_free + red[None, :]).ravel())
-        all_keys = np.concatenate(keys)
-        unique, inverse = np.unique(all_keys, return_inverse=True)
-        inverse = inverse[:n_body_keys]
-        self._keys = unique
-        self._inverse = inverse
-        self.nnz = len(unique)
-        rows_u = unique // self.n_free
-        self.indices = (unique % self.n_free).astype(np.int32)
+        self.pattern_changes = 0
+        self._set_pattern(np.unique(np.concatenate(keys)))
+        self.pattern_changes = 0
+        self._element_dofs = [np.asarray(d) for d in element_dofs]
+
+    def _sum_on_local(self, r: IntArray, c: IntArray, v: Array) -> tuple[IntArray, Array]:
+        """Sum entries (reduced rows/cols) sharing a position; returns (keys, values)."""
+        if self._local is None:
+            return r * self.n_free + c, v
+        lr, lc = self._local[r], self._local[c]
+        if np.any(lr < 0) or np.any(lc < 0):
+            raise ValueError("extra matrix entries outside the declared extra_dofs")
+        n = len(self._local_reduced)
+        dense: Array = np.bincount(lr * n + lc, weights=v, minlength=n * n).astype(float)
+        flat = np.flatnonzero(dense)
+        rows = self._local_reduced[flat // n]
+        cols = self._local_reduced[flat % n]
+        return rows * self.n_free + cols, dense[flat]
+
+    def _set_pattern(self, keys: IntArray) -> None:
+        """Adopt the sorted unique ``keys`` as the CSR pattern."""
+        self._keys = keys
+        self._inverse = np.searchsorted(keys, self._body_keys)
+        self.nnz = len(keys)
+        rows_u = keys // self.n_free
+        self.indices = (keys % self.n_free).astype(np.int32)
         self.indptr = np.zeros(self.n_free + 1, dtype=np.int32)
         np.cumsum(np.bincount(rows_u, minlength=self.n_free), out=self.indptr[1:])
-        self._element_dofs = [np.asarray(d) for d in element_dofs]
+        self.pattern_changes += 1
+
+    def _positions(self, key: IntArray) -> IntArray:
+        """Positions of ``key`` in the pattern, growing the pattern if needed."""
+        pos = np.searchsorted(self._keys, key)
+        inside = pos < self.nnz
+        found = np.zeros(len(key), dtype=bool)
+        found[inside] = self._keys[pos[inside]] == key[inside]
+        if not found.all():
+            new = np.unique(key[~found])
+            self._set_pattern(np.insert(self._keys, np.searchsorted(self._keys, new), new))
+            pos = np.searchsorted(self._keys, key)
+        return pos
 
     def matrix(
         self,
         element_matrices: Sequence[Array],
         coo: tuple[IntArray, IntArray, Array] | None = None,
     ) -> sp.csr_matrix:
-        """Assemble the reduced matrix on the fixed pattern.
+        """Assemble the reduced matrix.
 
         Parameters
         ----------
         element_matrices : sequence of ndarray
             One (E_b, n_b, n_b) array per body.
         coo : (rows, cols, values), optional
-            Further entries in global DOF numbering (contact); they must fall
-            inside the pattern (bodies + ``extra_blocks``).
+            Further entries in global DOF numbering (contact); prescribed rows
+            and columns are dropped, entries outside the pattern extend it.
         """
-        values = np.concatenate([k[m] for k, m in zip(element_matrices, self._masks, strict=True)])
-        data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
+        extra: tuple[IntArray, Array] | None = None
         if coo is not None and len(coo[0]):
             r = self.reduced_index[coo[0]]
             c = self.reduced_index[coo[1]]
             keep = (r >= 0) & (c >= 0)
-            key = r[keep] * self.n_free + c[keep]
-            pos = np.searchsorted(self._keys, key)
-            if np.any(pos >= self.nnz) or np.any(self._keys[np.minimum(pos, self.nnz - 1)] != key):
-                raise ValueError("matrix entries outside the assembly pattern")
-            data += np.bincount(pos, weights=coo[2][keep], minlength=self.nnz)
+            key, vals = self._sum_on_local(r[keep], c[keep], coo[2][keep])
+            # May grow the pattern (and renumber the body entries), so it comes first.
+            extra = self._positions(key), vals
+        values = np.concatenate([k[m] for k, m in zip(element_matrices, self._masks, strict=True)])
+        data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
+        if extra is not None:
+            data += np.bincount(extra[0], weights=extra[1], minlength=self.nnz)
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n_free, self.n_free))
 
     def full_vector(self, element_vectors: Sequence[Array], n_dofs: int) -> Array:

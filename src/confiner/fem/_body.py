@@ -85,6 +85,8 @@ class SolidBody:
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
         self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
         self._qp = qp
+        # The last (u, F): energy, forces and tangent are evaluated at the same u.
+        self._F_cache: tuple[Array, Array] | None = None
         self.material = material  # sets the per-Gauss-point law and the volumetric part
 
     @property
@@ -121,19 +123,24 @@ class SolidBody:
         return len(self.cells)
 
     def deformation_gradient(self, u: Array) -> Array:
-        """Deformation gradient at the quadrature points, shape (E, Q, 3, 3).
+        """Deformation gradient at the quadrature points, shape (E, Q, 3, 3), read-only.
 
         Parameters
         ----------
         u : ndarray, shape (n_points * 2,)
             Global displacement vector (node-major).
         """
+        cached = self._F_cache
+        if cached is not None and np.array_equal(cached[0], u):
+            return cached[1]
         n_elem, n_qp, n_comp, _ = self.B.shape
         ue = u[self.dofs]
         Fc = np.matmul(self._B_flat, ue[:, :, None]).reshape(n_elem, n_qp, n_comp) + self._delta
         F = np.zeros((n_elem, n_qp, 3, 3))
         F[:, :, 2, 2] = 1.0
         F[:, :, self._ci, self._cj] = Fc
+        F.flags.writeable = False  # shared through the cache
+        self._F_cache = (u.copy(), F)
         return F
 
     def energy(self, u: Array) -> float:
@@ -163,11 +170,11 @@ class SolidBody:
             A = self._law.tangent(F)
             Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]]
         Ac = Ac * self.dV[:, :, None, None]
-        n_elem, n_qp, n_comp, n_dof = self.B.shape
-        BA = np.matmul(np.swapaxes(self.B, -1, -2), Ac)  # (E, Q, 18, C)
-        left = np.swapaxes(BA, 1, 2).reshape(n_elem, n_dof, n_qp * n_comp)
-        right = self.B.reshape(n_elem, n_qp * n_comp, n_dof)
-        K = np.matmul(left, right)
+        # K_e = sum_q B_q^T A_q B_q: (A B) per Gauss point, then one product over
+        # (q, component) with the stored B^T (no transposed copy of a big array).
+        n_elem = len(self.cells)
+        AB = np.matmul(Ac, self.B).reshape(n_elem, -1, self.B.shape[-1])  # (E, Q*C, 18)
+        K = np.matmul(self._Bt_flat, AB)
         if self._volumetric is not None:
             K += self._volumetric.element_stiffness(F)
         return K

@@ -95,14 +95,18 @@ class NeoHooke:
         active components (4 in plane strain, 5 in axisymmetry), shape (..., C, C).
         """
         F_inv, J = inv3(F)
-        c = (self.mu - self.lmbda * np.log(J))[..., None, None]
-        i_p, j_p = rows[:, None], cols[:, None]
-        k_q, l_q = rows[None, :], cols[None, :]
-        geo = F_inv[..., l_q, i_p] * F_inv[..., j_p, k_q]
-        g = F_inv[..., cols, rows]
-        vol = g[..., :, None] * g[..., None, :]
+        n = len(rows)
+        c = (self.mu - self.lmbda * np.log(J))[..., None]
+        i_p, j_p = np.repeat(rows, n), np.repeat(cols, n)
+        k_q, l_q = np.tile(rows, n), np.tile(cols, n)
+        flat = F_inv.reshape(*F_inv.shape[:-2], 9)
+        # Gathers along one contiguous axis (faster than 2-D fancy indexing).
+        geo = flat[..., 3 * l_q + i_p] * flat[..., 3 * j_p + k_q]
+        g = flat[..., 3 * cols + rows]
+        vol = (g[..., :, None] * g[..., None, :]).reshape(*g.shape[:-1], n * n)
         eye = ((i_p == k_q) & (j_p == l_q)).astype(float)
-        return c * geo + self.lmbda * vol + self.mu * eye
+        out = c * geo + self.lmbda * vol + self.mu * eye
+        return out.reshape(*out.shape[:-1], n, n)
 
     def cauchy_stress(self, F: Array) -> Array:
         """Cauchy stress sigma = P F^T / J."""

@@ -71,8 +71,13 @@ class Problem:
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
-        zones = [c.coupled_dofs() for c in self.contacts if hasattr(c, "coupled_dofs")]
-        self.assembler = ReducedAssembler(reduced, [b.dofs for b in self.bodies], zones)
+        # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
+        zones = [c.coupled_dofs() for c in self.contacts]
+        self.assembler = ReducedAssembler(
+            reduced,
+            [b.dofs for b in self.bodies],
+            extra_dofs=np.concatenate(zones) if zones else None,
+        )
 
     @property
     def n_free(self) -> int:

@@ -34,6 +34,7 @@ from confiner.solver import (
     ramp,
     ramp_to_force,
 )
+from confiner.solver._threads import blas_single_threaded
 
 
 def piston_area(config: Config) -> float:
@@ -150,21 +151,22 @@ def simulate(
     model = build_model(config)
     newton, stepping = _settings(config)
     solver = make_linear_solver(config.solver.linear_solver)
-    if config.load.mode == "displacement":
-        ramp_result = ramp(
-            model.problem, config.load.displacement, solver, newton, stepping, callback
-        )
-    else:
-        target = config.load.pressure_ratio * piston_area(config)
-        ramp_result = ramp_to_force(
-            model.problem,
-            target,
-            0.5 * config.geometry.gel_height,
-            solver,
-            newton,
-            stepping,
-            callback,
-        )
+    with blas_single_threaded():
+        if config.load.mode == "displacement":
+            ramp_result = ramp(
+                model.problem, config.load.displacement, solver, newton, stepping, callback
+            )
+        else:
+            target = config.load.pressure_ratio * piston_area(config)
+            ramp_result = ramp_to_force(
+                model.problem,
+                target,
+                0.5 * config.geometry.gel_height,
+                solver,
+                newton,
+                stepping,
+                callback,
+            )
     mesh = model.mesh
     result = Result(
         config=config,
