@@ -40,13 +40,10 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~1 h on 2 cores; resumes
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set geometry.cell_shape=suspended_sphere \
 		--checkpoint data/curves/axisymmetric-sphere.jsonl --out $(CURVES)/axisymmetric-sphere-d0.5.tsv
 
-verify: $(STAMP)  ## slow verification studies -> docs/data/ (~1 h on 2 cores; CalculiX if installed)
+verify: $(STAMP)  ## tests + studies -> docs/verification.md (~45 min on 2 cores; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \
 		&& apt-get install -y -q calculix-ccx >/dev/null) || echo "ccx not available: CalculiX check skipped"
-	$(BIN)/python -m pytest -m slow $(PYTEST_ARGS)
-	$(BIN)/python studies/mesh_convergence.py --ratios 1 0.3 0.1 \
-		--meshes coarse:1 default:1 default:1.25 seed:1 --out docs/data
-	-command -v ccx >/dev/null && PYTHONPATH=. $(BIN)/python studies/calculix_crosscheck.py
+	$(BIN)/python -m confiner.verify --workers 2
 
 study: $(STAMP)  ## the seed thesis's identification study from the shipped curves
 	$(BIN)/confiner study seed --out docs/seed_study.md

@@ -18,32 +18,10 @@ from pathlib import Path
 import numpy as np
 
 from confiner import Config, __version__, simulate
+from confiner.verify._convergence import richardson
 
 MESHES = [("coarse", 1.0), ("default", 1.0), ("seed", 1.0), ("fine", 1.0)]
 QUANTITIES = ("lambda_d", "height", "contact_radius")
-
-
-def richardson(h: np.ndarray, f: np.ndarray) -> tuple[float, float]:
-    """Order and extrapolated value from three (h, f) pairs, h decreasing."""
-    (h1, h2, h3), (f1, f2, f3) = h, f
-    # f(h) = f_inf + c h^p: solve (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p) for p.
-    target = (f1 - f2) / (f2 - f3) if f2 != f3 else np.inf
-
-    def g(p: float) -> float:
-        return (h1**p - h2**p) / (h2**p - h3**p) - target
-
-    lo, hi = 0.2, 8.0
-    if not np.isfinite(target) or g(lo) * g(hi) > 0:
-        return float("nan"), float(f3)
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        if g(lo) * g(mid) <= 0:
-            hi = mid
-        else:
-            lo = mid
-    p = 0.5 * (lo + hi)
-    c = (f2 - f3) / (h2**p - h3**p)
-    return p, float(f3 - c * h3**p)
 
 
 def main() -> None:

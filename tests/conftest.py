@@ -1,6 +1,16 @@
-"""Shared fixtures: small, fast configurations of the full model."""
+"""Shared fixtures: small, fast configurations of the full model, and the figure recorder.
+
+With ``CONFINER_VERIFY_LOG=path`` set (``make verify`` does), every figure a test
+passes to the ``record`` fixture, and every test outcome, is appended to that
+JSON-lines file; ``docs/verification.md`` is rendered from it, so each number on
+that page is one a test measured and asserted in that run.
+"""
 
 from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable
 
 import pytest
 
@@ -19,3 +29,52 @@ def small_config(**updates: object) -> Config:
 def small_result():
     """One converged solve of the small model at E_cell/E_gel = 1 (shared)."""
     return simulate(small_config())
+
+
+_LOG = os.environ.get("CONFINER_VERIFY_LOG")
+
+
+def _append(entry: dict[str, object]) -> None:
+    if _LOG:
+        with open(_LOG, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(entry) + "\n")
+
+
+@pytest.fixture
+def record(request: pytest.FixtureRequest) -> Callable[..., None]:
+    """Record a measured figure for the verification report (no-op unless logging).
+
+    Call as ``record(check, measured, reference, tolerance, why="")``: the check's
+    name, the measured value (a number or a formatted string), what it is
+    compared with, the asserted tolerance and the reason for that tolerance.
+    """
+
+    def _record(
+        check: str, measured: object, reference: str, tolerance: str, why: str = ""
+    ) -> None:
+        _append(
+            {
+                "kind": "figure",
+                "test": request.node.nodeid,
+                "check": check,
+                "measured": measured if isinstance(measured, str) else f"{measured:.4g}",
+                "reference": reference,
+                "tolerance": tolerance,
+                "why": why,
+            }
+        )
+
+    return _record
+
+
+def pytest_runtest_logreport(report: pytest.TestReport) -> None:
+    """Log each test's outcome (call phase, or the phase where it was skipped/failed)."""
+    if report.when == "call" or (report.when == "setup" and not report.passed):
+        _append(
+            {
+                "kind": "outcome",
+                "test": report.nodeid,
+                "outcome": report.outcome,
+                "duration_s": round(report.duration, 2),
+            }
+        )

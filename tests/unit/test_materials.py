@@ -26,7 +26,7 @@ def test_energy_zero_and_stress_free_at_identity() -> None:
     assert np.abs(m.stress(eye)).max() < 1e-15
 
 
-def test_stress_is_energy_gradient() -> None:
+def test_stress_is_energy_gradient(record) -> None:
     m = NeoHooke.from_youngs(1.0, 0.45)
     F = _random_f()
     eps = 1e-6
@@ -37,10 +37,13 @@ def test_stress_is_energy_gradient() -> None:
             d[k, L] = eps
             num[:, k, L] = (m.energy(F + d) - m.energy(F - d)) / (2 * eps)
     # central differences at eps = 1e-6: truncation ~1e-12, round-off ~1e-10
-    assert np.abs(num - m.stress(F)).max() < 1e-7
+    err = np.abs(num - m.stress(F)).max()
+    record("neo-Hooke (seed eq. 5) stress = dPsi/dF", f"{err:.1e}", "central FD, h = 1e-6",
+           "1e-7", "FD truncation + round-off")  # fmt: skip
+    assert err < 1e-7
 
 
-def test_tangent_is_stress_gradient() -> None:
+def test_tangent_is_stress_gradient(record) -> None:
     m = NeoHooke.from_youngs(1.0, 0.49)
     F = _random_f(seed=1)
     eps = 1e-6
@@ -50,7 +53,10 @@ def test_tangent_is_stress_gradient() -> None:
             d = np.zeros((3, 3))
             d[k, L] = eps
             num[..., k, L] = (m.stress(F + d) - m.stress(F - d)) / (2 * eps)
-    assert np.abs(num - m.tangent(F)).max() < 1e-6 * np.abs(num).max()
+    err = np.abs(num - m.tangent(F)).max() / np.abs(num).max()
+    record("neo-Hooke consistent tangent = dP/dF", f"{err:.1e}", "central FD, h = 1e-6",
+           "1e-6 relative", "FD truncation + round-off")  # fmt: skip
+    assert err < 1e-6
 
 
 @pytest.mark.parametrize(

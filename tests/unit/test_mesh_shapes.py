@@ -17,7 +17,7 @@ VOLUME_RTOL = 1e-5
 
 @pytest.mark.parametrize("shape", ["attached_hemisphere", "suspended_sphere"])
 @pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
-def test_cell_volume_is_exact(shape, kinematics):
+def test_cell_volume_is_exact(shape, kinematics, record):
     mesh = build_confiner_mesh(MESH_PRESETS["coarse"], cell_shape=shape)
     body = SolidBody(mesh.points, mesh.cell_cells, NeoHooke.from_youngs(1.0, 0.49),
                      kinematics_from_name(kinematics))  # fmt: skip
@@ -28,6 +28,9 @@ def test_cell_volume_is_exact(shape, kinematics):
         ("suspended_sphere", "axisymmetric"): 4 / 3 * np.pi * R**3,
         ("suspended_sphere", "plane_strain"): np.pi * R**2 / 2,
     }[shape, kinematics]
+    record(f"volume integral: {shape}, {kinematics} (coarse mesh)",
+           f"{abs(body.reference_volume() / exact - 1):.1e}", "closed-form volume / area",
+           f"{VOLUME_RTOL:g}", "quadratic arc geometry, error ~h^4")  # fmt: skip
     assert body.reference_volume() == pytest.approx(exact, rel=VOLUME_RTOL)
     # Every element counter-clockwise (positive signed area of its corner polygon).
     c = mesh.points[mesh.cell_cells[:, :4]]

@@ -32,7 +32,7 @@ def _assembled(body: SolidBody, u: np.ndarray, n: int) -> tuple[np.ndarray, np.n
 
 
 @pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
-def test_forces_and_tangent_match_finite_differences(kinematics):
+def test_forces_and_tangent_match_finite_differences(kinematics, record):
     body, u = _body(kinematics)
     n = len(u)
     f, K = _assembled(body, u, n)
@@ -42,8 +42,13 @@ def test_forces_and_tangent_match_finite_differences(kinematics):
     K_fd = np.column_stack([(_assembled(body, u + h * e, n)[0] - _assembled(body, u - h * e, n)[0])
                             / (2 * h) for e in np.eye(n)])  # fmt: skip
     # Central differences: error ~h^2 |f'''| ~1e-10 relative to the entries' scale.
-    assert np.max(np.abs(f - f_fd)) < 1e-6 * np.max(np.abs(f))
-    assert np.max(np.abs(K - K_fd)) < 1e-6 * np.max(np.abs(K))
+    err_f = np.max(np.abs(f - f_fd)) / np.max(np.abs(f))
+    err_k = np.max(np.abs(K - K_fd)) / np.max(np.abs(K))
+    record(f"mixed (Q9/P1) forces / tangent, {kinematics}, non-homogeneous state",
+           f"{err_f:.1e} / {err_k:.1e}", "central FD of energy / forces", "1e-6 relative",
+           "FD truncation")  # fmt: skip
+    assert err_f < 1e-6
+    assert err_k < 1e-6
     assert np.allclose(K, K.T, atol=1e-10 * np.max(np.abs(K)))
 
 
@@ -65,12 +70,18 @@ def test_homogeneous_state_equals_displacement_formulation(kinematics):
 
 
 @pytest.mark.parametrize("kinematics", ["plane_strain", "axisymmetric"])
-def test_lame_no_locking_with_mixed_locking_without(kinematics):
+def test_lame_no_locking_with_mixed_locking_without(kinematics, record):
     """Thick cylinder / sphere, 4 x 8 elements. Measured (rel. error of the reaction):
     displacement 1e-3 (ps) / 6e-3 (axi) at nu = 0.49, 1e-2 / 6e-2 at 0.499, x10 per
     digit of nu; mixed 3.6e-5 / 2.3e-4 for every nu (h^4 convergence)."""
     mixed = [inner_force(kinematics, nu, 4, "mixed") - 1 for nu in (0.3, 0.49, 0.499, 0.4999)]
     plain = [inner_force(kinematics, nu, 4) - 1 for nu in (0.49, 0.499, 0.4999)]
+    shape = "thick cylinder" if kinematics == "plane_strain" else "thick sphere"
+    record(f"Lame {shape} ({kinematics}), 4 x 8 quad9: relative error of the inner reaction",
+           "displacement " + ", ".join(f"{e:.1e}" for e in plain) + " at nu 0.49/0.499/0.4999; "
+           "mixed " + ", ".join(f"{e:.1e}" for e in mixed) + " at nu 0.3/0.49/0.499/0.4999",
+           "closed form", "mixed < 3e-4 at any nu",
+           "the displacement element locks like lambda/mu; mixed does not")  # fmt: skip
     assert max(abs(e) for e in mixed) < 3e-4
     assert np.ptp(mixed) < 0.2 * abs(mixed[0])  # independent of nu
     assert plain[2] > 50 * abs(mixed[3])  # the displacement element locks

@@ -10,23 +10,31 @@ from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver
 from tests.conftest import small_config
 
 
-def test_result_is_a_valid_equilibrium(small_result) -> None:
+def test_result_is_a_valid_equilibrium(small_result, record) -> None:
     r = small_result
     assert r.status == "converged", r.reason
+    model = r.model
+    x = model.problem.positions(r.steps[-1].u)
+    record(
+        "no penetration, non-negative contact pressure (small model, ratio 1)",
+        f"max penetration {r.max_penetration:.1e} D0, min pressure "
+        f"{model.gel_cell.pressure(x).min():.1e}, min J {r.min_jacobian:.3f}",
+        "verification.md 5.10",
+        "penetration 1e-3 D0, pressure >= 0",
+        "issue 2 validity bound; the augmented Lagrangian closes gaps to 1e-4 D0",
+    )
     assert r.min_jacobian > 0.5  # E_cell/E_gel = 1: mild strains everywhere
     assert r.max_penetration < 1e-3  # issue 2 validity bound
     assert r.self_intersections == 0  # the cell surface never folds into itself
     # nu = 0.49 body at ~20% compression: small but real volume loss (< 3%)
     assert 0.97 < r.volume_ratio < 1.0
-    model = r.model
-    x = model.problem.positions(r.steps[-1].u)
     assert np.all(model.gel_cell.pressure(x) >= 0.0)
     assert r.history[-1]["displacement"] == pytest.approx(0.5)
     forces = [h["piston_force"] for h in r.history]
     assert np.all(np.diff(forces) > 0)  # the piston force grows along the ramp
 
 
-def test_newton_converges_quadratically() -> None:
+def test_newton_converges_quadratically(record) -> None:
     """Residual norms in the last iterations of a step fall at least quadratically.
 
     Order estimate p = log(r3 / r2) / log(r2 / r1) over the last three residuals;
@@ -47,16 +55,32 @@ def test_newton_converges_quadratically() -> None:
     )
     assert result.converged
     r1, r2, r3 = log[-3:]
-    assert np.log(r3 / r2) / np.log(r2 / r1) > 1.8
+    order = np.log(r3 / r2) / np.log(r2 / r1)
+    record(
+        "Newton convergence order (last three residuals of a contact step)",
+        f"{order:.2f}",
+        "2 for a consistent tangent, 1 for an inconsistent one",
+        "> 1.8",
+        "",
+    )
+    assert order > 1.8
 
 
-def test_rerun_is_reproducible(small_result) -> None:
+def test_rerun_is_reproducible(small_result, record) -> None:
     again = simulate(small_config())
+    record(
+        "rerun in the same process",
+        f"lambda_d {abs(again.lambda_d / small_result.lambda_d - 1):.1e}, "
+        f"energy {abs(again.energy / small_result.energy - 1):.1e}",
+        "the first run",
+        "1e-9",
+        "same code and data; threaded PARDISO may differ across processes (~1e-6 in energy)",
+    )
     assert again.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-9)
     assert again.energy == pytest.approx(small_result.energy, rel=1e-9)
 
 
-def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result) -> None:
+def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result, record) -> None:
     """Multiply both materials and every contact penalty by k: same deformation, k x energy."""
     k = 7.0
     model = build_model(small_config())
@@ -74,18 +98,34 @@ def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result) -> None:
     assert res.converged, res.reason
     u = model.problem.displacement(res.q, 0.5)
     lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges)
+    record(
+        "scale invariance: every modulus x 7",
+        f"lambda_d {abs(lam / small_result.lambda_d - 1):.1e}, energy / 7 "
+        f"{abs(model.problem.energy(u).elastic / (k * small_result.energy) - 1):.1e}",
+        "the unscaled run",
+        "1e-8 / 1e-7",
+        "verification.md 5.8; same iterates up to round-off",
+    )
     # same path, same iterates up to round-off: 1e-8 (verification.md 5.8)
     assert lam == pytest.approx(small_result.lambda_d, rel=1e-8)
     assert model.problem.energy(u).elastic == pytest.approx(k * small_result.energy, rel=1e-7)
 
 
-def test_pressure_mode_recovers_the_displacement_solution() -> None:
+def test_pressure_mode_recovers_the_displacement_solution(record) -> None:
     """Displacement control at 0.6 D0 -> piston pressure P; pressure control at P -> 0.6 D0."""
     disp = simulate(small_config(**{"load.displacement": 0.6}))
     pres = simulate(
         small_config(**{"load.mode": "pressure", "load.pressure_ratio": disp.piston_pressure})
     )
     assert pres.status == "converged", pres.reason
+    record(
+        "pressure load at the pressure of a 0.6 D0 displacement run",
+        f"travel {abs(pres.displacement / 0.6 - 1):.1e}, lambda_d "
+        f"{abs(pres.lambda_d / disp.lambda_d - 1):.1e}",
+        "the displacement run",
+        "2e-3 / 2e-5",
+        "stiff far-field gel-glass contact x the 1e-4 D0 gap tolerance",
+    )
     assert pres.piston_pressure == pytest.approx(disp.piston_pressure, rel=1e-5)
     # The far-field gel rests on the glass: F(delta) is stiff (~M pi R^2 / H), so the
     # 1e-4 D0 contact gap tolerance shows up as ~1e-3 in travel but ~1e-5 in lambda_d.
@@ -93,7 +133,7 @@ def test_pressure_mode_recovers_the_displacement_solution() -> None:
     assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=2e-5)
 
 
-def test_contact_gradient_and_hessian_match_finite_differences(small_result) -> None:
+def test_contact_gradient_and_hessian_match_finite_differences(small_result, record) -> None:
     """Weighted-gap contact at a real contact state: exact derivatives vs central FD."""
     model = small_result.model
     problem = model.problem
@@ -117,4 +157,12 @@ def test_contact_gradient_and_hessian_match_finite_differences(small_result) -> 
     assert (e_plus - e_minus) / (2 * h) == pytest.approx(slope, rel=1e-6)
     fd = (grad(u + h * d) - grad(u - h * d)) / (2 * h)
     exact = grad(u, d)
+    record(
+        "contact energy gradient / Hessian at a real contact state",
+        f"{abs((e_plus - e_minus) / (2 * h) / slope - 1):.1e} / "
+        f"{np.abs(fd - exact).max() / np.abs(exact).max():.1e}",
+        "central finite differences, h = 1e-5",
+        "1e-6",
+        "FD truncation on a C1 energy",
+    )
     assert np.abs(fd - exact).max() < 1e-6 * np.abs(exact).max()

@@ -34,12 +34,15 @@ def _force_ratio(d: float) -> float:
 
 
 @pytest.mark.slow
-def test_small_indentation_approaches_hertz(monkeypatch):
+def test_small_indentation_approaches_hertz(monkeypatch, record):
     # A pole-refined cell mesh for this study only (not a user preset).
     spec = MeshSpec(cell_core=16, cell_shell=8, gel_size=0.25 / 16, gel_near_radius=0.6,
                     gel_near_depth=0.3, gel_growth=1.3, gel_max_size=1.0)  # fmt: skip
     monkeypatch.setitem(MESH_PRESETS, "fine", spec)
     small, larger = _force_ratio(0.0025), _force_ratio(0.005)
+    record("Hertz: rigid plate on the sliding hemisphere, d/R = 0.005 / 0.01 (pole-refined mesh)",
+           f"F/F_Hertz {small:.4f} / {larger:.4f}", "F = 4/3 E* sqrt(R) d^1.5",
+           "3 % / 6 %", "finite sphere: force above Hertz, growing like a/R")  # fmt: skip
     assert abs(small - 1) < 0.03  # measured 1.0105
     assert abs(larger - 1) < 0.06  # measured 1.043
     assert abs(small - 1) < abs(larger - 1)  # converging to Hertz as d -> 0

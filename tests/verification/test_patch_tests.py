@@ -26,7 +26,7 @@ def _boundary(points: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
 @pytest.mark.parametrize(("nu", "s", "szz"), [(0.3, 0.8, -0.33399775), (0.49, 0.5, -23.29812876)])
-def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float) -> None:
+def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float, record) -> None:
     """The seed's 1D confined gel (section 2.3.1): u_z = -d z / H is the solution."""
     points, cells = distorted_block()
     exact = np.zeros_like(points)
@@ -36,9 +36,18 @@ def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float) -> N
     prescribed[0::2] = bnd
     prescribed[1::2] = bnd
     u, body = solve_patch(points, cells, kin, nu, prescribed, exact.ravel())
-    assert np.abs(u - exact.ravel()).max() < TOL
+    err = np.abs(u - exact.ravel()).max()
     sigma = body.material.cauchy_stress(body.deformation_gradient(u))
-    assert np.abs(sigma[..., 1, 1] - szz).max() < TOL * 10  # values given to 8 decimals
+    err_s = np.abs(sigma[..., 1, 1] - szz).max()
+    record(
+        f"patch, uniaxial strain (seed 2.3.1 confined gel), {kin.name}, nu {nu}, s {s}",
+        f"u {err:.1e}, sigma_zz {err_s:.1e}",
+        "u_z = (s - 1) z; sigma_zz of verification.md 1(a)",
+        "u 1e-8, sigma 1e-7",
+        "round-off; table values carry 8 decimals",
+    )
+    assert err < TOL
+    assert err_s < TOL * 10  # values given to 8 decimals
 
 
 @pytest.mark.parametrize(
@@ -50,7 +59,7 @@ def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float) -> N
         (PlaneStrain(), 0.3, 0.7, 1.1507960463, -0.45842392),
     ],
 )
-def test_uniaxial_stress_with_free_lateral_surface(kin, nu, s, a, pzz) -> None:
+def test_uniaxial_stress_with_free_lateral_surface(kin, nu, s, a, pzz, record) -> None:
     """Only u_z on top/bottom and the symmetry axis are prescribed; the side is traction-free."""
     points, cells = distorted_block(seed=1)
     x, y = points[:, 0], points[:, 1]
@@ -62,13 +71,33 @@ def test_uniaxial_stress_with_free_lateral_surface(kin, nu, s, a, pzz) -> None:
     values[1::2] = np.where(top, s - 1.0, 0.0)
     u, body = solve_patch(points, cells, kin, nu, prescribed, values)
     exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
-    assert np.abs(u - exact).max() < 1e-8  # table values carry 10 digits
+    err = np.abs(u - exact).max()
     P = body.material.stress(body.deformation_gradient(u))
-    assert np.abs(P[..., 1, 1] - pzz).max() < 1e-7
+    err_p = np.abs(P[..., 1, 1] - pzz).max()
+    record(
+        f"patch, uniaxial stress, free side, {kin.name}, nu {nu}, s {s}",
+        f"u {err:.1e}, P_zz {err_p:.1e}",
+        "lateral stretch a and P_zz of verification.md 1(b)",
+        "u 1e-8, P 1e-7",
+        "round-off; table values carry 10 digits",
+    )
+    if nu == 0.49 and s == 0.7 and kin.name == "axisymmetric":
+        # True 3D uniaxial stress (plane strain constrains the third direction: J = 0.981).
+        J = float(body.volume(u) / body.reference_volume())
+        record(
+            "near-incompressibility: nu 0.49 body at 30 % uniaxial compression",
+            f"V/V0 {J:.5f}",
+            "volume loss < 1 % (verification.md 5.9)",
+            "1 %",
+            "the material's own bulk modulus, lambda/mu = 49",
+        )
+        assert 0.99 < J < 1.0
+    assert err < 1e-8  # table values carry 10 digits
+    assert err_p < 1e-7
     assert np.abs(P[..., 0, 0]).max() < 1e-9
 
 
-def test_simple_shear_plane_strain() -> None:
+def test_simple_shear_plane_strain(record) -> None:
     points, cells = distorted_block(seed=2)
     gamma = 0.4
     exact = np.column_stack([gamma * points[:, 1], np.zeros(len(points))]).ravel()
@@ -78,6 +107,14 @@ def test_simple_shear_plane_strain() -> None:
     assert np.abs(u - exact).max() < TOL
     sigma = body.material.cauchy_stress(body.deformation_gradient(u))
     mu = body.material.mu
+    record(
+        "patch, simple shear gamma 0.4, plane strain",
+        f"u {np.abs(u - exact).max():.1e}, "
+        f"sigma_xy {np.abs(sigma[..., 0, 1] - mu * gamma).max():.1e}",
+        "sigma_xy = mu gamma, sigma_xx = mu gamma^2, sigma_yy = 0",
+        "1e-8",
+        "round-off",
+    )
     assert np.abs(sigma[..., 0, 1] - mu * gamma).max() < TOL
     assert np.abs(sigma[..., 0, 0] - mu * gamma**2).max() < TOL
     assert np.abs(sigma[..., 1, 1]).max() < TOL

@@ -22,7 +22,7 @@ def test_sphere_reaches_a_valid_equilibrium(sphere):
     assert 0.98 < sphere.volume_ratio < 1.0  # nu = 0.49: nearly incompressible
 
 
-def test_glass_carries_the_piston_force(sphere):
+def test_glass_carries_the_piston_force(sphere, record):
     """At delta = 0.5 the gel does not reach the glass: all the piston force goes
     through the cell into the glass contact (global equilibrium, to the Newton
     tolerance)."""
@@ -30,5 +30,12 @@ def test_glass_carries_the_piston_force(sphere):
     x = model.problem.positions(sphere.steps[-1].u)
     glass = model.cell_glass
     reaction = float(np.sum(glass.surface.weight * glass.pressure(x)))
+    record(
+        "suspended sphere: glass reaction = piston force",
+        f"{abs(reaction / sphere.piston_force - 1):.1e}",
+        "global equilibrium",
+        "1e-6",
+        "Newton tolerance",
+    )
     assert np.all(model.gel_glass.pressure(x) == 0.0)
     assert reaction == pytest.approx(sphere.piston_force, rel=1e-6)

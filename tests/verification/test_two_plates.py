@@ -20,7 +20,7 @@ from confiner import simulate
 from tests.conftest import small_config
 
 
-def test_sliding_hemisphere_is_half_the_two_plate_sphere():
+def test_sliding_hemisphere_is_half_the_two_plate_sphere(record):
     d = 0.05
     common = {"cell.modulus_ratio": 1e-3}
     half = simulate(small_config(**common, **{"geometry.cell_base": "sliding",
@@ -28,6 +28,14 @@ def test_sliding_hemisphere_is_half_the_two_plate_sphere():
     whole = simulate(small_config(**common, **{"geometry.cell_shape": "suspended_sphere",
                                                "load.displacement": 2 * d}))  # fmt: skip
     assert half.converged and whole.converged, (half.reason, whole.reason)
+    record(
+        "sliding hemisphere pressed by d = half the two-plate sphere pressed by 2 d",
+        f"lambda_d {abs(whole.lambda_d / half.lambda_d - 1):.1e}, force "
+        f"{abs(whole.piston_force / half.piston_force - 1):.1e}",
+        "symmetry about the equator (gel 1000 x stiffer than the cell)",
+        "5e-4 / 2e-2 (coarse mesh, d = 0.05)",
+        "gel compliance ~1e-3; the contact spans ~2 coarse elements",
+    )
     assert whole.lambda_d == pytest.approx(half.lambda_d, rel=5e-4)
     assert whole.piston_force == pytest.approx(half.piston_force, rel=2e-2)
     assert whole.height == pytest.approx(2 * half.height, rel=1e-3)

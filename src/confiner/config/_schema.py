@@ -57,7 +57,7 @@ class GeometryConfig:
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
         )
         _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
-        _check_range("geometry.gel_height", self.gel_height, 2.0, 1000.0)
+        _check_range("geometry.gel_height", self.gel_height, 0.1, 1000.0)
         _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
 
 

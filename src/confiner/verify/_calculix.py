@@ -218,9 +218,16 @@ def _last_block(text: str, header: str) -> list[list[float]]:
 
 
 def run_calculix(
-    config: Config, workdir: Path, penalty: float = 100.0, timeout: float = 3600.0
+    config: Config,
+    workdir: Path,
+    penalty: float = 100.0,
+    timeout: float = 3600.0,
+    threads: int = 2,
 ) -> CalculixResult:
-    """Write, run and read one CalculiX solve of ``config`` in ``workdir``."""
+    """Write, run and read one CalculiX solve of ``config`` in ``workdir``.
+
+    Raises ``subprocess.TimeoutExpired`` when ``ccx`` runs past ``timeout`` seconds.
+    """
     workdir.mkdir(parents=True, exist_ok=True)
     inp = workdir / "confiner.inp"
     info = write_calculix_input(config, inp, penalty)
@@ -232,7 +239,7 @@ def run_calculix(
         capture_output=True,
         text=True,
         timeout=timeout,
-        env={"OMP_NUM_THREADS": "2", "PATH": "/usr/bin:/bin"},
+        env={"OMP_NUM_THREADS": str(threads), "PATH": "/usr/bin:/bin"},
     )
     wall = time.perf_counter() - t0
     out = proc.stdout + proc.stderr

@@ -1,0 +1,87 @@
+"""``python -m confiner.verify``: run the verification tests and studies, write the report.
+
+Used by ``make verify``. Steps: (1) the test suite's verification checks (unit and
+verification tests, slow ones included) with their figures logged; (2) every study
+case (mesh, load steps, tolerances, contact parameters, kinematics/shape, and the
+CalculiX cross-check when ``ccx`` is installed) in parallel worker processes,
+checkpointed per commit; (3) ``docs/verification.md`` rendered from (1) and (2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from confiner._version import __version__
+from confiner.verify._calculix import ccx_available
+from confiner.verify._report import render_report
+from confiner.verify._studies import Case, all_cases, calculix_cases, run_cases
+
+
+def _commit() -> str:
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], capture_output=True, text=True).stdout.strip()
+
+    commit = git("rev-parse", "--short", "HEAD") or "unknown"
+    dirty = git("status", "--porcelain", "--untracked-files=no")
+    return commit + ("-dirty" if dirty else "")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m confiner.verify", description=__doc__)
+    ap.add_argument("--out", default="docs/verification.md")
+    ap.add_argument("--data", default="docs/data/verification")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--skip-tests", action="store_true", help="reuse the last checks log")
+    args = ap.parse_args(argv)
+    start = time.perf_counter()
+    data = Path(args.data)
+    data.mkdir(parents=True, exist_ok=True)
+    commit = _commit()
+    checks = data / "checks.jsonl"
+    if not args.skip_tests:
+        checks.unlink(missing_ok=True)
+        cmd = [sys.executable, "-m", "pytest", "tests/unit", "tests/verification", "-q",
+               "-m", "slow or not slow", "-k", "not calculix"]  # fmt: skip
+        print("verify: running", " ".join(cmd), flush=True)
+        subprocess.run(cmd, env={**os.environ, "CONFINER_VERIFY_LOG": str(checks)}, check=False)
+    cases = all_cases() + (calculix_cases() if ccx_available() else [])
+
+    def progress(case: Case, row: dict[str, Any]) -> None:
+        print(f"verify: {case.study} {case.label} ratio {case.ratio:g}: {row.get('status')}"
+              f" lambda_d {row.get('lambda_d')} ({row.get('wall_time_s', 0):.0f} s)",
+              flush=True)  # fmt: skip
+
+    print(f"verify: {len(cases)} study cases on {args.workers} workers (commit {commit})")
+    runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commit,
+                     progress=progress)  # fmt: skip
+    log = (
+        [json.loads(x) for x in checks.read_text().splitlines() if x.strip()]
+        if checks.exists()
+        else []
+    )
+    meta = {
+        "commit": commit,
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "machine": f"{os.cpu_count()} cores, {platform.machine()}, "
+        f"Python {platform.python_version()}",
+        "version": __version__,
+        "wall_time_min": (time.perf_counter() - start) / 60.0,
+    }
+    calculix = {c.key: runs[c.key] for c in calculix_cases() if c.key in runs}
+    (data / "meta.json").write_text(json.dumps(meta, indent=1))
+    Path(args.out).write_text(render_report(meta, log, runs, calculix))
+    print(f"verify: wrote {args.out} in {meta['wall_time_min']:.1f} min")
+    failed = [e for e in log if e.get("kind") == "outcome" and e.get("outcome") == "failed"]
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,256 @@
+"""The verification studies behind ``docs/verification.md`` (run by ``make verify``).
+
+Every study is a list of :class:`Case` objects: one forward solve each, on its own
+load ramp from the undeformed state, identified by the configuration digest. The
+cases run in parallel worker processes and every finished case is appended to a
+JSON-lines checkpoint, so an interrupted ``make verify`` resumes where it stopped
+(the checkpoint is keyed by the configuration *and* the code commit, so a rerun
+on new code recomputes).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from confiner.config import Config
+
+#: Modulus ratios of the mesh study: stiff, reference, the experimental range and
+#: a soft cell (lambda_d ~ 2.2; the shipped curves reach 0.0046, 3x the cost per solve).
+MESH_RATIOS = (10.0, 1.0, 0.3, 0.1, 0.01)
+#: Uniform refinements of the default mesh (every count x f, every size / f): the
+#: family for the observed order and Richardson extrapolation.
+MESH_FAMILY = (0.75, 1.0, 1.25, 1.5)
+#: Named presets whose error against the extrapolated value is reported.
+NAMED_MESHES = ("coarse", "seed")
+#: Ratios of the parameter, kinematics and shape studies.
+STUDY_RATIOS = (1.0, 0.3, 0.1)
+PARAMETER_RATIOS = (0.3, 0.1)
+
+STEP_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("load steps / 2 (first 0.05, max 0.125)", {"solver.initial_step": 0.05,
+                                                "solver.max_step": 0.125}),
+    ("load steps / 4 (first 0.025, max 0.0625)", {"solver.initial_step": 0.025,
+                                                  "solver.max_step": 0.0625}),
+    ("Newton rtol 1e-7", {"solver.residual_rtol": 1e-7}),
+    ("Newton rtol 1e-11, increment 1e-8", {"solver.residual_rtol": 1e-11,
+                                           "solver.increment_atol": 1e-8}),
+)  # fmt: skip
+CONTACT_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("penalty 3", {"contact.penalty": 3.0}),
+    ("penalty 30", {"contact.penalty": 30.0}),
+    ("penalty 100", {"contact.penalty": 100.0}),
+    ("gap tolerance 1e-3", {"contact.gap_tolerance": 1e-3}),
+    ("gap tolerance 1e-5", {"contact.gap_tolerance": 1e-5}),
+)
+SHAPE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("plane strain", {"model.kinematics": "plane_strain"}),
+    ("sliding base", {"geometry.cell_base": "sliding"}),
+    ("suspended sphere", {"geometry.cell_shape": "suspended_sphere"}),
+)
+
+RESULT_FIELDS = (
+    "status",
+    "reason",
+    "lambda_d",
+    "height",
+    "contact_radius",
+    "piston_force",
+    "volume_ratio",
+    "energy",
+    "min_jacobian",
+    "max_penetration",
+    "newton_iterations",
+    "load_steps",
+    "augmentations",
+    "wall_time_s",
+    "n_nodes",
+)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One forward solve of a study: dotted-key updates of the default configuration."""
+
+    study: str
+    label: str
+    ratio: float
+    updates: dict[str, Any] = field(default_factory=dict)
+
+    def config(self) -> Config:
+        """The validated configuration of this case."""
+        return Config().with_updates({**self.updates, "cell.modulus_ratio": self.ratio})
+
+    @property
+    def key(self) -> str:
+        """Identity in the checkpoint: the configuration digest."""
+        return self.config().digest()
+
+
+def mesh_cases(ratios: Iterable[float] = MESH_RATIOS) -> list[Case]:
+    """Default-mesh family and named presets at every ratio."""
+    cases = []
+    for ratio in ratios:
+        for f in MESH_FAMILY:
+            cases.append(Case("mesh", f"default x{f:g}", ratio, {"mesh.refinement": f}))
+        for name in NAMED_MESHES:
+            cases.append(Case("mesh", name, ratio, {"mesh.preset": name}))
+    return cases
+
+
+def variant_cases(
+    study: str, variants: Iterable[tuple[str, dict[str, Any]]], ratios: Iterable[float]
+) -> list[Case]:
+    """The reference (default configuration) and each variant at every ratio."""
+    ratios = list(ratios)
+    cases = [Case(study, "reference", r) for r in ratios]
+    for label, updates in variants:
+        cases += [Case(study, label, r, dict(updates)) for r in ratios]
+    return cases
+
+
+def all_cases() -> list[Case]:
+    """Every case of ``make verify`` (duplicates of the reference run once)."""
+    return (
+        mesh_cases()
+        + variant_cases("steps", STEP_VARIANTS, PARAMETER_RATIOS)
+        + variant_cases("contact", CONTACT_VARIANTS, PARAMETER_RATIOS)
+        + variant_cases("shape", SHAPE_VARIANTS, STUDY_RATIOS)
+    )
+
+
+def solve_case(config_data: dict[str, Any]) -> dict[str, Any]:
+    """Run one configuration (in a worker); never raises."""
+    from confiner.curves._curve import git_commit
+    from confiner.model import simulate
+
+    row: dict[str, Any] = {"git_commit": git_commit()}
+    try:
+        result = simulate(Config.from_dict(config_data))
+        row.update({name: getattr(result, name) for name in RESULT_FIELDS})
+    except Exception as exc:  # pragma: no cover - reported, never hidden
+        row.update({"status": "failed", "reason": f"error: {type(exc).__name__}: {exc}"})
+    return row
+
+
+def read_runs(path: Path, commit: str | None = None) -> dict[str, dict[str, Any]]:
+    """Finished runs in a checkpoint by configuration digest (optionally of one commit)."""
+    runs: dict[str, dict[str, Any]] = {}
+    if not path.exists():
+        return runs
+    for line in path.read_text().splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by an interruption: recomputed
+        if commit is None or row.get("git_commit") == commit:
+            runs[row["key"]] = row
+    return runs
+
+
+def run_cases(
+    cases: Iterable[Case],
+    checkpoint: str | os.PathLike[str],
+    *,
+    workers: int = 2,
+    commit: str | None = None,
+    progress: Callable[[Case, dict[str, Any]], None] | None = None,
+) -> dict[str, dict[str, Any]]:
+    """Solve every case not yet in ``checkpoint`` (for ``commit``); return runs by digest.
+
+    Each case runs in a worker process (one BLAS/MKL thread each); cases of the
+    ``"calculix"`` study also run CalculiX (capped, see ``CALCULIX_CASES``). The
+    slowest cases (CalculiX, then the softest) are submitted first so that the
+    workers stay busy to the end.
+    """
+    path = Path(checkpoint)
+    done = read_runs(path, commit)
+    unique: dict[str, Case] = {}
+    for case in cases:
+        unique.setdefault(case.key, case)
+    todo = sorted(
+        (c for k, c in unique.items() if k not in done),
+        key=lambda c: (c.study != "calculix", c.ratio),
+    )
+    if not todo:
+        return done
+    from confiner.curves._build import _single_threaded_workers
+
+    with _single_threaded_workers(), ProcessPoolExecutor(max_workers=workers) as pool:
+        futures: dict[Future[dict[str, Any]], Case] = {}
+        for c in todo:
+            if c.study == "calculix":
+                fut = pool.submit(solve_calculix_case, c.config().to_dict(), calculix_timeout(c))
+            else:
+                fut = pool.submit(solve_case, c.config().to_dict())
+            futures[fut] = c
+        for fut in as_completed(futures):
+            case = futures[fut]
+            row = {"key": case.key, "ratio": case.ratio, "updates": case.updates, **fut.result()}
+            row["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
+            done[case.key] = row
+            path.parent.mkdir(parents=True, exist_ok=True)
+            with path.open("a") as fh:
+                fh.write(json.dumps(row) + "\n")
+            if progress is not None:
+                progress(case, row)
+    return done
+
+
+#: The small model of the CalculiX cross-check (CalculiX needs minutes per solve on it).
+SMALL_MODEL: dict[str, Any] = {
+    "mesh.preset": "coarse",
+    "geometry.gel_radius": 10.0,
+    "geometry.gel_height": 10.0,
+}
+#: (kinematics, ratio, CalculiX time cap in s). Where CalculiX converges it needs
+#: 3-7 min on one core; at 0.3 and 0.1 it did not finish in an earlier 8-10 min
+#: (docs/data/calculix_runs.jsonl), so those get a shorter cap.
+CALCULIX_CASES: tuple[tuple[str, float, float], ...] = (
+    ("axisymmetric", 10.0, 900.0),
+    ("axisymmetric", 1.0, 900.0),
+    ("axisymmetric", 0.3, 300.0),
+    ("axisymmetric", 0.1, 300.0),
+    ("plane_strain", 1.0, 900.0),
+)
+
+
+def calculix_cases() -> list[Case]:
+    """The small model at the cross-check's kinematics and ratios."""
+    return [
+        Case("calculix", kin, ratio, {**SMALL_MODEL, "model.kinematics": kin})
+        for kin, ratio, _ in CALCULIX_CASES
+    ]
+
+
+def calculix_timeout(case: Case) -> float:
+    """CalculiX time cap of a cross-check case (s)."""
+    for kin, ratio, cap in CALCULIX_CASES:
+        if case.updates.get("model.kinematics") == kin and case.ratio == ratio:
+            return cap
+    return 600.0
+
+
+def solve_calculix_case(config_data: dict[str, Any], timeout: float) -> dict[str, Any]:
+    """confiner and CalculiX on one configuration (in a worker); never raises."""
+    import dataclasses
+    import tempfile
+
+    from confiner.verify._calculix import run_calculix
+
+    row = solve_case(config_data)
+    config = Config.from_dict(config_data)
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            ccx = dataclasses.asdict(run_calculix(config, Path(tmp), timeout=timeout, threads=1))
+        except Exception as exc:  # a timeout or a crash is recorded, not hidden
+            ccx = {"converged": False, "message": f"{type(exc).__name__}: {exc}",
+                   "wall_time_s": timeout}  # fmt: skip
+    row["calculix"] = ccx
+    return row
