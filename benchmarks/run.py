@@ -1,9 +1,10 @@
 """Benchmarks of the forward model (run with ``make bench``).
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
-line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, and the
-ratio of PARDISO to SciPy SuperLU measured in the same run. Results go to stdout and
-``benchmarks/results/latest.json``.
+line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
+cell (0.3), and two baselines measured in the same run: SciPy SuperLU instead of
+PARDISO, and numpy's OpenBLAS threads left unrestricted (they compete with
+PARDISO's). Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import json
 import os
 import platform
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -27,26 +30,62 @@ CASES = [
 ]
 
 
+BASELINE_THREADS = "default mesh, ratio 1, OpenBLAS threads unrestricted"
+
+
+def _unrestricted_threads() -> dict[str, object]:
+    """The default solve in a fresh process with the BLAS thread limit switched off."""
+    code = (
+        "import json; from confiner import Config, simulate; r = simulate(Config()); "
+        "print(json.dumps({'status': r.status, 'n_nodes': r.n_nodes, 'wall': r.wall_time_s, "
+        "'its': r.newton_iterations, 'timings': r.timings, 'lambda_d': r.lambda_d}))"
+    )
+    env = {**os.environ, "CONFINER_KEEP_BLAS_THREADS": "1"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    d = json.loads(out.stdout.strip().splitlines()[-1])
+    return _row(BASELINE_THREADS, d["status"], d["n_nodes"], d["wall"], d["its"],
+                d["timings"], d["lambda_d"])  # fmt: skip
+
+
+def _row(
+    case: str,
+    status: str,
+    n_nodes: int,
+    wall: float,
+    iterations: int,
+    timings: dict[str, float],
+    lambda_d: float,
+) -> dict[str, object]:
+    return {
+        "case": case,
+        "status": status,
+        "n_nodes": n_nodes,
+        "wall_time_s": round(wall, 2),
+        "newton_iterations": iterations,
+        "s_per_iteration": round(wall / max(iterations, 1), 4),
+        **{k: round(v, 2) for k, v in timings.items()},
+        "lambda_d": lambda_d,
+    }
+
+
 def main() -> None:
     rows = []
     for name, updates in CASES:
         r = simulate(Config().with_updates(updates))
-        row = {
-            "case": name,
-            "status": r.status,
-            "n_nodes": r.n_nodes,
-            "wall_time_s": round(r.wall_time_s, 2),
-            "newton_iterations": r.newton_iterations,
-            "s_per_iteration": round(r.wall_time_s / max(r.newton_iterations, 1), 4),
-            **{k: round(v, 2) for k, v in r.timings.items()},
-            "lambda_d": r.lambda_d,
-        }
+        row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations, r.timings,
+                   r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
+    rows.append(_unrestricted_threads())
+    print(json.dumps(rows[-1]), flush=True)
     base = {r["case"]: r for r in rows}
     fast, slow = base["default mesh, ratio 1"], base["default mesh, ratio 1, superlu"]
     speedup = slow["linear_solve_s"] / max(fast["linear_solve_s"], 1e-9)
     print(f"linear solve, SuperLU / PARDISO time ratio (same run): {speedup:.2f}")
+    threads = base[BASELINE_THREADS]["wall_time_s"] / max(fast["wall_time_s"], 1e-9)
+    print(f"default solve, unrestricted / single-thread OpenBLAS wall ratio: {threads:.2f}")
+    share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
+    print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
     meta = {
         "version": __version__,
         "date": time.strftime("%Y-%m-%d %H:%M:%S"),

@@ -111,6 +111,35 @@ def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result, record) -
     assert model.problem.energy(u).elastic == pytest.approx(k * small_result.energy, rel=1e-7)
 
 
+def test_scaling_every_length_leaves_lambda_d_unchanged(small_result, record) -> None:
+    """The same model built in units of D0 / 15 (a 15 um cell in um): lambda_d in D0,
+    the energy x 15^3 (axisymmetric volume), every tolerance with a length in it scaled."""
+    k = 15.0
+    model = build_model(small_config(), length_scale=k)
+    base = SteppingSettings()
+    res = ramp(
+        model.problem,
+        0.5 * k,
+        make_linear_solver(),
+        NewtonSettings(residual_atol=1e-9 * k**2, increment_atol=1e-6 * k),
+        SteppingSettings(gap_tolerance=base.gap_tolerance * k),
+    )
+    assert res.converged, res.reason
+    u = model.problem.displacement(res.q, 0.5 * k)
+    lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges) / k
+    energy = model.problem.energy(u).elastic / k**3
+    record(
+        "scale invariance: every length x 15",
+        f"lambda_d {abs(lam / small_result.lambda_d - 1):.1e}, energy / 15^3 "
+        f"{abs(energy / small_result.energy - 1):.1e}",
+        "the run in D0",
+        "1e-8 / 1e-7",
+        "verification.md 5.8; same iterates up to round-off",
+    )
+    assert lam == pytest.approx(small_result.lambda_d, rel=1e-8)
+    assert energy == pytest.approx(small_result.energy, rel=1e-7)
+
+
 def test_pressure_mode_recovers_the_displacement_solution(record) -> None:
     """Displacement control at 0.6 D0 -> piston pressure P; pressure control at P -> 0.6 D0."""
     disp = simulate(small_config(**{"load.displacement": 0.6}))

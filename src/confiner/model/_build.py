@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,8 +34,18 @@ class Model:
     gel_glass: PlaneContact
 
 
-def build_model(config: Config) -> Model:
-    """Build the confiner model of ``config`` (dimensionless: D0 = 1, E_gel = 1)."""
+def build_model(config: Config, length_scale: float = 1.0) -> Model:
+    """Build the confiner model of ``config`` (dimensionless: D0 = 1, E_gel = 1).
+
+    Parameters
+    ----------
+    config : Config
+    length_scale : float
+        Length unit of the built model in D0 (the mesh is multiplied by it; the
+        piston load pattern stays one length unit per unit load). Only for
+        checking that the model has no intrinsic length scale: every result is
+        the same in D0 units (``tests/verification/test_forward_model.py``).
+    """
     spec = MESH_PRESETS[config.mesh.preset]
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
@@ -44,6 +55,8 @@ def build_model(config: Config) -> Model:
         gel_radius=config.geometry.gel_radius,
         cell_shape=config.geometry.cell_shape,
     )
+    if length_scale != 1.0:
+        mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
     cell = SolidBody(
@@ -86,7 +99,11 @@ def build_model(config: Config) -> Model:
     # The gel bottom is the (weighted-gap) slave, the convex cell surface the C1 master.
     gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kin)
     gel_cell = MortarContact(
-        "gel-cell", gel_mortar, mesh.cell_surface_edges, kappa * e_pair / gel_mortar.size
+        "gel-cell",
+        gel_mortar,
+        mesh.cell_surface_edges,
+        kappa * e_pair / gel_mortar.size,
+        near=0.25 * length_scale,
     )
     cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_pair / cell_pts.size)
     gel_glass = PlaneContact("gel-glass", gel_pts, kappa * e_pair / gel_pts.size)

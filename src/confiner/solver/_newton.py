@@ -30,7 +30,8 @@ class NewtonSettings:
         or ||R|| <= residual_atol ...
     residual_atol : float
         Absolute residual tolerance (units E_gel D0^2), above the round-off floor of
-        the assembled forces ...
+        the assembled forces, or the last step's Newton decrement -R.dq is below
+        1e-14 |E| (energy round-off) with ||R|| within 1e3 of the tolerance ...
     increment_atol : float
         ... and the last increment's largest component is below this (in D0).
     max_iterations : int
@@ -156,8 +157,15 @@ def newton_solve(
         # Above round-off: 100 x eps x |sum of absolute element forces| (big far-field
         # elements with 2 pi r weights put the floor near 1e-9 on fine meshes).
         floor = 100.0 * problem.roundoff_floor
-        small = res_norm <= max(settings.residual_rtol * scale, settings.residual_atol, floor)
-        if small and step <= settings.increment_atol:
+        tol = max(settings.residual_rtol * scale, settings.residual_atol, floor)
+        small = res_norm <= tol
+        # Energy criterion: the Newton decrement -R.dq of the step just taken (twice the
+        # predicted energy gain) below 1e-14 |E| is far under the energy's round-off
+        # (~1e-11 |E| measured): the residual has reached its noise floor (it hovered
+        # at 1.1e-9 against a 1e-9 tolerance on a 17k-node mesh, contact forces adding
+        # round-off the element-force floor does not count).
+        at_noise = -slope <= 1e-14 * abs(energy) and res_norm <= 1e3 * tol
+        if (small or at_noise) and step <= settings.increment_atol:
             return NewtonResult(q, True, iteration, res_norm / scale, "converged", timings)
         if not np.isfinite(res_norm):
             return NewtonResult(q, False, iteration, res_norm, "residual is not finite", timings)

@@ -100,6 +100,8 @@ class _Solver:
     augmentations: int = 0
     timings: Timings = field(default_factory=Timings)
     steps: list[StepRecord] = field(default_factory=list)
+    #: Multipliers before the last Uzawa update (for a damped re-solve).
+    before_update: list[Array] | None = None
 
     def solve(self, start: Array, load: float):
         result = newton_solve(self.problem, start, load, self.linear_solver, self.newton)
@@ -163,6 +165,7 @@ class _Solver:
             t += dt
             dt_prev = dt
             if st.augment_each_step:
+                self.before_update = problem.multipliers()
                 problem.update_multipliers(problem.displacement(q, load))
             rec = self.record(q, load, result.iterations)
             if stop is not None and stop(rec):
@@ -171,18 +174,41 @@ class _Solver:
                 dt = min(dt * st.grow, st.max_step)
         return q, load1, None
 
+    def resolve(self, q: Array, load: float, before: list[Array] | None, depth: int = 0):
+        """Re-solve at fixed load after a multiplier update from ``before`` to the current ones.
+
+        If Newton fails, the update is applied in halves (continuation in the
+        multipliers, up to 3 levels): a large Uzawa jump on a soft cell can move
+        the state further than one Newton solve reaches (seen on the 1.5x refined
+        mesh at E_cell/E_gel = 0.01).
+        """
+        result = self.solve(q, load)
+        if result.converged or before is None or depth >= 3:
+            return result
+        after = self.problem.multipliers()
+        middle = [0.5 * (a + b) for a, b in zip(before, after, strict=True)]
+        self.problem.set_multipliers(middle)
+        half = self.resolve(q, load, before, depth + 1)
+        if not half.converged:
+            self.problem.set_multipliers(after)
+            return half
+        self.problem.set_multipliers(after)
+        return self.resolve(half.q, load, middle, depth + 1)
+
     def equilibrate(self, q: Array, load: float) -> tuple[Array, str | None]:
         """Uzawa iterations at fixed load until the largest penetration is small."""
         problem, st = self.problem, self.stepping
+        before = self.before_update
         for _ in range(st.max_augmentations):
             self.augmentations += 1
-            result = self.solve(q, load)
+            result = self.resolve(q, load, before)
             if not result.converged:
                 return q, f"augmented-Lagrangian re-solve failed: {result.reason}"
             q = result.q
             u = problem.displacement(q, load)
             if problem.max_penetration(u) <= st.gap_tolerance:
                 return q, None
+            before = problem.multipliers()
             problem.update_multipliers(u)
         return q, (
             f"penetration above {st.gap_tolerance:g} after {st.max_augmentations} augmentations"

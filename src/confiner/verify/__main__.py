@@ -40,6 +40,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", default="docs/data/verification")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--skip-tests", action="store_true", help="reuse the last checks log")
+    ap.add_argument(
+        "--studies-commit",
+        help="also reuse study rows computed at this commit (the page names it and lists "
+        "the source files changed since)",
+    )
     args = ap.parse_args(argv)
     start = time.perf_counter()
     data = Path(args.data)
@@ -60,14 +65,15 @@ def main(argv: list[str] | None = None) -> int:
               flush=True)  # fmt: skip
 
     print(f"verify: {len(cases)} study cases on {args.workers} workers (commit {commit})")
-    runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commit,
+    commits = [commit] + ([args.studies_commit] if args.studies_commit else [])
+    runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commits,
                      progress=progress)  # fmt: skip
     log = (
         [json.loads(x) for x in checks.read_text().splitlines() if x.strip()]
         if checks.exists()
         else []
     )
-    meta = {
+    meta: dict[str, Any] = {
         "commit": commit,
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
         "machine": f"{os.cpu_count()} cores, {platform.machine()}, "
@@ -75,6 +81,12 @@ def main(argv: list[str] | None = None) -> int:
         "version": __version__,
         "wall_time_min": (time.perf_counter() - start) / 60.0,
     }
+    if args.studies_commit:
+        meta["studies_commit"] = args.studies_commit
+        meta["changed_since"] = subprocess.run(
+            ["git", "diff", "--name-only", args.studies_commit.removesuffix("-dirty"), "HEAD",
+             "--", "src/confiner"], capture_output=True, text=True,
+        ).stdout.split()  # fmt: skip
     calculix = {c.key: runs[c.key] for c in calculix_cases() if c.key in runs}
     (data / "meta.json").write_text(json.dumps(meta, indent=1))
     Path(args.out).write_text(render_report(meta, log, runs, calculix))

@@ -286,6 +286,16 @@ def render_report(
         "for the same commit).",
         "",
     ]
+    if meta.get("studies_commit"):
+        changed = meta.get("changed_since") or []
+        lines += [
+            f"The study rows of sections 2-6 were computed at commit `{meta['studies_commit']}` "
+            "and reused (`--studies-commit`); source files changed since: "
+            + (", ".join(f"`{f}`" for f in changed) if changed else "none")
+            + ". Rows computed in this run carry this run's commit (`git_commit` in the "
+            "raw rows).",
+            "",
+        ]
     lines += checks_section(checks)
     lines += mesh_section(runs)
     lines += variant_section(

@@ -43,7 +43,8 @@ STEP_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
                                            "solver.increment_atol": 1e-8}),
 )  # fmt: skip
 CONTACT_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
-    ("penalty 3", {"contact.penalty": 3.0}),
+    # A softer penalty closes the gaps more slowly (Uzawa rate ~ k / (k + p)).
+    ("penalty 3", {"contact.penalty": 3.0, "contact.max_augmentations": 100}),
     ("penalty 30", {"contact.penalty": 30.0}),
     ("penalty 100", {"contact.penalty": 100.0}),
     ("gap tolerance 1e-3", {"contact.gap_tolerance": 1e-3}),
@@ -139,8 +140,9 @@ def solve_case(config_data: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def read_runs(path: Path, commit: str | None = None) -> dict[str, dict[str, Any]]:
-    """Finished runs in a checkpoint by configuration digest (optionally of one commit)."""
+def read_runs(path: Path, commit: str | Iterable[str] | None = None) -> dict[str, dict[str, Any]]:
+    """Finished runs in a checkpoint by configuration digest (optionally of given commits)."""
+    commits = {commit} if isinstance(commit, str) else None if commit is None else set(commit)
     runs: dict[str, dict[str, Any]] = {}
     if not path.exists():
         return runs
@@ -149,7 +151,7 @@ def read_runs(path: Path, commit: str | None = None) -> dict[str, dict[str, Any]
             row = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by an interruption: recomputed
-        if commit is None or row.get("git_commit") == commit:
+        if commits is None or row.get("git_commit") in commits:
             runs[row["key"]] = row
     return runs
 
@@ -159,10 +161,12 @@ def run_cases(
     checkpoint: str | os.PathLike[str],
     *,
     workers: int = 2,
-    commit: str | None = None,
+    commit: str | Iterable[str] | None = None,
     progress: Callable[[Case, dict[str, Any]], None] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Solve every case not yet in ``checkpoint`` (for ``commit``); return runs by digest.
+
+    ``commit`` may be several commits: rows of any of them are reused.
 
     Each case runs in a worker process (one BLAS/MKL thread each); cases of the
     ``"calculix"`` study also run CalculiX (capped, see ``CALCULIX_CASES``). The
