@@ -65,9 +65,8 @@ def main(argv: list[str] | None = None) -> int:
               flush=True)  # fmt: skip
 
     print(f"verify: {len(cases)} study cases on {args.workers} workers (commit {commit})")
-    commits = [commit] + ([args.studies_commit] if args.studies_commit else [])
-    runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commits,
-                     progress=progress)  # fmt: skip
+    runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commit,
+                     reuse_commit=args.studies_commit, progress=progress)  # fmt: skip
     log = (
         [json.loads(x) for x in checks.read_text().splitlines() if x.strip()]
         if checks.exists()

@@ -161,12 +161,13 @@ def run_cases(
     checkpoint: str | os.PathLike[str],
     *,
     workers: int = 2,
-    commit: str | Iterable[str] | None = None,
+    commit: str | None = None,
+    reuse_commit: str | None = None,
     progress: Callable[[Case, dict[str, Any]], None] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Solve every case not yet in ``checkpoint`` (for ``commit``); return runs by digest.
 
-    ``commit`` may be several commits: rows of any of them are reused.
+    Converged rows of ``reuse_commit`` are reused too (a failed one is recomputed).
 
     Each case runs in a worker process (one BLAS/MKL thread each); cases of the
     ``"calculix"`` study also run CalculiX (capped, see ``CALCULIX_CASES``). The
@@ -174,7 +175,11 @@ def run_cases(
     workers stay busy to the end.
     """
     path = Path(checkpoint)
-    done = read_runs(path, commit)
+    done = {}
+    if reuse_commit is not None:
+        reuse = read_runs(path, reuse_commit)
+        done = {k: r for k, r in reuse.items() if r.get("status") == "converged"}
+    done.update(read_runs(path, commit))
     unique: dict[str, Case] = {}
     for case in cases:
         unique.setdefault(case.key, case)
