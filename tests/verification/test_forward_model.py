@@ -111,33 +111,42 @@ def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result, record) -
     assert model.problem.energy(u).elastic == pytest.approx(k * small_result.energy, rel=1e-7)
 
 
-def test_scaling_every_length_leaves_lambda_d_unchanged(small_result, record) -> None:
+def test_scaling_every_length_leaves_lambda_d_unchanged(record) -> None:
     """The same model built in units of D0 / 15 (a 15 um cell in um): lambda_d in D0,
-    the energy x 15^3 (axisymmetric volume), every tolerance with a length in it scaled."""
+    the energy x 15^3 (axisymmetric volume), every tolerance with a length in it scaled.
+
+    Fixed load steps in both runs: with adaptive steps, round-off can change one
+    step's iteration count and with it the step sizes and the augmented-Lagrangian
+    path, which moves the final state within the 1e-4 D0 gap tolerance (lambda_d by
+    up to ~2e-5, seen once in a threaded run); that is path dependence, not scale.
+    """
     k = 15.0
-    model = build_model(small_config(), length_scale=k)
-    base = SteppingSettings()
-    res = ramp(
-        model.problem,
-        0.5 * k,
-        make_linear_solver(),
-        NewtonSettings(residual_atol=1e-9 * k**2, increment_atol=1e-6 * k),
-        SteppingSettings(gap_tolerance=base.gap_tolerance * k),
-    )
-    assert res.converged, res.reason
-    u = model.problem.displacement(res.q, 0.5 * k)
-    lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges) / k
-    energy = model.problem.energy(u).elastic / k**3
+    fixed = {"initial_step": 0.125, "max_step": 0.125, "grow": 1.0}
+
+    def solve(scale: float) -> tuple[float, float]:
+        model = build_model(small_config(), length_scale=scale)
+        res = ramp(
+            model.problem,
+            0.5 * scale,
+            make_linear_solver(),
+            NewtonSettings(residual_atol=1e-9 * scale**2, increment_atol=1e-6 * scale),
+            SteppingSettings(gap_tolerance=1e-4 * scale, **fixed),
+        )
+        assert res.converged, res.reason
+        u = model.problem.displacement(res.q, 0.5 * scale)
+        lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges)
+        return lam / scale, model.problem.energy(u).elastic / scale**3
+
+    (lam1, e1), (lam_k, e_k) = solve(1.0), solve(k)
     record(
-        "scale invariance: every length x 15",
-        f"lambda_d {abs(lam / small_result.lambda_d - 1):.1e}, energy / 15^3 "
-        f"{abs(energy / small_result.energy - 1):.1e}",
+        "scale invariance: every length x 15 (fixed load steps)",
+        f"lambda_d {abs(lam_k / lam1 - 1):.1e}, energy / 15^3 {abs(e_k / e1 - 1):.1e}",
         "the run in D0",
         "1e-8 / 1e-7",
         "verification.md 5.8; same iterates up to round-off",
     )
-    assert lam == pytest.approx(small_result.lambda_d, rel=1e-8)
-    assert energy == pytest.approx(small_result.energy, rel=1e-7)
+    assert lam_k == pytest.approx(lam1, rel=1e-8)
+    assert e_k == pytest.approx(e1, rel=1e-7)
 
 
 def test_pressure_mode_recovers_the_displacement_solution(record) -> None:

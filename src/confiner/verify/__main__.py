@@ -22,16 +22,15 @@ from typing import Any
 from confiner._version import __version__
 from confiner.verify._calculix import ccx_available
 from confiner.verify._report import render_report
-from confiner.verify._studies import Case, all_cases, calculix_cases, run_cases
+from confiner.verify._studies import Case, all_cases, calculix_cases, load_runs, run_cases
 
 
 def _commit() -> str:
-    def git(*args: str) -> str:
-        return subprocess.run(["git", *args], capture_output=True, text=True).stdout.strip()
+    from confiner.curves._curve import git_commit
 
-    commit = git("rev-parse", "--short", "HEAD") or "unknown"
-    dirty = git("status", "--porcelain", "--untracked-files=no")
-    return commit + ("-dirty" if dirty else "")
+    commit = git_commit()
+    sha, dirty = commit.removesuffix("+dirty"), commit.endswith("+dirty")
+    return sha[:7] + ("-dirty" if dirty else "")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -41,16 +40,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--skip-tests", action="store_true", help="reuse the last checks log")
     ap.add_argument(
+        "--render-only",
+        action="store_true",
+        help="only re-render the page from the last run's data (meta.json, checks, runs)",
+    )
+    ap.add_argument(
         "--studies-commit",
-        help="also reuse study rows computed at this commit (the page names it and lists "
-        "the source files changed since)",
+        nargs="+",
+        default=[],
+        help="also reuse converged study rows computed at these commits (the page names "
+        "them and lists the source files changed since)",
     )
     args = ap.parse_args(argv)
     start = time.perf_counter()
     data = Path(args.data)
     data.mkdir(parents=True, exist_ok=True)
-    commit = _commit()
     checks = data / "checks.jsonl"
+    if args.render_only:
+        last = json.loads((data / "meta.json").read_text())
+        runs = load_runs(data / "runs.jsonl", last["commit"], last.get("studies_commit"))
+        _write(args.out, last, checks, runs)
+        return 0
+    commit = _commit()
     if not args.skip_tests:
         checks.unlink(missing_ok=True)
         cmd = [sys.executable, "-m", "pytest", "tests/unit", "tests/verification", "-q",
@@ -67,11 +78,6 @@ def main(argv: list[str] | None = None) -> int:
     print(f"verify: {len(cases)} study cases on {args.workers} workers (commit {commit})")
     runs = run_cases(cases, data / "runs.jsonl", workers=args.workers, commit=commit,
                      reuse_commit=args.studies_commit, progress=progress)  # fmt: skip
-    log = (
-        [json.loads(x) for x in checks.read_text().splitlines() if x.strip()]
-        if checks.exists()
-        else []
-    )
     meta: dict[str, Any] = {
         "commit": commit,
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
@@ -82,16 +88,27 @@ def main(argv: list[str] | None = None) -> int:
     }
     if args.studies_commit:
         meta["studies_commit"] = args.studies_commit
+        oldest = args.studies_commit[0].removesuffix("-dirty")
         meta["changed_since"] = subprocess.run(
-            ["git", "diff", "--name-only", args.studies_commit.removesuffix("-dirty"), "HEAD",
-             "--", "src/confiner"], capture_output=True, text=True,
+            ["git", "diff", "--name-only", oldest, "HEAD", "--", "src/confiner"],
+            capture_output=True, text=True,
         ).stdout.split()  # fmt: skip
-    calculix = {c.key: runs[c.key] for c in calculix_cases() if c.key in runs}
     (data / "meta.json").write_text(json.dumps(meta, indent=1))
-    Path(args.out).write_text(render_report(meta, log, runs, calculix))
+    failed = _write(args.out, meta, checks, runs)
     print(f"verify: wrote {args.out} in {meta['wall_time_min']:.1f} min")
-    failed = [e for e in log if e.get("kind") == "outcome" and e.get("outcome") == "failed"]
     return 1 if failed else 0
+
+
+def _write(out: str, meta: dict[str, Any], checks: Path, runs: dict[str, dict[str, Any]]) -> int:
+    """Render the page; returns the number of failed tests in the checks log."""
+    log = (
+        [json.loads(x) for x in checks.read_text().splitlines() if x.strip()]
+        if checks.exists()
+        else []
+    )
+    calculix = {c.key: runs[c.key] for c in calculix_cases() if c.key in runs}
+    Path(out).write_text(render_report(meta, log, runs, calculix))
+    return sum(1 for e in log if e.get("kind") == "outcome" and e.get("outcome") == "failed")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ is made; the numbers are filled in here.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Sequence
 from typing import Any
@@ -145,12 +146,18 @@ def mesh_section(runs: Runs, ratios: Sequence[float] = MESH_RATIOS) -> list[str]
         h = [mesh_size(r["n_nodes"]) for r in finest]
         default = runs.get(Case("mesh", "default x1", ratio, {"mesh.refinement": 1.0}).key)
         for q in QUANTITIES:
-            p, ref = richardson(h, [r[q] for r in finest])
-            basis = (
-                f"observed order {p:.2f}, Richardson value {ref:.6f}"
-                if math.isfinite(p)
-                else f"not monotone (no order), finest {ref:.6f} as reference"
-            )
+            values = [r[q] for r in finest]
+            p, ref = richardson(h, values)
+            steps = ", ".join(f"{100 * (b - a) / b:+.3f} %" for a, b in itertools.pairwise(values))
+            if math.isfinite(p):
+                basis = f"observed order {p:.2f}, Richardson value {ref:.6f}"
+            elif (values[1] - values[0]) * (values[2] - values[1]) > 0:
+                basis = (
+                    f"monotone, but the changes ({steps}) fit no power law with order in "
+                    f"[0.2, 8]: no order claimed, finest {ref:.6f} as reference"
+                )
+            else:
+                basis = f"not monotone (changes {steps}): no order, finest {ref:.6f} as reference"
             errs = ", ".join(f"{case.label} {_rel(row[q], ref)}" for case, row in good)
             lines.append(f"- {q}: {basis}; errors: {errs}")
             if q == "lambda_d" and _ok(default):
@@ -245,6 +252,8 @@ def calculix_section(runs: Runs) -> list[str]:
         t_ours = f"{row.get('wall_time_s', float('nan')):.1f}"
         if ccx.get("converged"):
             dl = _rel(ccx["lambda_d"], row["lambda_d"]) if ours_ok else "-"
+            if ours_ok and case.ratio >= 10:  # a stiff cell: compare the widening itself
+                dl += f" (lambda_d - 1: {_rel(ccx['lambda_d'] - 1, row['lambda_d'] - 1)})"
             df = _rel(ccx["piston_force"], row["piston_force"]) if ours_ok else "-"
             lines.append(
                 f"| {kin} | {case.ratio:g} | {ours_l} | {_fmt(ccx['lambda_d'])} | {dl} | "
@@ -288,9 +297,12 @@ def render_report(
     ]
     if meta.get("studies_commit"):
         changed = meta.get("changed_since") or []
+        reused = meta["studies_commit"]
+        reused = [reused] if isinstance(reused, str) else reused
         lines += [
-            f"The study rows of sections 2-6 were computed at commit `{meta['studies_commit']}` "
-            "and reused (`--studies-commit`); source files changed since: "
+            "Converged study rows of sections 2-6 computed at commit(s) "
+            + ", ".join(f"`{c}`" for c in reused)
+            + " were reused (`--studies-commit`); source files changed since the first: "
             + (", ".join(f"`{f}`" for f in changed) if changed else "none")
             + ". Rows computed in this run carry this run's commit (`git_commit` in the "
             "raw rows).",

@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 import os
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -140,9 +140,17 @@ def solve_case(config_data: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
+def commit_id(commit: str) -> tuple[str, bool]:
+    """(short sha, dirty) of a commit label: ``abc1234-dirty`` and ``abc1234...+dirty`` match."""
+    dirty = commit.endswith(("-dirty", "+dirty"))
+    sha = commit[: -len("-dirty")] if dirty else commit
+    return sha[:7], dirty
+
+
 def read_runs(path: Path, commit: str | Iterable[str] | None = None) -> dict[str, dict[str, Any]]:
     """Finished runs in a checkpoint by configuration digest (optionally of given commits)."""
-    commits = {commit} if isinstance(commit, str) else None if commit is None else set(commit)
+    wanted = [commit] if isinstance(commit, str) else None if commit is None else list(commit)
+    commits = None if wanted is None else {commit_id(c) for c in wanted}
     runs: dict[str, dict[str, Any]] = {}
     if not path.exists():
         return runs
@@ -151,9 +159,23 @@ def read_runs(path: Path, commit: str | Iterable[str] | None = None) -> dict[str
             row = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by an interruption: recomputed
-        if commits is None or row.get("git_commit") in commits:
+        if commits is None or commit_id(str(row.get("git_commit", ""))) in commits:
             runs[row["key"]] = row
     return runs
+
+
+def load_runs(
+    path: Path, commit: str | None, reuse_commit: str | Sequence[str] | None = None
+) -> dict[str, dict[str, Any]]:
+    """Rows of ``commit`` plus the converged rows of ``reuse_commit`` (one or several;
+    later commits and then ``commit`` win)."""
+    done: dict[str, dict[str, Any]] = {}
+    reuse = [reuse_commit] if isinstance(reuse_commit, str) else list(reuse_commit or [])
+    for old in reuse:
+        rows = read_runs(path, old)
+        done.update({k: r for k, r in rows.items() if r.get("status") == "converged"})
+    done.update(read_runs(path, commit))
+    return done
 
 
 def run_cases(
@@ -162,7 +184,7 @@ def run_cases(
     *,
     workers: int = 2,
     commit: str | None = None,
-    reuse_commit: str | None = None,
+    reuse_commit: str | Sequence[str] | None = None,
     progress: Callable[[Case, dict[str, Any]], None] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Solve every case not yet in ``checkpoint`` (for ``commit``); return runs by digest.
@@ -175,11 +197,7 @@ def run_cases(
     workers stay busy to the end.
     """
     path = Path(checkpoint)
-    done = {}
-    if reuse_commit is not None:
-        reuse = read_runs(path, reuse_commit)
-        done = {k: r for k, r in reuse.items() if r.get("status") == "converged"}
-    done.update(read_runs(path, commit))
+    done = load_runs(path, commit, reuse_commit)
     unique: dict[str, Case] = {}
     for case in cases:
         unique.setdefault(case.key, case)
