@@ -308,6 +308,18 @@ def render_report(
             "raw rows).",
             "",
         ]
+    used = list(runs.values())
+    if used:
+        solve_min = sum(float(r.get("wall_time_s") or 0.0) for r in used) / 60.0
+        ccx_min = sum(float(r.get("calculix", {}).get("wall_time_s") or 0.0) for r in used) / 60.0
+        finished = sorted(str(r["finished"]) for r in used if r.get("finished"))
+        span = f", finished between {finished[0]} and {finished[-1]}" if finished else ""
+        lines += [
+            f"The {len(used)} study rows took {solve_min:.0f} min of confiner solves and "
+            f"{ccx_min:.0f} min of CalculiX runs (sums of their wall times, two workers "
+            f"in parallel{span}).",
+            "",
+        ]
     lines += checks_section(checks)
     lines += mesh_section(runs)
     lines += variant_section(
