@@ -220,6 +220,10 @@ def run_cases(
         for fut in as_completed(futures):
             case = futures[fut]
             row = {"key": case.key, "ratio": case.ratio, "updates": case.updates, **fut.result()}
+            if commit is not None:
+                # The run's label (taken before the run writes its own data files, which
+                # are tracked and would make the worker's tree look modified).
+                row["git_commit"] = commit
             row["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
             done[case.key] = row
             path.parent.mkdir(parents=True, exist_ok=True)
