@@ -115,10 +115,12 @@ def test_scaling_every_length_leaves_lambda_d_unchanged(record) -> None:
     """The same model built in units of D0 / 15 (a 15 um cell in um): lambda_d in D0,
     the energy x 15^3 (axisymmetric volume), every tolerance with a length in it scaled.
 
-    Fixed load steps in both runs: with adaptive steps, round-off can change one
-    step's iteration count and with it the step sizes and the augmented-Lagrangian
-    path, which moves the final state within the 1e-4 D0 gap tolerance (lambda_d by
-    up to ~2e-5, seen once in a threaded run); that is path dependence, not scale.
+    Fixed load steps and gaps closed to 1e-7 D0 in both runs: round-off can flip a
+    discrete decision (a step's iteration count and so the next step size, or
+    whether the Uzawa loop stops just under the gap tolerance), which moves the
+    final state within that tolerance. At the default 1e-4 D0 this moved lambda_d
+    by ~2e-5 in about one run in four (also single-threaded): path dependence
+    bounded by the contact tolerance, not a length scale.
     """
     k = 15.0
     fixed = {"initial_step": 0.125, "max_step": 0.125, "grow": 1.0}
@@ -130,7 +132,7 @@ def test_scaling_every_length_leaves_lambda_d_unchanged(record) -> None:
             0.5 * scale,
             make_linear_solver(),
             NewtonSettings(residual_atol=1e-9 * scale**2, increment_atol=1e-6 * scale),
-            SteppingSettings(gap_tolerance=1e-4 * scale, **fixed),
+            SteppingSettings(gap_tolerance=1e-7 * scale, max_augmentations=200, **fixed),
         )
         assert res.converged, res.reason
         u = model.problem.displacement(res.q, 0.5 * scale)
@@ -139,7 +141,7 @@ def test_scaling_every_length_leaves_lambda_d_unchanged(record) -> None:
 
     (lam1, e1), (lam_k, e_k) = solve(1.0), solve(k)
     record(
-        "scale invariance: every length x 15 (fixed load steps)",
+        "scale invariance: every length x 15 (fixed load steps, gaps to 1e-7 D0)",
         f"lambda_d {abs(lam_k / lam1 - 1):.1e}, energy / 15^3 {abs(e_k / e1 - 1):.1e}",
         "the run in D0",
         "1e-8 / 1e-7",
