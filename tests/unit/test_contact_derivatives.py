@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from confiner.contact import master_curve, mortar_surface, point_curve_gap
-from confiner.contact._curve import _edge_weights
+from confiner.contact._curve import _edge_weights, point_curve_distance
 from confiner.fem import Axisymmetric, PlaneStrain
 
 
@@ -68,6 +68,8 @@ def test_gap_is_distance_to_the_curve() -> None:
     assert np.allclose(np.abs(res.gap[near]), best[near], atol=1e-6)
     inside = np.linalg.norm(P, axis=1) < 0.45
     assert np.all(res.gap[inside & near] < 0)
+    # The line-search path (no derivatives) gives the same gaps, ends included.
+    np.testing.assert_array_equal(point_curve_distance(x[slaves], x, curve), res.gap)
 
 
 def test_curve_is_c1_and_reproduces_a_straight_edge_chain() -> None:

@@ -204,24 +204,43 @@ def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Arr
     return cand[rows, best].astype(np.int64), xi.reshape(n_p, k)[rows, best]
 
 
+@dataclass
+class _Closest:
+    """Closest point on the curve and the local frame there (shared by both gap paths)."""
+
+    seg: IntArray
+    xi: Array
+    P: Array  # control points of the segment, (n, 7, 2)
+    weights: tuple[Array, Array, Array]  # b, db, d2b at xi
+    r: Array  # point - curve point
+    dc: Array  # curve tangent c'(xi)
+    normal: Array
+    line_gap: Array  # r . normal
+    end: NDArray[np.bool_]  # beyond an end of the curve
+
+
+def _closest(points: Array, x: Array, curve: MasterCurve) -> _Closest:
+    seg, xi = _project(curve, points, x)
+    P = np.einsum("nkij,nkj->nki", curve.maps[seg], x[curve.ids[seg]])
+    b, db, d2b = _weights(curve, seg, xi)
+    r = points - np.einsum("nk,nki->ni", b, P)
+    dc = np.einsum("nk,nki->ni", db, P)
+    normal = dc @ _J.T / np.sqrt(np.einsum("ni,ni->n", dc, dc))[:, None]
+    end = ((seg == 0) & (xi <= 0.0)) | ((seg == curve.n_segments - 1) & (xi >= 1.0))
+    line_gap = np.einsum("ni,ni->n", r, normal)
+    return _Closest(seg, xi, P, (b, db, d2b), r, dc, normal, line_gap, end)
+
+
 def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
     """Signed gap of points to the master curve, without derivatives (line-search path).
 
     Same values as ``point_curve_gap(...).gap``.
     """
-    seg, xi = _project(curve, points, x)
-    P = np.einsum("nkij,nkj->nki", curve.maps[seg], x[curve.ids[seg]])
-    b, db, _ = _weights(curve, seg, xi)
-    c = np.einsum("nk,nki->ni", b, P)
-    dc = np.einsum("nk,nki->ni", db, P)
-    r = points - c
-    normal = dc @ _J.T / np.sqrt(np.einsum("ni,ni->n", dc, dc))[:, None]
-    line_gap = np.einsum("ni,ni->n", r, normal)
-    end = ((seg == 0) & (xi <= 0.0)) | ((seg == curve.n_segments - 1) & (xi >= 1.0))
-    if np.any(end):
-        dist = np.sqrt(np.einsum("ni,ni->n", r, r))
-        line_gap = np.where(end, np.where(line_gap >= 0.0, 1.0, -1.0) * dist, line_gap)
-    return line_gap
+    cl = _closest(points, x, curve)
+    if not np.any(cl.end):
+        return cl.line_gap
+    dist = np.sqrt(np.einsum("ni,ni->n", cl.r, cl.r))
+    return np.where(cl.end, np.where(cl.line_gap >= 0.0, 1.0, -1.0) * dist, cl.line_gap)
 
 
 def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterCurve) -> CurveGap:
@@ -243,17 +262,12 @@ def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterC
     differentiating N^T n with the projection condition r . c' = 0.
     """
     n = len(points)
-    seg, xi = _project(curve, points, x)
+    cl = _closest(points, x, curve)
+    seg, xi, P, r, dc, normal, line_gap = cl.seg, cl.xi, cl.P, cl.r, cl.dc, cl.normal, cl.line_gap
+    b, db, d2b = cl.weights
     M = curve.maps[seg]  # (n, 7, 2, 2)
-    P = np.einsum("nkij,nkj->nki", M, x[curve.ids[seg]])
-    b, db, d2b = _weights(curve, seg, xi)
-    c = np.einsum("nk,nki->ni", b, P)
-    dc = np.einsum("nk,nki->ni", db, P)
     d2c = np.einsum("nk,nki->ni", d2b, P)
-    r = points - c
     speed = np.sqrt(np.einsum("ni,ni->n", dc, dc))
-    normal = dc @ _J.T / speed[:, None]
-    line_gap = np.einsum("ni,ni->n", r, normal)
 
     # N (n, 2, 16), its xi-derivative, and the tangent's dependence on the nodes.
     n_dof = 2 + 2 * N_CONTROL
@@ -284,7 +298,7 @@ def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterC
     hess = 0.5 * (hess + np.swapaxes(hess, 1, 2))
 
     # Beyond the ends of the curve the closest point is the end node itself.
-    end = ((seg == 0) & (xi <= 0.0)) | ((seg == curve.n_segments - 1) & (xi >= 1.0))
+    end = cl.end
     if np.any(end):
         dist = np.sqrt(np.einsum("ni,ni->n", r, r))
         sign = np.where(line_gap >= 0.0, 1.0, -1.0)
