@@ -138,10 +138,14 @@ class ContactConfig:
     ``penalty`` is dimensionless: the penalty of a point is penalty * E / h with E
     the stiffer modulus of the pair and h the slave edge length. The converged
     result does not depend on it (the multipliers close the gaps).
+    ``gap_tolerance`` (D0) bounds the contact KKT residual at the final state:
+    every penetration and every gap held open by a pressure. At the default
+    1e-7, lambda_d is converged in it to ~5e-8 and reruns agree to ~5e-8 even
+    on a soft, path-sensitive cell (E_cell/E_gel = 0.01; 1e-6 gave 7e-7).
     """
 
     penalty: float = 10.0
-    gap_tolerance: float = 1e-4
+    gap_tolerance: float = 1e-7
     max_augmentations: int = 30
 
     def __post_init__(self) -> None:

@@ -157,6 +157,21 @@ class Problem:
                 worst = max(worst, float(-g.min()))
         return worst
 
+    def max_complementarity(self, u: Array) -> float:
+        """Largest KKT residual of the contact constraints (D0), >= 0.
+
+        Two-sided: a penetration, and a pressure that holds separated surfaces
+        apart, both count (the size of the next Uzawa step, see
+        :meth:`confiner.contact.PlaneContact.complementarity`).
+        """
+        x = self.positions(u)
+        worst = 0.0
+        for c in self.contacts:
+            r = c.complementarity(x)
+            if len(r):
+                worst = max(worst, float(r.max()))
+        return worst
+
     def max_point_penetration(self, u: Array) -> float:
         """Largest pointwise penetration (quadrature points of weighted-gap pairs), >= 0."""
         x = self.positions(u)
@@ -179,6 +194,15 @@ class Problem:
         """Restore contact multipliers."""
         for c, v in zip(self.contacts, values, strict=True):
             c.multiplier = v.copy()
+
+    def uzawa_multipliers(self, u: Array) -> list[Array]:
+        """The Uzawa update <lambda - p g>_+ of every contact set (not applied)."""
+        x = self.positions(u)
+        return [c.pressure(x) for c in self.contacts]
+
+    def penalties(self) -> list[Array]:
+        """Per-point penalties of every contact set (the multiplier shapes)."""
+        return [np.broadcast_to(c.penalty, c.multiplier.shape).astype(float) for c in self.contacts]
 
     def update_multipliers(self, u: Array) -> float:
         """Uzawa update of every contact set; returns the largest multiplier change."""

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.solver._anderson import AndersonMixer
 from confiner.solver._linear import LinearSolver
 from confiner.solver._newton import NewtonSettings, Timings, newton_solve
 
@@ -35,7 +36,8 @@ class SteppingSettings:
     easy_iterations : int
         Newton iterations at or below which a step counts as easy.
     gap_tolerance : float
-        Largest penetration accepted at the final state (D0).
+        Largest contact KKT residual accepted at the final state (D0): every
+        penetration, and every gap held open by a pressure, is below it.
     max_augmentations : int
         Augmented-Lagrangian (Uzawa) updates at the final load.
     extrapolate : bool
@@ -45,6 +47,9 @@ class SteppingSettings:
     augment_each_step : bool
         One Uzawa update of the contact multipliers after every converged step
         (otherwise only at the final load).
+    anderson_depth : int
+        History of the Anderson acceleration of the final Uzawa iterations
+        (0: plain Uzawa).
     """
 
     initial_step: float = 0.1
@@ -52,11 +57,12 @@ class SteppingSettings:
     max_step: float = 0.25
     grow: float = 1.5
     easy_iterations: int = 6
-    gap_tolerance: float = 1e-4
+    gap_tolerance: float = 1e-7
     max_augmentations: int = 30
     extrapolate: bool = True
     force_rtol: float = 1e-5
     augment_each_step: bool = True
+    anderson_depth: int = 5
 
 
 @dataclass
@@ -85,6 +91,11 @@ class RampResult:
 
 
 StepCallback = Callable[[StepRecord], None]
+
+
+def _flat(parts: list[Array]) -> Array:
+    """One vector of the per-contact-set arrays (empty if there are none)."""
+    return np.concatenate([np.zeros(0), *parts])
 
 
 @dataclass
@@ -196,9 +207,24 @@ class _Solver:
         return self.resolve(half.q, load, middle, depth + 1)
 
     def equilibrate(self, q: Array, load: float) -> tuple[Array, str | None]:
-        """Uzawa iterations at fixed load until the largest penetration is small."""
+        """Uzawa iterations at fixed load until gaps and multipliers are complementary.
+
+        Stops when the largest KKT residual (the next Uzawa step, in D0: a
+        penetration, or a pressure holding open surfaces apart) is below
+        ``stepping.gap_tolerance``. The multiplier sequence is Anderson
+        accelerated (``stepping.anderson_depth``): plain Uzawa converges
+        linearly, at ~0.84 per update on the default model, where the
+        node-to-node oscillation of the contact pressure is a stiff mode.
+        """
         problem, st = self.problem, self.stepping
         before = self.before_update
+        shapes = [len(m) for m in problem.multipliers()]
+        cuts = np.cumsum(shapes)[:-1]
+        mixer = AndersonMixer(st.anderson_depth, 1.0 / _flat(problem.penalties()))
+        if before is not None:
+            # The ramp's last update is the first pair of the fixed-point history.
+            mixer.mix(_flat(before), _flat(problem.multipliers()))
+        best = np.inf
         for _ in range(st.max_augmentations):
             self.augmentations += 1
             result = self.resolve(q, load, before)
@@ -206,12 +232,20 @@ class _Solver:
                 return q, f"augmented-Lagrangian re-solve failed: {result.reason}"
             q = result.q
             u = problem.displacement(q, load)
-            if problem.max_penetration(u) <= st.gap_tolerance:
+            current = problem.multipliers()
+            kkt = problem.max_complementarity(u)
+            if kkt <= st.gap_tolerance:
                 return q, None
-            before = problem.multipliers()
-            problem.update_multipliers(u)
+            if kkt > 2.0 * best:
+                mixer.reset()  # the accelerated sequence went astray: restart plainly
+            best = min(best, kkt)
+            update = _flat(problem.uzawa_multipliers(u))
+            mixed = np.maximum(mixer.mix(_flat(current), update), 0.0)
+            before = current
+            problem.set_multipliers(np.split(mixed, cuts))
         return q, (
-            f"penetration above {st.gap_tolerance:g} after {st.max_augmentations} augmentations"
+            f"contact KKT residual above {st.gap_tolerance:g} D0 after "
+            f"{st.max_augmentations} augmentations"
         )
 
 
@@ -288,6 +322,7 @@ def ramp_to_force(
     for _ in range(max_secant):
         trial = lo.load + f_lo * (lo.load - hi.load) / (f_hi - f_lo)
         problem.set_multipliers(mult_lo)
+        s.before_update = None  # no Uzawa update leads to these multipliers
         result = s.solve(q_lo, trial)
         if not result.converged:
             return s.result(q_lo, lo.load, False, f"pressure search: {result.reason}")
