@@ -21,8 +21,18 @@ def test_result_is_a_valid_equilibrium(small_result, record) -> None:
         f"{model.gel_cell.pressure(x).min():.1e}, min J {r.min_jacobian:.3f}",
         "verification.md 5.10",
         "penetration 1e-3 D0, pressure >= 0",
-        "issue 2 validity bound; the augmented Lagrangian closes gaps to 1e-4 D0",
+        "issue 2 validity bound; the weighted (mortar) gaps are closed to 1e-7 D0, "
+        "pointwise gaps between the nodes stay open or shut to ~1e-4",
     )
+    kkt = model.problem.max_complementarity(r.steps[-1].u)
+    record(
+        "contact KKT residual at the result (penetration and pressure on open gaps)",
+        f"{kkt:.1e} D0",
+        "contact.gap_tolerance 1e-7 D0",
+        "<= 1e-7",
+        "the stopping rule of the Uzawa loop, both sides of the complementarity",
+    )
+    assert kkt <= r.config.contact.gap_tolerance
     assert r.min_jacobian > 0.5  # E_cell/E_gel = 1: mild strains everywhere
     assert r.max_penetration < 1e-3  # issue 2 validity bound
     assert r.self_intersections == 0  # the cell surface never folds into itself
@@ -80,6 +90,26 @@ def test_rerun_is_reproducible(small_result, record) -> None:
     assert again.energy == pytest.approx(small_result.energy, rel=1e-9)
 
 
+def test_rerun_on_another_round_off_path_is_reproducible(record) -> None:
+    """A soft cell (E_cell/E_gel = 0.1) solved twice with the modulus changed by 1e-9:
+    a round-off-sized change that reroutes the path (other iteration counts and step
+    sizes), with a true effect on lambda_d of ~1e-10. Both runs must land on the same
+    state to within what the contact tolerance leaves (issue 2: reruns reproducible
+    to 1e-6). With the old one-sided stop at 1e-4 D0 this spread was 2e-4 at 0.01."""
+    a = simulate(small_config(**{"cell.modulus_ratio": 0.1}))
+    b = simulate(small_config(**{"cell.modulus_ratio": 0.1 * (1 + 1e-9)}))
+    assert a.converged and b.converged, (a.reason, b.reason)
+    spread = abs(b.lambda_d / a.lambda_d - 1)
+    record(
+        "rerun on another round-off path (ratio 0.1 vs 0.1 (1 + 1e-9))",
+        f"lambda_d {spread:.1e} ({a.newton_iterations} vs {b.newton_iterations} Newton iterations)",
+        "the first run",
+        "1e-6",
+        "issue 2 reproducibility; the KKT tolerance 1e-7 D0 bounds it (measured 5e-8 at 0.01)",
+    )
+    assert b.lambda_d == pytest.approx(a.lambda_d, rel=1e-6)
+
+
 def test_scaling_every_modulus_leaves_lambda_d_unchanged(small_result, record) -> None:
     """Multiply both materials and every contact penalty by k: same deformation, k x energy."""
     k = 7.0
@@ -115,12 +145,12 @@ def test_scaling_every_length_leaves_lambda_d_unchanged(record) -> None:
     """The same model built in units of D0 / 15 (a 15 um cell in um): lambda_d in D0,
     the energy x 15^3 (axisymmetric volume), every tolerance with a length in it scaled.
 
-    Fixed load steps and gaps closed to 1e-7 D0 in both runs: round-off can flip a
-    discrete decision (a step's iteration count and so the next step size, or
-    whether the Uzawa loop stops just under the gap tolerance), which moves the
-    final state within that tolerance. At the default 1e-4 D0 this moved lambda_d
-    by ~2e-5 in about one run in four (also single-threaded): path dependence
-    bounded by the contact tolerance, not a length scale.
+    Fixed load steps and the contact KKT residual closed to 1e-7 D0 (the default) in
+    both runs: round-off can flip a discrete decision (a step's iteration count and
+    so the next step size, or where the Uzawa loop stops), which moves the final
+    state within that tolerance. With the former one-sided stop at 1e-4 D0 this moved
+    lambda_d by ~2e-5 in about one run in four (also single-threaded): path
+    dependence bounded by the contact tolerance, not a length scale.
     """
     k = 15.0
     fixed = {"initial_step": 0.125, "max_step": 0.125, "grow": 1.0}

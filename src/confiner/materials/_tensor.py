@@ -26,8 +26,33 @@ def det3(A: Array) -> Array:
     )
 
 
+#: The last few read-only arguments of ``inv3`` with their results (see ``inv3``);
+#: several slots because the bodies of a problem alternate.
+_recent_inverses: list[tuple[Array, Array, Array]] = []
+_RECENT = 4
+
+
 def inv3(A: Array) -> tuple[Array, Array]:
-    """Inverse and determinant of (..., 3, 3) matrices (adjugate formula)."""
+    """Inverse and determinant of (..., 3, 3) matrices (adjugate formula).
+
+    A read-only argument (the deformation gradients a body caches per state) is
+    remembered with its result, so the stress and the tangent at one state share
+    one inversion; the results are then read-only too. The memo holds a
+    reference to the argument, so its identity cannot be reused by another array.
+    """
+    for known, inverse, det in list(_recent_inverses):
+        if known is A:
+            return inverse, det
+    inverse, det = _inv3(A)
+    if not A.flags.writeable:
+        inverse.flags.writeable = False
+        det.flags.writeable = False
+        _recent_inverses.append((A, inverse, det))
+        del _recent_inverses[:-_RECENT]
+    return inverse, det
+
+
+def _inv3(A: Array) -> tuple[Array, Array]:
     a = A
     cof = np.empty_like(a)
     cof[..., 0, 0] = a[..., 1, 1] * a[..., 2, 2] - a[..., 1, 2] * a[..., 2, 1]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import glob
+import os
+import sys
 from typing import Protocol
 
 import numpy as np
@@ -33,15 +36,49 @@ class SuperLUSolver:
         return lu.solve(b)
 
 
+def _point_pypardiso_at_mkl() -> None:
+    """Tell pypardiso where MKL's runtime is before it looks for it.
+
+    Without ``PYPARDISO_MKL_RT``, pypardiso globs the whole environment
+    recursively for ``*mkl_rt*`` on import and again for every solver object:
+    0.5 s each, 10 % of a default solve (profiled). The ``mkl`` wheel puts the
+    library in ``<prefix>/lib``, so one non-recursive look is enough; if it is
+    not there, pypardiso's own search runs as before.
+    """
+    if "PYPARDISO_MKL_RT" in os.environ:
+        return
+    found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
+    found += sorted(glob.glob(os.path.join(sys.prefix, "Library", "bin", "mkl_rt*.dll")), key=len)
+    if found:
+        os.environ["PYPARDISO_MKL_RT"] = found[0]
+
+
+#: PARDISO controls (0-based ``iparm`` indices, MKL documentation): user values (0),
+#: METIS nested-dissection ordering (1), iterative refinement only after perturbed
+#: pivots (7), pivot perturbation 1e-8 (9), 1x1 and 2x2 Bunch-Kaufman pivoting (20).
+#: MKL's all-defaults mode (iparm[0] = 0) ran two refinement steps on every solve of
+#: this problem although no pivot was perturbed: each a solve and a product with K,
+#: which doubled the solve phase for no change in the residual (5e-8 either way).
+PARDISO_IPARM = {0: 1, 1: 2, 7: 0, 9: 8, 20: 1}
+
+
 class PardisoSolver:
-    """Intel MKL PARDISO (symmetric indefinite, upper triangle) via pypardiso."""
+    """Intel MKL PARDISO (symmetric indefinite, upper triangle) via pypardiso.
+
+    ``CONFINER_PARDISO_MKL_DEFAULTS=1`` leaves ``iparm`` at MKL's defaults
+    instead of :data:`PARDISO_IPARM` (the benchmark's baseline).
+    """
 
     name = "pardiso"
 
     def __init__(self) -> None:
+        _point_pypardiso_at_mkl()
         import pypardiso
 
         self._solver = pypardiso.PyPardisoSolver(mtype=-2)
+        if os.environ.get("CONFINER_PARDISO_MKL_DEFAULTS") != "1":
+            for index, value in PARDISO_IPARM.items():
+                self._solver.iparm[index] = value
         self._pattern: tuple[NDArray[np.int32], NDArray[np.int32]] | None = None
         self._upper: sp.csr_matrix | None = None
         self._upper_mask: NDArray[np.bool_] | None = None

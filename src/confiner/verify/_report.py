@@ -272,7 +272,7 @@ def calculix_section(runs: Runs) -> list[str]:
         "CalculiX's law (`confiner.materials.IsochoricNeoHooke`, FD-checked; "
         "`studies/calculix_material_effect.py`). Wall times are not at matched accuracy: "
         "CalculiX's penalty contact leaves overclosures of order pressure / penalty, "
-        "confiner closes gaps to 1e-4 D0.",
+        "confiner closes the contact KKT residual to 1e-7 D0.",
         "",
     ]
     return lines
@@ -334,9 +334,10 @@ def render_report(
     lines += variant_section(
         "## 4. Contact-parameter convergence",
         "Default mesh. Reference: augmented-Lagrangian penalty 10 (x E_stiffer / h), "
-        "gaps closed to 1e-4 D0. The multipliers, not the penalty, enforce the gap, so "
-        "the penalty changes only the path to the same limit; the gap tolerance is the "
-        "contact parameter whose limit matters.",
+        "contact KKT residual (penetration, or a pressure on an open gap) closed to 1e-7 "
+        "D0. The multipliers, not the penalty, enforce the gap, so the penalty changes "
+        "only the path to the same limit; the KKT tolerance is the contact parameter "
+        "whose limit matters.",
         "contact",
         CONTACT_VARIANTS,
         PARAMETER_RATIOS,

@@ -47,8 +47,8 @@ CONTACT_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("penalty 3", {"contact.penalty": 3.0, "contact.max_augmentations": 100}),
     ("penalty 30", {"contact.penalty": 30.0}),
     ("penalty 100", {"contact.penalty": 100.0}),
-    ("gap tolerance 1e-3", {"contact.gap_tolerance": 1e-3}),
-    ("gap tolerance 1e-5", {"contact.gap_tolerance": 1e-5}),
+    ("KKT tolerance 1e-4", {"contact.gap_tolerance": 1e-4}),
+    ("KKT tolerance 1e-6", {"contact.gap_tolerance": 1e-6}),
 )
 SHAPE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("plane strain", {"model.kinematics": "plane_strain"}),
