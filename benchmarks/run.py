@@ -2,9 +2,10 @@
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
 line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
-cell (0.3), and two baselines measured in the same run: SciPy SuperLU instead of
-PARDISO, and numpy's OpenBLAS threads left unrestricted (they compete with
-PARDISO's). Results go to stdout and ``benchmarks/results/latest.json``.
+cell (0.3), and three baselines measured in the same run: SciPy SuperLU instead of
+PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's),
+and PARDISO at MKL's default controls (two iterative-refinement steps on every
+solve). Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
 from __future__ import annotations
@@ -31,20 +32,21 @@ CASES = [
 
 
 BASELINE_THREADS = "default mesh, ratio 1, OpenBLAS threads unrestricted"
+BASELINE_PARDISO = "default mesh, ratio 1, PARDISO at MKL defaults (2 refinement steps)"
 
 
-def _unrestricted_threads() -> dict[str, object]:
-    """The default solve in a fresh process with the BLAS thread limit switched off."""
+def _in_fresh_process(case: str, env_switch: str) -> dict[str, object]:
+    """The default solve in a fresh process with one of confiner's baseline switches on."""
     code = (
         "import json; from confiner import Config, simulate; r = simulate(Config()); "
         "print(json.dumps({'status': r.status, 'n_nodes': r.n_nodes, 'wall': r.wall_time_s, "
         "'its': r.newton_iterations, 'timings': r.timings, 'lambda_d': r.lambda_d}))"
     )
-    env = {**os.environ, "CONFINER_KEEP_BLAS_THREADS": "1"}
+    env = {**os.environ, env_switch: "1"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     d = json.loads(out.stdout.strip().splitlines()[-1])
-    return _row(BASELINE_THREADS, d["status"], d["n_nodes"], d["wall"], d["its"],
-                d["timings"], d["lambda_d"])  # fmt: skip
+    return _row(case, d["status"], d["n_nodes"], d["wall"], d["its"], d["timings"],
+                d["lambda_d"])  # fmt: skip
 
 
 def _row(
@@ -76,14 +78,24 @@ def main() -> None:
                    r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
-    rows.append(_unrestricted_threads())
-    print(json.dumps(rows[-1]), flush=True)
+    for case, switch in (
+        (BASELINE_THREADS, "CONFINER_KEEP_BLAS_THREADS"),
+        (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
+    ):
+        rows.append(_in_fresh_process(case, switch))
+        print(json.dumps(rows[-1]), flush=True)
     base = {r["case"]: r for r in rows}
     fast, slow = base["default mesh, ratio 1"], base["default mesh, ratio 1, superlu"]
     speedup = slow["linear_solve_s"] / max(fast["linear_solve_s"], 1e-9)
     print(f"linear solve, SuperLU / PARDISO time ratio (same run): {speedup:.2f}")
     threads = base[BASELINE_THREADS]["wall_time_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"default solve, unrestricted / single-thread OpenBLAS wall ratio: {threads:.2f}")
+    mkl = base[BASELINE_PARDISO]
+    print(
+        "default solve, PARDISO at MKL defaults / confiner's iparm: wall "
+        f"{mkl['wall_time_s'] / max(fast['wall_time_s'], 1e-9):.2f}, linear solve "
+        f"{mkl['linear_solve_s'] / max(fast['linear_solve_s'], 1e-9):.2f}"
+    )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
     meta = {

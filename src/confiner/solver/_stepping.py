@@ -225,9 +225,16 @@ class _Solver:
             # The ramp's last update is the first pair of the fixed-point history.
             mixer.mix(_flat(before), _flat(problem.multipliers()))
         best = np.inf
+        plain: Array | None = None  # the unaccelerated update, while an accelerated one is tried
         for _ in range(st.max_augmentations):
             self.augmentations += 1
             result = self.resolve(q, load, before)
+            if not result.converged and plain is not None:
+                # The accelerated multipliers were out of Newton's reach: fall back to
+                # the plain Uzawa update and restart the history from it.
+                problem.set_multipliers(np.split(plain, cuts))
+                mixer.reset()
+                result = self.resolve(q, load, before)
             if not result.converged:
                 return q, f"augmented-Lagrangian re-solve failed: {result.reason}"
             q = result.q
@@ -241,6 +248,7 @@ class _Solver:
             best = min(best, kkt)
             update = _flat(problem.uzawa_multipliers(u))
             mixed = np.maximum(mixer.mix(_flat(current), update), 0.0)
+            plain = None if np.array_equal(mixed, update) else update
             before = current
             problem.set_multipliers(np.split(mixed, cuts))
         return q, (
