@@ -193,14 +193,16 @@ def test_pressure_mode_recovers_the_displacement_solution(record) -> None:
         f"travel {abs(pres.displacement / 0.6 - 1):.1e}, lambda_d "
         f"{abs(pres.lambda_d / disp.lambda_d - 1):.1e}",
         "the displacement run",
-        "2e-3 / 2e-5",
-        "stiff far-field gel-glass contact x the 1e-4 D0 gap tolerance",
+        "1e-5 / 1e-6",
+        "contact KKT tolerance 1e-7 D0 (x ~10 in travel, as 1e-4 gave 1e-3) and the "
+        "pressure search's force tolerance 1e-5; 10x margin",
     )
     assert pres.piston_pressure == pytest.approx(disp.piston_pressure, rel=1e-5)
-    # The far-field gel rests on the glass: F(delta) is stiff (~M pi R^2 / H), so the
-    # 1e-4 D0 contact gap tolerance shows up as ~1e-3 in travel but ~1e-5 in lambda_d.
-    assert pres.displacement == pytest.approx(0.6, rel=2e-3)
-    assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=2e-5)
+    # The far-field gel rests on the glass: F(delta) is stiff (~M pi R^2 / H). With the
+    # former 1e-4 D0 penetration stop the travel differed by ~1e-3 and lambda_d by
+    # ~1e-5; the contact tolerance is now 1e-7 D0 (measured 2e-10 / 5e-9).
+    assert pres.displacement == pytest.approx(0.6, rel=1e-5)
+    assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=1e-6)
 
 
 def test_contact_gradient_and_hessian_match_finite_differences(small_result, record) -> None:
