@@ -128,8 +128,15 @@ def newton_solve(
         for _ in range(settings.line_search_steps):
             q_try = q + alpha * dq
             u_try = problem.displacement(q_try, load)
+            # The 5x5 sample grid does not contain the Gauss points: J can still be <= 0
+            # there, where the energy is +inf. Such a trial is rejected before any
+            # stress is evaluated at it (log J of a negative J: NaN forces and a
+            # RuntimeWarning, which the test suite turns into an error; seen in about
+            # one fast-suite run in four on the E_cell/E_gel = 0.01 regression case).
+            e_try = np.inf
             if problem.min_jacobian(u_try) > settings.min_jacobian:
                 e_try = problem.energy(u_try).total
+            if np.isfinite(e_try):
                 roundoff = 1e-12 * max(1.0, abs(energy))
                 if e_try <= energy + 1e-4 * alpha * slope + roundoff:
                     accepted = True
