@@ -303,12 +303,6 @@ class MortarContact:
         """Current positions of the slave nodes."""
         return x[self.surface.nodes]
 
-    def complementarity(self, x: Array) -> Array:
-        """Per-node KKT residual of the weighted gaps (see ``PlaneContact.complementarity``)."""
-        from confiner.contact._pairs import kkt_residual
-
-        return kkt_residual(self.weighted_gaps(x), self.penalty, self.multiplier)
-
     def update_multipliers(self, x: Array) -> None:
         """Uzawa update of the multipliers."""
         self.multiplier = self.pressure(x)

@@ -55,7 +55,13 @@ def _al_terms(
 
 
 def kkt_residual(gap: Array, penalty: Array, multiplier: Array) -> Array:
-    """|<lambda - p g>_+ - lambda| / p = |min(g, lambda / p)| per point (D0)."""
+    """|<lambda - p g>_+ - lambda| / p = |min(g, lambda / p)| per point (D0).
+
+    Zero exactly when gap and multiplier are complementary (g >= 0, lambda >= 0,
+    lambda g = 0): |g| where the point carries pressure, the penetration where it
+    does not, and lambda / p where a pressure holds open surfaces apart. It is
+    the size of the next Uzawa step.
+    """
     return np.abs(np.minimum(gap, multiplier / penalty))
 
 
@@ -110,16 +116,6 @@ class PlaneContact:
     def pressure(self, x: Array) -> Array:
         """Contact pressure <lambda - p g>_+ at every point."""
         return np.maximum(self.multiplier - self.penalty * self.gaps(x), 0.0)
-
-    def complementarity(self, x: Array) -> Array:
-        """Per-point KKT residual |<lambda - p g>_+ - lambda| / p (a length, D0).
-
-        Zero exactly when gap and multiplier are complementary (g >= 0,
-        lambda >= 0, lambda g = 0): |g| where the point carries pressure,
-        the penetration where it does not, and lambda / p where a pressure
-        holds open surfaces apart. It is the size of the next Uzawa step.
-        """
-        return kkt_residual(self.gaps(x), self.penalty, self.multiplier)
 
     def update_multipliers(self, x: Array) -> None:
         """Uzawa update of the multipliers."""

@@ -10,6 +10,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from confiner.contact import ContactSet
+from confiner.contact._pairs import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
 
 Array = NDArray[np.float64]
@@ -162,12 +163,12 @@ class Problem:
 
         Two-sided: a penetration, and a pressure that holds separated surfaces
         apart, both count (the size of the next Uzawa step, see
-        :meth:`confiner.contact.PlaneContact.complementarity`).
+        :func:`confiner.contact._pairs.kkt_residual`).
         """
         x = self.positions(u)
         worst = 0.0
         for c in self.contacts:
-            r = c.complementarity(x)
+            r = kkt_residual(c.gaps(x), c.penalty, c.multiplier)
             if len(r):
                 worst = max(worst, float(r.max()))
         return worst
