@@ -35,7 +35,7 @@ COLUMNS: dict[str, str] = {
     "displacement": "piston travel / D0",
     "volume_ratio": "cell volume / initial volume",
     "energy": "potential energy / (E_gel D0^3) of the load-path equilibrium",
-    "min_jacobian": "smallest volume ratio J at any node or sample point",
+    "min_jacobian": "smallest volume ratio J at any node, 5x5 sample or Gauss point",
     "max_penetration": "largest contact penetration / D0",
     "newton_iterations": "Newton iterations of the load ramp",
     "wall_time_s": "solve time, s",

@@ -197,6 +197,15 @@ class SolidBody:
             ratio = ratio * np.where(self._on_axis_samples, 1.0, r_s / self._R_samples)
         return ratio
 
+    def jacobian_at_gauss_points(self, u: Array) -> Array:
+        """Volume ratio J = det F at the quadrature points, shape (E, Q).
+
+        The 5x5 sample grid of :meth:`jacobian_at_samples` does not contain the
+        Gauss points, where the energy is integrated; a state can be positive on
+        every sample and still have J <= 0 at one of them.
+        """
+        return det3(self.deformation_gradient(u))
+
     def volume(self, u: Array) -> float:
         """Current volume (integral of J over the reference volume, Gauss rule)."""
         F = self.deformation_gradient(u)

@@ -46,7 +46,8 @@ class Result:
         Potential energy for comparing equilibrium branches: the strain energy
         (pressure mode: minus the piston work), / (E_gel D0^3).
     min_jacobian : float
-        Smallest volume ratio J at any node or sample point (> 0 when valid).
+        Smallest volume ratio J at any node, sample point (5x5 per element) or
+        Gauss point (> 0 when valid).
     max_penetration : float
         Largest penetration of any contact pair / D0.
     self_intersections : int

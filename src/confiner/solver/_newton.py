@@ -37,7 +37,7 @@ class NewtonSettings:
     max_iterations : int
         Iterations before the solve is declared failed.
     min_jacobian : float
-        Smallest admissible volume ratio at any node or sample point.
+        Smallest admissible volume ratio at any node, sample or Gauss point.
     line_search_steps : int
         Halvings of the step before the line search gives up.
     """
@@ -128,11 +128,12 @@ def newton_solve(
         for _ in range(settings.line_search_steps):
             q_try = q + alpha * dq
             u_try = problem.displacement(q_try, load)
-            # The 5x5 sample grid does not contain the Gauss points: J can still be <= 0
-            # there, where the energy is +inf. Such a trial is rejected before any
-            # stress is evaluated at it (log J of a negative J: NaN forces and a
-            # RuntimeWarning, which the test suite turns into an error; seen in about
-            # one fast-suite run in four on the E_cell/E_gel = 0.01 regression case).
+            # A trial with J <= 0 at a node, sample or Gauss point has infinite energy
+            # and is rejected before any stress is evaluated at it (log J of a negative
+            # J: NaN forces and a RuntimeWarning, which the test suite turns into an
+            # error; seen in about one fast-suite run in four on the E_cell/E_gel =
+            # 0.01 regression case while only the 5x5 samples were checked). The
+            # energy guard stays for problems whose check is coarser.
             e_try = np.inf
             if problem.min_jacobian(u_try) > settings.min_jacobian:
                 e_try = problem.energy(u_try).total

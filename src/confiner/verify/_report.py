@@ -358,9 +358,10 @@ def render_report(
     lines += [
         "## 7. What each result checks",
         "",
-        "Every result checks: no inverted element (J at the nodes and a 5x5 grid per "
-        "element, also inside the line search), penetration < 1e-3 D0 measured pointwise "
-        "(4 Gauss points per gel edge against the cell's C1 surface, the cell nodes against "
+        "Every result checks: no inverted element (J at the nodes, a 5x5 grid and the "
+        "Gauss points of every element, also inside the line search), penetration < 1e-3 "
+        "D0 measured pointwise (4 Gauss points per gel edge against the cell's C1 surface, "
+        "the cell nodes against "
         "the gel's quadratic surface), contact pressure >= 0, no self-intersection of the "
         'cell surface. A failing check gives `status = "invalid"` with the reason; an '
         'unconverged ramp gives `"failed"`. The figures of the mesh study include each '
