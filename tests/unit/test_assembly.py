@@ -1,6 +1,7 @@
 """Fixed-pattern reduced assembly against SciPy's COO assembly."""
 
 import numpy as np
+import pytest
 import scipy.sparse as sp
 
 from confiner.fem import ReducedAssembler
@@ -54,3 +55,33 @@ def test_contact_entries_grow_the_pattern_and_sum_on_the_local_index() -> None:
         assert np.allclose(K.toarray(), expected, atol=1e-13)
         K2 = asm.matrix([Ke], (rows, cols, vals))  # same couplings: pattern kept
         assert asm.pattern_changes == 1 and np.array_equal(K2.indices, K.indices)
+
+
+def test_dense_blocks_match_their_coo_triplets() -> None:
+    """Contact stencils passed as dense blocks land where their COO triplets would."""
+    rng = np.random.default_rng(2)
+    n_dofs, n_loc = 30, 4
+    dofs = np.array([np.arange(i, i + n_loc) for i in range(0, 24, 3)])
+    Ke = rng.normal(size=(len(dofs), n_loc, n_loc))
+    reduced = np.arange(n_dofs)
+    reduced[[1, 27]] = -1  # prescribed DOFs inside the zone are dropped
+    reduced[reduced >= 0] = np.arange(n_dofs - 2)
+    zone = np.array([0, 1, 2, 3, 26, 27, 28, 29])
+    stencils = np.array([[0, 1, 28, 29], [2, 3, 26, 27], [0, 0, 29, 28]])  # repeats too
+    values = rng.normal(size=(3, 4, 4))
+    rows = np.repeat(stencils, 4, axis=1).ravel()
+    cols = np.tile(stencils, (1, 4)).ravel()
+    for extra_dofs in (None, zone):
+        via_coo = ReducedAssembler(reduced, [dofs], extra_dofs=extra_dofs)
+        via_blocks = ReducedAssembler(reduced, [dofs], extra_dofs=extra_dofs)
+        K_coo = via_coo.matrix([Ke], (rows, cols, values.ravel())).toarray()
+        K_blocks = via_blocks.matrix([Ke], blocks=[(stencils, values)]).toarray()
+        assert np.allclose(K_blocks, K_coo, atol=1e-13)
+        assert via_blocks.pattern_changes == 1
+
+
+def test_blocks_outside_the_declared_zone_are_an_error() -> None:
+    dofs = np.arange(8).reshape(2, 4)
+    asm = ReducedAssembler(np.arange(8), [dofs], extra_dofs=np.array([0, 1]))
+    with pytest.raises(ValueError, match="extra_dofs"):
+        asm.matrix([np.ones((2, 4, 4))], blocks=[(np.array([[0, 7]]), np.ones((1, 2, 2)))])

@@ -56,6 +56,14 @@ class ReducedAssembler:
             self._local_reduced = red[red >= 0]
             self._local = np.full(self.n_free, -1, dtype=np.int64)
             self._local[self._local_reduced] = np.arange(len(self._local_reduced))
+            # Global DOF -> local index; prescribed DOFs go to a dummy slot n (dropped),
+            # DOFs outside the zone to -1 (an error if an entry reaches them).
+            n_local = len(self._local_reduced)
+            self._local_global = np.full(len(self.reduced_index), -1, dtype=np.int64)
+            self._local_global[self.reduced_index < 0] = n_local
+            free_zone = np.flatnonzero(self.reduced_index >= 0)
+            in_zone = self._local[self.reduced_index[free_zone]]
+            self._local_global[free_zone[in_zone >= 0]] = in_zone[in_zone >= 0]
         self._masks: list[NDArray[np.bool_]] = []
         keys = []
         for dofs in element_dofs:
@@ -89,6 +97,27 @@ class ReducedAssembler:
         cols = self._local_reduced[flat % n]
         return rows * self.n_free + cols, dense[flat]
 
+    def _sum_blocks_on_local(
+        self, blocks: Sequence[tuple[IntArray, Array]]
+    ) -> tuple[IntArray, Array]:
+        """Sum dense blocks (global DOFs (k, m), values (k, m, m)) on the local index."""
+        assert self._local is not None
+        n = len(self._local_reduced)
+        total = np.zeros((n + 1) * (n + 1))
+        for dofs, values in blocks:
+            if len(dofs) == 0:
+                continue
+            local = self._local_global[dofs]
+            if np.any(local < 0):
+                raise ValueError("extra matrix entries outside the declared extra_dofs")
+            flat = local[:, :, None] * (n + 1) + local[:, None, :]
+            total += np.bincount(flat.ravel(), weights=values.ravel(), minlength=total.size)
+        dense = total.reshape(n + 1, n + 1)[:n, :n]
+        rows, cols = np.nonzero(dense)
+        vals = dense[rows, cols]
+        rows, cols = self._local_reduced[rows], self._local_reduced[cols]
+        return rows * self.n_free + cols, vals
+
     def _set_pattern(self, keys: IntArray) -> None:
         """Adopt the sorted unique ``keys`` as the CSR pattern."""
         self._keys = keys
@@ -116,6 +145,7 @@ class ReducedAssembler:
         self,
         element_matrices: Sequence[Array],
         coo: tuple[IntArray, IntArray, Array] | None = None,
+        blocks: Sequence[tuple[IntArray, Array]] = (),
     ) -> sp.csr_matrix:
         """Assemble the reduced matrix.
 
@@ -126,8 +156,32 @@ class ReducedAssembler:
         coo : (rows, cols, values), optional
             Further entries in global DOF numbering (contact); prescribed rows
             and columns are dropped, entries outside the pattern extend it.
+        blocks : sequence of (dofs, values), optional
+            Further dense blocks in global DOF numbering, ``dofs`` of shape (k, m)
+            and ``values`` (k, m, m) (contact stencils). With ``extra_dofs`` they
+            are summed on the local index straight from the blocks (no COO
+            triplets of every block entry); otherwise they join ``coo``.
         """
         extra: tuple[IntArray, Array] | None = None
+        blocks = [b for b in blocks if len(b[0])]
+        if blocks and self._local is not None:
+            key, vals = self._sum_blocks_on_local(blocks)
+            if coo is not None and len(coo[0]):
+                r = self.reduced_index[coo[0]]
+                c = self.reduced_index[coo[1]]
+                keep = (r >= 0) & (c >= 0)
+                key2, vals2 = self._sum_on_local(r[keep], c[keep], coo[2][keep])
+                key, vals = np.concatenate([key, key2]), np.concatenate([vals, vals2])
+            coo = None
+            extra = self._positions(key), vals
+        elif blocks:
+            n = [d.shape[1] for d, _ in blocks]
+            parts = [coo] if coo is not None else []
+            parts += [
+                (np.repeat(d, m, axis=1).ravel(), np.tile(d, (1, m)).ravel(), v.ravel())
+                for (d, v), m in zip(blocks, n, strict=True)
+            ]
+            coo = tuple(np.concatenate([p[i] for p in parts]) for i in range(3))  # type: ignore[assignment]
         if coo is not None and len(coo[0]):
             r = self.reduced_index[coo[0]]
             c = self.reduced_index[coo[1]]
@@ -138,7 +192,8 @@ class ReducedAssembler:
         values = np.concatenate([k[m] for k, m in zip(element_matrices, self._masks, strict=True)])
         data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
         if extra is not None:
-            data += np.bincount(extra[0], weights=extra[1], minlength=self.nnz)
+            # A few thousand entries: an unbuffered add, not a pass over all nnz.
+            np.add.at(data, extra[0], extra[1])
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n_free, self.n_free))
 
     def full_vector(self, element_vectors: Sequence[Array], n_dofs: int) -> Array:

@@ -132,17 +132,13 @@ class Problem:
     def tangent(self, u: Array, geometric: bool = True) -> sp.csr_matrix:
         """Reduced tangent matrix (Hessian of the total energy)."""
         x = self.positions(u)
-        rows, cols, vals = [], [], []
-        for c in self.contacts:
-            for dofs, _, hess in c.contribution(x, geometric=geometric).blocks:
-                if len(dofs) == 0:
-                    continue
-                n = dofs.shape[1]
-                rows.append(np.repeat(dofs, n, axis=1).ravel())
-                cols.append(np.tile(dofs, (1, n)).ravel())
-                vals.append(hess.ravel())
-        coo = (np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)) if rows else None
-        return self.assembler.matrix([b.element_stiffness(u) for b in self.bodies], coo)
+        blocks = [
+            (dofs, hess)
+            for c in self.contacts
+            for dofs, _, hess in c.contribution(x, geometric=geometric).blocks
+            if len(dofs)
+        ]
+        return self.assembler.matrix([b.element_stiffness(u) for b in self.bodies], blocks=blocks)
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio J over nodes, a 5x5 grid and the Gauss points of every element."""
