@@ -2,10 +2,11 @@
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
 line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
-cell (0.3), and three baselines measured in the same run: SciPy SuperLU instead of
+cell (0.3), and four baselines measured in the same run: SciPy SuperLU instead of
 PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's),
-and PARDISO at MKL's default controls (two iterative-refinement steps on every
-solve). Results go to stdout and ``benchmarks/results/latest.json``.
+PARDISO at MKL's default controls (two iterative-refinement steps on every
+solve), and the Uzawa re-solves without chord steps (full Newton from the start).
+Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ CASES = [
 
 BASELINE_THREADS = "default mesh, ratio 1, OpenBLAS threads unrestricted"
 BASELINE_PARDISO = "default mesh, ratio 1, PARDISO at MKL defaults (2 refinement steps)"
+BASELINE_CHORD = "default mesh, ratio 1, Uzawa re-solves without chord steps"
 
 
 def _in_fresh_process(case: str, env_switch: str) -> dict[str, object]:
@@ -40,13 +42,14 @@ def _in_fresh_process(case: str, env_switch: str) -> dict[str, object]:
     code = (
         "import json; from confiner import Config, simulate; r = simulate(Config()); "
         "print(json.dumps({'status': r.status, 'n_nodes': r.n_nodes, 'wall': r.wall_time_s, "
-        "'its': r.newton_iterations, 'timings': r.timings, 'lambda_d': r.lambda_d}))"
+        "'its': r.newton_iterations, 'chord': r.chord_steps, 'timings': r.timings, "
+        "'lambda_d': r.lambda_d}))"
     )
     env = {**os.environ, env_switch: "1"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     d = json.loads(out.stdout.strip().splitlines()[-1])
-    return _row(case, d["status"], d["n_nodes"], d["wall"], d["its"], d["timings"],
-                d["lambda_d"])  # fmt: skip
+    return _row(case, d["status"], d["n_nodes"], d["wall"], d["its"], d["chord"],
+                d["timings"], d["lambda_d"])  # fmt: skip
 
 
 def _row(
@@ -55,6 +58,7 @@ def _row(
     n_nodes: int,
     wall: float,
     iterations: int,
+    chord_steps: int,
     timings: dict[str, float],
     lambda_d: float,
 ) -> dict[str, object]:
@@ -64,6 +68,7 @@ def _row(
         "n_nodes": n_nodes,
         "wall_time_s": round(wall, 2),
         "newton_iterations": iterations,
+        "chord_steps": chord_steps,
         "s_per_iteration": round(wall / max(iterations, 1), 4),
         **{k: round(v, 2) for k, v in timings.items()},
         "lambda_d": lambda_d,
@@ -74,13 +79,14 @@ def main() -> None:
     rows = []
     for name, updates in CASES:
         r = simulate(Config().with_updates(updates))
-        row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations, r.timings,
-                   r.lambda_d)  # fmt: skip
+        row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
+                   r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
     for case, switch in (
         (BASELINE_THREADS, "CONFINER_KEEP_BLAS_THREADS"),
         (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
+        (BASELINE_CHORD, "CONFINER_NO_CHORD"),
     ):
         rows.append(_in_fresh_process(case, switch))
         print(json.dumps(rows[-1]), flush=True)
@@ -95,6 +101,13 @@ def main() -> None:
         "default solve, PARDISO at MKL defaults / confiner's iparm: wall "
         f"{mkl['wall_time_s'] / max(fast['wall_time_s'], 1e-9):.2f}, linear solve "
         f"{mkl['linear_solve_s'] / max(fast['linear_solve_s'], 1e-9):.2f}"
+    )
+    full = base[BASELINE_CHORD]
+    print(
+        "default solve, Uzawa re-solves without / with chord steps: wall "
+        f"{full['wall_time_s'] / max(fast['wall_time_s'], 1e-9):.2f}, Newton iterations "
+        f"{full['newton_iterations']} / {fast['newton_iterations']} "
+        f"(+{fast['chord_steps']} chord steps)"
     )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")

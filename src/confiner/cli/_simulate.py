@@ -69,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"min J           {result.min_jacobian:.4f}")
         print(f"penetration     {result.max_penetration:.3g} D0")
         print(
-            f"solve           {result.newton_iterations} Newton iterations, "
-            f"{result.wall_time_s:.2f} s, {result.n_nodes} nodes"
+            f"solve           {result.newton_iterations} Newton iterations "
+            f"(+{result.chord_steps} chord steps), {result.wall_time_s:.2f} s, "
+            f"{result.n_nodes} nodes"
         )
     return 0 if result.converged else 1

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 
@@ -56,6 +57,8 @@ def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         max_step=sc.max_step,
         gap_tolerance=cc.gap_tolerance,
         max_augmentations=cc.max_augmentations,
+        # The benchmark's baseline switch: every Uzawa re-solve with full Newton steps.
+        chord_resolves=os.environ.get("CONFINER_NO_CHORD") != "1",
     )
     return newton, stepping
 
@@ -173,6 +176,7 @@ def simulate(
         status=STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED,
         reason=ramp_result.reason,
         newton_iterations=ramp_result.newton_iterations,
+        chord_steps=ramp_result.chord_steps,
         load_steps=len(ramp_result.steps),
         augmentations=ramp_result.augmentations,
         n_nodes=mesh.n_points,

@@ -53,6 +53,11 @@ class Result:
     self_intersections : int
         Crossings of the deformed cell surface with itself (0 when valid: the
         model has no cell self-contact, so a folded surface is reported invalid).
+    newton_iterations : int
+        Newton iterations (one tangent assembly and factorisation each).
+    chord_steps : int
+        Further steps that reused an earlier factorisation (the contact
+        re-solves at the final load; one back-substitution each).
     """
 
     config: Config
@@ -70,6 +75,7 @@ class Result:
     max_penetration: float = float("nan")
     self_intersections: int = 0
     newton_iterations: int = 0
+    chord_steps: int = 0
     load_steps: int = 0
     augmentations: int = 0
     wall_time_s: float = 0.0
@@ -91,8 +97,8 @@ class Result:
         keys = [
             "status", "reason", "lambda_d", "height", "contact_radius", "piston_force",
             "piston_pressure", "displacement", "volume_ratio", "energy", "min_jacobian",
-            "max_penetration", "self_intersections", "newton_iterations", "load_steps",
-            "augmentations", "wall_time_s", "n_nodes", "n_elements", "n_dofs",
+            "max_penetration", "self_intersections", "newton_iterations", "chord_steps",
+            "load_steps", "augmentations", "wall_time_s", "n_nodes", "n_elements", "n_dofs",
         ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["converged"] = self.converged

@@ -24,16 +24,27 @@ class LinearSolver(Protocol):
         """Factorise K and solve."""
         ...
 
+    def solve_again(self, b: Array) -> Array | None:
+        """Solve with the last factorisation (None if there is none)."""
+        ...
+
 
 class SuperLUSolver:
     """SciPy's SuperLU with a symmetric (minimum-degree on A^T + A) ordering."""
 
     name = "superlu"
 
+    def __init__(self) -> None:
+        self._lu: spla.SuperLU | None = None
+
     def solve(self, K: sp.csr_matrix, b: Array) -> Array:
         """Factorise K and solve."""
-        lu = spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
-        return lu.solve(b)
+        self._lu = spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        return self._lu.solve(b)
+
+    def solve_again(self, b: Array) -> Array | None:
+        """Solve with the last factorisation (None if there is none)."""
+        return None if self._lu is None else self._lu.solve(b)
 
 
 def _point_pypardiso_at_mkl() -> None:
@@ -82,6 +93,7 @@ class PardisoSolver:
         self._pattern: tuple[NDArray[np.int32], NDArray[np.int32]] | None = None
         self._upper: sp.csr_matrix | None = None
         self._upper_mask: NDArray[np.bool_] | None = None
+        self._factorised = False
         #: METIS ordering of the last full analysis and the nnz it was computed for.
         self._ordering: tuple[NDArray[np.int32], int] | None = None
 
@@ -127,6 +139,7 @@ class PardisoSolver:
 
     def solve(self, K: sp.csr_matrix, b: Array) -> Array:
         """Factorise K and solve; the symbolic analysis is reused while the pattern holds."""
+        self._factorised = False
         if not self._same_pattern(K):
             K.sort_indices()
             rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
@@ -138,6 +151,16 @@ class PardisoSolver:
         assert self._upper is not None and self._upper_mask is not None
         self._upper.data[:] = K.data[self._upper_mask]
         self._solver.set_phase(23)
+        rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
+        x = np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
+        self._factorised = True
+        return x
+
+    def solve_again(self, b: Array) -> Array | None:
+        """Forward/back substitution with the last factorisation (phase 33)."""
+        if not self._factorised or self._upper is None:
+            return None
+        self._solver.set_phase(33)
         rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
         return np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
 

@@ -40,6 +40,10 @@ class NewtonSettings:
         Smallest admissible volume ratio at any node, sample or Gauss point.
     line_search_steps : int
         Halvings of the step before the line search gives up.
+    max_chord_steps : int
+        Chord steps (old factorisation) at most per solve, when asked for.
+    chord_contraction : float
+        Chord steps continue while each cuts the residual norm by this factor.
     """
 
     residual_rtol: float = 1e-9
@@ -48,6 +52,8 @@ class NewtonSettings:
     max_iterations: int = 30
     min_jacobian: float = 1e-3
     line_search_steps: int = 14
+    max_chord_steps: int = 10
+    chord_contraction: float = 0.1
 
 
 @dataclass
@@ -77,6 +83,7 @@ class NewtonResult:
     residual: float
     reason: str
     timings: Timings = field(default_factory=Timings)
+    chord_steps: int = 0
 
 
 def newton_solve(
@@ -86,8 +93,18 @@ def newton_solve(
     linear_solver: LinearSolver,
     settings: NewtonSettings,
     log: Callable[[str], None] | None = None,
+    chord: bool = False,
 ) -> NewtonResult:
-    """Minimise the total energy at fixed load from the start point ``q0``."""
+    """Minimise the total energy at fixed load from the start point ``q0``.
+
+    With ``chord``, the solve first reuses the linear solver's last factorisation
+    (chord, or modified-Newton, steps: one back-substitution each instead of a
+    tangent assembly and a factorisation) while each full step is accepted and
+    cuts the residual by ``settings.chord_contraction``; then full Newton steps.
+    Meant for re-solves after a small change of the problem (a multiplier
+    update) from an equilibrium whose tangent was just factorised. The
+    convergence test is the same either way.
+    """
     timings = Timings()
     q = q0.copy()
     u = problem.displacement(q, load)
@@ -98,34 +115,55 @@ def newton_solve(
     R, f_int = problem.gradient(u)
     timings.assembly += time.perf_counter() - t0
     res_norm = float(np.linalg.norm(R))
-    for iteration in range(1, settings.max_iterations + 1):
-        t0 = time.perf_counter()
-        K = problem.tangent(u, geometric=True)
-        timings.assembly += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        try:
-            dq = -linear_solver.solve(K, R)
-        except RuntimeError as exc:  # singular factorisation
-            return NewtonResult(
-                q, False, iteration, res_norm, f"linear solve failed: {exc}", timings
-            )
-        slope = float(R @ dq)
-        if not np.isfinite(slope) or slope >= 0.0:
-            # Indefinite tangent (a soft compressed body, or contact curvature): shift
-            # it by tau * diag(|K|) until the step descends (Levenberg-Marquardt).
-            diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
-            for tau in (1e-6, 1e-4, 1e-2, 1.0):
-                dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
+    iteration = 0  # full Newton iterations (a tangent and a factorisation each)
+    chord_steps = 0
+    chord_ok = chord
+    while True:
+        use_chord = chord_ok and chord_steps < settings.max_chord_steps
+        if use_chord:
+            t0 = time.perf_counter()
+            back = linear_solver.solve_again(R)
+            timings.solve += time.perf_counter() - t0
+            if back is None or not np.all(np.isfinite(back)) or float(R @ back) <= 0.0:
+                use_chord = chord_ok = False
+            else:
+                dq = -back
                 slope = float(R @ dq)
-                if np.isfinite(slope) and slope < 0.0:
-                    break
-        timings.solve += time.perf_counter() - t0
-        if not np.isfinite(slope) or slope >= 0.0:
-            return NewtonResult(q, False, iteration, res_norm, "no descent direction", timings)
+        if not use_chord:
+            if iteration >= settings.max_iterations:
+                return NewtonResult(
+                    q, False, iteration, res_norm, "too many iterations", timings, chord_steps
+                )
+            iteration += 1
+            t0 = time.perf_counter()
+            K = problem.tangent(u, geometric=True)
+            timings.assembly += time.perf_counter() - t0
+            t0 = time.perf_counter()
+            try:
+                dq = -linear_solver.solve(K, R)
+            except RuntimeError as exc:  # singular factorisation
+                return NewtonResult(
+                    q, False, iteration, res_norm, f"linear solve failed: {exc}", timings
+                )
+            slope = float(R @ dq)
+            if not np.isfinite(slope) or slope >= 0.0:
+                # Indefinite tangent (a soft compressed body, or contact curvature): shift
+                # it by tau * diag(|K|) until the step descends (Levenberg-Marquardt).
+                diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
+                for tau in (1e-6, 1e-4, 1e-2, 1.0):
+                    dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
+                    slope = float(R @ dq)
+                    if np.isfinite(slope) and slope < 0.0:
+                        break
+            timings.solve += time.perf_counter() - t0
+            if not np.isfinite(slope) or slope >= 0.0:
+                return NewtonResult(q, False, iteration, res_norm, "no descent direction", timings)
         t0 = time.perf_counter()
         accepted = False
         alpha = 1.0
-        for _ in range(settings.line_search_steps):
+        # A chord step is taken whole or not at all: if the old factorisation does not
+        # give a full step that lowers the energy, a fresh tangent will do better.
+        for _ in range(1 if use_chord else settings.line_search_steps):
             q_try = q + alpha * dq
             u_try = problem.displacement(q_try, load)
             # A trial with J <= 0 at a node, sample or Gauss point has infinite energy
@@ -149,17 +187,27 @@ def newton_solve(
             alpha *= 0.5
         timings.line_search += time.perf_counter() - t0
         if log is not None:
+            kind = "chord" if use_chord else "newton"
             log(
-                f"newton {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
+                f"{kind} {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
                 f"alpha {alpha:.3g} accepted {accepted} energy {energy:.12e}"
             )
         if not accepted:
-            return NewtonResult(q, False, iteration, res_norm, "line search failed", timings)
+            if use_chord:
+                chord_ok = False
+                continue
+            return NewtonResult(
+                q, False, iteration, res_norm, "line search failed", timings, chord_steps
+            )
+        chord_steps += use_chord
         q, u, energy = q_try, u_try, e_try
+        previous = res_norm
         t0 = time.perf_counter()
         R, f_int = problem.gradient(u)
         timings.assembly += time.perf_counter() - t0
         res_norm = float(np.linalg.norm(R))
+        if use_chord and res_norm > settings.chord_contraction * previous:
+            chord_ok = False  # contracting too slowly: back to full Newton steps
         scale = max(float(np.linalg.norm(f_int)), 1e-14)
         step = alpha * float(np.abs(dq).max())
         # Above round-off: 100 x eps x |sum of absolute element forces| (big far-field
@@ -174,7 +222,10 @@ def newton_solve(
         # round-off the element-force floor does not count).
         at_noise = -slope <= 1e-14 * abs(energy) and res_norm <= 1e3 * tol
         if (small or at_noise) and step <= settings.increment_atol:
-            return NewtonResult(q, True, iteration, res_norm / scale, "converged", timings)
+            return NewtonResult(
+                q, True, iteration, res_norm / scale, "converged", timings, chord_steps
+            )
         if not np.isfinite(res_norm):
-            return NewtonResult(q, False, iteration, res_norm, "residual is not finite", timings)
-    return NewtonResult(q, False, settings.max_iterations, res_norm, "too many iterations", timings)
+            return NewtonResult(
+                q, False, iteration, res_norm, "residual is not finite", timings, chord_steps
+            )

@@ -50,6 +50,9 @@ class SteppingSettings:
     anderson_depth : int
         History of the Anderson acceleration of the final Uzawa iterations
         (0: plain Uzawa).
+    chord_resolves : bool
+        Start each Uzawa re-solve with chord steps on the last factorisation
+        (see :func:`newton_solve`).
     """
 
     initial_step: float = 0.1
@@ -63,6 +66,7 @@ class SteppingSettings:
     force_rtol: float = 1e-5
     augment_each_step: bool = True
     anderson_depth: int = 5
+    chord_resolves: bool = True
 
 
 @dataclass
@@ -88,6 +92,8 @@ class RampResult:
     steps: list[StepRecord] = field(default_factory=list)
     augmentations: int = 0
     timings: Timings = field(default_factory=Timings)
+    #: Newton steps taken with an earlier factorisation (not in ``newton_iterations``).
+    chord_steps: int = 0
 
 
 StepCallback = Callable[[StepRecord], None]
@@ -108,15 +114,19 @@ class _Solver:
     stepping: SteppingSettings
     callback: StepCallback | None
     iterations: int = 0
+    chord_steps: int = 0
     augmentations: int = 0
     timings: Timings = field(default_factory=Timings)
     steps: list[StepRecord] = field(default_factory=list)
     #: Multipliers before the last Uzawa update (for a damped re-solve).
     before_update: list[Array] | None = None
 
-    def solve(self, start: Array, load: float):
-        result = newton_solve(self.problem, start, load, self.linear_solver, self.newton)
+    def solve(self, start: Array, load: float, chord: bool = False):
+        result = newton_solve(
+            self.problem, start, load, self.linear_solver, self.newton, chord=chord
+        )
         self.iterations += result.iterations
+        self.chord_steps += result.chord_steps
         self.timings.add(result.timings)
         return result
 
@@ -132,7 +142,15 @@ class _Solver:
 
     def result(self, q: Array, load: float, ok: bool, reason: str) -> RampResult:
         return RampResult(
-            q, load, ok, reason, self.iterations, self.steps, self.augmentations, self.timings
+            q,
+            load,
+            ok,
+            reason,
+            self.iterations,
+            self.steps,
+            self.augmentations,
+            self.timings,
+            self.chord_steps,
         )
 
     def advance(
@@ -193,7 +211,9 @@ class _Solver:
         the state further than one Newton solve reaches (seen on the 1.5x refined
         mesh at E_cell/E_gel = 0.01).
         """
-        result = self.solve(q, load)
+        # The multipliers moved a little from an equilibrium whose tangent was just
+        # factorised: chord steps with that factorisation first.
+        result = self.solve(q, load, chord=self.stepping.chord_resolves)
         if result.converged or before is None or depth >= 3:
             return result
         after = self.problem.multipliers()
