@@ -72,3 +72,16 @@ def test_interpolant_agrees_with_fresh_solves_between_points(updates, ratio):
     stated = max(p["lambda_d"] for p in near)
     assert abs(table - fresh.lambda_d) <= stated
     assert stated <= curve.metadata["interpolation_error"]["lambda_d_max"]
+
+
+def test_step_controls_do_not_change_which_table_is_used():
+    """Iteration budget and step sizes set the path, not the answer: same table."""
+    default = default_curve(Config())
+    other = Config().with_updates(
+        {"solver.max_iterations": 80, "solver.max_step": 0.1, "solver.linear_solver": "superlu"}
+    )
+    assert default_curve(other).table_id == default.table_id
+    # A tolerance or the mesh is part of the answer: no shipped table for it.
+    for updates in ({"solver.residual_rtol": 1e-7}, {"mesh.preset": "coarse"}):
+        with pytest.raises(LookupError):
+            default_curve(Config().with_updates(updates))

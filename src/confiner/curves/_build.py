@@ -50,6 +50,36 @@ def curve_base_config(config: Config) -> Config:
     return config.with_updates(updates)
 
 
+#: Solver controls that set the cost and the load-step path of a solve but not its
+#: answer: halving or quartering the load steps moves lambda_d by < 5e-7
+#: (docs/verification.md), the iteration budget and the augmentation limit only decide
+#: where a step is cut back or whether a run fails, the linear solver only round-off.
+PATH_CONTROLS = (
+    ("solver", "linear_solver"),
+    ("solver", "max_iterations"),
+    ("solver", "initial_step"),
+    ("solver", "min_step"),
+    ("solver", "max_step"),
+    ("contact", "max_augmentations"),
+)
+
+
+def curve_key(config: Config) -> str:
+    """The key a master curve is looked up by: its configuration without moduli and
+    with the :data:`PATH_CONTROLS` at their defaults.
+
+    A table therefore stays the table of the default configuration when a solver
+    default such as the iteration budget changes, and serves a run whose steps were
+    set differently; tolerances, penalties, mesh and physics stay in the key.
+    """
+    defaults = Config()
+    updates = {
+        f"{section}.{name}": getattr(getattr(defaults, section), name)
+        for section, name in PATH_CONTROLS
+    }
+    return curve_base_config(config).with_updates(updates).digest()
+
+
 def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
     """One curve point (runs in a worker): a full load-ramp solve at ``ratio``.
 
