@@ -161,7 +161,7 @@ class SolverConfig:
     linear_solver: str = "auto"
     residual_rtol: float = 1e-9
     increment_atol: float = 1e-6
-    max_iterations: int = 30
+    max_iterations: int = 50
     initial_step: float = 0.1
     min_step: float = 1e-4
     max_step: float = 0.25

@@ -49,7 +49,7 @@ class NewtonSettings:
     residual_rtol: float = 1e-9
     residual_atol: float = 1e-9
     increment_atol: float = 1e-6
-    max_iterations: int = 30
+    max_iterations: int = 50
     min_jacobian: float = 1e-3
     line_search_steps: int = 14
     max_chord_steps: int = 10
