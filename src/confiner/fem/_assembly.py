@@ -97,6 +97,18 @@ class ReducedAssembler:
         cols = self._local_reduced[flat % n]
         return rows * self.n_free + cols, dense[flat]
 
+    def _reduced_entries(
+        self, rows: IntArray, cols: IntArray, vals: Array
+    ) -> tuple[IntArray, Array]:
+        """Global (row, col, value) entries as (keys, values) among the free DOFs.
+
+        Prescribed rows and columns are dropped; entries are summed on the local
+        index when there is one.
+        """
+        r, c = self.reduced_index[rows], self.reduced_index[cols]
+        keep = (r >= 0) & (c >= 0)
+        return self._sum_on_local(r[keep], c[keep], vals[keep])
+
     def _sum_blocks_on_local(
         self, blocks: Sequence[tuple[IntArray, Array]]
     ) -> tuple[IntArray, Array]:
@@ -162,33 +174,25 @@ class ReducedAssembler:
             are summed on the local index straight from the blocks (no COO
             triplets of every block entry); otherwise they join ``coo``.
         """
-        extra: tuple[IntArray, Array] | None = None
+        parts: list[tuple[IntArray, Array]] = []
+        if coo is not None and len(coo[0]):
+            parts.append(self._reduced_entries(*coo))
         blocks = [b for b in blocks if len(b[0])]
         if blocks and self._local is not None:
-            key, vals = self._sum_blocks_on_local(blocks)
-            if coo is not None and len(coo[0]):
-                r = self.reduced_index[coo[0]]
-                c = self.reduced_index[coo[1]]
-                keep = (r >= 0) & (c >= 0)
-                key2, vals2 = self._sum_on_local(r[keep], c[keep], coo[2][keep])
-                key, vals = np.concatenate([key, key2]), np.concatenate([vals, vals2])
-            coo = None
-            extra = self._positions(key), vals
+            parts.append(self._sum_blocks_on_local(blocks))
         elif blocks:
-            n = [d.shape[1] for d, _ in blocks]
-            parts = [coo] if coo is not None else []
             parts += [
-                (np.repeat(d, m, axis=1).ravel(), np.tile(d, (1, m)).ravel(), v.ravel())
-                for (d, v), m in zip(blocks, n, strict=True)
-            ]
-            coo = tuple(np.concatenate([p[i] for p in parts]) for i in range(3))  # type: ignore[assignment]
-        if coo is not None and len(coo[0]):
-            r = self.reduced_index[coo[0]]
-            c = self.reduced_index[coo[1]]
-            keep = (r >= 0) & (c >= 0)
-            key, vals = self._sum_on_local(r[keep], c[keep], coo[2][keep])
+                self._reduced_entries(
+                    np.repeat(d, d.shape[1], axis=1).ravel(), np.tile(d, (1, d.shape[1])).ravel(),
+                    v.ravel(),
+                )
+                for d, v in blocks
+            ]  # fmt: skip
+        extra: tuple[IntArray, Array] | None = None
+        if parts:
+            key = np.concatenate([k for k, _ in parts])
             # May grow the pattern (and renumber the body entries), so it comes first.
-            extra = self._positions(key), vals
+            extra = self._positions(key), np.concatenate([v for _, v in parts])
         values = np.concatenate([k[m] for k, m in zip(element_matrices, self._masks, strict=True)])
         data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
         if extra is not None:

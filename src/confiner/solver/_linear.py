@@ -151,18 +151,22 @@ class PardisoSolver:
         assert self._upper is not None and self._upper_mask is not None
         self._upper.data[:] = K.data[self._upper_mask]
         self._solver.set_phase(23)
-        rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
-        x = np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
+        x = self._call(b)
         self._factorised = True
         return x
+
+    def _call(self, b: Array) -> Array:
+        """Run the phase set on the solver for one right-hand side."""
+        assert self._upper is not None
+        rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
+        return np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
 
     def solve_again(self, b: Array) -> Array | None:
         """Forward/back substitution with the last factorisation (phase 33)."""
         if not self._factorised or self._upper is None:
             return None
         self._solver.set_phase(33)
-        rhs = np.asfortranarray(np.asarray(b, dtype=float).reshape(-1, 1))
-        return np.asarray(self._solver._call_pardiso(self._upper, rhs)).ravel()
+        return self._call(b)
 
 
 def make_linear_solver(name: str = "auto") -> LinearSolver:

@@ -124,11 +124,13 @@ def newton_solve(
             t0 = time.perf_counter()
             back = linear_solver.solve_again(R)
             timings.solve += time.perf_counter() - t0
-            if back is None or not np.all(np.isfinite(back)) or float(R @ back) <= 0.0:
+            if back is None:
                 use_chord = chord_ok = False
             else:
                 dq = -back
                 slope = float(R @ dq)
+                if not (np.isfinite(slope) and slope < 0.0):
+                    use_chord = chord_ok = False
         if not use_chord:
             if iteration >= settings.max_iterations:
                 return NewtonResult(
