@@ -8,6 +8,8 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from confiner.fem._compiled import compiled_kernels_available, scatter_add
+
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
@@ -112,7 +114,10 @@ class ReducedAssembler:
     def _sum_blocks_on_local(
         self, blocks: Sequence[tuple[IntArray, Array]]
     ) -> tuple[IntArray, Array]:
-        """Sum dense blocks (global DOFs (k, m), values (k, m, m)) on the local index."""
+        """Sum dense blocks (global DOFs (k, m), values (k, m, m)) on the local index.
+
+        Returns the nonzero sums as (flat local index i * n + j, value).
+        """
         assert self._local is not None
         n = len(self._local_reduced)
         total = np.zeros((n + 1) * (n + 1))
@@ -124,34 +129,64 @@ class ReducedAssembler:
                 raise ValueError("extra matrix entries outside the declared extra_dofs")
             flat = local[:, :, None] * (n + 1) + local[:, None, :]
             total += np.bincount(flat.ravel(), weights=values.ravel(), minlength=total.size)
-        dense = total.reshape(n + 1, n + 1)[:n, :n]
-        rows, cols = np.nonzero(dense)
-        vals = dense[rows, cols]
-        rows, cols = self._local_reduced[rows], self._local_reduced[cols]
-        return rows * self.n_free + cols, vals
+        dense = total.reshape(n + 1, n + 1)[:n, :n].ravel()
+        flat = np.flatnonzero(dense)
+        return flat, dense[flat]
+
+    def _local_keys(self, flat: IntArray) -> IntArray:
+        """Pattern keys of flat local indices i * n + j."""
+        n = len(self._local_reduced)
+        return self._local_reduced[flat // n] * self.n_free + self._local_reduced[flat % n]
+
+    def _local_positions(self, flat: IntArray) -> IntArray:
+        """CSR positions of flat local indices (-1 where outside the pattern).
+
+        A table of every local pair's position is kept per pattern: a gather
+        instead of a search of the whole pattern per assembly.
+        """
+        if self._local_table is None:
+            n = len(self._local_reduced)
+            self._local_table = self._find(self._local_keys(np.arange(n * n)))
+        return self._local_table[flat]
+
+    def _find(self, key: IntArray) -> IntArray:
+        """Positions of ``key`` in the pattern, -1 where absent."""
+        pos = np.searchsorted(self._keys, key)
+        inside = pos < self.nnz
+        found = np.zeros(len(key), dtype=bool)
+        found[inside] = self._keys[pos[inside]] == key[inside]
+        return np.where(found, pos, -1)
+
+    def _grow(self, missing: IntArray) -> None:
+        """Add keys that are not in the pattern yet (renumbers every position)."""
+        new = np.unique(missing)
+        if len(new):
+            self._set_pattern(np.insert(self._keys, np.searchsorted(self._keys, new), new))
 
     def _set_pattern(self, keys: IntArray) -> None:
         """Adopt the sorted unique ``keys`` as the CSR pattern."""
         self._keys = keys
+        self._local_table: IntArray | None = None  # see _local_positions
         self._inverse = np.searchsorted(keys, self._body_keys)
+        if compiled_kernels_available():
+            # Each body's element entries -> CSR position (-1: a prescribed row or column),
+            # for one compiled pass over the element matrices instead of mask + bincount.
+            self._scatter: list[IntArray] | None = []
+            start = 0
+            for mask in self._masks:
+                pos = np.full(mask.size, -1, dtype=np.int64)
+                count = int(mask.sum())
+                pos[mask.ravel()] = self._inverse[start : start + count]
+                start += count
+                self._scatter.append(pos)
+        else:
+            self._scatter = None
         self.nnz = len(keys)
         rows_u = keys // self.n_free
         self.indices = (keys % self.n_free).astype(np.int32)
         self.indptr = np.zeros(self.n_free + 1, dtype=np.int32)
         np.cumsum(np.bincount(rows_u, minlength=self.n_free), out=self.indptr[1:])
         self.pattern_changes += 1
-
-    def _positions(self, key: IntArray) -> IntArray:
-        """Positions of ``key`` in the pattern, growing the pattern if needed."""
-        pos = np.searchsorted(self._keys, key)
-        inside = pos < self.nnz
-        found = np.zeros(len(key), dtype=bool)
-        found[inside] = self._keys[pos[inside]] == key[inside]
-        if not found.all():
-            new = np.unique(key[~found])
-            self._set_pattern(np.insert(self._keys, np.searchsorted(self._keys, new), new))
-            pos = np.searchsorted(self._keys, key)
-        return pos
 
     def matrix(
         self,
@@ -178,8 +213,9 @@ class ReducedAssembler:
         if coo is not None and len(coo[0]):
             parts.append(self._reduced_entries(*coo))
         blocks = [b for b in blocks if len(b[0])]
+        local_sums: tuple[IntArray, Array] | None = None
         if blocks and self._local is not None:
-            parts.append(self._sum_blocks_on_local(blocks))
+            local_sums = self._sum_blocks_on_local(blocks)
         elif blocks:
             parts += [
                 self._reduced_entries(
@@ -188,16 +224,34 @@ class ReducedAssembler:
                 )
                 for d, v in blocks
             ]  # fmt: skip
-        extra: tuple[IntArray, Array] | None = None
-        if parts:
-            key = np.concatenate([k for k, _ in parts])
-            # May grow the pattern (and renumber the body entries), so it comes first.
-            extra = self._positions(key), np.concatenate([v for _, v in parts])
-        values = np.concatenate([k[m] for k, m in zip(element_matrices, self._masks, strict=True)])
-        data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
-        if extra is not None:
+        coo_key = np.concatenate([k for k, _ in parts]) if parts else None
+        # Entries outside the pattern grow it (renumbering every position) before any
+        # position is taken.
+        missing = []
+        if coo_key is not None:
+            missing.append(coo_key[self._find(coo_key) < 0])
+        if local_sums is not None:
+            flat = local_sums[0]
+            missing.append(self._local_keys(flat[self._local_positions(flat) < 0]))
+        if missing:
+            self._grow(np.concatenate(missing))
+        extra: list[tuple[IntArray, Array]] = []
+        if coo_key is not None:
+            extra.append((self._find(coo_key), np.concatenate([v for _, v in parts])))
+        if local_sums is not None:
+            extra.append((self._local_positions(local_sums[0]), local_sums[1]))
+        if self._scatter is not None:
+            data = np.zeros(self.nnz)
+            for k, pos in zip(element_matrices, self._scatter, strict=True):
+                scatter_add(pos, np.ascontiguousarray(k).reshape(-1), data)
+        else:
+            values = np.concatenate(
+                [k[m] for k, m in zip(element_matrices, self._masks, strict=True)]
+            )
+            data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
+        for positions, vals in extra:
             # A few thousand entries: an unbuffered add, not a pass over all nnz.
-            np.add.at(data, extra[0], extra[1])
+            np.add.at(data, positions, vals)
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n_free, self.n_free))
 
     def full_vector(self, element_vectors: Sequence[Array], n_dofs: int) -> Array:

@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.fem._compiled import CompiledNeoHooke, compiled_kernels_available
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._mixed import ProjectedVolumetric, projection_matrices
 from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
-from confiner.materials import Hyperelastic, SplitHyperelastic
+from confiner.materials import Hyperelastic, NeoHooke, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
 
 Array = NDArray[np.float64]
@@ -85,6 +86,9 @@ class SolidBody:
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
         self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
         self._qp = qp
+        self._dNdX = dNdX
+        # N_a / R at the Gauss points (the hoop row of B; unused in plane strain).
+        self._hoop = np.ascontiguousarray(self.B[:, :, -1, 0::2]) if len(comps) == 5 else None
         # The last (u, F): energy, forces and tangent are evaluated at the same u.
         self._F_cache: tuple[Array, Array] | None = None
         self.material = material  # sets the per-Gauss-point law and the volumetric part
@@ -116,6 +120,30 @@ class SolidBody:
 
             # A linear field's node values from its Gauss-point values (exact for P1).
             self._linear_qp_to_nodes = linear(NODE_XI) @ np.linalg.pinv(linear(qp))
+        self._compiled = self._compile(self._law)
+
+    def _compile(self, law: Hyperelastic) -> CompiledNeoHooke | None:
+        """Compiled kernels for the Gauss-point law, where there are some (see _compiled)."""
+        if type(law) is not NeoHooke or not compiled_kernels_available():
+            return None
+        samples = (
+            self.reference,
+            np.ascontiguousarray(self._dN_samples),
+            np.ascontiguousarray(self._N_samples),
+            self._ref_det_samples,
+            self._R_samples,
+            self._on_axis_samples,
+        )
+        axisymmetric = self._hoop is not None
+        hoop = self._hoop if self._hoop is not None else np.zeros(self._dNdX.shape[:3])
+        return CompiledNeoHooke(
+            self.dofs, self._dNdX, hoop, self.dV, axisymmetric, law.mu, law.lmbda, samples
+        )
+
+    @property
+    def compiled(self) -> bool:
+        """Whether energy, forces, tangents and the J check run in compiled kernels."""
+        return self._compiled is not None
 
     @property
     def n_cells(self) -> int:
@@ -145,6 +173,11 @@ class SolidBody:
 
     def energy(self, u: Array) -> float:
         """Total strain energy of the body."""
+        if self._compiled is not None:
+            total = self._compiled.energy(u)
+            if self._volumetric is not None and np.isfinite(total):
+                total += self._volumetric.energy(self.deformation_gradient(u))
+            return total
         F = self.deformation_gradient(u)
         total = float(np.sum(self._law.energy(F) * self.dV))
         if self._volumetric is not None:
@@ -153,6 +186,11 @@ class SolidBody:
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
+        if self._compiled is not None:
+            forces = self._compiled.element_forces(u)
+            if self._volumetric is not None:
+                forces += self._volumetric.element_forces(self.deformation_gradient(u))
+            return forces
         F = self.deformation_gradient(u)
         P = self._law.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
         forces = np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
@@ -162,6 +200,11 @@ class SolidBody:
 
     def element_stiffness(self, u: Array) -> Array:
         """Element tangent matrices, shape (E, 18, 18)."""
+        if self._compiled is not None:
+            K = self._compiled.element_stiffness(u)
+            if self._volumetric is not None:
+                K += self._volumetric.element_stiffness(self.deformation_gradient(u))
+            return K
         F = self.deformation_gradient(u)
         ci, cj = self._ci, self._cj
         if hasattr(self._law, "tangent_components"):
@@ -205,6 +248,12 @@ class SolidBody:
         every sample and still have J <= 0 at one of them.
         """
         return det3(self.deformation_gradient(u))
+
+    def min_jacobian(self, u: Array) -> float:
+        """Smallest volume ratio over the sample grid (nodes included) and the Gauss points."""
+        if self._compiled is not None:
+            return self._compiled.min_jacobian(u)
+        return float(min(self.jacobian_at_samples(u).min(), self.jacobian_at_gauss_points(u).min()))
 
     def volume(self, u: Array) -> float:
         """Current volume (integral of J over the reference volume, Gauss rule)."""

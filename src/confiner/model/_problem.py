@@ -142,12 +142,7 @@ class Problem:
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio J over nodes, a 5x5 grid and the Gauss points of every element."""
-        return float(
-            min(
-                min(b.jacobian_at_samples(u).min(), b.jacobian_at_gauss_points(u).min())
-                for b in self.bodies
-            )
-        )
+        return min(b.min_jacobian(u) for b in self.bodies)
 
     def max_penetration(self, u: Array) -> float:
         """Largest penetration (negative gap) over all contact points, >= 0."""

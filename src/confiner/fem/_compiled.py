@@ -1,0 +1,334 @@
+"""Compiled element kernels for the neo-Hooke law of seed eq. (5) (numba, optional).
+
+The numpy element routines of :class:`~confiner.fem.SolidBody` build the full
+3x3 deformation gradient, its inverse, the 9x9 material tangent and the dense
+products B^T A B for every Gauss point: ~10 numpy passes over arrays of 10^5
+entries per call, about half of a Newton iteration on the default mesh. These
+kernels do the same integrals in one compiled loop per element, with the
+neo-Hooke tangent contracted in closed form (no A, no B):
+
+    K_ab,ik = dV [ mu (delta_ik dN_a . dN_b + delta_i0 delta_k0 H_a H_b)
+                 + c (g_a,k g_b,i + delta_i0 delta_k0 h_a h_b)
+                 + lambda (g_a,i + delta_i0 h_a)(g_b,k + delta_k0 h_b) ],
+
+with dN_a the reference gradient of shape function a, g_a = F^-T dN_a its
+spatial gradient, H_a = N_a / R and h_a = N_a / r the hoop terms (axisymmetric
+only) and c = mu - lambda ln J. This is the tangent A_iJkL = mu d_ik d_JL +
+c F^-1_Li F^-1_Jk + lambda F^-1_Ji F^-1_Lk of :class:`~confiner.materials.NeoHooke`
+contracted with the element's virtual displacement gradients.
+
+numba is an optional dependency (the ``fast`` extra). Without it, or with
+``CONFINER_NO_NUMBA=1`` (the benchmark's baseline), the bodies use their numpy
+routines; the unit tests check both paths against each other.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+try:  # pragma: no cover - exercised by whichever environment runs the tests
+    import numba
+except ImportError:  # pragma: no cover
+    numba = None
+
+
+def compiled_kernels_available() -> bool:
+    """Whether the compiled kernels can be used (numba importable, not switched off)."""
+    return numba is not None and os.environ.get("CONFINER_NO_NUMBA") != "1"
+
+
+def _jit(function: Any) -> Any:
+    # Serial kernels: numba's default threading layer aborts when two Python threads
+    # (a threaded Dask sweep) enter parallel kernels at once; the sweeps parallelise
+    # over processes instead. cache=True keeps the compiled code between processes.
+    if numba is None:
+        return function
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(function)
+
+
+@_jit
+def _state(u, dofs, dNdX, hoop, e, q, axisymmetric):  # type: ignore[no-untyped-def]
+    """(F00, F01, F10, F11, F22) at Gauss point q of element e."""
+    F00 = 1.0
+    F01 = 0.0
+    F10 = 0.0
+    F11 = 1.0
+    F22 = 1.0
+    for a in range(dNdX.shape[2]):
+        ur = u[dofs[e, 2 * a]]
+        uz = u[dofs[e, 2 * a + 1]]
+        gr = dNdX[e, q, a, 0]
+        gz = dNdX[e, q, a, 1]
+        F00 += ur * gr
+        F01 += ur * gz
+        F10 += uz * gr
+        F11 += uz * gz
+        if axisymmetric:
+            F22 += ur * hoop[e, q, a]
+    return F00, F01, F10, F11, F22
+
+
+@_jit
+def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):  # type: ignore[no-untyped-def]
+    total = 0.0
+    for e in range(dNdX.shape[0]):
+        for q in range(dNdX.shape[1]):
+            F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
+            J = (F00 * F11 - F01 * F10) * F22
+            if not J > 0.0:
+                return math.inf
+            log_j = math.log(J)
+            trace_c = F00 * F00 + F01 * F01 + F10 * F10 + F11 * F11 + F22 * F22
+            psi = 0.5 * mu * (trace_c - 3.0) - mu * log_j + 0.5 * lmbda * log_j * log_j
+            total += psi * dV[e, q]
+    return total
+
+
+@_jit
+def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: ignore[no-untyped-def]
+    n_nodes = dNdX.shape[2]
+    for e in range(dNdX.shape[0]):
+        for i in range(2 * n_nodes):
+            out[e, i] = 0.0
+        for q in range(dNdX.shape[1]):
+            F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
+            J2 = F00 * F11 - F01 * F10
+            J = J2 * F22
+            log_j = math.log(J)
+            # F^-1 (block diagonal): i_JK
+            i00 = F11 / J2
+            i01 = -F01 / J2
+            i10 = -F10 / J2
+            i11 = F00 / J2
+            i22 = 1.0 / F22
+            s = lmbda * log_j - mu
+            # P_iJ = mu F_iJ + (lambda ln J - mu) F^-1_Ji
+            P00 = mu * F00 + s * i00
+            P01 = mu * F01 + s * i10
+            P10 = mu * F10 + s * i01
+            P11 = mu * F11 + s * i11
+            P22 = mu * F22 + s * i22
+            w = dV[e, q]
+            for a in range(n_nodes):
+                gr = dNdX[e, q, a, 0]
+                gz = dNdX[e, q, a, 1]
+                fr = P00 * gr + P01 * gz
+                if axisymmetric:
+                    fr += P22 * hoop[e, q, a]
+                out[e, 2 * a] += w * fr
+                out[e, 2 * a + 1] += w * (P10 * gr + P11 * gz)
+
+
+@_jit
+def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: ignore[no-untyped-def]
+    n_nodes = dNdX.shape[2]
+    n = 2 * n_nodes
+    g0 = np.empty(n_nodes)
+    g1 = np.empty(n_nodes)
+    hc = np.empty(n_nodes)  # N_a / r (current)
+    hr = np.empty(n_nodes)  # N_a / R (reference)
+    for e in range(dNdX.shape[0]):
+        for i in range(n):
+            for k in range(n):
+                out[e, i, k] = 0.0
+        for q in range(dNdX.shape[1]):
+            F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
+            J2 = F00 * F11 - F01 * F10
+            J = J2 * F22
+            log_j = math.log(J)
+            i00 = F11 / J2
+            i01 = -F01 / J2
+            i10 = -F10 / J2
+            i11 = F00 / J2
+            i22 = 1.0 / F22
+            w = dV[e, q]
+            wm = w * mu
+            wc = w * (mu - lmbda * log_j)
+            wl = w * lmbda
+            for a in range(n_nodes):
+                gr = dNdX[e, q, a, 0]
+                gz = dNdX[e, q, a, 1]
+                # g_a,k = sum_J dN_a,J F^-1_Jk
+                g0[a] = gr * i00 + gz * i10
+                g1[a] = gr * i01 + gz * i11
+                if axisymmetric:
+                    hr[a] = hoop[e, q, a]
+                    hc[a] = hoop[e, q, a] * i22
+                else:
+                    hr[a] = 0.0
+                    hc[a] = 0.0
+            for a in range(n_nodes):
+                ga0 = g0[a]
+                ga1 = g1[a]
+                gra = dNdX[e, q, a, 0]
+                gza = dNdX[e, q, a, 1]
+                va0 = ga0 + hc[a]  # tr(F^-1 H) of (a, r)
+                for b in range(a, n_nodes):
+                    gb0 = g0[b]
+                    gb1 = g1[b]
+                    dot = gra * dNdX[e, q, b, 0] + gza * dNdX[e, q, b, 1]
+                    vb0 = gb0 + hc[b]
+                    k00 = wm * (dot + hr[a] * hr[b]) + wc * (ga0 * gb0 + hc[a] * hc[b])
+                    k00 += wl * va0 * vb0
+                    k01 = wc * ga1 * gb0 + wl * va0 * gb1
+                    k10 = wc * ga0 * gb1 + wl * ga1 * vb0
+                    k11 = wm * dot + wc * ga1 * gb1 + wl * ga1 * gb1
+                    out[e, 2 * a, 2 * b] += k00
+                    out[e, 2 * a, 2 * b + 1] += k01
+                    out[e, 2 * a + 1, 2 * b] += k10
+                    out[e, 2 * a + 1, 2 * b + 1] += k11
+        for i in range(n):  # the lower triangle from the upper one
+            for k in range(i + 1, n):
+                out[e, k, i] = out[e, i, k]
+
+
+@_jit
+def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
+                  ref_det_samples, R_samples, on_axis_samples):  # type: ignore[no-untyped-def]  # fmt: skip
+    """Smallest J over the Gauss points (det F) and the sample grid of every element."""
+    worst = math.inf
+    n_nodes = dNdX.shape[2]
+    ur = np.empty(n_nodes)
+    uz = np.empty(n_nodes)
+    for e in range(dNdX.shape[0]):
+        for a in range(n_nodes):
+            ur[a] = u[dofs[e, 2 * a]]
+            uz[a] = u[dofs[e, 2 * a + 1]]
+        for q in range(dNdX.shape[1]):
+            F00 = 1.0
+            F01 = 0.0
+            F10 = 0.0
+            F11 = 1.0
+            F22 = 1.0
+            for a in range(n_nodes):
+                gr = dNdX[e, q, a, 0]
+                gz = dNdX[e, q, a, 1]
+                F00 += ur[a] * gr
+                F01 += ur[a] * gz
+                F10 += uz[a] * gr
+                F11 += uz[a] * gz
+                F22 += ur[a] * hoop[e, q, a]
+            if not axisymmetric:
+                F22 = 1.0
+            det_f = (F00 * F11 - F01 * F10) * F22
+            if det_f < worst:
+                worst = det_f
+            elif det_f != det_f:
+                return det_f  # NaN (a non-finite state) propagates, as numpy's min does
+        for s in range(dN_samples.shape[0]):
+            j00 = 0.0
+            j01 = 0.0
+            j10 = 0.0
+            j11 = 0.0
+            r = 0.0
+            for a in range(n_nodes):
+                x = reference[e, a, 0] + ur[a]
+                z = reference[e, a, 1] + uz[a]
+                d0 = dN_samples[s, a, 0]
+                d1 = dN_samples[s, a, 1]
+                j00 += x * d0
+                j01 += x * d1
+                j10 += z * d0
+                j11 += z * d1
+                r += x * N_samples[s, a]
+            ratio = (j00 * j11 - j01 * j10) / ref_det_samples[e, s]
+            if axisymmetric and not on_axis_samples[e, s]:
+                ratio *= r / R_samples[e, s]
+            if ratio < worst:
+                worst = ratio
+            elif ratio != ratio:
+                return ratio
+    return worst
+
+
+@_jit
+def _scatter_add(positions, values, data):  # type: ignore[no-untyped-def]
+    """data[positions[i]] += values[i] for every i with positions[i] >= 0, in order."""
+    for i in range(positions.shape[0]):
+        p = positions[i]
+        if p >= 0:
+            data[p] += values[i]
+
+
+def scatter_add(positions: NDArray[np.int64], values: Array, data: Array) -> None:
+    """Add ``values`` into ``data`` at ``positions`` (entries at -1 are skipped).
+
+    The sum runs in entry order, so it is bitwise equal to ``np.bincount`` over
+    the kept entries. Needs the compiled kernels (see
+    :func:`compiled_kernels_available`).
+    """
+    _scatter_add(positions, values, data)
+
+
+class CompiledNeoHooke:
+    """Energy, element forces, element tangents and the J check of one body, compiled.
+
+    Parameters
+    ----------
+    dofs : ndarray of int, shape (E, 18)
+        Global DOFs of each element (node-major, r before z).
+    dNdX : ndarray, shape (E, Q, 9, 2)
+        Reference shape-function gradients at the Gauss points.
+    hoop : ndarray, shape (E, Q, 9)
+        N_a / R at the Gauss points (ignored in plane strain).
+    dV : ndarray, shape (E, Q)
+        Gauss weights times reference volume factors.
+    axisymmetric : bool
+        Whether the hoop stretch 1 + u_r / R is active.
+    mu, lmbda : float
+        Lamé parameters of the neo-Hooke law.
+    samples : tuple of arrays
+        ``(reference (E, 9, 2), dN (S, 9, 2), N (S, 9), ref_det (E, S),
+        R (E, S), on_axis (E, S))`` of the J check's sample grid.
+    """
+
+    def __init__(
+        self,
+        dofs: NDArray[np.int64],
+        dNdX: Array,
+        hoop: Array,
+        dV: Array,
+        axisymmetric: bool,
+        mu: float,
+        lmbda: float,
+        samples: tuple[Array, Array, Array, Array, Array, NDArray[np.bool_]],
+    ) -> None:
+        self._args = (
+            np.ascontiguousarray(dofs, dtype=np.int64),
+            np.ascontiguousarray(dNdX, dtype=float),
+            np.ascontiguousarray(hoop, dtype=float),
+        )
+        self._dV = np.ascontiguousarray(dV, dtype=float)
+        self._axisymmetric = bool(axisymmetric)
+        self._mu = float(mu)
+        self._lmbda = float(lmbda)
+        self._samples = tuple(np.ascontiguousarray(s) for s in samples)
+
+    def energy(self, u: Array) -> float:
+        """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
+        return float(_energy(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda))
+
+    def element_forces(self, u: Array) -> Array:
+        """Element internal-force vectors, shape (E, 18)."""
+        dofs = self._args[0]
+        out = np.empty(dofs.shape)
+        _forces(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, out)
+        return out
+
+    def element_stiffness(self, u: Array) -> Array:
+        """Element tangent matrices, shape (E, 18, 18)."""
+        dofs = self._args[0]
+        out = np.empty((*dofs.shape, dofs.shape[1]))
+        _stiffness(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, out)
+        return out
+
+    def min_jacobian(self, u: Array) -> float:
+        """Smallest volume ratio over the Gauss points and the sample grid."""
+        return float(_min_jacobian(u, *self._args, self._axisymmetric, *self._samples))

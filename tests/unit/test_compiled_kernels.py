@@ -1,0 +1,136 @@
+"""The compiled neo-Hooke kernels give the numpy element routines' numbers.
+
+The numpy routines are the reference: they evaluate the material law
+(:class:`~confiner.materials.NeoHooke`, whose tangent is checked against finite
+differences in ``test_materials.py``) through the B operator; the kernels use a
+closed-form contraction of the tangent (see :mod:`confiner.fem._compiled`).
+Agreement to round-off on distorted elements, in both kinematics, shows the
+contraction is the same tangent.
+"""
+
+import numpy as np
+import pytest
+
+from confiner import Config
+from confiner.fem import ReducedAssembler, SolidBody
+from confiner.fem._compiled import compiled_kernels_available
+from confiner.fem._kinematics import Axisymmetric, PlaneStrain
+from confiner.materials import NeoHooke
+from confiner.model._build import build_model
+from tests.unit.test_gauss_point_jacobian import FOLDED_BETWEEN_SAMPLES, _element
+
+pytestmark = pytest.mark.skipif(
+    not compiled_kernels_available(), reason="numba not installed (the `fast` extra)"
+)
+
+
+def _both(body: SolidBody, u: np.ndarray) -> tuple[dict, dict]:
+    """(compiled, numpy) energy, forces, stiffness and min J of ``body`` at ``u``."""
+    assert body.compiled
+    compiled = {
+        "energy": body.energy(u),
+        "forces": body.element_forces(u),
+        "stiffness": body.element_stiffness(u),
+        "min_j": body.min_jacobian(u),
+    }
+    kernels, body._compiled = body._compiled, None
+    try:
+        reference = {
+            "energy": body.energy(u),
+            "forces": body.element_forces(u),
+            "stiffness": body.element_stiffness(u),
+            "min_j": body.min_jacobian(u),
+        }
+    finally:
+        body._compiled = kernels
+    return compiled, reference
+
+
+def _distorted_body(kinematics, formulation: str = "displacement") -> tuple[SolidBody, np.ndarray]:
+    """A 3x2 patch of quad9 elements (off the axis and touching it), strongly deformed."""
+    nx, ny = 3, 2
+    xs, ys = np.linspace(0.0, 1.5, 2 * nx + 1), np.linspace(0.0, 1.0, 2 * ny + 1)
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    points = np.column_stack([X.ravel(), Y.ravel()])
+    node = np.arange(len(points)).reshape(X.shape)
+    cells = []
+    for i in range(nx):
+        for j in range(ny):
+            a, b = 2 * i, 2 * j
+            cells.append(
+                [node[a, b], node[a + 2, b], node[a + 2, b + 2], node[a, b + 2],
+                 node[a + 1, b], node[a + 2, b + 1], node[a + 1, b + 2], node[a, b + 1],
+                 node[a + 1, b + 1]]
+            )  # fmt: skip
+    material = NeoHooke.from_youngs(1.0, 0.45)
+    body = SolidBody(points, np.array(cells), material, kinematics, formulation=formulation)
+    rng = np.random.default_rng(7)
+    u = np.zeros(2 * len(points))
+    u[0::2] = 0.3 * points[:, 0] * points[:, 1]  # shear-like bulge, r stays >= 0
+    u[1::2] = -0.35 * points[:, 1] + 0.1 * points[:, 0] ** 2
+    u += 0.02 * rng.standard_normal(u.shape) * (points[:, 0].repeat(2) > 0)
+    return body, u
+
+
+@pytest.mark.parametrize("kinematics", [Axisymmetric(), PlaneStrain()], ids=lambda k: k.name)
+def test_kernels_match_numpy_on_distorted_elements(kinematics) -> None:
+    body, u = _distorted_body(kinematics)
+    compiled, reference = _both(body, u)
+    assert 0.05 < reference["min_j"] < 0.5  # a valid, strongly distorted state
+    assert compiled["energy"] == pytest.approx(reference["energy"], rel=1e-13)
+    scale_f = np.abs(reference["forces"]).max()
+    assert np.abs(compiled["forces"] - reference["forces"]).max() <= 1e-13 * scale_f
+    scale_k = np.abs(reference["stiffness"]).max()
+    assert np.abs(compiled["stiffness"] - reference["stiffness"]).max() <= 1e-13 * scale_k
+    assert compiled["min_j"] == pytest.approx(reference["min_j"], rel=1e-13)
+
+
+def test_kernels_match_numpy_on_the_default_model() -> None:
+    problem = build_model(Config()).problem
+    u = problem.displacement(np.zeros(problem.n_free), 0.3)
+    u += 1e-4 * np.random.default_rng(3).standard_normal(u.shape)
+    for body in problem.bodies:
+        compiled, reference = _both(body, u)
+        assert compiled["energy"] == pytest.approx(reference["energy"], rel=1e-12)
+        diff = np.abs(compiled["stiffness"] - reference["stiffness"]).max()
+        assert diff <= 1e-12 * np.abs(reference["stiffness"]).max()
+        diff = np.abs(compiled["forces"] - reference["forces"]).max()
+        assert diff <= 1e-12 * np.abs(reference["forces"]).max()
+        assert compiled["min_j"] == pytest.approx(reference["min_j"], rel=1e-13)
+
+
+def test_inverted_states_are_caught_by_the_kernels() -> None:
+    body, problem = _element()
+    assert body.compiled
+    u = FOLDED_BETWEEN_SAMPLES  # J > 0 at every sample, J = -0.19 at a Gauss point
+    assert body.min_jacobian(u) < -0.1
+    assert problem.min_jacobian(u) < -0.1
+    assert body.energy(u) == np.inf
+    bad = np.full(18, np.nan)
+    assert np.isnan(body.min_jacobian(bad))  # NaN propagates, as numpy's min does
+
+
+def test_mixed_formulation_uses_the_kernels_for_its_deviatoric_part() -> None:
+    mixed, u = _distorted_body(Axisymmetric(), formulation="mixed")
+    assert mixed.compiled
+    compiled, reference = _both(mixed, u)
+    assert compiled["energy"] == pytest.approx(reference["energy"], rel=1e-13)
+    scale_k = np.abs(reference["stiffness"]).max()
+    assert np.abs(compiled["stiffness"] - reference["stiffness"]).max() <= 1e-13 * scale_k
+
+
+def test_compiled_scatter_equals_bincount_assembly() -> None:
+    problem = build_model(Config()).problem
+    assembler: ReducedAssembler = problem.assembler
+    assert assembler._scatter is not None
+    u = problem.displacement(np.zeros(problem.n_free), 0.2)
+    K_e = [b.element_stiffness(u) for b in problem.bodies]
+    fast = assembler.matrix(K_e)
+    scatter, assembler._scatter = assembler._scatter, None
+    try:
+        slow = assembler.matrix(K_e)
+    finally:
+        assembler._scatter = scatter
+    assert np.array_equal(fast.indptr, slow.indptr)
+    assert np.array_equal(fast.indices, slow.indices)
+    assert np.array_equal(fast.data, slow.data)  # same summation order: bitwise equal
