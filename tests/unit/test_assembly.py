@@ -85,3 +85,39 @@ def test_blocks_outside_the_declared_zone_are_an_error() -> None:
     asm = ReducedAssembler(np.arange(8), [dofs], extra_dofs=np.array([0, 1]))
     with pytest.raises(ValueError, match="extra_dofs"):
         asm.matrix([np.ones((2, 4, 4))], blocks=[(np.array([[0, 7]]), np.ones((1, 2, 2)))])
+
+
+def test_successive_growth_keeps_every_entry_in_place() -> None:
+    """Patterns grown step by step (COO and blocks in one call) equal one built at once.
+
+    A growth renumbers the positions of all earlier entries (mapped, not searched
+    again); a wrong shift would put element entries in the wrong column.
+    """
+    rng = np.random.default_rng(3)
+    n_dofs, n_loc = 40, 4
+    dofs = np.array([np.arange(i, i + n_loc) for i in range(0, 34, 3)])
+    Ke = rng.normal(size=(len(dofs), n_loc, n_loc))
+    reduced = np.arange(n_dofs)
+    reduced[[5, 33]] = -1
+    reduced[reduced >= 0] = np.arange(n_dofs - 2)
+    zone = np.array([0, 1, 2, 3, 4, 5, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39])
+    element_part = sp.coo_matrix(
+        (Ke.ravel(), (np.repeat(dofs, n_loc, axis=1).ravel(), np.tile(dofs, (1, n_loc)).ravel())),
+        shape=(n_dofs, n_dofs),
+    ).toarray()
+    free = reduced >= 0
+    grown = ReducedAssembler(reduced, [dofs], extra_dofs=zone)
+    for step in range(4):
+        stencils = rng.choice(zone, size=(2, 3))
+        values = rng.normal(size=(2, 3, 3))
+        rows, cols = rng.choice(zone, size=2), rng.choice(zone, size=2)
+        vals = rng.normal(size=2)
+        K = grown.matrix([Ke], (rows, cols, vals), blocks=[(stencils, values)]).toarray()
+        this = element_part.copy()
+        np.add.at(this, (rows, cols), vals)
+        for s, v in zip(stencils, values, strict=True):
+            np.add.at(this, (s[:, None], s[None, :]), v)
+        assert np.allclose(K, this[np.ix_(free, free)], atol=1e-13), step
+    assert grown.pattern_changes >= 2
+    K_again = grown.matrix([Ke]).toarray()  # no extras: just the elements, in the grown pattern
+    assert np.allclose(K_again, element_part[np.ix_(free, free)], atol=1e-13)

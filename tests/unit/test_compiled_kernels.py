@@ -134,3 +134,30 @@ def test_compiled_scatter_equals_bincount_assembly() -> None:
     assert np.array_equal(fast.indptr, slow.indptr)
     assert np.array_equal(fast.indices, slow.indices)
     assert np.array_equal(fast.data, slow.data)  # same summation order: bitwise equal
+
+
+def test_compiled_projection_matches_numpy(monkeypatch) -> None:
+    """Gel-cell gaps, gradients and Hessians with the compiled projection and without."""
+    problem = build_model(Config()).problem
+    u = 1e-3 * np.random.default_rng(5).standard_normal(problem.n_dofs)
+    x = problem.positions(u)
+    mortar = [c for c in problem.contacts if hasattr(c, "_compute_point_gaps")]
+    assert mortar
+
+    def evaluate() -> list[tuple[np.ndarray, ...]]:
+        out = []
+        for c in mortar:
+            c._cache = None
+            pg = c._compute_point_gaps(x)
+            out.append((pg.gap, pg.grad, pg.hess, c._point_distances(x), c.weighted_gaps(x)))
+        return out
+
+    compiled = evaluate()
+    monkeypatch.setenv("CONFINER_NO_NUMBA", "1")
+    reference = evaluate()
+    n_near = 0
+    for got, want in zip(compiled, reference, strict=True):
+        n_near += int(np.count_nonzero(want[1].any(axis=1)))
+        for a, b in zip(got, want, strict=True):
+            assert np.abs(a - b).max() <= 1e-12 * max(np.abs(b).max(), 1.0)
+    assert n_near > 20  # the check covers many projected points

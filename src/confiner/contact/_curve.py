@@ -26,6 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner._jit import compiled_kernels_available
+from confiner.contact._compiled import project_points
+
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
@@ -167,6 +170,8 @@ def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Arr
     """
     n_p, n_s = len(points), curve.n_segments
     P_all = np.einsum("skij,skj->ski", curve.maps, x[curve.ids])
+    if compiled_kernels_available():
+        return project_points(points, P_all, curve.has_prev, curve.has_next)
     a, e = P_all[:, 2], P_all[:, 4] - P_all[:, 2]
     rel = points[:, None, :] - a[None]
     t = np.clip(

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner._jit import compiled_kernels_available
+from confiner.contact._compiled import polyline_distance
 from confiner.contact._curve import (
     MasterCurve,
     master_curve,
@@ -126,6 +128,8 @@ def mortar_surface(points: Array, edges: IntArray, kinematics: Kinematics) -> Mo
 def _chord_distance(points: Array, x: Array, edges: IntArray) -> Array:
     """Distance from points to the polyline through all master nodes (unsigned)."""
     chain = np.concatenate([edges[:, :2].ravel(), edges[-1:, 2]])
+    if compiled_kernels_available():
+        return polyline_distance(points, x[chain])
     a = x[chain[:-1]]
     e = x[chain[1:]] - a
     rel = points[:, None, :] - a[None]

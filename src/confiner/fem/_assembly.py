@@ -81,7 +81,10 @@ class ReducedAssembler:
             red = red[red >= 0]
             keys.append((red[:, None] * self.n_free + red[None, :]).ravel())
         self.pattern_changes = 0
-        self._set_pattern(np.unique(np.concatenate(keys)))
+        self._local_table: IntArray | None = None  # see _local_positions
+        self._scatter: list[IntArray] | None = None
+        all_keys = np.sort(np.concatenate(keys))  # sort + neighbour test: 5x faster than unique
+        self._set_pattern(all_keys[np.concatenate([[True], all_keys[1:] != all_keys[:-1]])])
         self.pattern_changes = 0
         self._element_dofs = [np.asarray(d) for d in element_dofs]
 
@@ -161,17 +164,29 @@ class ReducedAssembler:
         """Add keys that are not in the pattern yet (renumbers every position)."""
         new = np.unique(missing)
         if len(new):
-            self._set_pattern(np.insert(self._keys, np.searchsorted(self._keys, new), new))
+            at = np.searchsorted(self._keys, new)
+            # Old position i moves up by the number of new keys inserted at or before it.
+            old_to_new = (
+                np.arange(self.nnz) + np.cumsum(np.bincount(at, minlength=self.nnz + 1))[:-1]
+            )
+            self._set_pattern(np.insert(self._keys, at, new), old_to_new)
 
-    def _set_pattern(self, keys: IntArray) -> None:
-        """Adopt the sorted unique ``keys`` as the CSR pattern."""
+    def _set_pattern(self, keys: IntArray, old_to_new: IntArray | None = None) -> None:
+        """Adopt the sorted unique ``keys`` as the CSR pattern.
+
+        ``old_to_new`` maps the positions of the previous pattern onto the new
+        one when it only gained keys (then no search of the body entries).
+        """
         self._keys = keys
-        self._local_table: IntArray | None = None  # see _local_positions
-        self._inverse = np.searchsorted(keys, self._body_keys)
+        self._local_table = None
+        if old_to_new is None:
+            self._inverse = np.searchsorted(keys, self._body_keys)
+        else:
+            self._inverse = old_to_new[self._inverse]
         if compiled_kernels_available():
             # Each body's element entries -> CSR position (-1: a prescribed row or column),
             # for one compiled pass over the element matrices instead of mask + bincount.
-            self._scatter: list[IntArray] | None = []
+            self._scatter = []
             start = 0
             for mask in self._masks:
                 pos = np.full(mask.size, -1, dtype=np.int64)
@@ -240,6 +255,7 @@ class ReducedAssembler:
             extra.append((self._find(coo_key), np.concatenate([v for _, v in parts])))
         if local_sums is not None:
             extra.append((self._local_positions(local_sums[0]), local_sums[1]))
+        data: Array
         if self._scatter is not None:
             data = np.zeros(self.nnz)
             for k, pos in zip(element_matrices, self._scatter, strict=True):
@@ -248,7 +264,7 @@ class ReducedAssembler:
             values = np.concatenate(
                 [k[m] for k, m in zip(element_matrices, self._masks, strict=True)]
             )
-            data = np.bincount(self._inverse, weights=values, minlength=self.nnz)
+            data = np.bincount(self._inverse, weights=values, minlength=self.nnz).astype(float)
         for positions, vals in extra:
             # A few thousand entries: an unbuffered add, not a pass over all nnz.
             np.add.at(data, positions, vals)

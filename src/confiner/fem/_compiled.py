@@ -17,44 +17,26 @@ only) and c = mu - lambda ln J. This is the tangent A_iJkL = mu d_ik d_JL +
 c F^-1_Li F^-1_Jk + lambda F^-1_Ji F^-1_Lk of :class:`~confiner.materials.NeoHooke`
 contracted with the element's virtual displacement gradients.
 
-numba is an optional dependency (the ``fast`` extra). Without it, or with
-``CONFINER_NO_NUMBA=1`` (the benchmark's baseline), the bodies use their numpy
-routines; the unit tests check both paths against each other.
+The kernels are optional (see :mod:`confiner._jit`): without numba the bodies
+use their numpy routines; the unit tests check both paths against each other.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner._jit import compiled_kernels_available, jit
+
+__all__ = ["CompiledNeoHooke", "compiled_kernels_available", "scatter_add"]
+
 Array = NDArray[np.float64]
 
-try:  # pragma: no cover - exercised by whichever environment runs the tests
-    import numba
-except ImportError:  # pragma: no cover
-    numba = None
 
-
-def compiled_kernels_available() -> bool:
-    """Whether the compiled kernels can be used (numba importable, not switched off)."""
-    return numba is not None and os.environ.get("CONFINER_NO_NUMBA") != "1"
-
-
-def _jit(function: Any) -> Any:
-    # Serial kernels: numba's default threading layer aborts when two Python threads
-    # (a threaded Dask sweep) enter parallel kernels at once; the sweeps parallelise
-    # over processes instead. cache=True keeps the compiled code between processes.
-    if numba is None:
-        return function
-    return numba.njit(cache=True, nogil=True, error_model="numpy")(function)
-
-
-@_jit
-def _state(u, dofs, dNdX, hoop, e, q, axisymmetric):  # type: ignore[no-untyped-def]
+@jit
+def _state(u, dofs, dNdX, hoop, e, q, axisymmetric):
     """(F00, F01, F10, F11, F22) at Gauss point q of element e."""
     F00 = 1.0
     F01 = 0.0
@@ -75,8 +57,8 @@ def _state(u, dofs, dNdX, hoop, e, q, axisymmetric):  # type: ignore[no-untyped-
     return F00, F01, F10, F11, F22
 
 
-@_jit
-def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):  # type: ignore[no-untyped-def]
+@jit
+def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):
     total = 0.0
     for e in range(dNdX.shape[0]):
         for q in range(dNdX.shape[1]):
@@ -91,8 +73,8 @@ def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):  # type: ignore[n
     return total
 
 
-@_jit
-def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: ignore[no-untyped-def]
+@jit
+def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
     n_nodes = dNdX.shape[2]
     for e in range(dNdX.shape[0]):
         for i in range(2 * n_nodes):
@@ -126,8 +108,8 @@ def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: ign
                 out[e, 2 * a + 1] += w * (P10 * gr + P11 * gz)
 
 
-@_jit
-def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: ignore[no-untyped-def]
+@jit
+def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
     n_nodes = dNdX.shape[2]
     n = 2 * n_nodes
     g0 = np.empty(n_nodes)
@@ -189,9 +171,9 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):  # type: 
                 out[e, k, i] = out[e, i, k]
 
 
-@_jit
+@jit
 def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
-                  ref_det_samples, R_samples, on_axis_samples):  # type: ignore[no-untyped-def]  # fmt: skip
+                  ref_det_samples, R_samples, on_axis_samples):  # fmt: skip
     """Smallest J over the Gauss points (det F) and the sample grid of every element."""
     worst = math.inf
     n_nodes = dNdX.shape[2]
@@ -248,8 +230,8 @@ def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_sa
     return worst
 
 
-@_jit
-def _scatter_add(positions, values, data):  # type: ignore[no-untyped-def]
+@jit
+def _scatter_add(positions, values, data):
     """data[positions[i]] += values[i] for every i with positions[i] >= 0, in order."""
     for i in range(positions.shape[0]):
         p = positions[i]
