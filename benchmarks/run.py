@@ -2,10 +2,11 @@
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
 line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
-cell (0.3), and four baselines measured in the same run: SciPy SuperLU instead of
+cell (0.3), and five baselines measured in the same run: SciPy SuperLU instead of
 PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's),
 PARDISO at MKL's default controls (two iterative-refinement steps on every
-solve), and the Uzawa re-solves without chord steps (full Newton from the start).
+solve), the Uzawa re-solves without chord steps (full Newton from the start),
+and the numpy element and contact routines instead of the compiled (numba) kernels.
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -35,6 +36,7 @@ CASES = [
 BASELINE_THREADS = "default mesh, ratio 1, OpenBLAS threads unrestricted"
 BASELINE_PARDISO = "default mesh, ratio 1, PARDISO at MKL defaults (2 refinement steps)"
 BASELINE_CHORD = "default mesh, ratio 1, Uzawa re-solves without chord steps"
+BASELINE_NUMBA = "default mesh, ratio 1, numpy element and contact routines (no numba)"
 
 
 def _in_fresh_process(case: str, env_switch: str) -> dict[str, object]:
@@ -87,6 +89,7 @@ def main() -> None:
         (BASELINE_THREADS, "CONFINER_KEEP_BLAS_THREADS"),
         (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
         (BASELINE_CHORD, "CONFINER_NO_CHORD"),
+        (BASELINE_NUMBA, "CONFINER_NO_NUMBA"),
     ):
         rows.append(_in_fresh_process(case, switch))
         print(json.dumps(rows[-1]), flush=True)
@@ -108,6 +111,13 @@ def main() -> None:
         f"{full['wall_time_s'] / max(fast['wall_time_s'], 1e-9):.2f}, Newton iterations "
         f"{full['newton_iterations']} / {fast['newton_iterations']} "
         f"(+{fast['chord_steps']} chord steps)"
+    )
+    plain = base[BASELINE_NUMBA]
+    print(
+        "default solve, numpy / compiled element and contact kernels: wall "
+        f"{plain['wall_time_s'] / max(fast['wall_time_s'], 1e-9):.2f}, assembly "
+        f"{plain['assembly_s'] / max(fast['assembly_s'], 1e-9):.2f}, line search "
+        f"{plain['line_search_s'] / max(fast['line_search_s'], 1e-9):.2f}"
     )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
