@@ -105,8 +105,16 @@ def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
     return point
 
 
-def read_checkpoint(path: Path, config_hash: str) -> dict[float, dict[str, Any]]:
-    """Points already computed for ``config_hash`` in a JSON-lines checkpoint."""
+def read_checkpoint(
+    path: Path, config_hash: str, key: str | None = None
+) -> dict[float, dict[str, Any]]:
+    """Points already computed for ``config_hash`` in a JSON-lines checkpoint.
+
+    With ``key`` (the :func:`curve_key`), points whose configuration differed only
+    in the :data:`PATH_CONTROLS` count too: a change of a step-control default then
+    resumes the build instead of recomputing it (points written before the key was
+    recorded match by ``config_hash`` only).
+    """
     done: dict[float, dict[str, Any]] = {}
     if not path.exists():
         return done
@@ -117,8 +125,12 @@ def read_checkpoint(path: Path, config_hash: str) -> dict[float, dict[str, Any]]
             row = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by an interruption: recomputed
-        if row.get("config_hash") == config_hash:
-            done[float(row["ratio"])] = row
+        ratio = float(row["ratio"])
+        same = row.get("config_hash") == config_hash
+        # A point of this very configuration wins over one from other step controls.
+        borrowed = key is not None and row.get("curve_key") == key and ratio not in done
+        if same or borrowed:
+            done[ratio] = row
     return done
 
 
@@ -170,13 +182,15 @@ def compute_points(
     data = base.to_dict()
     wanted = [float(r) for r in ratios]
     path = Path(checkpoint) if checkpoint is not None else None
-    done = read_checkpoint(path, config_hash) if path is not None else {}
+    key = curve_key(config)
+    done = read_checkpoint(path, config_hash, key) if path is not None else {}
     todo = [r for r in wanted if r not in done]
     # Softest (slowest) first keeps the workers busy to the end.
     todo.sort()
 
     def record(point: dict[str, Any]) -> None:
         point["config_hash"] = config_hash
+        point["curve_key"] = key
         done[point["ratio"]] = point
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
