@@ -45,3 +45,14 @@ def test_very_soft_cell_converges_to_a_valid_state() -> None:
     assert soft.lambda_d > 2.0
     assert soft.min_jacobian > 0.1
     assert 0.75 < soft.volume_ratio < 0.9  # nu = 0.49 under strong confinement
+
+
+def test_golden_small_model_without_compiled_kernels(monkeypatch, small_result) -> None:
+    """The numpy element and contact routines (no numba) give the same golden numbers."""
+    monkeypatch.setenv("CONFINER_NO_NUMBA", "1")
+    plain = simulate(small_config())
+    assert plain.status == "converged", plain.reason
+    assert not any(b.compiled for b in plain.model.problem.bodies)
+    assert plain.lambda_d == pytest.approx(GOLDEN_LAMBDA_D, rel=1e-6)
+    assert plain.height == pytest.approx(GOLDEN_HEIGHT, rel=1e-6)
+    assert plain.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-8)
