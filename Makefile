@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test test-all bench lint verify tables study clean
+.PHONY: demo test test-all bench bench-curve lint verify tables study clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,9 @@ test-all: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/lookup.py
 	$(BIN)/python benchmarks/run.py
+
+bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~10 min)
+	$(BIN)/python benchmarks/curve.py
 
 CURVES := src/confiner/data/curves
 TABLE_GRID := --low 0.0046 --per-decade 6 --workers 2

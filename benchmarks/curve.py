@@ -1,0 +1,73 @@
+"""Benchmark of a master-curve build (run with ``make bench-curve``; ~10 min on 2 cores).
+
+Issue 2 asks for a 40-ratio master curve, each point on its own load ramp, in at
+most 3 minutes on 2 cores. This builds that curve for the default configuration
+(E_cell/E_gel = 100 down to 0.01, log-spaced) with 2 worker processes, from an
+empty checkpoint, and reports the wall time, the worker time per point and the
+Newton iterations. Results go to stdout and ``benchmarks/results/curve.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from confiner import Config, __version__
+from confiner.curves._build import compute_points
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--points", type=int, default=40)
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    ratios = [float(f"{r:.6g}") for r in np.geomspace(100.0, 0.01, args.points)]
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        points = compute_points(
+            Config(), ratios, checkpoint=Path(tmp) / "points.jsonl", workers=args.workers
+        )
+        wall = time.perf_counter() - start
+    statuses = [p["status"] for p in points]
+    worker_s = [p.get("wall_time_s", float("nan")) for p in points]
+    iterations = [p.get("newton_iterations", 0) for p in points]
+    summary = {
+        "points": len(points),
+        "workers": args.workers,
+        "wall_time_s": round(wall, 1),
+        "converged": statuses.count("converged"),
+        "worker_time_s": round(float(np.nansum(worker_s)), 1),
+        "newton_iterations": int(sum(iterations)),
+        "slowest": sorted(
+            (
+                {
+                    "ratio": p["ratio"],
+                    "wall_time_s": round(p.get("wall_time_s", 0.0), 1),
+                    "newton_iterations": p.get("newton_iterations", 0),
+                }
+                for p in points
+            ),
+            key=lambda p: -p["wall_time_s"],
+        )[:5],
+    }
+    print(json.dumps(summary, indent=1))
+    meta = {
+        "version": __version__,
+        "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+        "python": platform.python_version(),
+        "cpus": os.cpu_count(),
+    }
+    out = Path(__file__).parent / "results"
+    out.mkdir(exist_ok=True)
+    (out / "curve.json").write_text(json.dumps({"meta": meta, "summary": summary}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
