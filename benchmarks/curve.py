@@ -11,15 +11,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from _results import save
 
-from confiner import Config, __version__
+from confiner import Config
 from confiner.curves._build import compute_points
 
 
@@ -58,15 +57,7 @@ def main(argv: list[str] | None = None) -> None:
         )[:5],
     }
     print(json.dumps(summary, indent=1))
-    meta = {
-        "version": __version__,
-        "date": time.strftime("%Y-%m-%d %H:%M:%S"),
-        "python": platform.python_version(),
-        "cpus": os.cpu_count(),
-    }
-    out = Path(__file__).parent / "results"
-    out.mkdir(exist_ok=True)
-    (out / "curve.json").write_text(json.dumps({"meta": meta, "summary": summary}, indent=1))
+    save("curve.json", {"summary": summary})
 
 
 if __name__ == "__main__":

@@ -14,13 +14,12 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import subprocess
 import sys
-import time
-from pathlib import Path
 
-from confiner import Config, __version__, simulate
+from _results import save
+
+from confiner import Config, simulate
 
 CASES = [
     ("default mesh, ratio 1", {"mesh.preset": "default"}),
@@ -121,15 +120,7 @@ def main() -> None:
     )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
-    meta = {
-        "version": __version__,
-        "date": time.strftime("%Y-%m-%d %H:%M:%S"),
-        "python": platform.python_version(),
-        "cpus": os.cpu_count(),
-    }
-    out = Path(__file__).parent / "results"
-    out.mkdir(exist_ok=True)
-    (out / "latest.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1))
+    save("latest.json", {"rows": rows})
 
 
 if __name__ == "__main__":

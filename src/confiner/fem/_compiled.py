@@ -58,6 +58,13 @@ def _state(u, dofs, dNdX, hoop, e, q, axisymmetric):
 
 
 @jit
+def _inverse(F00, F01, F10, F11, F22):
+    """ln J and F^-1 (block diagonal: i_JK of the in-plane block, then 1 / F22)."""
+    J2 = F00 * F11 - F01 * F10
+    return math.log(J2 * F22), F11 / J2, -F01 / J2, -F10 / J2, F00 / J2, 1.0 / F22
+
+
+@jit
 def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):
     total = 0.0
     for e in range(dNdX.shape[0]):
@@ -81,15 +88,7 @@ def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
             out[e, i] = 0.0
         for q in range(dNdX.shape[1]):
             F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
-            J2 = F00 * F11 - F01 * F10
-            J = J2 * F22
-            log_j = math.log(J)
-            # F^-1 (block diagonal): i_JK
-            i00 = F11 / J2
-            i01 = -F01 / J2
-            i10 = -F10 / J2
-            i11 = F00 / J2
-            i22 = 1.0 / F22
+            log_j, i00, i01, i10, i11, i22 = _inverse(F00, F01, F10, F11, F22)
             s = lmbda * log_j - mu
             # P_iJ = mu F_iJ + (lambda ln J - mu) F^-1_Ji
             P00 = mu * F00 + s * i00
@@ -122,14 +121,7 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
                 out[e, i, k] = 0.0
         for q in range(dNdX.shape[1]):
             F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
-            J2 = F00 * F11 - F01 * F10
-            J = J2 * F22
-            log_j = math.log(J)
-            i00 = F11 / J2
-            i01 = -F01 / J2
-            i10 = -F10 / J2
-            i11 = F00 / J2
-            i22 = 1.0 / F22
+            log_j, i00, i01, i10, i11, i22 = _inverse(F00, F01, F10, F11, F22)
             w = dV[e, q]
             wm = w * mu
             wc = w * (mu - lmbda * log_j)
