@@ -56,3 +56,16 @@ def test_golden_small_model_without_compiled_kernels(monkeypatch, small_result) 
     assert plain.lambda_d == pytest.approx(GOLDEN_LAMBDA_D, rel=1e-6)
     assert plain.height == pytest.approx(GOLDEN_HEIGHT, rel=1e-6)
     assert plain.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-8)
+
+
+def test_ramp_penalty_changes_the_path_not_the_answer(small_result) -> None:
+    """Full penalty on the ramp (1) and the default softer ramp reach the same KKT state."""
+    full = simulate(small_config(**{"contact.ramp_penalty": 1.0}))
+    assert full.status == "converged", full.reason
+    assert full.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-6)
+    assert full.energy == pytest.approx(small_result.energy, rel=1e-7)
+    # The ramp leaves the model's penalties as they were built.
+    rebuilt = [c.penalty for c in small_result.model.problem.contacts]
+    reference = [c.penalty for c in full.model.problem.contacts]
+    for a, b in zip(rebuilt, reference, strict=True):
+        assert a == pytest.approx(b, rel=1e-15)

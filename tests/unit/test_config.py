@@ -29,6 +29,8 @@ def test_defaults_are_the_documented_ones() -> None:
         ("cell.colour", "red", "unknown key cell.colour"),
         ("nosuch.key", 1, "unknown section 'nosuch'"),
         ("mesh.preset", "huge", "mesh.preset"),
+        ("contact.ramp_penalty", 0.0, "contact.ramp_penalty = 0.0 is outside the allowed range"),
+        ("contact.ramp_penalty", 1.5, "contact.ramp_penalty = 1.5 is outside the allowed range"),
     ],
 )
 def test_bad_values_name_key_value_and_range(key: str, value: object, message: str) -> None:

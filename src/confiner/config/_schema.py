@@ -142,14 +142,21 @@ class ContactConfig:
     every penetration and every gap held open by a pressure. At the default
     1e-7, lambda_d is converged in it to ~5e-8 and reruns agree to ~5e-8 even
     on a soft, path-sensitive cell (E_cell/E_gel = 0.01; 1e-6 gave 7e-7).
+    ``ramp_penalty`` multiplies the penalties during the load ramp (displacement
+    load); the final Uzawa loop runs at the full penalty. A softer contact on the
+    way takes fewer Newton iterations (a 40-point master curve: 10820 -> 8063,
+    every point on the same branch, energies equal to 3e-8); 1 keeps the full
+    penalty throughout.
     """
 
     penalty: float = 10.0
     gap_tolerance: float = 1e-7
     max_augmentations: int = 30
+    ramp_penalty: float = 0.3
 
     def __post_init__(self) -> None:
         _check_range("contact.penalty", self.penalty, 0.0, 1e6, open_low=True)
+        _check_range("contact.ramp_penalty", self.ramp_penalty, 0.0, 1.0, open_low=True)
         _check_range("contact.gap_tolerance", self.gap_tolerance, 0.0, 1e-2, open_low=True)
         _check_range("contact.max_augmentations", self.max_augmentations, 1, 1000)
 

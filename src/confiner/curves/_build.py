@@ -53,7 +53,9 @@ def curve_base_config(config: Config) -> Config:
 #: Solver controls that set the cost and the load-step path of a solve but not its
 #: answer: halving or quartering the load steps moves lambda_d by < 5e-7
 #: (docs/verification.md), the iteration budget and the augmentation limit only decide
-#: where a step is cut back or whether a run fails, the linear solver only round-off.
+#: where a step is cut back or whether a run fails, the linear solver only round-off,
+#: the ramp penalty only the intermediate contact compliance (a 40-point curve at 1 and
+#: at 0.3: lambda_d within 1.0e-6, energies within 3.4e-8).
 PATH_CONTROLS = (
     ("solver", "linear_solver"),
     ("solver", "max_iterations"),
@@ -61,6 +63,7 @@ PATH_CONTROLS = (
     ("solver", "min_step"),
     ("solver", "max_step"),
     ("contact", "max_augmentations"),
+    ("contact", "ramp_penalty"),
 )
 
 

@@ -59,6 +59,7 @@ def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         max_augmentations=cc.max_augmentations,
         # The benchmark's baseline switch: every Uzawa re-solve with full Newton steps.
         chord_resolves=os.environ.get("CONFINER_NO_CHORD") != "1",
+        ramp_penalty=cc.ramp_penalty,
     )
     return newton, stepping
 

@@ -53,6 +53,9 @@ class SteppingSettings:
     chord_resolves : bool
         Start each Uzawa re-solve with chord steps on the last factorisation
         (see :func:`newton_solve`).
+    ramp_penalty : float
+        Factor on the contact penalties during the load ramp; the final Uzawa
+        loop runs at the full penalties.
     """
 
     initial_step: float = 0.1
@@ -67,6 +70,7 @@ class SteppingSettings:
     augment_each_step: bool = True
     anderson_depth: int = 5
     chord_resolves: bool = True
+    ramp_penalty: float = 1.0
 
 
 @dataclass
@@ -292,9 +296,17 @@ def ramp(
     ``stepping.gap_tolerance``, re-equilibrating each time.
     """
     s = _Solver(problem, linear_solver, newton, stepping, callback)
-    q, load, failure = s.advance(np.zeros(problem.n_free), 0.0, final_load)
+    full = problem.contact_penalties()
+    if stepping.ramp_penalty != 1.0:
+        problem.set_contact_penalties([stepping.ramp_penalty * p for p in full])
+    try:
+        q, load, failure = s.advance(np.zeros(problem.n_free), 0.0, final_load)
+    finally:
+        problem.set_contact_penalties(full)
     if failure is not None:
         return s.result(q, load, False, failure)
+    if stepping.ramp_penalty != 1.0:
+        s.before_update = None  # the last ramp update belongs to other penalties
     q, failure = s.equilibrate(q, final_load)
     if failure is not None:
         return s.result(q, final_load, False, failure)
