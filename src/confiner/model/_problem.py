@@ -192,12 +192,8 @@ class Problem:
         for c, v in zip(self.contacts, values, strict=True):
             c.multiplier = v.copy()
 
-    def contact_penalties(self) -> list[Array]:
-        """Copies of the contact penalties (as stored: scalar or per point)."""
-        return [np.array(c.penalty, dtype=float, copy=True) for c in self.contacts]
-
-    def set_contact_penalties(self, values: Sequence[Array]) -> None:
-        """Replace the contact penalties (e.g. softer ones during the load ramp)."""
+    def set_penalties(self, values: Sequence[Array]) -> None:
+        """Replace the per-point contact penalties (e.g. softer ones during the load ramp)."""
         for c, v in zip(self.contacts, values, strict=True):
             c.penalty = np.array(v, dtype=float, copy=True)
 

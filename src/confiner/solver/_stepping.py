@@ -296,13 +296,13 @@ def ramp(
     ``stepping.gap_tolerance``, re-equilibrating each time.
     """
     s = _Solver(problem, linear_solver, newton, stepping, callback)
-    full = problem.contact_penalties()
+    full = problem.penalties()
     if stepping.ramp_penalty != 1.0:
-        problem.set_contact_penalties([stepping.ramp_penalty * p for p in full])
+        problem.set_penalties([stepping.ramp_penalty * p for p in full])
     try:
         q, load, failure = s.advance(np.zeros(problem.n_free), 0.0, final_load)
     finally:
-        problem.set_contact_penalties(full)
+        problem.set_penalties(full)
     if failure is not None:
         return s.result(q, load, False, failure)
     if stepping.ramp_penalty != 1.0:
