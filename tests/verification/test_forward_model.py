@@ -48,7 +48,9 @@ def test_newton_converges_quadratically(record) -> None:
     """Residual norms in the last iterations of a step fall at least quadratically.
 
     Order estimate p = log(r3 / r2) / log(r2 / r1) over the last three residuals;
-    a consistent tangent gives p ~ 2 (a wrong one gives p ~ 1).
+    a consistent tangent gives p ~ 2 (a wrong one gives p ~ 1). This checks the
+    exact tangent, so the convexification of indefinite tangents is off here
+    (with it on, the last steps are exact too: see the next test).
     """
     model = build_model(small_config())
     log: list[float] = []
@@ -60,7 +62,7 @@ def test_newton_converges_quadratically(record) -> None:
         q,
         0.05,
         make_linear_solver(),
-        NewtonSettings(),
+        NewtonSettings(convexify=False),
         log=lambda line: log.append(float(line.split("|R| ")[1].split()[0])),
     )
     assert result.converged
@@ -74,6 +76,60 @@ def test_newton_converges_quadratically(record) -> None:
         "",
     )
     assert order > 1.8
+
+
+def test_convexified_steps_hand_over_to_exact_newton_near_the_solution(record) -> None:
+    """Projected Newton where the tangent is indefinite, exact Newton at the end.
+
+    The first contact step of the small model has an indefinite tangent (PARDISO's
+    inertia); that step is taken with the convexified tangent, the last ones with
+    the exact tangent, whose residuals then contract superlinearly; the solve ends
+    at the same equilibrium as exact Newton.
+    """
+    pytest.importorskip("pypardiso")
+    kinds: list[str] = []
+    residuals: list[float] = []
+
+    def log(line: str) -> None:
+        kinds.append(line.split()[0])
+        residuals.append(float(line.split("|R| ")[1].split()[0]))
+
+    from confiner.solver import newton_solve
+
+    results = {}
+    for convexify in (True, False):
+        model = build_model(small_config())
+        results[convexify] = newton_solve(
+            model.problem,
+            np.zeros(model.problem.n_free),
+            0.05,
+            make_linear_solver("pardiso"),
+            NewtonSettings(convexify=convexify),
+            log=log if convexify else None,
+        )
+        if convexify:
+            energy = model.problem.energy(model.problem.displacement(results[True].q, 0.05)).total
+        else:
+            energy_exact = model.problem.energy(
+                model.problem.displacement(results[False].q, 0.05)
+            ).total
+    assert results[True].converged and results[False].converged
+    assert results[True].convexified >= 1 and "convexified" in kinds
+    assert kinds[-3:] == ["newton"] * 3
+    r1, r2, r3 = residuals[-3:]
+    assert r3 / r2 < 0.1 * (r2 / r1)  # superlinear contraction
+    change = abs(energy / energy_exact - 1.0)
+    step = np.abs(results[True].q - results[False].q).max()
+    record(
+        "convexified Newton, first contact step of the small model",
+        f"{results[True].iterations} iterations ({results[True].convexified} convexified) "
+        f"vs {results[False].iterations} exact; energy {change:.1e}, max |dq| {step:.1e} D0",
+        "exact Newton from the same start",
+        "1e-9 energy",
+        "",
+    )
+    assert change < 1e-9
+    assert step < 1e-6
 
 
 def test_rerun_is_reproducible(small_result, record) -> None:

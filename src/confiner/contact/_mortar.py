@@ -30,6 +30,7 @@ from confiner.contact._curve import (
     point_curve_gap,
 )
 from confiner.fem._kinematics import Kinematics
+from confiner.fem._psd import project_psd
 from confiner.fem._quad9 import edge_shape_functions, gauss_legendre_1d
 
 Array = NDArray[np.float64]
@@ -267,8 +268,14 @@ class MortarContact:
         """Gaps at the quadrature points (for penetration checks)."""
         return self._point_distances(x)
 
-    def contribution(self, x: Array, geometric: bool = True):
-        """Energy and derivatives at nodal positions ``x``."""
+    def contribution(self, x: Array, geometric: bool = True, convex: bool = False):
+        """Energy and derivatives at nodal positions ``x``.
+
+        With ``convex``, each point's geometric (gap-curvature) block is projected
+        onto the PSD cone: a pressure on the curved master surface destabilises
+        its tangential node motions (negative stiffness), see
+        :mod:`confiner.fem._psd`.
+        """
         from confiner.contact._pairs import ContactContribution, _al_terms, _stencil_dofs
 
         surf = self.surface
@@ -288,6 +295,8 @@ class MortarContact:
             if geometric
             else np.zeros((int(used.sum()), 20, 20))
         )
+        if convex and geometric:
+            point_hess = project_psd(point_hess)
         blocks = [(_stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used], point_hess)]
         # Per active node: d2Phi (grad g_j)(grad g_j)^T over the union of its points' stencils.
         act = np.flatnonzero(active)

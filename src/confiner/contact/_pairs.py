@@ -87,8 +87,14 @@ class PlaneContact:
         """Current gaps of all points."""
         return self.surface.positions(x)[:, self.axis] - self.level
 
-    def contribution(self, x: Array, geometric: bool = True) -> ContactContribution:
-        """Energy and derivatives at nodal positions ``x``."""
+    def contribution(
+        self, x: Array, geometric: bool = True, convex: bool = False
+    ) -> ContactContribution:
+        """Energy and derivatives at nodal positions ``x``.
+
+        The Hessian blocks of a plane are PSD already (``convex`` is accepted for
+        the common interface).
+        """
         g = self.gaps(x)
         energy, d_gap, d2_gap, active = _al_terms(
             g, self.surface.weight, self.penalty, self.multiplier

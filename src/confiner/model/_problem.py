@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from confiner.contact import ContactSet
 from confiner.contact._pairs import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
+from confiner.fem._psd import project_psd
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -72,6 +73,7 @@ class Problem:
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
+        self._stiffness: tuple[Array, list[Array]] | None = None
         # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
         zones = [c.coupled_dofs() for c in self.contacts]
         self.assembler = ReducedAssembler(
@@ -129,16 +131,28 @@ class Problem:
         total = f_int + self.contact_force(u)
         return total[self.free_dofs], f_int
 
-    def tangent(self, u: Array, geometric: bool = True) -> sp.csr_matrix:
-        """Reduced tangent matrix (Hessian of the total energy)."""
+    def tangent(self, u: Array, geometric: bool = True, convex: bool = False) -> sp.csr_matrix:
+        """Reduced tangent matrix (Hessian of the total energy).
+
+        With ``convex``, every element and contact block is projected onto the
+        positive semi-definite cone first (:func:`confiner.fem._psd.project_psd`):
+        a positive semi-definite tangent whose Newton step descends even where the
+        exact one is indefinite. The element matrices of the last ``u`` are kept,
+        so the convexified tangent of the same state costs only the projection.
+        """
         x = self.positions(u)
         blocks = [
             (dofs, hess)
             for c in self.contacts
-            for dofs, _, hess in c.contribution(x, geometric=geometric).blocks
+            for dofs, _, hess in c.contribution(x, geometric=geometric, convex=convex).blocks
             if len(dofs)
         ]
-        return self.assembler.matrix([b.element_stiffness(u) for b in self.bodies], blocks=blocks)
+        if self._stiffness is None or not np.array_equal(self._stiffness[0], u):
+            self._stiffness = (u.copy(), [b.element_stiffness(u) for b in self.bodies])
+        matrices = self._stiffness[1]
+        if convex:
+            matrices = [project_psd(m) for m in matrices]
+        return self.assembler.matrix(matrices, blocks=blocks)
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio J over nodes, a 5x5 grid and the Gauss points of every element."""

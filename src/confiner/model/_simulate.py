@@ -50,6 +50,8 @@ def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         residual_rtol=sc.residual_rtol,
         increment_atol=sc.increment_atol,
         max_iterations=sc.max_iterations,
+        # The benchmark's baseline switch: exact (possibly indefinite) Newton steps.
+        convexify=os.environ.get("CONFINER_NO_CONVEXIFY") != "1",
     )
     stepping = SteppingSettings(
         initial_step=sc.initial_step,
@@ -178,6 +180,7 @@ def simulate(
         reason=ramp_result.reason,
         newton_iterations=ramp_result.newton_iterations,
         chord_steps=ramp_result.chord_steps,
+        convexified_steps=ramp_result.convexified_steps,
         load_steps=len(ramp_result.steps),
         augmentations=ramp_result.augmentations,
         n_nodes=mesh.n_points,

@@ -58,6 +58,9 @@ class Result:
     chord_steps : int
         Further steps that reused an earlier factorisation (the contact
         re-solves at the final load; one back-substitution each).
+    convexified_steps : int
+        Newton iterations whose tangent was indefinite and whose step came from
+        its convexified (projected) form (included in ``newton_iterations``).
     """
 
     config: Config
@@ -76,6 +79,7 @@ class Result:
     self_intersections: int = 0
     newton_iterations: int = 0
     chord_steps: int = 0
+    convexified_steps: int = 0
     load_steps: int = 0
     augmentations: int = 0
     wall_time_s: float = 0.0
@@ -98,7 +102,8 @@ class Result:
             "status", "reason", "lambda_d", "height", "contact_radius", "piston_force",
             "piston_pressure", "displacement", "volume_ratio", "energy", "min_jacobian",
             "max_penetration", "self_intersections", "newton_iterations", "chord_steps",
-            "load_steps", "augmentations", "wall_time_s", "n_nodes", "n_elements", "n_dofs",
+            "convexified_steps", "load_steps", "augmentations", "wall_time_s", "n_nodes",
+            "n_elements", "n_dofs",
         ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["converged"] = self.converged

@@ -19,6 +19,9 @@ class LinearSolver(Protocol):
     """Solves K x = b for a symmetric sparse K (possibly indefinite)."""
 
     name: str
+    #: Negative eigenvalues of the last factorised matrix (its inertia), or None
+    #: where the factorisation does not tell.
+    negative_eigenvalues: int | None
 
     def solve(self, K: sp.csr_matrix, b: Array) -> Array:
         """Factorise K and solve."""
@@ -33,6 +36,7 @@ class SuperLUSolver:
     """SciPy's SuperLU with a symmetric (minimum-degree on A^T + A) ordering."""
 
     name = "superlu"
+    negative_eigenvalues: int | None = None  # an LU factorisation does not give the inertia
 
     def __init__(self) -> None:
         self._lu: spla.SuperLU | None = None
@@ -94,6 +98,7 @@ class PardisoSolver:
         self._upper: sp.csr_matrix | None = None
         self._upper_mask: NDArray[np.bool_] | None = None
         self._factorised = False
+        self.negative_eigenvalues: int | None = None
         #: METIS ordering of the last full analysis and the nnz it was computed for.
         self._ordering: tuple[NDArray[np.int32], int] | None = None
 
@@ -153,6 +158,9 @@ class PardisoSolver:
         self._solver.set_phase(23)
         x = self._call(b)
         self._factorised = True
+        # iparm[22] (0-based): the number of negative eigenvalues, read off the
+        # Bunch-Kaufman LDL^T factorisation (mtype -2).
+        self.negative_eigenvalues = int(self._solver.iparm[22])
         return x
 
     def _call(self, b: Array) -> Array:

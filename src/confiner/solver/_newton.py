@@ -44,6 +44,10 @@ class NewtonSettings:
         Chord steps (old factorisation) at most per solve, when asked for.
     chord_contraction : float
         Chord steps continue while each cuts the residual norm by this factor.
+    convexify : bool
+        Where the tangent is indefinite, take the Newton step with its
+        convexified form instead (every element and contact block projected onto
+        the PSD cone, see :meth:`Problem.tangent`).
     """
 
     residual_rtol: float = 1e-9
@@ -54,6 +58,7 @@ class NewtonSettings:
     line_search_steps: int = 14
     max_chord_steps: int = 10
     chord_contraction: float = 0.1
+    convexify: bool = True
 
 
 @dataclass
@@ -84,6 +89,20 @@ class NewtonResult:
     reason: str
     timings: Timings = field(default_factory=Timings)
     chord_steps: int = 0
+    #: Iterations whose step came from the convexified tangent.
+    convexified: int = 0
+
+
+def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
+    """Whether the last factorised tangent is indefinite.
+
+    From the factorisation's inertia where the solver gives it (PARDISO);
+    otherwise only a step that does not descend tells.
+    """
+    negative = getattr(linear_solver, "negative_eigenvalues", None)
+    if negative is None:
+        return not (np.isfinite(slope) and slope < 0.0)
+    return negative > 0
 
 
 def newton_solve(
@@ -104,6 +123,16 @@ def newton_solve(
     Meant for re-solves after a small change of the problem (a multiplier
     update) from an equilibrium whose tangent was just factorised. The
     convergence test is the same either way.
+
+    Where the tangent is indefinite (``settings.convexify``; PARDISO's inertia
+    shows negative eigenvalues), the step is taken with the convexified
+    tangent: projected Newton. The exact Newton step of an indefinite tangent
+    heads for a saddle of the quadratic model, and on a soft cell it folded
+    surface elements at full length, so that the line search crawled at
+    1/8-steps for 15-40 iterations per load step (a soft cell's surface
+    elements under compression, and the contact pressure on the curved cell
+    surface, have negative stiffness). Near a stable equilibrium the tangent
+    is positive definite and the exact step (quadratic convergence) is used.
     """
     timings = Timings()
     q = q0.copy()
@@ -117,8 +146,10 @@ def newton_solve(
     res_norm = float(np.linalg.norm(R))
     iteration = 0  # full Newton iterations (a tangent and a factorisation each)
     chord_steps = 0
+    convexified = 0
     chord_ok = chord
     while True:
+        convexified_now = False
         use_chord = chord_ok and chord_steps < settings.max_chord_steps
         if use_chord:
             t0 = time.perf_counter()
@@ -134,32 +165,47 @@ def newton_solve(
         if not use_chord:
             if iteration >= settings.max_iterations:
                 return NewtonResult(
-                    q, False, iteration, res_norm, "too many iterations", timings, chord_steps
-                )
+                    q, False, iteration, res_norm, "too many iterations", timings, chord_steps,
+                    convexified,
+                )  # fmt: skip
             iteration += 1
             t0 = time.perf_counter()
             K = problem.tangent(u, geometric=True)
             timings.assembly += time.perf_counter() - t0
             t0 = time.perf_counter()
+            convex_assembly = 0.0
             try:
                 dq = -linear_solver.solve(K, R)
+                slope = float(R @ dq)
+                if settings.convexify and _indefinite(linear_solver, slope):
+                    t1 = time.perf_counter()
+                    K = problem.tangent(u, geometric=True, convex=True)
+                    convex_assembly = time.perf_counter() - t1
+                    timings.assembly += convex_assembly
+                    dq = -linear_solver.solve(K, R)
+                    slope = float(R @ dq)
+                    convexified += 1
+                    convexified_now = True
+                if not np.isfinite(slope) or slope >= 0.0:
+                    # Still no descent (or no convexification): shift the tangent by
+                    # tau * diag(|K|) until the step descends (Levenberg-Marquardt).
+                    diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
+                    for tau in (1e-6, 1e-4, 1e-2, 1.0):
+                        dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
+                        slope = float(R @ dq)
+                        if np.isfinite(slope) and slope < 0.0:
+                            break
             except RuntimeError as exc:  # singular factorisation
                 return NewtonResult(
-                    q, False, iteration, res_norm, f"linear solve failed: {exc}", timings
-                )
-            slope = float(R @ dq)
+                    q, False, iteration, res_norm, f"linear solve failed: {exc}", timings,
+                    chord_steps, convexified,
+                )  # fmt: skip
+            timings.solve += time.perf_counter() - t0 - convex_assembly
             if not np.isfinite(slope) or slope >= 0.0:
-                # Indefinite tangent (a soft compressed body, or contact curvature): shift
-                # it by tau * diag(|K|) until the step descends (Levenberg-Marquardt).
-                diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
-                for tau in (1e-6, 1e-4, 1e-2, 1.0):
-                    dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
-                    slope = float(R @ dq)
-                    if np.isfinite(slope) and slope < 0.0:
-                        break
-            timings.solve += time.perf_counter() - t0
-            if not np.isfinite(slope) or slope >= 0.0:
-                return NewtonResult(q, False, iteration, res_norm, "no descent direction", timings)
+                return NewtonResult(
+                    q, False, iteration, res_norm, "no descent direction", timings, chord_steps,
+                    convexified,
+                )  # fmt: skip
         t0 = time.perf_counter()
         accepted = False
         alpha = 1.0
@@ -189,7 +235,7 @@ def newton_solve(
             alpha *= 0.5
         timings.line_search += time.perf_counter() - t0
         if log is not None:
-            kind = "chord" if use_chord else "newton"
+            kind = "chord" if use_chord else ("convexified" if convexified_now else "newton")
             log(
                 f"{kind} {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
                 f"alpha {alpha:.3g} accepted {accepted} energy {energy:.12e}"
@@ -199,7 +245,14 @@ def newton_solve(
                 chord_ok = False
                 continue
             return NewtonResult(
-                q, False, iteration, res_norm, "line search failed", timings, chord_steps
+                q,
+                False,
+                iteration,
+                res_norm,
+                "line search failed",
+                timings,
+                chord_steps,
+                convexified,
             )
         chord_steps += use_chord
         q, u, energy = q_try, u_try, e_try
@@ -225,9 +278,23 @@ def newton_solve(
         at_noise = -slope <= 1e-14 * abs(energy) and res_norm <= 1e3 * tol
         if (small or at_noise) and step <= settings.increment_atol:
             return NewtonResult(
-                q, True, iteration, res_norm / scale, "converged", timings, chord_steps
+                q,
+                True,
+                iteration,
+                res_norm / scale,
+                "converged",
+                timings,
+                chord_steps,
+                convexified,
             )
         if not np.isfinite(res_norm):
             return NewtonResult(
-                q, False, iteration, res_norm, "residual is not finite", timings, chord_steps
+                q,
+                False,
+                iteration,
+                res_norm,
+                "residual is not finite",
+                timings,
+                chord_steps,
+                convexified,
             )

@@ -98,6 +98,8 @@ class RampResult:
     timings: Timings = field(default_factory=Timings)
     #: Newton steps taken with an earlier factorisation (not in ``newton_iterations``).
     chord_steps: int = 0
+    #: Newton iterations whose step came from the convexified tangent.
+    convexified_steps: int = 0
 
 
 StepCallback = Callable[[StepRecord], None]
@@ -119,6 +121,7 @@ class _Solver:
     callback: StepCallback | None
     iterations: int = 0
     chord_steps: int = 0
+    convexified_steps: int = 0
     augmentations: int = 0
     timings: Timings = field(default_factory=Timings)
     steps: list[StepRecord] = field(default_factory=list)
@@ -131,6 +134,7 @@ class _Solver:
         )
         self.iterations += result.iterations
         self.chord_steps += result.chord_steps
+        self.convexified_steps += result.convexified
         self.timings.add(result.timings)
         return result
 
@@ -155,6 +159,7 @@ class _Solver:
             self.augmentations,
             self.timings,
             self.chord_steps,
+            self.convexified_steps,
         )
 
     def advance(

@@ -1,0 +1,74 @@
+"""The PSD projection of element blocks and the inertia the Newton solver reads.
+
+Projected Newton (``NewtonSettings.convexify``) replaces every indefinite
+element or contact block by its nearest positive semi-definite matrix. The
+screen must find exactly the indefinite blocks (none among the stress-free
+element matrices, whose rigid-body modes give zero pivots), the projection
+must leave PSD blocks untouched, and PARDISO must report the inertia that
+triggers it.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from confiner import Config
+from confiner.fem import _psd
+from confiner.fem._psd import indefinite_blocks, project_psd
+from confiner.model._build import build_model
+
+
+def _blocks(seed: int = 0, n: int = 200, size: int = 18) -> tuple[np.ndarray, np.ndarray]:
+    """Random symmetric blocks: PSD of rank size - 3 (three zero modes), some shifted."""
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, size, size - 3))
+    H = A @ np.swapaxes(A, 1, 2)
+    bad = rng.random(n) < 0.2
+    H[bad] -= 0.5 * np.eye(size)  # a negative eigenvalue in these
+    return H, bad
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_screen_finds_exactly_the_indefinite_blocks(compiled: bool, monkeypatch) -> None:
+    if not compiled:
+        monkeypatch.setattr(_psd, "compiled_kernels_available", lambda: False)
+    elif not _psd.compiled_kernels_available():
+        pytest.skip("numba not installed (the `fast` extra)")
+    H, bad = _blocks()
+    assert np.array_equal(indefinite_blocks(H), bad)
+
+
+def test_projection_is_psd_and_leaves_psd_blocks_unchanged() -> None:
+    H, bad = _blocks(seed=1)
+    P = project_psd(H)
+    assert np.linalg.eigvalsh(P).min() > -1e-12 * np.abs(H).max()
+    assert np.array_equal(P[~bad], H[~bad])
+    # The nearest PSD matrix keeps the eigenvectors and the non-negative eigenvalues.
+    w, V = np.linalg.eigh(H[bad])
+    expected = (V * np.maximum(w, 0.0)[:, None, :]) @ np.swapaxes(V, 1, 2)
+    np.testing.assert_allclose(P[bad], expected, atol=1e-12 * np.abs(H).max())
+    assert project_psd(H[~bad]) is not None and np.array_equal(project_psd(H[~bad]), H[~bad])
+
+
+@pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
+def test_stress_free_element_matrices_are_not_flagged(kinematics: str) -> None:
+    """Zero-energy (rigid-body) modes are zero pivots, not negative ones."""
+    model = build_model(Config().with_updates({"model.kinematics": kinematics}))
+    u = np.zeros(model.problem.n_dofs)
+    for body in model.problem.bodies:
+        assert not indefinite_blocks(body.element_stiffness(u)).any()
+
+
+def test_pardiso_reports_the_inertia() -> None:
+    pytest.importorskip("pypardiso")
+    from confiner.solver._linear import PardisoSolver
+
+    rng = np.random.default_rng(2)
+    Q, _ = np.linalg.qr(rng.standard_normal((30, 30)))
+    for negatives in (0, 1, 4):
+        eig = np.concatenate([-np.linspace(1, 2, negatives), np.linspace(1, 3, 30 - negatives)])
+        K = sp.csr_matrix((Q * eig) @ Q.T)
+        solver = PardisoSolver()
+        b = rng.standard_normal(30)
+        np.testing.assert_allclose(K @ solver.solve(K, b), b, atol=1e-9)
+        assert solver.negative_eigenvalues == negatives
