@@ -1,4 +1,4 @@
-"""Benchmark of a master-curve build (run with ``make bench-curve``; ~8 min on 2 cores).
+"""Benchmark of a master-curve build (run with ``make bench-curve``; ~4 min on 2 cores).
 
 Issue 2 asks for a 40-ratio master curve, each point on its own load ramp, in at
 most 3 minutes on 2 cores. This builds that curve for the default configuration
@@ -26,6 +26,7 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--points", type=int, default=40)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="curve.json", help="results file in benchmarks/results/")
     args = ap.parse_args(argv)
     ratios = [float(f"{r:.6g}") for r in np.geomspace(100.0, 0.01, args.points)]
     with tempfile.TemporaryDirectory() as tmp:
@@ -57,7 +58,12 @@ def main(argv: list[str] | None = None) -> None:
         )[:5],
     }
     print(json.dumps(summary, indent=1))
-    save("curve.json", {"summary": summary})
+    # Every point, for branch comparisons between runs (lambda_d and energy).
+    per_point = [
+        {k: p.get(k) for k in ("ratio", "status", "lambda_d", "energy", "newton_iterations")}
+        for p in points
+    ]
+    save(args.out, {"summary": summary, "points": per_point})
 
 
 if __name__ == "__main__":

@@ -2,11 +2,13 @@
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
 line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
-cell (0.3), and five baselines measured in the same run: SciPy SuperLU instead of
+cell (0.3), and six baselines measured in the same run: SciPy SuperLU instead of
 PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's),
 PARDISO at MKL's default controls (two iterative-refinement steps on every
 solve), the Uzawa re-solves without chord steps (full Newton from the start),
-and the numpy element and contact routines instead of the compiled (numba) kernels.
+the numpy element and contact routines instead of the compiled (numba) kernels,
+and exact Newton steps on indefinite tangents instead of projected Newton (at
+ratios 1 and 0.3).
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -36,12 +38,15 @@ BASELINE_THREADS = "default mesh, ratio 1, OpenBLAS threads unrestricted"
 BASELINE_PARDISO = "default mesh, ratio 1, PARDISO at MKL defaults (2 refinement steps)"
 BASELINE_CHORD = "default mesh, ratio 1, Uzawa re-solves without chord steps"
 BASELINE_NUMBA = "default mesh, ratio 1, numpy element and contact routines (no numba)"
+BASELINE_EXACT = "default mesh, ratio 1, exact Newton on indefinite tangents (no projection)"
+BASELINE_EXACT_SOFT = "default mesh, ratio 0.3, exact Newton on indefinite tangents (no projection)"
 
 
-def _in_fresh_process(case: str, env_switch: str) -> dict[str, object]:
+def _in_fresh_process(case: str, env_switch: str, ratio: float = 1.0) -> dict[str, object]:
     """The default solve in a fresh process with one of confiner's baseline switches on."""
     code = (
-        "import json; from confiner import Config, simulate; r = simulate(Config()); "
+        "import json; from confiner import Config, simulate; "
+        f"r = simulate(Config().with_updates({{'cell.modulus_ratio': {ratio}}})); "
         "print(json.dumps({'status': r.status, 'n_nodes': r.n_nodes, 'wall': r.wall_time_s, "
         "'its': r.newton_iterations, 'chord': r.chord_steps, 'timings': r.timings, "
         "'lambda_d': r.lambda_d}))"
@@ -89,9 +94,12 @@ def main() -> None:
         (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
         (BASELINE_CHORD, "CONFINER_NO_CHORD"),
         (BASELINE_NUMBA, "CONFINER_NO_NUMBA"),
+        (BASELINE_EXACT, "CONFINER_NO_CONVEXIFY"),
     ):
         rows.append(_in_fresh_process(case, switch))
         print(json.dumps(rows[-1]), flush=True)
+    rows.append(_in_fresh_process(BASELINE_EXACT_SOFT, "CONFINER_NO_CONVEXIFY", ratio=0.3))
+    print(json.dumps(rows[-1]), flush=True)
     base = {r["case"]: r for r in rows}
     fast, slow = base["default mesh, ratio 1"], base["default mesh, ratio 1, superlu"]
     speedup = slow["linear_solve_s"] / max(fast["linear_solve_s"], 1e-9)
@@ -118,6 +126,16 @@ def main() -> None:
         f"{plain['assembly_s'] / max(fast['assembly_s'], 1e-9):.2f}, line search "
         f"{plain['line_search_s'] / max(fast['line_search_s'], 1e-9):.2f}"
     )
+    for case, projected in (
+        (BASELINE_EXACT, fast),
+        (BASELINE_EXACT_SOFT, base["default mesh, ratio 0.3"]),
+    ):
+        exact = base[case]
+        print(
+            f"{projected['case']}, exact / projected Newton on indefinite tangents: wall "
+            f"{exact['wall_time_s'] / max(projected['wall_time_s'], 1e-9):.2f}, Newton "
+            f"iterations {exact['newton_iterations']} / {projected['newton_iterations']}"
+        )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
     save("latest.json", {"rows": rows})
