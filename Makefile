@@ -29,7 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/lookup.py
 	$(BIN)/python benchmarks/run.py
 
-bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~8 min)
+bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~3.5 min)
 	$(BIN)/python benchmarks/curve.py
 
 CURVES := src/confiner/data/curves
