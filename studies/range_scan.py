@@ -1,51 +1,107 @@
 """Range scan: one forward solve per case, JSON lines to stdout.
 
-Usage: ``python studies/range_scan.py "cell.modulus_ratio=0.1,model.kinematics=plane_strain" ...``
-(each argument is a comma-separated list of ``key=value`` overrides). Without
-arguments it runs the cases of docs/data/range.md on the small model.
+Usage:
+
+- ``python studies/range_scan.py "cell.modulus_ratio=0.1,model.kinematics=plane_strain" ...``
+  (each argument is a comma-separated list of ``key=value`` overrides);
+- without case arguments it runs the cases of docs/data/range.md on the small model
+  (issue 2's range: E_cell/E_gel 100 to 0.01, nu 0.3 to 0.499, both kinematics, both
+  cell shapes, both bases);
+- ``--model default`` runs those cases on the default model instead;
+- ``--workers N`` solves N cases at a time (processes);
+- ``--table FILE.jsonl`` prints the markdown table of docs/data/range.md from the rows
+  of an earlier scan instead of solving.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
+from concurrent.futures import ProcessPoolExecutor
 
 from confiner import Config, simulate
 from confiner.config import parse_assignments
 
 SMALL = "mesh.preset=coarse,geometry.gel_radius=10,geometry.gel_height=10"
+#: The cases' model prefix: the small model, or the default one (``--model default``).
+MODELS = {"small": SMALL, "default": "mesh.preset=default"}
+SPHERE = "geometry.cell_shape=suspended_sphere"
+PLANE = "model.kinematics=plane_strain"
 DEFAULT_CASES = [
     *(f"{SMALL},cell.modulus_ratio={r}" for r in (100, 10, 1, 0.3, 0.1, 0.03, 0.01)),
-    *(f"{SMALL},model.kinematics=plane_strain,cell.modulus_ratio={r}" for r in (1, 0.1, 0.01)),
-    f"{SMALL},geometry.cell_base=sliding,cell.modulus_ratio=0.1",
-    f"{SMALL},cell.nu=0.3,gel.nu=0.3,cell.modulus_ratio=0.1",
-    f"{SMALL},cell.nu=0.499,gel.nu=0.499,cell.modulus_ratio=0.1",
+    *(f"{SMALL},{PLANE},cell.modulus_ratio={r}" for r in (100, 1, 0.1, 0.01)),
+    *(f"{SMALL},{SPHERE},cell.modulus_ratio={r}" for r in (100, 1, 0.1, 0.01)),
+    *(f"{SMALL},{PLANE},{SPHERE},cell.modulus_ratio={r}" for r in (1, 0.1, 0.01)),
+    *(f"{SMALL},geometry.cell_base=sliding,cell.modulus_ratio={r}" for r in (0.1, 0.01)),
+    *(
+        f"{SMALL},cell.nu={nu},gel.nu={nu},cell.modulus_ratio={r}"
+        for nu in (0.3, 0.499)
+        for r in (100, 0.1, 0.01)
+    ),
+    f"{SMALL},{SPHERE},cell.nu=0.499,gel.nu=0.499,cell.modulus_ratio=0.01",
+    f"{SMALL},{PLANE},cell.nu=0.3,gel.nu=0.3,cell.modulus_ratio=0.01",
 ]
 
 
-def main(cases: list[str]) -> None:
-    for case in cases or DEFAULT_CASES:
-        r = simulate(Config().with_updates(parse_assignments(case.split(","))))
-        row = {
-            "case": case,
-            "status": r.status,
-            "reason": r.reason,
-            "lambda_d": r.lambda_d,
-            "height": r.height,
-            "cr": r.contact_radius,
-            "F": r.piston_force,
-            "P": r.piston_pressure,
-            "delta": r.displacement,
-            "V": r.volume_ratio,
-            "E": r.energy,
-            "minJ": r.min_jacobian,
-            "pen": r.max_penetration,
-            "it": r.newton_iterations,
-            "t": round(r.wall_time_s, 1),
-            "nodes": r.n_nodes,
-        }
-        print(json.dumps(row), flush=True)
+def solve(case: str) -> dict[str, object]:
+    """One forward solve of ``case``; the row of the table."""
+    r = simulate(Config().with_updates(parse_assignments(case.split(","))))
+    return {
+        "case": case,
+        "status": r.status,
+        "reason": r.reason,
+        "lambda_d": r.lambda_d,
+        "height": r.height,
+        "cr": r.contact_radius,
+        "F": r.piston_force,
+        "P": r.piston_pressure,
+        "delta": r.displacement,
+        "V": r.volume_ratio,
+        "E": r.energy,
+        "minJ": r.min_jacobian,
+        "pen": r.max_penetration,
+        "it": r.newton_iterations,
+        "convexified": r.convexified_steps,
+        "t": round(r.wall_time_s, 1),
+        "nodes": r.n_nodes,
+    }
+
+
+def table(rows: list[dict[str, object]]) -> str:
+    """Markdown table of scan rows (the small-model prefix left out of the case)."""
+    head = (
+        "| case | status | lambda_d | height | V/V0 | min J | penetration (D0) "
+        "| Newton it. (convexified) | time (s) |\n|---|---|---|---|---|---|---|---|---|"
+    )
+    lines = [head]
+    for row in rows:
+        case = str(row["case"])
+        for prefix in MODELS.values():
+            case = case.replace(f"{prefix},", "")
+        lines.append(
+            f"| {case} | {row['status']} | {row['lambda_d']:.4f} | {row['height']:.4f} "
+            f"| {row['V']:.4f} | {row['minJ']:.3f} | {row['pen']:.1e} "
+            f"| {row['it']} ({row.get('convexified', '-')}) | {row['t']} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("cases", nargs="*")
+    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--model", choices=sorted(MODELS), default="small")
+    ap.add_argument("--table", help="print the markdown table of these rows (JSON lines)")
+    args = ap.parse_args(argv)
+    if args.table:
+        with open(args.table) as f:
+            print(table([json.loads(line) for line in f if line.strip()]))
+        return
+    cases = args.cases or [c.replace(SMALL, MODELS[args.model]) for c in DEFAULT_CASES]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for row in pool.map(solve, cases):
+            print(json.dumps(row), flush=True)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()
