@@ -59,16 +59,48 @@ def test_stress_free_element_matrices_are_not_flagged(kinematics: str) -> None:
         assert not indefinite_blocks(body.element_stiffness(u)).any()
 
 
-def test_pardiso_reports_the_inertia() -> None:
-    pytest.importorskip("pypardiso")
-    from confiner.solver._linear import PardisoSolver
+@pytest.mark.parametrize("name", ["pardiso", "superlu"])
+def test_linear_solvers_report_the_inertia(name: str) -> None:
+    if name == "pardiso":
+        pytest.importorskip("pypardiso")
+    from confiner.solver._linear import make_linear_solver
 
     rng = np.random.default_rng(2)
     Q, _ = np.linalg.qr(rng.standard_normal((30, 30)))
     for negatives in (0, 1, 4):
         eig = np.concatenate([-np.linspace(1, 2, negatives), np.linspace(1, 3, 30 - negatives)])
         K = sp.csr_matrix((Q * eig) @ Q.T)
-        solver = PardisoSolver()
+        solver = make_linear_solver(name)
         b = rng.standard_normal(30)
         np.testing.assert_allclose(K @ solver.solve(K, b), b, atol=1e-9)
         assert solver.negative_eigenvalues == negatives
+
+
+def test_superlu_inertia_matches_pardiso_on_tangents_of_a_soft_solve() -> None:
+    """Real tangents (E_cell/E_gel = 0.1, small model), definite and indefinite ones."""
+    pytest.importorskip("pypardiso")
+    from confiner.solver import NewtonSettings, newton_solve
+    from confiner.solver._linear import PardisoSolver, SuperLUSolver
+
+    small = {"mesh.preset": "coarse", "geometry.gel_radius": 10.0, "geometry.gel_height": 10.0}
+    model = build_model(Config().with_updates({**small, "cell.modulus_ratio": 0.1}))
+    problem = model.problem
+    seen = []
+    solve = PardisoSolver.solve
+
+    def compare(self, K, b):
+        x = solve(self, K, b)
+        other = SuperLUSolver()
+        other.solve(K, b)
+        seen.append((other.negative_eigenvalues, self.negative_eigenvalues))
+        return x
+
+    PardisoSolver.solve = compare
+    try:
+        newton_solve(problem, np.zeros(problem.n_free), 0.05, PardisoSolver(), NewtonSettings())
+    finally:
+        PardisoSolver.solve = solve
+    # SuperLU reports an inertia only when it pivoted on the diagonal (else None).
+    reported = [(s, p) for s, p in seen if s is not None]
+    assert any(p > 0 for _, p in reported) and any(p == 0 for _, p in reported)
+    assert all(s == p for s, p in reported)

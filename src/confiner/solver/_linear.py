@@ -32,18 +32,43 @@ class LinearSolver(Protocol):
         ...
 
 
+#: SuperLU pivots on the diagonal unless it is below this fraction of its column's
+#: largest entry. At SuperLU's default (1, partial pivoting) none of the first 60
+#: tangents of a default solve at E_cell/E_gel = 0.01 kept its pivots on the diagonal
+#: (no inertia); at 1e-3, 59 of 60 did, 29 of them indefinite, every inertia equal to
+#: PARDISO's; the residuals were the same (4.6e-10 relative) and the factorisations
+#: took 7.2 s instead of 13.1 s. (At 1e-2 the first, indefinite, tangent of the small
+#: model still pivoted off the diagonal.)
+SUPERLU_DIAG_PIVOT_THRESHOLD = 0.001
+
+
 class SuperLUSolver:
-    """SciPy's SuperLU with a symmetric (minimum-degree on A^T + A) ordering."""
+    """SciPy's SuperLU with a symmetric (minimum-degree on A^T + A) ordering.
+
+    The inertia is read off the factorisation when every pivot was taken on the
+    diagonal (``perm_r == perm_c``, which symmetric mode with a small pivot
+    threshold gives): then P K P^T = L U with U = D L^T, and the signs of U's
+    diagonal are those of K's eigenvalues (Sylvester's law of inertia). Otherwise
+    it is unknown (None).
+    """
 
     name = "superlu"
-    negative_eigenvalues: int | None = None  # an LU factorisation does not give the inertia
 
     def __init__(self) -> None:
         self._lu: spla.SuperLU | None = None
+        self.negative_eigenvalues: int | None = None
 
     def solve(self, K: sp.csr_matrix, b: Array) -> Array:
         """Factorise K and solve."""
-        self._lu = spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        self._lu = spla.splu(
+            K.tocsc(),
+            permc_spec="MMD_AT_PLUS_A",
+            diag_pivot_thresh=SUPERLU_DIAG_PIVOT_THRESHOLD,
+            options={"SymmetricMode": True},
+        )
+        self.negative_eigenvalues = None
+        if np.array_equal(self._lu.perm_r, self._lu.perm_c):
+            self.negative_eigenvalues = int(np.count_nonzero(self._lu.U.diagonal() < 0.0))
         return self._lu.solve(b)
 
     def solve_again(self, b: Array) -> Array | None:
