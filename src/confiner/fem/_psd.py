@@ -7,7 +7,7 @@ a destabilising geometric stiffness), each element or contact-point block H is
 replaced by H+ = V max(w, 0) V^T, the nearest PSD matrix in the Frobenius norm.
 The sum of PSD blocks is PSD, so the Newton step descends on the energy.
 
-Blocks that are already PSD are returned unchanged: a pivoted-free LDL^T screen
+Blocks that are already PSD are returned unchanged: a pivot-free LDL^T screen
 (compiled) finds them at a fraction of an eigen-decomposition's cost, and only
 the others are decomposed.
 """
