@@ -96,29 +96,24 @@ def test_convexified_steps_hand_over_to_exact_newton_near_the_solution(record) -
 
     from confiner.solver import newton_solve
 
-    results = {}
+    problem = build_model(small_config()).problem
+    results, energies = {}, {}
     for convexify in (True, False):
-        model = build_model(small_config())
         results[convexify] = newton_solve(
-            model.problem,
-            np.zeros(model.problem.n_free),
+            problem,
+            np.zeros(problem.n_free),
             0.05,
             make_linear_solver("pardiso"),
             NewtonSettings(convexify=convexify),
             log=log if convexify else None,
         )
-        if convexify:
-            energy = model.problem.energy(model.problem.displacement(results[True].q, 0.05)).total
-        else:
-            energy_exact = model.problem.energy(
-                model.problem.displacement(results[False].q, 0.05)
-            ).total
+        energies[convexify] = problem.energy(problem.displacement(results[convexify].q, 0.05)).total
     assert results[True].converged and results[False].converged
     assert results[True].convexified >= 1 and "convexified" in kinds
     assert kinds[-3:] == ["newton"] * 3
     r1, r2, r3 = residuals[-3:]
     assert r3 / r2 < 0.1 * (r2 / r1)  # superlinear contraction
-    change = abs(energy / energy_exact - 1.0)
+    change = abs(energies[True] / energies[False] - 1.0)
     step = np.abs(results[True].q - results[False].q).max()
     record(
         "convexified Newton, first contact step of the small model",

@@ -99,7 +99,7 @@ def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
     From the factorisation's inertia where the solver gives it (PARDISO);
     otherwise only a step that does not descend tells.
     """
-    negative = getattr(linear_solver, "negative_eigenvalues", None)
+    negative = linear_solver.negative_eigenvalues
     if negative is None:
         return not (np.isfinite(slope) and slope < 0.0)
     return negative > 0
