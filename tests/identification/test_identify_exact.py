@@ -7,9 +7,10 @@ import pytest
 from confiner.identify import identify_one
 from tests.conftest import small_config
 
-# lambda_d of the small model at E_cell/E_gel = 0.5 (a forward solve, 2026-12-14);
+# lambda_d of the small model at E_cell/E_gel = 0.5 (a forward solve, 2026-12-15,
+# transition gel layout);
 # if the model changes, this golden value changes with tests/regression's.
-LAMBDA_AT_HALF = 1.177019960097055
+LAMBDA_AT_HALF = 1.1771097297970998
 
 
 def test_recovers_the_modulus_of_a_forward_solve():

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from confiner.fem import Axisymmetric, PlaneStrain
+from confiner.mesh._transition import quads_to_quad9, transition_gel_corners
 
 from ._patch import distorted_block, solve_patch
 
@@ -118,3 +119,40 @@ def test_simple_shear_plane_strain(record) -> None:
     assert np.abs(sigma[..., 0, 1] - mu * gamma).max() < TOL
     assert np.abs(sigma[..., 0, 0] - mu * gamma**2).max() < TOL
     assert np.abs(sigma[..., 1, 1]).max() < TOL
+
+
+@pytest.mark.parametrize(
+    ("kin", "nu", "s", "a", "pzz"),
+    [
+        (Axisymmetric(), 0.49, 0.7, 1.1901599026, -0.4441421830),
+        (PlaneStrain(), 0.49, 0.7, 1.4007920601, -0.70576146),
+    ],
+)
+def test_uniaxial_stress_on_the_gels_transition_templates(kin, nu, s, a, pzz, record) -> None:
+    """The gel's 3:1 transition elements (trapezoids, three fine edges on one coarse)
+    reproduce a homogeneous deformation: the layout passes the patch test."""
+    corners = transition_gel_corners(1.5, 1.5, 0.1, 0.3, 0.3, 0.9, 1.35)
+    points, cells = quads_to_quad9(corners)
+    sides = corners - np.roll(corners, -1, axis=1)
+    axis_aligned = np.all(np.min(np.abs(sides), axis=-1) < 1e-12, axis=1)
+    assert np.count_nonzero(~axis_aligned) == 2 * 3  # Q1, Q3, Q4 of the ring's 2 templates
+    x, y = points[:, 0], points[:, 1]
+    top, bottom, axis = np.abs(y - 1.5) < 1e-12, np.abs(y) < 1e-12, np.abs(x) < 1e-12
+    prescribed = np.zeros(2 * len(points), dtype=bool)
+    prescribed[0::2] = axis
+    prescribed[1::2] = top | bottom
+    values = np.zeros(2 * len(points))
+    values[1::2] = np.where(top, 1.5 * (s - 1.0), 0.0)
+    u, body = solve_patch(points, cells, kin, nu, prescribed, values)
+    exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
+    err = np.abs(u - exact).max()
+    err_p = np.abs(body.material.stress(body.deformation_gradient(u))[..., 1, 1] - pzz).max()
+    record(
+        f"patch, uniaxial stress on the gel's transition layout, {kin.name}, nu {nu}",
+        f"u {err:.1e}, P_zz {err_p:.1e}",
+        "lateral stretch a and P_zz of verification.md 1(b)",
+        "u 1e-8, P 1e-7",
+        "round-off; table values carry 10 digits",
+    )
+    assert err < 1e-8
+    assert err_p < 1e-7

@@ -121,14 +121,22 @@ class LoadConfig:
 
 @dataclass(frozen=True)
 class MeshConfig:
-    """Mesh preset and an extra refinement factor."""
+    """Mesh preset, an extra refinement factor and the gel's layout.
+
+    ``gel_layout`` ``"transition"`` coarsens the gel away from the cell through 3:1
+    transition layers; ``"tensor"`` is the tensor-product grid of confiner <= 0.2
+    (several times more gel elements, the same answer within the mesh error; kept
+    for comparison).
+    """
 
     preset: str = "default"
     refinement: float = 1.0
+    gel_layout: str = "transition"
 
     def __post_init__(self) -> None:
         _check_choice("mesh.preset", self.preset, ("coarse", "default", "fine", "seed"))
         _check_range("mesh.refinement", self.refinement, 0.25, 4.0)
+        _check_choice("mesh.gel_layout", self.gel_layout, ("transition", "tensor"))
 
 
 @dataclass(frozen=True)

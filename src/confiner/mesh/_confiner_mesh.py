@@ -23,12 +23,14 @@ from confiner.mesh._block import (
     transfinite_block,
 )
 from confiner.mesh._grading import geometric, uniform_then_geometric
+from confiner.mesh._transition import quads_to_quad9, transition_gel_corners
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 CELL_RADIUS = 0.5
 CELL_SHAPES = ("attached_hemisphere", "suspended_sphere")
+GEL_LAYOUTS = ("transition", "tensor")
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,12 @@ class MeshSpec:
         Growth factor of gel elements beyond the fine region.
     gel_max_size : float
         Largest gel element.
+    gel_layout : {"transition", "tensor"}
+        ``"transition"``: the fine region next to the cell, then L-shaped rings that
+        coarsen 3:1 through layers of transition templates, then a tensor grid with
+        geometric growth (``mesh/_transition.py``). ``"tensor"``: one tensor-product
+        grid, uniform fine columns and rows with geometric growth beyond (the fine
+        columns run up through the whole slab, the fine rows out to its rim).
     """
 
     cell_core: int = 6
@@ -62,6 +70,11 @@ class MeshSpec:
     gel_near_depth: float = 0.5
     gel_growth: float = 1.35
     gel_max_size: float = 6.0
+    gel_layout: str = "transition"
+
+    def __post_init__(self) -> None:
+        if self.gel_layout not in GEL_LAYOUTS:
+            raise ValueError(f"gel_layout must be one of {GEL_LAYOUTS}, got {self.gel_layout!r}")
 
     def refined(self, factor: float) -> MeshSpec:
         """A spec with element sizes divided by ``factor`` (counts multiplied)."""
@@ -74,6 +87,7 @@ class MeshSpec:
             gel_near_depth=self.gel_near_depth,
             gel_growth=self.gel_growth ** (1.0 / factor),
             gel_max_size=self.gel_max_size / factor,
+            gel_layout=self.gel_layout,
         )
 
 
@@ -91,7 +105,8 @@ MESH_PRESETS: dict[str, MeshSpec] = {
     ),
     "default": MeshSpec(),
     "fine": MeshSpec().refined(2.0),
-    "seed": MeshSpec().refined(1.45),  # ~16.6k nodes, ~4.1k quad9, as the seed thesis (fig. 5)
+    # The seed thesis's mesh size (fig. 5): ~16.4k nodes, ~4.0k quad9.
+    "seed": MeshSpec().refined(2.45),
 }
 
 
@@ -257,6 +272,49 @@ def _counter_clockwise(points: Array, cells: IntArray) -> IntArray:
     return out
 
 
+def _gel_mesh(
+    spec: MeshSpec, bottom: float, height: float, radius: float
+) -> tuple[Array, IntArray, dict[str, IntArray]]:
+    """Gel nodes, elements and boundaries in the layout of ``spec``.
+
+    The transition layout falls back to the tensor grid where its fine region does
+    not fit in the slab.
+    """
+    if spec.gel_layout == "transition":
+        corners = transition_gel_corners(
+            radius,
+            height,
+            spec.gel_size,
+            spec.gel_near_radius,
+            spec.gel_near_depth,
+            spec.gel_max_size,
+            spec.gel_growth,
+        )
+        if corners is not None:
+            points, cells = quads_to_quad9(corners)
+            points[:, 1] += bottom
+            return points, cells, _rectangle_sides(points, bottom, height, radius)
+    return _gel_block(spec, bottom, height, radius)
+
+
+def _rectangle_sides(
+    points: Array, bottom: float, height: float, radius: float, tol: float = 1e-9
+) -> dict[str, IntArray]:
+    """Ordered node lists of the slab's sides (bottom and top by r, axis and outer by z)."""
+    r, z = points[:, 0], points[:, 1]
+
+    def side(on: NDArray[np.bool_], by: Array) -> IntArray:
+        ids = np.flatnonzero(on)
+        return ids[np.argsort(by[ids], kind="stable")]
+
+    return {
+        "bottom": side(np.abs(z - bottom) < tol, r),
+        "top": side(np.abs(z - bottom - height) < tol, r),
+        "axis": side(np.abs(r) < tol, z),
+        "outer": side(np.abs(r - radius) < tol, z),
+    }
+
+
 def _gel_block(
     spec: MeshSpec, bottom: float, height: float, radius: float
 ) -> tuple[Array, IntArray, dict[str, IntArray]]:
@@ -303,7 +361,7 @@ def build_confiner_mesh(
         raise ValueError(f"cell_shape must be one of {CELL_SHAPES}, got {cell_shape!r}")
     cell_pts, cell_cells, cell_sets = _cell_mesh(spec, cell_shape)
     top = 2 * CELL_RADIUS if cell_shape == "suspended_sphere" else CELL_RADIUS
-    gel_pts, gel_cells, gel_sets = _gel_block(spec, top + initial_gap, gel_height, gel_radius)
+    gel_pts, gel_cells, gel_sets = _gel_mesh(spec, top + initial_gap, gel_height, gel_radius)
     offset = len(cell_pts)
     return ConfinerMesh(
         points=np.concatenate([cell_pts, gel_pts]),

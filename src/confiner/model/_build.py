@@ -49,6 +49,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     spec = MESH_PRESETS[config.mesh.preset]
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
+    spec = dataclasses.replace(spec, gel_layout=config.mesh.gel_layout)
     mesh = build_confiner_mesh(
         spec,
         gel_height=config.geometry.gel_height,
