@@ -35,7 +35,7 @@ bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~3.
 CURVES := src/confiner/data/curves
 TABLE_GRID := --low 0.0046 --per-decade 6 --workers 2
 
-tables: $(STAMP)  ## rebuild the shipped master curves (~30 min on 2 cores; resumes from the checkpoints in data/curves/)
+tables: $(STAMP)  ## rebuild the shipped master curves (~7 min on 2 cores; resumes from the checkpoints in data/curves/)
 	-$(BIN)/confiner curve build $(TABLE_GRID) --checkpoint data/curves/axisymmetric.jsonl \
 		--out $(CURVES)/axisymmetric-bonded-hemisphere-d0.5.tsv
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set model.kinematics=plane_strain \
