@@ -27,12 +27,20 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--points", type=int, default=40)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="curve.json", help="results file in benchmarks/results/")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="configuration update, e.g. mesh.gel_layout=tensor (the baseline of confiner <= 0.2)",
+    )
     args = ap.parse_args(argv)
+    config = Config().with_updates(dict(item.split("=", 1) for item in args.set))
     ratios = [float(f"{r:.6g}") for r in np.geomspace(100.0, 0.01, args.points)]
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         points = compute_points(
-            Config(), ratios, checkpoint=Path(tmp) / "points.jsonl", workers=args.workers
+            config, ratios, checkpoint=Path(tmp) / "points.jsonl", workers=args.workers
         )
         wall = time.perf_counter() - start
     statuses = [p["status"] for p in points]
@@ -40,6 +48,7 @@ def main(argv: list[str] | None = None) -> None:
     iterations = [p.get("newton_iterations", 0) for p in points]
     summary = {
         "points": len(points),
+        "updates": args.set,
         "workers": args.workers,
         "wall_time_s": round(wall, 1),
         "converged": statuses.count("converged"),

@@ -7,8 +7,9 @@ PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's
 PARDISO at MKL's default controls (two iterative-refinement steps on every
 solve), the Uzawa re-solves without chord steps (full Newton from the start),
 the numpy element and contact routines instead of the compiled (numba) kernels,
-and exact Newton steps on indefinite tangents instead of projected Newton (at
-ratios 1 and 0.3).
+exact Newton steps on indefinite tangents instead of projected Newton (at
+ratios 1 and 0.3), and the tensor-product gel grid of confiner <= 0.2 instead of the
+transition layout (at ratios 1 and 0.3).
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -31,6 +32,12 @@ CASES = [
     ),
     ("seed-sized mesh, ratio 1", {"mesh.preset": "seed"}),
     ("default mesh, ratio 0.3", {"mesh.preset": "default", "cell.modulus_ratio": 0.3}),
+]
+BASELINE_TENSOR = "default mesh, ratio 1, tensor gel grid (confiner <= 0.2)"
+BASELINE_TENSOR_SOFT = "default mesh, ratio 0.3, tensor gel grid (confiner <= 0.2)"
+BASELINES_IN_PROCESS = [
+    (BASELINE_TENSOR, {"mesh.gel_layout": "tensor"}),
+    (BASELINE_TENSOR_SOFT, {"mesh.gel_layout": "tensor", "cell.modulus_ratio": 0.3}),
 ]
 
 
@@ -83,7 +90,7 @@ def _row(
 
 def main() -> None:
     rows = []
-    for name, updates in CASES:
+    for name, updates in CASES + BASELINES_IN_PROCESS:
         r = simulate(Config().with_updates(updates))
         row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
                    r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
@@ -135,6 +142,17 @@ def main() -> None:
             f"{projected['case']}, exact / projected Newton on indefinite tangents: wall "
             f"{exact['wall_time_s'] / max(projected['wall_time_s'], 1e-9):.2f}, Newton "
             f"iterations {exact['newton_iterations']} / {projected['newton_iterations']}"
+        )
+    for case, transition in (
+        (BASELINE_TENSOR, fast),
+        (BASELINE_TENSOR_SOFT, base["default mesh, ratio 0.3"]),
+    ):
+        tensor = base[case]
+        print(
+            f"{transition['case']}, tensor / transition gel layout: wall "
+            f"{tensor['wall_time_s'] / max(transition['wall_time_s'], 1e-9):.2f}, nodes "
+            f"{tensor['n_nodes']} / {transition['n_nodes']}, lambda_d change "
+            f"{100 * (transition['lambda_d'] / tensor['lambda_d'] - 1):+.3f} %"
         )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")

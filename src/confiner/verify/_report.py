@@ -16,6 +16,9 @@ from typing import Any
 from confiner.verify._convergence import mesh_size, richardson
 from confiner.verify._studies import (
     CONTACT_VARIANTS,
+    INCOMPRESSIBLE_BASE,
+    INCOMPRESSIBLE_RATIOS,
+    INCOMPRESSIBLE_VARIANTS,
     MESH_FAMILY,
     MESH_RATIOS,
     NAMED_MESHES,
@@ -186,9 +189,10 @@ def variant_section(
     ratios: Sequence[float],
     runs: Runs,
     limit: float | None = 1e-3,
+    base: dict[str, Any] | None = None,
 ) -> list[str]:
     """lambda_d of each variant and its change against the reference, per ratio."""
-    cases = variant_cases(study, variants, ratios)
+    cases = variant_cases(study, variants, ratios, base)
     by = {(c.label, c.ratio): runs.get(c.key) for c in cases}
     head = "| variant | " + " | ".join(f"ratio {r:g}: lambda_d (change)" for r in ratios) + " |"
     lines = [title, "", intro, "", head, "|---|" + "---|" * len(ratios)]
@@ -221,7 +225,7 @@ def variant_section(
 def calculix_section(runs: Runs) -> list[str]:
     """confiner vs CalculiX per case (small model)."""
     lines = [
-        "## 6. Independent code: CalculiX",
+        "## 7. Independent code: CalculiX",
         "",
         "The small model ("
         + ", ".join(f"`{k} = {v}`" for k, v in SMALL_MODEL.items())
@@ -354,9 +358,23 @@ def render_report(
         runs,
         limit=None,
     )
+    lines += variant_section(
+        "## 6. Near-incompressible cell (nu = 0.499)",
+        "Cell nu = 0.499 (gel 0.49), the displacement element (fully integrated quad9) "
+        "on the default mesh as the reference, refined 1.5 and 2.25 times, and the mixed "
+        "element (Q9/P1-disc) on the default mesh. The displacement element locks as "
+        "nu -> 1/2 (Lame's cylinder and sphere in section 1); the refined meshes show how "
+        "much that moves lambda_d on the confiner mesh.",
+        "incompressible",
+        INCOMPRESSIBLE_VARIANTS,
+        INCOMPRESSIBLE_RATIOS,
+        runs,
+        limit=None,
+        base=INCOMPRESSIBLE_BASE,
+    )
     lines += calculix_section(calculix)
     lines += [
-        "## 7. What each result checks",
+        "## 8. What each result checks",
         "",
         "Every result checks: no inverted element (J at the nodes, a 5x5 grid and the "
         "Gauss points of every element, also inside the line search), penetration < 1e-3 "

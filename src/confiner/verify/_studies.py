@@ -26,7 +26,7 @@ from confiner.config import Config
 MESH_RATIOS = (10.0, 1.0, 0.3, 0.1, 0.01)
 #: Uniform refinements of the default mesh (every count x f, every size / f): the
 #: family for the observed order and Richardson extrapolation.
-MESH_FAMILY = (0.75, 1.0, 1.25, 1.5)
+MESH_FAMILY = (0.75, 1.0, 1.5, 2.25)
 #: Named presets whose error against the extrapolated value is reported.
 NAMED_MESHES = ("coarse", "seed")
 #: Ratios of the parameter, kinematics and shape studies.
@@ -50,6 +50,16 @@ CONTACT_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("KKT tolerance 1e-4", {"contact.gap_tolerance": 1e-4}),
     ("KKT tolerance 1e-6", {"contact.gap_tolerance": 1e-6}),
 )
+#: The near-incompressible cell: nu_cell = 0.499 (gel at the default 0.49), the
+#: displacement element on refined meshes and the mixed element on the default one:
+#: how much the displacement element's locking moves lambda_d on the confiner mesh.
+INCOMPRESSIBLE_BASE: dict[str, Any] = {"cell.nu": 0.499}
+INCOMPRESSIBLE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("mesh x1.5", {"mesh.refinement": 1.5}),
+    ("mesh x2.25", {"mesh.refinement": 2.25}),
+    ("mixed cell", {"cell.formulation": "mixed"}),
+)
+INCOMPRESSIBLE_RATIOS = (1.0, 0.3)
 SHAPE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("plane strain", {"model.kinematics": "plane_strain"}),
     ("sliding base", {"geometry.cell_base": "sliding"}),
@@ -106,13 +116,17 @@ def mesh_cases(ratios: Iterable[float] = MESH_RATIOS) -> list[Case]:
 
 
 def variant_cases(
-    study: str, variants: Iterable[tuple[str, dict[str, Any]]], ratios: Iterable[float]
+    study: str,
+    variants: Iterable[tuple[str, dict[str, Any]]],
+    ratios: Iterable[float],
+    base: dict[str, Any] | None = None,
 ) -> list[Case]:
-    """The reference (default configuration) and each variant at every ratio."""
-    ratios = list(ratios)
-    cases = [Case(study, "reference", r) for r in ratios]
+    """The reference (the default configuration with ``base``) and each variant (the
+    reference with its updates) at every ratio."""
+    ratios, base = list(ratios), dict(base or {})
+    cases = [Case(study, "reference", r, dict(base)) for r in ratios]
     for label, updates in variants:
-        cases += [Case(study, label, r, dict(updates)) for r in ratios]
+        cases += [Case(study, label, r, {**base, **updates}) for r in ratios]
     return cases
 
 
@@ -123,6 +137,9 @@ def all_cases() -> list[Case]:
         + variant_cases("steps", STEP_VARIANTS, PARAMETER_RATIOS)
         + variant_cases("contact", CONTACT_VARIANTS, PARAMETER_RATIOS)
         + variant_cases("shape", SHAPE_VARIANTS, STUDY_RATIOS)
+        + variant_cases(
+            "incompressible", INCOMPRESSIBLE_VARIANTS, INCOMPRESSIBLE_RATIOS, INCOMPRESSIBLE_BASE
+        )
     )
 
 
