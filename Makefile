@@ -29,7 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/lookup.py
 	$(BIN)/python benchmarks/run.py
 
-bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~3.5 min)
+bench-curve: $(STAMP)  ## a 40-point master curve from scratch on 2 workers (~1.5 min)
 	$(BIN)/python benchmarks/curve.py
 
 CURVES := src/confiner/data/curves
@@ -43,7 +43,7 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~7 min on 2 cores; resum
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set geometry.cell_shape=suspended_sphere \
 		--checkpoint data/curves/axisymmetric-sphere.jsonl --out $(CURVES)/axisymmetric-sphere-d0.5.tsv
 
-verify: $(STAMP)  ## tests + studies -> docs/verification.md (~45 min on 2 cores; CalculiX if installed)
+verify: $(STAMP)  ## tests + studies -> docs/verification.md (~15 min on 2 cores; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \
 		&& apt-get install -y -q calculix-ccx >/dev/null) || echo "ccx not available: CalculiX check skipped"
 	$(BIN)/python -m confiner.verify --workers 2

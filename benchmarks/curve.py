@@ -1,4 +1,4 @@
-"""Benchmark of a master-curve build (run with ``make bench-curve``; ~4 min on 2 cores).
+"""Benchmark of a master-curve build (run with ``make bench-curve``; ~1.5 min on 2 cores).
 
 Issue 2 asks for a 40-ratio master curve, each point on its own load ramp, in at
 most 3 minutes on 2 cores. This builds that curve for the default configuration

@@ -69,3 +69,13 @@ def test_ramp_penalty_changes_the_path_not_the_answer(small_result) -> None:
     reference = [c.penalty for c in full.model.problem.contacts]
     for a, b in zip(rebuilt, reference, strict=True):
         assert a == pytest.approx(b, rel=1e-15)
+
+
+def test_timings_split_contact_and_projection(small_result) -> None:
+    """The time split the benchmarks report: contact and projection are parts of the whole."""
+    t = small_result.timings
+    assert set(t) >= {"assembly_s", "linear_solve_s", "line_search_s", "contact_s",
+                      "projection_s", "total_s"}  # fmt: skip
+    assert 0.0 < t["contact_s"] < t["assembly_s"] + t["line_search_s"]
+    assert 0.0 < t["projection_s"] < t["assembly_s"]  # a soft-contact step is convexified
+    assert t["assembly_s"] + t["linear_solve_s"] + t["line_search_s"] <= t["total_s"]

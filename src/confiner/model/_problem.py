@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -74,6 +75,10 @@ class Problem:
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
         self._stiffness: tuple[Array, list[Array]] | None = None
+        #: Seconds spent in contact (energies, forces, tangent blocks) and in the PSD
+        #: projection of element matrices, summed over every call (profiling only).
+        self.contact_time = 0.0
+        self.projection_time = 0.0
         # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
         zones = [c.coupled_dofs() for c in self.contacts]
         self.assembler = ReducedAssembler(
@@ -101,7 +106,9 @@ class Problem:
         """Elastic and contact energy."""
         x = self.positions(u)
         elastic = sum(b.energy(u) for b in self.bodies)
+        t0 = time.perf_counter()
         contact = sum(c.energy(x) for c in self.contacts)
+        self.contact_time += time.perf_counter() - t0
         return EnergyParts(float(elastic), float(contact))
 
     def internal_force(self, u: Array) -> Array:
@@ -118,11 +125,13 @@ class Problem:
 
     def contact_force(self, u: Array) -> Array:
         """Global contact force vector (gradient of the contact energy)."""
+        t0 = time.perf_counter()
         x = self.positions(u)
         out = np.zeros(self.n_dofs)
         for c in self.contacts:
             for dofs, grad, _ in c.contribution(x, geometric=False).blocks:
                 out += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=self.n_dofs)
+        self.contact_time += time.perf_counter() - t0
         return out
 
     def gradient(self, u: Array) -> tuple[Array, Array]:
@@ -140,6 +149,7 @@ class Problem:
         exact one is indefinite. The element matrices of the last ``u`` are kept,
         so the convexified tangent of the same state costs only the projection.
         """
+        t0 = time.perf_counter()
         x = self.positions(u)
         blocks = [
             (dofs, hess)
@@ -147,11 +157,14 @@ class Problem:
             for dofs, _, hess in c.contribution(x, geometric=geometric, convex=convex).blocks
             if len(dofs)
         ]
+        self.contact_time += time.perf_counter() - t0
         if self._stiffness is None or not np.array_equal(self._stiffness[0], u):
             self._stiffness = (u.copy(), [b.element_stiffness(u) for b in self.bodies])
         matrices = self._stiffness[1]
         if convex:
+            t0 = time.perf_counter()
             matrices = [project_psd(m) for m in matrices]
+            self.projection_time += time.perf_counter() - t0
         return self.assembler.matrix(matrices, blocks=blocks)
 
     def min_jacobian(self, u: Array) -> float:

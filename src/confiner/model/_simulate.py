@@ -194,6 +194,9 @@ def simulate(
         "assembly_s": t.assembly,
         "linear_solve_s": t.solve,
         "line_search_s": t.line_search,
+        # Parts of the above (contact in assembly and line search, projection in assembly).
+        "contact_s": model.problem.contact_time,
+        "projection_s": model.problem.projection_time,
     }
     _measure(model, ramp_result, result)
     result.history = _history(model, ramp_result.steps)
