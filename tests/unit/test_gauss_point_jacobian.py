@@ -1,9 +1,10 @@
 """The validity check sees J at the Gauss points, not only at the 5x5 samples."""
 
 import numpy as np
+import pytest
 
 from confiner.fem import SolidBody
-from confiner.fem._kinematics import PlaneStrain
+from confiner.fem._kinematics import Axisymmetric, PlaneStrain
 from confiner.fem._quad9 import NODE_XI
 from confiner.materials import NeoHooke
 from confiner.model._problem import Problem
@@ -39,3 +40,27 @@ def test_a_fold_between_the_samples_is_caught() -> None:
     assert body.jacobian_at_gauss_points(u).min() < -0.1
     assert problem.min_jacobian(u) < -0.1
     assert not np.isfinite(body.energy(u))  # the energy there is +inf, as it must be
+
+
+def test_axisymmetric_sample_jacobian_on_the_axis_is_the_volume_ratio() -> None:
+    """On the axis r/R is 0/0: the hoop stretch there is its limit dr/dR. Under a
+    homogeneous stretch (r = a R, z = s Z) J = a^2 s at every sample, axis included."""
+    xs = np.linspace(0.0, 1.0, 5)
+    X, Y = np.meshgrid(xs, xs, indexing="ij")
+    points = np.column_stack([X.ravel(), Y.ravel()])
+    n = np.arange(25).reshape(5, 5)
+    cells = np.array([[n[i, j], n[i + 2, j], n[i + 2, j + 2], n[i, j + 2], n[i + 1, j],
+                       n[i + 2, j + 1], n[i + 1, j + 2], n[i, j + 1], n[i + 1, j + 1]]
+                      for i in (0, 2) for j in (0, 2)])  # fmt: skip
+    points[:, 0] **= 1.3  # graded radially: the mapping is not affine
+    a, s = 1.4, 0.6
+    u = np.column_stack([(a - 1.0) * points[:, 0], (s - 1.0) * points[:, 1]]).ravel()
+    for compiled in (False, True):
+        body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, 0.45), Axisymmetric())
+        if not compiled:
+            body._compiled = None
+        elif not body.compiled:
+            continue  # numba not installed
+        J = body.jacobian_at_samples(u)
+        assert np.allclose(J, a * a * s, rtol=1e-12)
+        assert body.min_jacobian(u) == pytest.approx(a * a * s, rel=1e-12)

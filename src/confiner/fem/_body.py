@@ -84,7 +84,14 @@ class SolidBody:
         R_s = self.reference[:, :, 0] @ self._N_samples.T
         self._on_axis_samples = np.abs(R_s) < 1e-12
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
-        self._ref_det_samples = det2(np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples))
+        ref_jac = np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples)
+        self._ref_det_samples = det2(ref_jac)
+        # On the axis the hoop stretch r/R is 0/0; its limit is dr/dR = F_rR, taken from
+        # the sample's in-plane gradient with dxi_j/dR, the first column of the inverse
+        # reference Jacobian.
+        ref_jac_safe = np.where(np.abs(self._ref_det_samples)[..., None, None] > 0, ref_jac,
+                                np.eye(2))  # fmt: skip
+        self._dxi_dR_samples = np.ascontiguousarray(np.linalg.inv(ref_jac_safe)[..., :, 0])
         self._qp = qp
         self._dNdX = dNdX
         # N_a / R at the Gauss points (the hoop row of B; unused in plane strain).
@@ -133,6 +140,7 @@ class SolidBody:
             self._ref_det_samples,
             self._R_samples,
             self._on_axis_samples,
+            self._dxi_dR_samples,
         )
         axisymmetric = self._hoop is not None
         hoop = self._hoop if self._hoop is not None else np.zeros(self._dNdX.shape[:3])
@@ -228,8 +236,8 @@ class SolidBody:
         Returns
         -------
         ndarray, shape (E, 25)
-            det(dx/dxi)/det(dX/dxi) times the out-of-plane stretch. A valid
-            mesh has every value positive.
+            det(dx/dxi)/det(dX/dxi) times the out-of-plane stretch (axisymmetric:
+            r/R, on the axis its limit dr/dR). A valid mesh has every value positive.
         """
         current = self.reference + u[self.dofs].reshape(self.reference.shape)
         jac = np.tensordot(current, self._dN_samples, axes=([1], [1]))  # (E, I, q, j)
@@ -237,7 +245,8 @@ class SolidBody:
         ratio = det / self._ref_det_samples
         if self.kinematics.name == "axisymmetric":
             r_s = current[:, :, 0] @ self._N_samples.T
-            ratio = ratio * np.where(self._on_axis_samples, 1.0, r_s / self._R_samples)
+            dr_dR = np.einsum("eqj,eqj->eq", jac[:, 0], self._dxi_dR_samples)
+            ratio = ratio * np.where(self._on_axis_samples, dr_dR, r_s / self._R_samples)
         return ratio
 
     def jacobian_at_gauss_points(self, u: Array) -> Array:

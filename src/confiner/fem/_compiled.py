@@ -165,8 +165,9 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
 
 @jit
 def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
-                  ref_det_samples, R_samples, on_axis_samples):  # fmt: skip
-    """Smallest J over the Gauss points (det F) and the sample grid of every element."""
+                  ref_det_samples, R_samples, on_axis_samples, dxi_dR_samples):  # fmt: skip
+    """Smallest J over the Gauss points (det F) and the sample grid of every element
+    (axisymmetric: times r/R, on the axis its limit dr/dR)."""
     worst = math.inf
     n_nodes = dNdX.shape[2]
     ur = np.empty(n_nodes)
@@ -213,8 +214,11 @@ def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_sa
                 j11 += z * d1
                 r += x * N_samples[s, a]
             ratio = (j00 * j11 - j01 * j10) / ref_det_samples[e, s]
-            if axisymmetric and not on_axis_samples[e, s]:
-                ratio *= r / R_samples[e, s]
+            if axisymmetric:
+                if on_axis_samples[e, s]:
+                    ratio *= j00 * dxi_dR_samples[e, s, 0] + j01 * dxi_dR_samples[e, s, 1]
+                else:
+                    ratio *= r / R_samples[e, s]
             if ratio < worst:
                 worst = ratio
             elif ratio != ratio:
@@ -272,7 +276,7 @@ class CompiledNeoHooke:
         axisymmetric: bool,
         mu: float,
         lmbda: float,
-        samples: tuple[Array, Array, Array, Array, Array, NDArray[np.bool_]],
+        samples: tuple[Array, Array, Array, Array, Array, NDArray[np.bool_], Array],
     ) -> None:
         self._args = (
             np.ascontiguousarray(dofs, dtype=np.int64),

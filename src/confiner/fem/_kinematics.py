@@ -43,10 +43,6 @@ class PlaneStrain:
         """
         return _in_plane_operator(dNdX, self.components)
 
-    def hoop_ratio(self, x_current: Array, x_reference: Array) -> Array:
-        """Out-of-plane stretch at given points (1 in plane strain)."""
-        return np.ones(x_current.shape[:-1])
-
 
 @dataclass(frozen=True)
 class Axisymmetric:
@@ -71,13 +67,6 @@ class Axisymmetric:
         hoop = N[None, :, :] / radius[:, :, None]  # (E, Q, 9)
         B[:, :, 4, 0 : 2 * n_nodes : 2] = hoop
         return B
-
-    def hoop_ratio(self, x_current: Array, x_reference: Array) -> Array:
-        """Hoop stretch r / R (1 where R is on the axis)."""
-        r_ref = x_reference[..., 0]
-        on_axis = np.abs(r_ref) < 1e-12
-        safe = np.where(on_axis, 1.0, r_ref)
-        return np.where(on_axis, 1.0, x_current[..., 0] / safe)
 
 
 def _in_plane_operator(dNdX: Array, components: NDArray[np.int64]) -> Array:
