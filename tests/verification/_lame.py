@@ -13,6 +13,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spl
 
 from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem._mixed import MIXED_STABILIZATION
 from confiner.materials import NeoHooke
 from confiner.mesh import block_cells, merge_blocks, transfinite_block
 from confiner.mesh._block import arc, line
@@ -35,7 +36,13 @@ def exact_inner_force(kinematics: str, nu: float, u0: float) -> float:
     return -sigma * 2 * np.pi * a**2
 
 
-def inner_force(kinematics: str, nu: float, n: int, formulation: str = "displacement") -> float:
+def inner_force(
+    kinematics: str,
+    nu: float,
+    n: int,
+    formulation: str = "displacement",
+    mixed_stabilization: float = MIXED_STABILIZATION,
+) -> float:
     """FE / exact inner reaction (linear: tangent at u = 0) on n x 2n quad9 elements."""
     block = transfinite_block(
         line((A_IN, 0), (B_OUT, 0)),
@@ -48,7 +55,8 @@ def inner_force(kinematics: str, nu: float, n: int, formulation: str = "displace
     points, (ids,) = merge_blocks([block])
     cells = block_cells(ids)
     body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu),
-                     kinematics_from_name(kinematics), formulation=formulation)  # fmt: skip
+                     kinematics_from_name(kinematics), formulation=formulation,
+                     mixed_stabilization=mixed_stabilization)  # fmt: skip
     n_dofs = 2 * len(points)
     inner, on_x, on_y = ids[0, :], ids[:, 0], ids[:, -1]
     theta = np.arctan2(points[inner, 1], points[inner, 0])

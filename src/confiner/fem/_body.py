@@ -7,7 +7,7 @@ from numpy.typing import NDArray
 
 from confiner.fem._compiled import CompiledNeoHooke, compiled_kernels_available
 from confiner.fem._kinematics import Kinematics
-from confiner.fem._mixed import ProjectedVolumetric, projection_matrices
+from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
 from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
 from confiner.materials import Hyperelastic, NeoHooke, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
@@ -38,6 +38,11 @@ class SolidBody:
         the element-wise linear projection of J (Q9/P1-disc, no volumetric
         locking as nu -> 1/2; see :mod:`confiner.fem._mixed`). Needs a material
         with ``split_volumetric()``.
+    mixed_stabilization : float
+        Mixed formulation only: the bulk stiffness kept at every Gauss point, as a
+        multiple of the shear modulus (default
+        :data:`~confiner.fem._mixed.MIXED_STABILIZATION`, the lambda of nu = 0.49;
+        0: the pure Q9/P1 element).
     """
 
     def __init__(
@@ -49,11 +54,15 @@ class SolidBody:
         quadrature_order: int = 3,
         name: str = "body",
         formulation: str = "displacement",
+        mixed_stabilization: float = MIXED_STABILIZATION,
     ) -> None:
         if formulation not in ("displacement", "mixed"):
             raise ValueError(f"formulation must be 'displacement' or 'mixed', got {formulation!r}")
+        if mixed_stabilization < 0.0:
+            raise ValueError(f"mixed_stabilization must be >= 0, got {mixed_stabilization}")
         self.name = name
         self.formulation = formulation
+        self.mixed_stabilization = float(mixed_stabilization)
         self.cells = np.asarray(cells, dtype=np.int64)
         self.kinematics = kinematics
         self.reference = np.asarray(points, dtype=float)[self.cells]  # (E, 9, 2)
@@ -115,7 +124,7 @@ class SolidBody:
                 raise TypeError(
                     f"{self.name}: formulation 'mixed' needs a material with split_volumetric()"
                 )
-            self._law, volumetric = material.split_volumetric()
+            self._law, volumetric = material.split_volumetric(self.mixed_stabilization)
             qp = self._qp
             P = projection_matrices(qp, self.dV)
             comps = self.kinematics.components

@@ -27,6 +27,15 @@ from confiner.materials._tensor import det3, inv3
 
 Array = NDArray[np.float64]
 
+#: Bulk stiffness the mixed element keeps at every Gauss point, as a multiple of the
+#: shear modulus: the lambda of nu = 0.49 (lambda / mu = 2 nu / (1 - 2 nu) = 49); the
+#: rest of lambda acts on the projected dilatation. Without it (0, the pure Q9/P1
+#: element) the cell's surface elements under the gel fold into a saw tooth once the
+#: cell is soft (E_cell/E_gel <= 0.3 at nu = 0.499; docs/model.md): nothing but the
+#: shear modulus resists the dilatation modes the projection does not see. With it the
+#: element's locking is bounded by that of a nu = 0.49 displacement element at any nu.
+MIXED_STABILIZATION = 49.0
+
 
 def projection_matrices(qp: Array, dV: Array) -> Array:
     """Per-element L2(dV) projection onto {1, xi, eta} at the quadrature points.

@@ -48,6 +48,10 @@ class Volumetric(Protocol):
 class SplitHyperelastic(Hyperelastic, Protocol):
     """A law written as W(F) = W_rest(F) + U(J), so U can be mixed-interpolated."""
 
-    def split_volumetric(self) -> tuple[Hyperelastic, Volumetric]:
-        """The law without its volumetric part, and that part."""
+    def split_volumetric(self, keep_pointwise: float = 0.0) -> tuple[Hyperelastic, Volumetric]:
+        """The law without (most of) its volumetric part, and that part.
+
+        ``keep_pointwise`` is the bulk stiffness, as a multiple of the shear modulus,
+        left in the first law (evaluated at every Gauss point); 0 moves it all.
+        """
         ...

@@ -50,14 +50,20 @@ class NeoHooke:
         mu, lmbda = lame_parameters(youngs_modulus, poisson_ratio)
         return cls(mu=mu, lmbda=lmbda)
 
-    def split_volumetric(self) -> tuple[NeoHooke, LogVolumetric]:
-        r"""W = [\mu/2 (I_C - 3) - \mu \ln J] + \lambda/2 (\ln J)^2: the bracket and U(J).
+    def split_volumetric(self, keep_pointwise: float = 0.0) -> tuple[NeoHooke, LogVolumetric]:
+        r"""W = [\mu/2 (I_C - 3) - \mu \ln J + \lambda_k/2 (\ln J)^2]
+        + (\lambda - \lambda_k)/2 (\ln J)^2: the bracket and U(J).
 
-        The bracket is this law with lambda = 0; the lambda term is the one that
-        stiffens without bound as nu -> 1/2 and is mixed-interpolated in
-        ``formulation="mixed"`` (see :class:`confiner.fem.SolidBody`).
+        The lambda term is the one that stiffens without bound as nu -> 1/2 and is
+        mixed-interpolated in ``formulation="mixed"`` (see
+        :class:`confiner.fem.SolidBody`); the bracket keeps
+        lambda_k = min(keep_pointwise * mu, lambda) of it (0: the bracket is this
+        law with lambda = 0).
         """
-        return NeoHooke(mu=self.mu, lmbda=0.0), LogVolumetric(self.lmbda)
+        if keep_pointwise < 0.0:
+            raise ValueError(f"keep_pointwise must be >= 0, got {keep_pointwise}")
+        kept = min(keep_pointwise * self.mu, self.lmbda)
+        return NeoHooke(mu=self.mu, lmbda=kept), LogVolumetric(self.lmbda - kept)
 
     def scaled(self, factor: float) -> NeoHooke:
         """The same law with both moduli multiplied by ``factor``."""

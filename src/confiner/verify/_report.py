@@ -362,9 +362,10 @@ def render_report(
         "## 6. Near-incompressible cell (nu = 0.499)",
         "Cell nu = 0.499 (gel 0.49), the displacement element (fully integrated quad9) "
         "on the default mesh as the reference, refined 1.5 and 2.25 times, and the mixed "
-        "element (Q9/P1-disc) on the default mesh. The displacement element locks as "
-        "nu -> 1/2 (Lame's cylinder and sphere in section 1); the refined meshes show how "
-        "much that moves lambda_d on the confiner mesh.",
+        "element (Q9/P1-disc, 49 mu of lambda kept at the Gauss points) on the default "
+        "mesh. The displacement element locks as nu -> 1/2 (Lame's cylinder and sphere in "
+        "section 1); the mixed element does not beyond its nu = 0.49 level. The refined "
+        "meshes show the mesh error at this nu; the mixed row, what locking adds to it.",
         "incompressible",
         INCOMPRESSIBLE_VARIANTS,
         INCOMPRESSIBLE_RATIOS,

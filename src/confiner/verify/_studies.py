@@ -51,15 +51,16 @@ CONTACT_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("KKT tolerance 1e-6", {"contact.gap_tolerance": 1e-6}),
 )
 #: The near-incompressible cell: nu_cell = 0.499 (gel at the default 0.49), the
-#: displacement element on refined meshes and the mixed element on the default one:
-#: how much the displacement element's locking moves lambda_d on the confiner mesh.
+#: displacement element on refined meshes and the (stabilised) mixed element on the
+#: default one: how much the displacement element's locking moves lambda_d on the
+#: confiner mesh, from a stiff to the softest cell.
 INCOMPRESSIBLE_BASE: dict[str, Any] = {"cell.nu": 0.499}
 INCOMPRESSIBLE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("mesh x1.5", {"mesh.refinement": 1.5}),
     ("mesh x2.25", {"mesh.refinement": 2.25}),
     ("mixed cell", {"cell.formulation": "mixed"}),
 )
-INCOMPRESSIBLE_RATIOS = (1.0, 0.3)
+INCOMPRESSIBLE_RATIOS = (1.0, 0.3, 0.01)
 SHAPE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("plane strain", {"model.kinematics": "plane_strain"}),
     ("sliding base", {"geometry.cell_base": "sliding"}),
