@@ -127,7 +127,10 @@ class ProjectedVolumetric:
             a[..., :, None] * a[..., None, :] - cross * np.swapaxes(cross, -1, -2)
         )
         weighted = d2J * g[..., None, None]
-        K += np.einsum("eqca,eqcd,eqdb->eab", self.B, weighted, self.B)
+        # B^T (weighted) B per point, then the sum over points (pairwise products:
+        # a three-operand einsum loops over every index at once, ~40x the work).
+        Bt = np.swapaxes(self.B, -1, -2)
+        K += np.matmul(np.matmul(Bt, weighted), self.B).sum(axis=1)
         return K
 
     def pressure(self, F: Array) -> Array:
