@@ -133,26 +133,20 @@ def main() -> None:
         f"{plain['assembly_s'] / max(fast['assembly_s'], 1e-9):.2f}, line search "
         f"{plain['line_search_s'] / max(fast['line_search_s'], 1e-9):.2f}"
     )
-    for case, projected in (
-        (BASELINE_EXACT, fast),
-        (BASELINE_EXACT_SOFT, base["default mesh, ratio 0.3"]),
+    soft = base["default mesh, ratio 0.3"]
+    for case, row, what in (
+        (BASELINE_EXACT, fast, "exact / projected Newton on indefinite tangents"),
+        (BASELINE_EXACT_SOFT, soft, "exact / projected Newton on indefinite tangents"),
+        (BASELINE_TENSOR, fast, "tensor / transition gel layout"),
+        (BASELINE_TENSOR_SOFT, soft, "tensor / transition gel layout"),
     ):
-        exact = base[case]
+        other = base[case]
         print(
-            f"{projected['case']}, exact / projected Newton on indefinite tangents: wall "
-            f"{exact['wall_time_s'] / max(projected['wall_time_s'], 1e-9):.2f}, Newton "
-            f"iterations {exact['newton_iterations']} / {projected['newton_iterations']}"
-        )
-    for case, transition in (
-        (BASELINE_TENSOR, fast),
-        (BASELINE_TENSOR_SOFT, base["default mesh, ratio 0.3"]),
-    ):
-        tensor = base[case]
-        print(
-            f"{transition['case']}, tensor / transition gel layout: wall "
-            f"{tensor['wall_time_s'] / max(transition['wall_time_s'], 1e-9):.2f}, nodes "
-            f"{tensor['n_nodes']} / {transition['n_nodes']}, lambda_d change "
-            f"{100 * (transition['lambda_d'] / tensor['lambda_d'] - 1):+.3f} %"
+            f"{row['case']}, {what}: wall "
+            f"{other['wall_time_s'] / max(row['wall_time_s'], 1e-9):.2f}, Newton iterations "
+            f"{other['newton_iterations']} / {row['newton_iterations']}, nodes "
+            f"{other['n_nodes']} / {row['n_nodes']}, lambda_d change "
+            f"{100 * (row['lambda_d'] / other['lambda_d'] - 1):+.3f} %"
         )
     share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
     print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")

@@ -25,6 +25,22 @@ def _boundary(points: np.ndarray) -> np.ndarray:
     )
 
 
+def _uniaxial_stress(points, cells, kin, nu, s, a, height):
+    """Solve uniaxial stress of [0, w] x [0, height]: u_z on top and bottom and u_r on the
+    axis prescribed, the side free. Returns u, the body and the max error against
+    u = ((a - 1) r, (s - 1) z)."""
+    x, y = points[:, 0], points[:, 1]
+    top, bottom, axis = np.abs(y - height) < 1e-12, np.abs(y) < 1e-12, np.abs(x) < 1e-12
+    prescribed = np.zeros(2 * len(points), dtype=bool)
+    prescribed[0::2] = axis
+    prescribed[1::2] = top | bottom
+    values = np.zeros(2 * len(points))
+    values[1::2] = np.where(top, height * (s - 1.0), 0.0)
+    u, body = solve_patch(points, cells, kin, nu, prescribed, values)
+    exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
+    return u, body, np.abs(u - exact).max()
+
+
 @pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
 @pytest.mark.parametrize(("nu", "s", "szz"), [(0.3, 0.8, -0.33399775), (0.49, 0.5, -23.29812876)])
 def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float, record) -> None:
@@ -63,16 +79,7 @@ def test_uniaxial_strain_confined_gel(kin, nu: float, s: float, szz: float, reco
 def test_uniaxial_stress_with_free_lateral_surface(kin, nu, s, a, pzz, record) -> None:
     """Only u_z on top/bottom and the symmetry axis are prescribed; the side is traction-free."""
     points, cells = distorted_block(seed=1)
-    x, y = points[:, 0], points[:, 1]
-    top, bottom, axis = np.abs(y - 1) < 1e-12, np.abs(y) < 1e-12, np.abs(x) < 1e-12
-    prescribed = np.zeros(2 * len(points), dtype=bool)
-    prescribed[0::2] = axis
-    prescribed[1::2] = top | bottom
-    values = np.zeros(2 * len(points))
-    values[1::2] = np.where(top, s - 1.0, 0.0)
-    u, body = solve_patch(points, cells, kin, nu, prescribed, values)
-    exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
-    err = np.abs(u - exact).max()
+    u, body, err = _uniaxial_stress(points, cells, kin, nu, s, a, height=1.0)
     P = body.material.stress(body.deformation_gradient(u))
     err_p = np.abs(P[..., 1, 1] - pzz).max()
     record(
@@ -136,16 +143,7 @@ def test_uniaxial_stress_on_the_gels_transition_templates(kin, nu, s, a, pzz, re
     sides = corners - np.roll(corners, -1, axis=1)
     axis_aligned = np.all(np.min(np.abs(sides), axis=-1) < 1e-12, axis=1)
     assert np.count_nonzero(~axis_aligned) == 2 * 3  # Q1, Q3, Q4 of the ring's 2 templates
-    x, y = points[:, 0], points[:, 1]
-    top, bottom, axis = np.abs(y - 1.5) < 1e-12, np.abs(y) < 1e-12, np.abs(x) < 1e-12
-    prescribed = np.zeros(2 * len(points), dtype=bool)
-    prescribed[0::2] = axis
-    prescribed[1::2] = top | bottom
-    values = np.zeros(2 * len(points))
-    values[1::2] = np.where(top, 1.5 * (s - 1.0), 0.0)
-    u, body = solve_patch(points, cells, kin, nu, prescribed, values)
-    exact = np.column_stack([(a - 1.0) * x, (s - 1.0) * y]).ravel()
-    err = np.abs(u - exact).max()
+    u, body, err = _uniaxial_stress(points, cells, kin, nu, s, a, height=1.5)
     err_p = np.abs(body.material.stress(body.deformation_gradient(u))[..., 1, 1] - pzz).max()
     record(
         f"patch, uniaxial stress on the gel's transition layout, {kin.name}, nu {nu}",
