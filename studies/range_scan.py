@@ -27,6 +27,7 @@ SMALL = "mesh.preset=coarse,geometry.gel_radius=10,geometry.gel_height=10"
 MODELS = {"small": SMALL, "default": "mesh.preset=default"}
 SPHERE = "geometry.cell_shape=suspended_sphere"
 PLANE = "model.kinematics=plane_strain"
+MIXED = "cell.formulation=mixed,gel.formulation=mixed,cell.nu=0.499,gel.nu=0.499"
 DEFAULT_CASES = [
     *(f"{SMALL},cell.modulus_ratio={r}" for r in (100, 10, 1, 0.3, 0.1, 0.03, 0.01)),
     *(f"{SMALL},{PLANE},cell.modulus_ratio={r}" for r in (100, 1, 0.1, 0.01)),
@@ -40,6 +41,11 @@ DEFAULT_CASES = [
     ),
     f"{SMALL},{SPHERE},cell.nu=0.499,gel.nu=0.499,cell.modulus_ratio=0.01",
     f"{SMALL},{PLANE},cell.nu=0.3,gel.nu=0.3,cell.modulus_ratio=0.01",
+    # The (stabilised) mixed element for both bodies at nu = 0.499.
+    *(f"{SMALL},{MIXED},cell.modulus_ratio={r}" for r in (100, 1, 0.1, 0.01)),
+    f"{SMALL},{MIXED},{PLANE},cell.modulus_ratio=0.01",
+    f"{SMALL},{MIXED},{SPHERE},cell.modulus_ratio=0.01",
+    f"{SMALL},{MIXED},geometry.cell_base=sliding,cell.modulus_ratio=0.01",
 ]
 
 
