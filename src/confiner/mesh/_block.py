@@ -103,18 +103,29 @@ def merge_blocks(blocks: Sequence[Block], tol: float = 1e-9) -> tuple[Array, lis
         For each block, the global node id of every grid node.
     """
     coords = np.concatenate([b.grid.reshape(-1, 2) for b in blocks])
-    keys = np.round(coords / tol).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.ravel()
-    # Keep nodes in order of first appearance for a stable, readable numbering.
-    order = np.argsort(first)
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    points = coords[first[order]]
+    points, node_id = merge_coincident(coords, tol)
     ids = []
     offset = 0
     for b in blocks:
         n = b.grid.shape[0] * b.grid.shape[1]
-        ids.append(rank[inverse[offset : offset + n]].reshape(b.grid.shape[:2]))
+        ids.append(node_id[offset : offset + n].reshape(b.grid.shape[:2]))
         offset += n
     return points, ids
+
+
+def merge_coincident(coords: Array, tol: float = 1e-9) -> tuple[Array, IntArray]:
+    """Merge points closer than ``tol`` (per coordinate).
+
+    Returns
+    -------
+    points : ndarray, shape (m, 2)
+        The distinct points, in order of first appearance (a stable, readable numbering).
+    node_id : ndarray of int, shape (len(coords),)
+        The index in ``points`` of every input point.
+    """
+    keys = np.round(coords / tol).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return coords[first[order]], rank[inverse.ravel()]

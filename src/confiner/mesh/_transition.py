@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.mesh._block import merge_coincident
 from confiner.mesh._grading import uniform_then_geometric
 
 Array = NDArray[np.float64]
@@ -166,9 +167,5 @@ def quads_to_quad9(corners: Array, tol: float = 1e-9) -> tuple[Array, IntArray]:
     mids = 0.5 * (c + np.roll(c, -1, axis=1))
     centre = c.mean(axis=1, keepdims=True)
     nodes = np.concatenate([c, mids, centre], axis=1).reshape(-1, 2)
-    keys = np.round(nodes / tol).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(first)
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    return nodes[first[order]], rank[inverse.ravel()].reshape(-1, 9)
+    points, node_id = merge_coincident(nodes, tol)
+    return points, node_id.reshape(-1, 9)
