@@ -8,6 +8,7 @@ from numpy.typing import NDArray
 from confiner.fem._compiled import CompiledNeoHooke, compiled_kernels_available
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
+from confiner.fem._psd import project_psd
 from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
 from confiner.materials import Hyperelastic, NeoHooke, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
@@ -215,10 +216,26 @@ class SolidBody:
             forces += self._volumetric.element_forces(F)
         return forces
 
-    def element_stiffness(self, u: Array) -> Array:
-        """Element tangent matrices, shape (E, 18, 18)."""
+    def element_stiffness(self, u: Array, convex: bool = False) -> Array:
+        """Element tangent matrices, shape (E, 18, 18).
+
+        Parameters
+        ----------
+        u : ndarray, shape (n_points * 2,)
+            Global displacement vector.
+        convex : bool
+            Return a positive semi-definite tangent instead (for projected
+            Newton): in the displacement formulation, the material tangent
+            d2 psi / dF dF projected onto the PSD cone at every Gauss point
+            (nearest PSD matrix, negative eigenvalues set to zero), so that
+            K_e = sum_q w_q B_q^T A_q+ B_q is PSD. In the mixed formulation the
+            element matrix itself is projected (its volumetric part couples the
+            Gauss points).
+        """
+        if convex and self._volumetric is not None:
+            return project_psd(self.element_stiffness(u))
         if self._compiled is not None:
-            K = self._compiled.element_stiffness(u)
+            K = self._compiled.element_stiffness(u, convex=convex)
             if self._volumetric is not None:
                 K += self._volumetric.element_stiffness(self.deformation_gradient(u))
             return K
@@ -229,6 +246,9 @@ class SolidBody:
         else:
             A = self._law.tangent(F)
             Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]]
+        if convex:
+            w, V = np.linalg.eigh(0.5 * (Ac + np.swapaxes(Ac, -1, -2)))
+            Ac = (V * np.maximum(w, 0.0)[..., None, :]) @ np.swapaxes(V, -1, -2)
         Ac = Ac * self.dV[:, :, None, None]
         # K_e = sum_q B_q^T A_q B_q: (A B) per Gauss point, then one product over
         # (q, component) with the stored B^T (no transposed copy of a big array).

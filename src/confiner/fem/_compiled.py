@@ -108,13 +108,93 @@ def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
 
 
 @jit
-def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
+def _pointwise_modes(F00, F01, F10, F11, F22, log_j, i00, i01, i10, i11, i22, mu, lmbda,
+                     axisymmetric, modes, values):  # fmt: skip
+    """The negative eigenpairs of the Gauss-point tangent A = d2 psi / dF dF.
+
+    Writes each eigenvector (unit, as F components F00, F01, F10, F11, F22) into a
+    row of ``modes`` and its eigenvalue into ``values``; returns how many.
+
+    With F = R S (polar, in-plane) and m = mu - lambda ln J, the in-plane *twist*
+    mode T R / sqrt(2) (T the quarter turn) has the eigenvalue
+    (psi_1 + psi_2) / (s_1 + s_2) = mu - m / (s_1 s_2) of the principal-stretch
+    form psi(s_1, s_2, s_3) (Smith et al. 2019, analytic eigensystems of isotropic
+    energies): negative in a compressed element, the common case. The *flip*
+    mode's mu + m / (s_1 s_2) and the stretch block diag(mu + m / s_i^2) +
+    lambda v v^T (v_i = 1 / s_i) can only go negative when m < 0 (ln J >
+    mu / lambda, a dilated point); there the tangent is decomposed numerically.
+    """
+    J2 = F00 * F11 - F01 * F10
+    m = mu - lmbda * log_j
+    # The smaller of s_1^2, s_2^2 (eigenvalues of the in-plane C = F^T F), from
+    # their product J2^2 and the larger one (no cancellation).
+    half = 0.5 * (F00 * F00 + F10 * F10 + F01 * F01 + F11 * F11)
+    small_sq = J2 * J2 / (half + math.sqrt(max(half * half - J2 * J2, 0.0)))
+    stretch_ok = mu + m / small_sq > 0.0
+    hoop_ok = (not axisymmetric) or mu + m * i22 * i22 > 0.0
+    if m >= 0.0 or (mu + m / J2 > 0.0 and stretch_ok and hoop_ok):
+        twist = mu - m / J2
+        if twist >= 0.0:
+            return 0
+        a = F00 + F11
+        b = F10 - F01
+        norm = math.sqrt(a * a + b * b)
+        c = a / norm
+        s = b / norm
+        r = 1.0 / math.sqrt(2.0)
+        modes[0, 0] = -s * r
+        modes[0, 1] = -c * r
+        modes[0, 2] = c * r
+        modes[0, 3] = -s * r
+        modes[0, 4] = 0.0
+        values[0] = twist
+        return 1
+    # A dilated point: the whole tangent, A_iJkL = mu d_ik d_JL + m Fi_Li Fi_Jk +
+    # lambda Fi_Ji Fi_Lk (Fi = F^-1), decomposed numerically.
+    n_comp = 5 if axisymmetric else 4
+    Fi = np.zeros((3, 3))
+    Fi[0, 0] = i00
+    Fi[0, 1] = i01
+    Fi[1, 0] = i10
+    Fi[1, 1] = i11
+    Fi[2, 2] = i22
+    rows = (0, 0, 1, 1, 2)
+    cols = (0, 1, 0, 1, 2)
+    A = np.empty((n_comp, n_comp))
+    for p in range(n_comp):
+        i = rows[p]
+        jj = cols[p]
+        for q in range(n_comp):
+            k = rows[q]
+            ll = cols[q]
+            value = m * Fi[ll, i] * Fi[jj, k] + lmbda * Fi[jj, i] * Fi[ll, k]
+            if i == k and jj == ll:
+                value += mu
+            A[p, q] = value
+    w, V = np.linalg.eigh(A)
+    count = 0
+    for p in range(n_comp):
+        if w[p] < 0.0:
+            for q in range(5):
+                modes[count, q] = V[q, p] if q < n_comp else 0.0
+            values[count] = w[p]
+            count += 1
+    return count
+
+
+@jit
+def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, out):
+    """Element tangents; with ``convex``, of the tangent projected onto the PSD cone at
+    every Gauss point (negative eigenvalues of d2 psi / dF dF set to zero)."""
     n_nodes = dNdX.shape[2]
     n = 2 * n_nodes
     g0 = np.empty(n_nodes)
     g1 = np.empty(n_nodes)
     hc = np.empty(n_nodes)  # N_a / r (current)
     hr = np.empty(n_nodes)  # N_a / R (reference)
+    modes = np.zeros((5, 5))
+    values = np.zeros(5)
+    mode_vector = np.empty(n)
     for e in range(dNdX.shape[0]):
         for i in range(n):
             for k in range(n):
@@ -158,6 +238,22 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
                     out[e, 2 * a, 2 * b + 1] += k01
                     out[e, 2 * a + 1, 2 * b] += k10
                     out[e, 2 * a + 1, 2 * b + 1] += k11
+            if not convex:
+                continue
+            count = _pointwise_modes(F00, F01, F10, F11, F22, log_j, i00, i01, i10, i11,
+                                     i22, mu, lmbda, axisymmetric, modes, values)  # fmt: skip
+            for p in range(count):
+                # K += w |lambda_p| b b^T with b_(a,i) = sum_J E_iJ dN_a,J (+ E_22 N_a / R).
+                for a in range(n_nodes):
+                    gr = dNdX[e, q, a, 0]
+                    gz = dNdX[e, q, a, 1]
+                    mode_vector[2 * a] = modes[p, 0] * gr + modes[p, 1] * gz + modes[p, 4] * hr[a]
+                    mode_vector[2 * a + 1] = modes[p, 2] * gr + modes[p, 3] * gz
+                weight = -w * values[p]
+                for i in range(n):
+                    wi = weight * mode_vector[i]
+                    for k in range(i, n):
+                        out[e, i, k] += wi * mode_vector[k]
         for i in range(n):  # the lower triangle from the upper one
             for k in range(i + 1, n):
                 out[e, k, i] = out[e, i, k]
@@ -300,11 +396,15 @@ class CompiledNeoHooke:
         _forces(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, out)
         return out
 
-    def element_stiffness(self, u: Array) -> Array:
-        """Element tangent matrices, shape (E, 18, 18)."""
+    def element_stiffness(self, u: Array, convex: bool = False) -> Array:
+        """Element tangent matrices, shape (E, 18, 18).
+
+        With ``convex``, of the Gauss-point tangents projected onto the positive
+        semi-definite cone (a PSD matrix; see :func:`_pointwise_modes`).
+        """
         dofs = self._args[0]
         out = np.empty((*dofs.shape, dofs.shape[1]))
-        _stiffness(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, out)
+        _stiffness(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, convex, out)
         return out
 
     def min_jacobian(self, u: Array) -> float:

@@ -3,9 +3,12 @@
 Used for the *convexified* Newton tangent (see :func:`confiner.solver.newton_solve`):
 where the assembled tangent is indefinite (a soft cell compressed under the gel
 buckles its surface elements; a contact pressure on a curved master surface has
-a destabilising geometric stiffness), each element or contact-point block H is
-replaced by H+ = V max(w, 0) V^T, the nearest PSD matrix in the Frobenius norm.
-The sum of PSD blocks is PSD, so the Newton step descends on the energy.
+a destabilising geometric stiffness), each contact-point block H, and the element
+matrix of a mixed-formulation body, is replaced by H+ = V max(w, 0) V^T, the
+nearest PSD matrix in the Frobenius norm. (Displacement-formulation bodies
+project their material tangent at every Gauss point instead, see
+:meth:`confiner.fem.SolidBody.element_stiffness`.) The sum of PSD blocks is PSD,
+so the Newton step descends on the energy.
 
 Blocks that are already PSD are returned unchanged: a pivot-free LDL^T screen
 (compiled) finds them at a fraction of an eigen-decomposition's cost, and only

@@ -13,7 +13,6 @@ from numpy.typing import NDArray
 from confiner.contact import ContactSet
 from confiner.contact._pairs import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
-from confiner.fem._psd import project_psd
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -74,7 +73,6 @@ class Problem:
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
-        self._stiffness: tuple[Array, list[Array]] | None = None
         #: Seconds spent in contact (energies, forces, tangent blocks) and in the PSD
         #: projection of element matrices, summed over every call (profiling only).
         self.contact_time = 0.0
@@ -143,11 +141,11 @@ class Problem:
     def tangent(self, u: Array, geometric: bool = True, convex: bool = False) -> sp.csr_matrix:
         """Reduced tangent matrix (Hessian of the total energy).
 
-        With ``convex``, every element and contact block is projected onto the
-        positive semi-definite cone first (:func:`confiner.fem._psd.project_psd`):
-        a positive semi-definite tangent whose Newton step descends even where the
-        exact one is indefinite. The element matrices of the last ``u`` are kept,
-        so the convexified tangent of the same state costs only the projection.
+        With ``convex``, a positive semi-definite tangent whose Newton step
+        descends even where the exact one is indefinite: the bodies' material
+        tangents projected onto the PSD cone at every Gauss point
+        (:meth:`~confiner.fem.SolidBody.element_stiffness`) and every contact
+        block projected (:func:`confiner.fem._psd.project_psd`).
         """
         t0 = time.perf_counter()
         x = self.positions(u)
@@ -158,13 +156,12 @@ class Problem:
             if len(dofs)
         ]
         self.contact_time += time.perf_counter() - t0
-        if self._stiffness is None or not np.array_equal(self._stiffness[0], u):
-            self._stiffness = (u.copy(), [b.element_stiffness(u) for b in self.bodies])
-        matrices = self._stiffness[1]
         if convex:
             t0 = time.perf_counter()
-            matrices = [project_psd(m) for m in matrices]
+            matrices = [b.element_stiffness(u, convex=True) for b in self.bodies]
             self.projection_time += time.perf_counter() - t0
+        else:
+            matrices = [b.element_stiffness(u) for b in self.bodies]
         return self.assembler.matrix(matrices, blocks=blocks)
 
     def min_jacobian(self, u: Array) -> float:
