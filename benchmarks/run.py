@@ -2,14 +2,16 @@
 
 Reports wall time, Newton iterations and the time split (assembly, linear solve,
 line search) for the default and the seed-sized mesh at E_cell/E_gel = 1, a soft
-cell (0.3), and six baselines measured in the same run: SciPy SuperLU instead of
+cell (0.3), and baselines measured in the same run: SciPy SuperLU instead of
 PARDISO, numpy's OpenBLAS threads left unrestricted (they compete with PARDISO's),
 PARDISO at MKL's default controls (two iterative-refinement steps on every
 solve), the Uzawa re-solves without chord steps (full Newton from the start),
 the numpy element and contact routines instead of the compiled (numba) kernels,
 exact Newton steps on indefinite tangents instead of projected Newton (at
-ratios 1 and 0.3), and the tensor-product gel grid of confiner <= 0.2 instead of the
-transition layout (at ratios 1 and 0.3).
+ratios 1 and 0.3), the tensor-product gel grid of confiner <= 0.2 instead of the
+transition layout (at ratios 1 and 0.3), and on both meshes: the PSD projection of
+whole element matrices (confiner <= 0.2) instead of the Gauss-point projection, and
+serial instead of parallel element kernels.
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -38,6 +40,17 @@ BASELINE_TENSOR_SOFT = "default mesh, ratio 0.3, tensor gel grid (confiner <= 0.
 BASELINES_IN_PROCESS = [
     (BASELINE_TENSOR, {"mesh.gel_layout": "tensor"}),
     (BASELINE_TENSOR_SOFT, {"mesh.gel_layout": "tensor", "cell.modulus_ratio": 0.3}),
+]
+BASELINE_ELEMENT_PSD = "default mesh, ratio 1, element-matrix PSD projection (confiner <= 0.2)"
+BASELINE_ELEMENT_PSD_SEED = "seed-sized mesh, ratio 1, element-matrix PSD projection"
+BASELINE_SERIAL = "default mesh, ratio 1, serial element kernels"
+BASELINE_SERIAL_SEED = "seed-sized mesh, ratio 1, serial element kernels"
+#: Baselines run in this process with an environment switch set for their duration.
+BASELINES_SWITCHED = [
+    (BASELINE_ELEMENT_PSD, {"mesh.preset": "default"}, "CONFINER_ELEMENT_PSD"),
+    (BASELINE_ELEMENT_PSD_SEED, {"mesh.preset": "seed"}, "CONFINER_ELEMENT_PSD"),
+    (BASELINE_SERIAL, {"mesh.preset": "default"}, "CONFINER_KERNEL_THREADS"),
+    (BASELINE_SERIAL_SEED, {"mesh.preset": "seed"}, "CONFINER_KERNEL_THREADS"),
 ]
 
 
@@ -96,6 +109,16 @@ def main() -> None:
                    r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
+    for name, updates, switch in BASELINES_SWITCHED:
+        os.environ[switch] = "1"
+        try:
+            r = simulate(Config().with_updates(updates))
+        finally:
+            os.environ.pop(switch)
+        row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
+                   r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
+        rows.append(row)
+        print(json.dumps(row), flush=True)
     for case, switch in (
         (BASELINE_THREADS, "CONFINER_KEEP_BLAS_THREADS"),
         (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
@@ -134,7 +157,12 @@ def main() -> None:
         f"{plain['line_search_s'] / max(fast['line_search_s'], 1e-9):.2f}"
     )
     soft = base["default mesh, ratio 0.3"]
+    seed = base["seed-sized mesh, ratio 1"]
     for case, row, what in (
+        (BASELINE_ELEMENT_PSD, fast, "element-matrix / Gauss-point PSD projection"),
+        (BASELINE_ELEMENT_PSD_SEED, seed, "element-matrix / Gauss-point PSD projection"),
+        (BASELINE_SERIAL, fast, "serial / parallel element kernels"),
+        (BASELINE_SERIAL_SEED, seed, "serial / parallel element kernels"),
         (BASELINE_EXACT, fast, "exact / projected Newton on indefinite tangents"),
         (BASELINE_EXACT_SOFT, soft, "exact / projected Newton on indefinite tangents"),
         (BASELINE_TENSOR, fast, "tensor / transition gel layout"),
@@ -148,8 +176,11 @@ def main() -> None:
             f"{other['n_nodes']} / {row['n_nodes']}, lambda_d change "
             f"{100 * (row['lambda_d'] / other['lambda_d'] - 1):+.3f} %"
         )
-    share = fast["linear_solve_s"] / max(fast["wall_time_s"], 1e-9)
-    print(f"share of the default solve in the linear solver (PARDISO): {100 * share:.0f} %")
+    for row in (fast, seed):
+        share = row["linear_solve_s"] / max(row["wall_time_s"], 1e-9)
+        print(
+            f"share of the {row['case']} solve in the linear solver (PARDISO): {100 * share:.0f} %"
+        )
     save("latest.json", {"rows": rows})
 
 

@@ -8,6 +8,7 @@ counterpart runs instead; the unit tests check both against each other.
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
@@ -28,11 +29,42 @@ def compiled_kernels_available() -> bool:
 def jit(function: Function) -> Function:
     """Compile ``function`` with numba (serial, cached on disk); unchanged without numba.
 
-    Serial kernels: numba's default threading layer aborts when two Python
-    threads (a threaded Dask sweep) enter parallel kernels at once; the sweeps
-    parallelise over processes instead. ``cache=True`` keeps the machine code
-    between processes (about 3 s of compilation on first use).
+    ``cache=True`` keeps the machine code between processes (about 3 s of
+    compilation on first use).
     """
     if numba is None:
         return function
     return cast(Function, numba.njit(cache=True, nogil=True, error_model="numpy")(function))
+
+
+def jit_parallel(function: Function) -> Function:
+    """Compile ``function`` with numba's parallel loops (``prange``), cached on disk.
+
+    Call it under :data:`parallel_lock`: numba's fallback threading layer
+    (``workqueue``, when neither OpenMP nor TBB is found) aborts the process when
+    two Python threads (a threaded Dask sweep) enter parallel kernels at once.
+    """
+    if numba is None:
+        return function
+    return cast(
+        Function,
+        numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")(function),
+    )
+
+
+#: Held around every call of a parallel kernel (see :func:`jit_parallel`).
+parallel_lock = threading.Lock()
+
+prange: Any = range if numba is None else numba.prange
+
+
+def kernel_threads() -> int:
+    """Threads for the parallel element loops.
+
+    ``CONFINER_KERNEL_THREADS`` if set (1: serial kernels, the benchmark's
+    baseline and what worker processes of a sweep use), else numba's count.
+    """
+    value = os.environ.get("CONFINER_KERNEL_THREADS")
+    if value:
+        return max(1, int(value))
+    return int(numba.get_num_threads()) if numba is not None else 1

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from confiner import Config
-from confiner.fem import ReducedAssembler, SolidBody
+from confiner.fem import ReducedAssembler, SolidBody, _compiled
 from confiner.fem._compiled import compiled_kernels_available
 from confiner.fem._kinematics import Axisymmetric, PlaneStrain
 from confiner.materials import NeoHooke
@@ -97,6 +97,39 @@ def test_kernels_match_numpy_on_the_default_model() -> None:
         diff = np.abs(compiled["forces"] - reference["forces"]).max()
         assert diff <= 1e-12 * np.abs(reference["forces"]).max()
         assert compiled["min_j"] == pytest.approx(reference["min_j"], rel=1e-13)
+
+
+@pytest.mark.parametrize("kinematics", [Axisymmetric(), PlaneStrain()], ids=lambda k: k.name)
+def test_chunked_and_parallel_kernels_give_the_serial_numbers(kinematics, monkeypatch) -> None:
+    """A body above PARALLEL_MIN_ELEMENTS: chunks in parallel == chunks in order, bitwise;
+    both equal the one-range kernels to round-off (the energy's summation order)."""
+    body, u = _distorted_body(kinematics)
+    kernels = body._compiled
+
+    def evaluate() -> dict:
+        return {
+            "energy": kernels.energy(u),
+            "forces": kernels.element_forces(u),
+            "stiffness": kernels.element_stiffness(u),
+            "convex": kernels.element_stiffness(u, convex=True),
+            "min_j": kernels.min_jacobian(u),
+        }
+
+    whole = evaluate()
+    monkeypatch.setattr(_compiled, "PARALLEL_MIN_ELEMENTS", 2)
+    monkeypatch.setattr(_compiled, "CHUNKS", 4)
+    assert len(kernels._chunks()[0]) == 5
+    monkeypatch.setenv("CONFINER_KERNEL_THREADS", "1")
+    assert not kernels._chunks()[1]
+    serial = evaluate()
+    monkeypatch.setenv("CONFINER_KERNEL_THREADS", "2")
+    assert kernels._chunks()[1]
+    parallel = evaluate()
+    for key in whole:
+        assert np.array_equal(parallel[key], serial[key]), key
+    assert serial["energy"] == pytest.approx(whole["energy"], rel=1e-14)
+    for key in ("forces", "stiffness", "convex", "min_j"):
+        assert np.array_equal(serial[key], whole[key]), key
 
 
 def test_inverted_states_are_caught_by_the_kernels() -> None:

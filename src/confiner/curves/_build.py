@@ -139,8 +139,13 @@ def read_checkpoint(
 
 @contextmanager
 def _single_threaded_workers() -> Iterator[None]:
-    """Worker processes each use one BLAS/MKL thread (they share the cores)."""
-    names = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    """Worker processes each use one BLAS/MKL thread and serial kernels (they share the cores)."""
+    names = (
+        "OMP_NUM_THREADS",
+        "MKL_NUM_THREADS",
+        "OPENBLAS_NUM_THREADS",
+        "CONFINER_KERNEL_THREADS",
+    )
     saved = {n: os.environ.get(n) for n in names}
     os.environ.update({n: "1" for n in names})
     try:

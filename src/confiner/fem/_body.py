@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -14,6 +16,9 @@ from confiner.materials import Hyperelastic, NeoHooke, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
 
 Array = NDArray[np.float64]
+
+#: Environment switch: project whole element matrices (see ``element_stiffness``).
+ELEMENT_PSD_SWITCH = "CONFINER_ELEMENT_PSD"
 
 
 class SolidBody:
@@ -230,9 +235,11 @@ class SolidBody:
             (nearest PSD matrix, negative eigenvalues set to zero), so that
             K_e = sum_q w_q B_q^T A_q+ B_q is PSD. In the mixed formulation the
             element matrix itself is projected (its volumetric part couples the
-            Gauss points).
+            Gauss points), as it is everywhere with ``CONFINER_ELEMENT_PSD=1`` (the
+            benchmark's baseline: confiner <= 0.2 projected every element matrix,
+            one 18x18 eigen-decomposition per indefinite element).
         """
-        if convex and self._volumetric is not None:
+        if convex and (self._volumetric is not None or os.environ.get(ELEMENT_PSD_SWITCH) == "1"):
             return project_psd(self.element_stiffness(u))
         if self._compiled is not None:
             K = self._compiled.element_stiffness(u, convex=convex)

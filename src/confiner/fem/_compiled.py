@@ -28,11 +28,28 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner._jit import compiled_kernels_available, jit
+from confiner._jit import (
+    compiled_kernels_available,
+    jit,
+    jit_parallel,
+    kernel_threads,
+    parallel_lock,
+    prange,
+)
 
 __all__ = ["CompiledNeoHooke", "compiled_kernels_available", "scatter_add"]
 
 Array = NDArray[np.float64]
+
+#: Bodies with at least this many elements run their element loops on numba's threads
+#: (``CONFINER_KERNEL_THREADS``, default all of numba's). On 2 cores, alone: tangents
+#: 1.7x faster for the default mesh's gel (652 elements), 1.7x for the seed-sized
+#: one's (3320); none for the default cell (126). In whole solves, between PARDISO's
+#: threaded factorisations: default 2.00 -> 1.84 s, seed-sized 12.4 -> 10.9 s
+#: (benchmarks/run.py has the serial baseline).
+PARALLEL_MIN_ELEMENTS = 500
+#: Element ranges of a body above that size (a few per thread for load balance).
+CHUNKS = 16
 
 
 @jit
@@ -65,9 +82,9 @@ def _inverse(F00, F01, F10, F11, F22):
 
 
 @jit
-def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):
+def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, start, stop):
     total = 0.0
-    for e in range(dNdX.shape[0]):
+    for e in range(start, stop):
         for q in range(dNdX.shape[1]):
             F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
             J = (F00 * F11 - F01 * F10) * F22
@@ -81,9 +98,9 @@ def _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda):
 
 
 @jit
-def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, out):
+def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, start, stop, out):
     n_nodes = dNdX.shape[2]
-    for e in range(dNdX.shape[0]):
+    for e in range(start, stop):
         for i in range(2 * n_nodes):
             out[e, i] = 0.0
         for q in range(dNdX.shape[1]):
@@ -126,6 +143,8 @@ def _pointwise_modes(F00, F01, F10, F11, F22, log_j, i00, i01, i10, i11, i22, mu
     """
     J2 = F00 * F11 - F01 * F10
     m = mu - lmbda * log_j
+    if not (J2 > 0.0 and F22 > 0.0 and math.isfinite(m)):
+        return 0  # an inverted point: its tangent is not finite either
     # The smaller of s_1^2, s_2^2 (eigenvalues of the in-plane C = F^T F), from
     # their product J2^2 and the larger one (no cancellation).
     half = 0.5 * (F00 * F00 + F10 * F10 + F01 * F01 + F11 * F11)
@@ -183,7 +202,7 @@ def _pointwise_modes(F00, F01, F10, F11, F22, log_j, i00, i01, i10, i11, i22, mu
 
 
 @jit
-def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, out):
+def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, start, stop, out):
     """Element tangents; with ``convex``, of the tangent projected onto the PSD cone at
     every Gauss point (negative eigenvalues of d2 psi / dF dF set to zero)."""
     n_nodes = dNdX.shape[2]
@@ -195,7 +214,7 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, out):
     modes = np.zeros((5, 5))
     values = np.zeros(5)
     mode_vector = np.empty(n)
-    for e in range(dNdX.shape[0]):
+    for e in range(start, stop):
         for i in range(n):
             for k in range(n):
                 out[e, i, k] = 0.0
@@ -261,14 +280,15 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, out):
 
 @jit
 def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
-                  ref_det_samples, R_samples, on_axis_samples, dxi_dR_samples):  # fmt: skip
+                  ref_det_samples, R_samples, on_axis_samples, dxi_dR_samples, start,
+                  stop):  # fmt: skip
     """Smallest J over the Gauss points (det F) and the sample grid of every element
     (axisymmetric: times r/R, on the axis its limit dr/dR)."""
     worst = math.inf
     n_nodes = dNdX.shape[2]
     ur = np.empty(n_nodes)
     uz = np.empty(n_nodes)
-    for e in range(dNdX.shape[0]):
+    for e in range(start, stop):
         for a in range(n_nodes):
             ur[a] = u[dofs[e, 2 * a]]
             uz[a] = u[dofs[e, 2 * a + 1]]
@@ -320,6 +340,74 @@ def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_sa
             elif ratio != ratio:
                 return ratio
     return worst
+
+
+# Chunk drivers: each kernel runs over the element ranges bounds[c]:bounds[c + 1], one
+# after the other (serial) or on numba's threads (parallel). Reductions are per
+# chunk and summed in chunk order, so both give the same numbers bitwise.
+
+
+@jit
+def _energy_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
+    for c in range(len(bounds) - 1):
+        out[c] = _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c],
+                         bounds[c + 1])  # fmt: skip
+
+
+@jit_parallel
+def _energy_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
+    for c in prange(len(bounds) - 1):
+        out[c] = _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c],
+                         bounds[c + 1])  # fmt: skip
+
+
+@jit
+def _forces_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
+    for c in range(len(bounds) - 1):
+        _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c], bounds[c + 1],
+                out)  # fmt: skip
+
+
+@jit_parallel
+def _forces_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
+    for c in prange(len(bounds) - 1):
+        _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c], bounds[c + 1],
+                out)  # fmt: skip
+
+
+@jit
+def _stiffness_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds, out):
+    for c in range(len(bounds) - 1):
+        _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds[c],
+                   bounds[c + 1], out)  # fmt: skip
+
+
+@jit_parallel
+def _stiffness_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex,
+                               bounds, out):  # fmt: skip
+    for c in prange(len(bounds) - 1):
+        _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds[c],
+                   bounds[c + 1], out)  # fmt: skip
+
+
+@jit
+def _min_jacobian_chunks(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
+                         ref_det_samples, R_samples, on_axis_samples, dxi_dR_samples, bounds,
+                         out):  # fmt: skip
+    for c in range(len(bounds) - 1):
+        out[c] = _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples,
+                               N_samples, ref_det_samples, R_samples, on_axis_samples,
+                               dxi_dR_samples, bounds[c], bounds[c + 1])  # fmt: skip
+
+
+@jit_parallel
+def _min_jacobian_chunks_parallel(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples,
+                                  N_samples, ref_det_samples, R_samples, on_axis_samples,
+                                  dxi_dR_samples, bounds, out):  # fmt: skip
+    for c in prange(len(bounds) - 1):
+        out[c] = _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples,
+                               N_samples, ref_det_samples, R_samples, on_axis_samples,
+                               dxi_dR_samples, bounds[c], bounds[c + 1])  # fmt: skip
 
 
 @jit
@@ -385,15 +473,41 @@ class CompiledNeoHooke:
         self._lmbda = float(lmbda)
         self._samples = tuple(np.ascontiguousarray(s) for s in samples)
 
+    def _chunks(self) -> tuple[NDArray[np.int64], bool]:
+        """Element ranges for the kernels, and whether to run them in parallel.
+
+        A body of at least :data:`PARALLEL_MIN_ELEMENTS` elements is cut into
+        :data:`CHUNKS` ranges (the same in serial and in parallel, so the numbers do
+        not depend on the thread count); a smaller one is one range, run serially.
+        """
+        n = self._args[0].shape[0]
+        if n < PARALLEL_MIN_ELEMENTS:
+            return np.array([0, n], dtype=np.int64), False
+        return np.linspace(0, n, CHUNKS + 1).astype(np.int64), kernel_threads() > 1
+
     def energy(self, u: Array) -> float:
         """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
-        return float(_energy(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda))
+        bounds, parallel = self._chunks()
+        out = np.empty(len(bounds) - 1)
+        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, bounds, out)
+        if parallel:
+            with parallel_lock:
+                _energy_chunks_parallel(*args)
+        else:
+            _energy_chunks(*args)
+        return float(out.sum()) if len(out) > 1 else float(out[0])
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
         dofs = self._args[0]
         out = np.empty(dofs.shape)
-        _forces(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, out)
+        bounds, parallel = self._chunks()
+        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, bounds, out)
+        if parallel:
+            with parallel_lock:
+                _forces_chunks_parallel(*args)
+        else:
+            _forces_chunks(*args)
         return out
 
     def element_stiffness(self, u: Array, convex: bool = False) -> Array:
@@ -404,9 +518,24 @@ class CompiledNeoHooke:
         """
         dofs = self._args[0]
         out = np.empty((*dofs.shape, dofs.shape[1]))
-        _stiffness(u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, convex, out)
+        bounds, parallel = self._chunks()
+        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, convex,
+                bounds, out)  # fmt: skip
+        if parallel:
+            with parallel_lock:
+                _stiffness_chunks_parallel(*args)
+        else:
+            _stiffness_chunks(*args)
         return out
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio over the Gauss points and the sample grid."""
-        return float(_min_jacobian(u, *self._args, self._axisymmetric, *self._samples))
+        bounds, parallel = self._chunks()
+        out = np.empty(len(bounds) - 1)
+        args = (u, *self._args, self._axisymmetric, *self._samples, bounds, out)
+        if parallel:
+            with parallel_lock:
+                _min_jacobian_chunks_parallel(*args)
+        else:
+            _min_jacobian_chunks(*args)
+        return float(out.min()) if len(out) > 1 else float(out[0])
