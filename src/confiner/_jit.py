@@ -58,12 +58,29 @@ parallel_lock = threading.Lock()
 prange: Any = range if numba is None else numba.prange
 
 
+_forked_child = False
+
+
+def _note_fork() -> None:
+    global _forked_child
+    _forked_child = True
+
+
+# GNU OpenMP (numba's ``omp`` layer on Linux) is not fork-safe: a child forked after
+# the parent ran a parallel kernel must not start one (numba would end the child).
+if hasattr(os, "register_at_fork"):  # POSIX only
+    os.register_at_fork(after_in_child=_note_fork)
+
+
 def kernel_threads() -> int:
     """Threads for the parallel element loops.
 
     ``CONFINER_KERNEL_THREADS`` if set (1: serial kernels, the benchmark's
-    baseline and what worker processes of a sweep use), else numba's count.
+    baseline and what worker processes of a sweep use), else numba's count;
+    always 1 in a forked child process (a process-pool worker).
     """
+    if _forked_child:
+        return 1
     value = os.environ.get("CONFINER_KERNEL_THREADS")
     if value:
         return max(1, int(value))

@@ -194,3 +194,14 @@ def test_compiled_projection_matches_numpy(monkeypatch) -> None:
         for a, b in zip(got, want, strict=True):
             assert np.abs(a - b).max() <= 1e-12 * max(np.abs(b).max(), 1.0)
     assert n_near > 20  # the check covers many projected points
+
+
+def test_forked_children_run_serial_kernels() -> None:
+    """GNU OpenMP is not fork-safe: a forked worker never enters a parallel kernel."""
+    import multiprocessing
+
+    from confiner import _jit
+
+    context = multiprocessing.get_context("fork")
+    with context.Pool(1) as pool:
+        assert pool.apply(_jit.kernel_threads) == 1
