@@ -11,7 +11,7 @@ contraction is the same tangent.
 import numpy as np
 import pytest
 
-from confiner import Config
+from confiner import Config, simulate
 from confiner.fem import ReducedAssembler, SolidBody, _compiled
 from confiner.fem._compiled import compiled_kernels_available
 from confiner.fem._kinematics import Axisymmetric, PlaneStrain
@@ -167,6 +167,35 @@ def test_compiled_scatter_equals_bincount_assembly() -> None:
     assert np.array_equal(fast.indptr, slow.indptr)
     assert np.array_equal(fast.indices, slow.indices)
     assert np.array_equal(fast.data, slow.data)  # same summation order: bitwise equal
+
+
+def test_contact_blocks_scattered_straight_into_the_pattern() -> None:
+    """The contact stencils of a real contact state: scattered by CSR position (compiled
+    path) or summed on the local index first (numpy path), the same matrix."""
+    config = Config().with_updates({"mesh.preset": "coarse", "load.displacement": 0.3})
+    result = simulate(config)
+    assert result.converged and result.model is not None
+    problem = result.model.problem
+    u = result.steps[-1].u
+    for contact in problem.contacts:
+        contact.multiplier = contact.pressure(problem.positions(u)) + 0.1
+    assembler: ReducedAssembler = problem.assembler
+    x = problem.positions(u)
+    blocks = [(d, h) for c in problem.contacts for d, _, h in c.contribution(x).blocks if len(d)]
+    assert sum(len(d) for d, _ in blocks) > 20
+    zero = [np.zeros((b.n_cells, 18, 18)) for b in problem.bodies]
+    first = assembler.matrix(zero, blocks=blocks)  # may grow the pattern (summing path)
+    assert assembler._block_positions(blocks) is not None  # now every entry is in it
+    direct = assembler.matrix(zero, blocks=blocks)
+    scatter, assembler._scatter = assembler._scatter, None
+    try:
+        summed = assembler.matrix(zero, blocks=blocks)
+    finally:
+        assembler._scatter = scatter
+    scale = abs(summed).max()
+    assert scale > 0
+    assert abs(direct - summed).max() <= 1e-14 * scale
+    assert abs(first - summed).max() <= 1e-14 * scale
 
 
 def test_compiled_projection_matches_numpy(monkeypatch) -> None:

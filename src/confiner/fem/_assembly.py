@@ -82,6 +82,7 @@ class ReducedAssembler:
             keys.append((red[:, None] * self.n_free + red[None, :]).ravel())
         self.pattern_changes = 0
         self._local_table: IntArray | None = None  # see _local_positions
+        self._block_table: IntArray | None = None  # see _block_positions
         self._scatter: list[IntArray] | None = None
         all_keys = np.sort(np.concatenate(keys))  # sort + neighbour test: 5x faster than unique
         self._set_pattern(all_keys[np.concatenate([[True], all_keys[1:] != all_keys[:-1]])])
@@ -152,6 +153,38 @@ class ReducedAssembler:
             self._local_table = self._find(self._local_keys(np.arange(n * n)))
         return self._local_table[flat]
 
+    def _block_positions(
+        self, blocks: Sequence[tuple[IntArray, Array]]
+    ) -> list[tuple[IntArray, Array]] | None:
+        """CSR positions of every entry of the dense blocks, or None if one is missing.
+
+        Entries in a prescribed row or column get -2 (dropped by the scatter). A
+        table over the (n + 1)^2 local pairs (n: the local DOFs, plus the dummy
+        slot of the prescribed ones) is kept per pattern. Where every entry is in
+        the pattern (all but the assemblies that grow it), the blocks are then
+        scattered straight into the CSR data: no dense local sum.
+        """
+        assert self._local is not None
+        n = len(self._local_reduced)
+        if self._block_table is None:
+            table = np.full((n + 1, n + 1), -2, dtype=np.int64)
+            table[:n, :n] = self._local_positions(np.arange(n * n)).reshape(n, n)
+            self._block_table = table.ravel()
+        out = []
+        for dofs, values in blocks:
+            local = self._local_global[dofs]
+            if np.any(local < 0):
+                raise ValueError("extra matrix entries outside the declared extra_dofs")
+            positions = self._block_table[local[:, :, None] * (n + 1) + local[:, None, :]].ravel()
+            vals = np.ascontiguousarray(values, dtype=float).ravel()
+            missing = positions == -1
+            if np.any(missing):
+                if np.any(vals[missing] != 0.0):
+                    return None  # a new coupling: the summing path grows the pattern
+                positions[missing] = -2  # exact zeros outside the pattern: nothing to add
+            out.append((positions, vals))
+        return out
+
     def _find(self, key: IntArray) -> IntArray:
         """Positions of ``key`` in the pattern, -1 where absent."""
         pos = np.searchsorted(self._keys, key)
@@ -179,6 +212,7 @@ class ReducedAssembler:
         """
         self._keys = keys
         self._local_table = None
+        self._block_table = None
         if old_to_new is None:
             self._inverse = np.searchsorted(keys, self._body_keys)
         else:
@@ -229,8 +263,12 @@ class ReducedAssembler:
             parts.append(self._reduced_entries(*coo))
         blocks = [b for b in blocks if len(b[0])]
         local_sums: tuple[IntArray, Array] | None = None
+        direct: list[tuple[IntArray, Array]] | None = None
+        if blocks and self._local is not None and self._scatter is not None:
+            direct = self._block_positions(blocks)
         if blocks and self._local is not None:
-            local_sums = self._sum_blocks_on_local(blocks)
+            if direct is None:
+                local_sums = self._sum_blocks_on_local(blocks)
         elif blocks:
             parts += [
                 self._reduced_entries(
@@ -260,6 +298,8 @@ class ReducedAssembler:
             data = np.zeros(self.nnz)
             for k, pos in zip(element_matrices, self._scatter, strict=True):
                 scatter_add(pos, np.ascontiguousarray(k).reshape(-1), data)
+            for positions, vals in direct or ():
+                scatter_add(positions, vals, data)
         else:
             values = np.concatenate(
                 [k[m] for k, m in zip(element_matrices, self._masks, strict=True)]

@@ -121,7 +121,7 @@ class PardisoSolver:
                 self._solver.iparm[index] = value
         self._pattern: tuple[NDArray[np.int32], NDArray[np.int32]] | None = None
         self._upper: sp.csr_matrix | None = None
-        self._upper_mask: NDArray[np.bool_] | None = None
+        self._upper_index: NDArray[np.intp] | None = None
         self._factorised = False
         self.negative_eigenvalues: int | None = None
         #: METIS ordering of the last full analysis and the nnz it was computed for.
@@ -173,13 +173,14 @@ class PardisoSolver:
         if not self._same_pattern(K):
             K.sort_indices()
             rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
-            self._upper_mask = K.indices >= rows
+            self._upper_index = np.flatnonzero(K.indices >= rows)
             self._upper = sp.triu(K, format="csr")
             self._upper.sort_indices()
             self._pattern = (K.indptr.copy(), K.indices.copy())
             self._analyse(self._upper)
-        assert self._upper is not None and self._upper_mask is not None
-        self._upper.data[:] = K.data[self._upper_mask]
+        assert self._upper is not None and self._upper_index is not None
+        # An integer gather: faster than a boolean mask over all nnz.
+        np.take(K.data, self._upper_index, out=self._upper.data)
         self._solver.set_phase(23)
         x = self._call(b)
         self._factorised = True
