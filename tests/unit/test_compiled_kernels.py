@@ -225,6 +225,37 @@ def test_compiled_projection_matches_numpy(monkeypatch) -> None:
     assert n_near > 20  # the check covers many projected points
 
 
+def test_compiled_point_gaps_match_numpy_beyond_the_curve_end(monkeypatch) -> None:
+    """The gel lowered past the glass: its points next to the cell's base corner lie
+    beyond the end of the cell's master curve (the distance to its end node, the other
+    branch of the gap)."""
+    from confiner.contact._curve import project_curve
+
+    problem = build_model(Config().with_updates({"mesh.preset": "coarse"})).problem
+    gel = next(b for b in problem.bodies if b.name == "gel")
+    u = np.zeros(problem.n_dofs)
+    u[2 * np.unique(gel.cells) + 1] = -0.55
+    u += 1e-3 * np.random.default_rng(11).standard_normal(u.shape)
+    x = problem.positions(u)
+    mortar = [c for c in problem.contacts if hasattr(c, "_compute_point_gaps")]
+    n_end = 0
+    for c in mortar:
+        p = c.surface.point_positions(x)
+        near = np.flatnonzero(c._point_distances(x) < c.near)
+        seg, xi = project_curve(c.curve, p[near], x)
+        last = c.curve.n_segments - 1
+        n_end += int(np.count_nonzero(((seg == 0) & (xi <= 0)) | ((seg == last) & (xi >= 1))))
+        c._cache = None
+        got = c._compute_point_gaps(x)
+        monkeypatch.setenv("CONFINER_NO_NUMBA", "1")
+        want = c._compute_point_gaps(x)
+        monkeypatch.delenv("CONFINER_NO_NUMBA")
+        for a, b in ((got.gap, want.gap), (got.grad, want.grad), (got.hess, want.hess)):
+            assert np.abs(a - b).max() <= 1e-12 * max(np.abs(b).max(), 1.0)
+        assert np.array_equal(got.nodes, want.nodes)
+    assert n_end > 5
+
+
 def test_forked_children_run_serial_kernels() -> None:
     """GNU OpenMP is not fork-safe: a forked worker never enters a parallel kernel."""
     import multiprocessing

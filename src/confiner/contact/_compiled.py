@@ -1,6 +1,6 @@
 """Compiled closest-point projection onto the C1 master curve (numba, optional).
 
-Same algorithm as the numpy path of :func:`confiner.contact._curve._project`
+Same algorithm as the numpy path of :func:`confiner.contact._curve.project_curve`
 (two nearest chords, six safeguarded Newton steps on (p - c(xi)) . c'(xi) = 0 on
 each, the nearer result kept) and of the polyline distance of
 :mod:`confiner.contact._mortar`, as one loop per point instead of ~40 numpy
@@ -177,3 +177,179 @@ def polyline_distance(points: Array, chain: Array) -> Array:
         np.ascontiguousarray(points, dtype=float), np.ascontiguousarray(chain, dtype=float), out
     )
     return out
+
+
+@jit
+def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next, gap, grad,
+                       hess):  # fmt: skip
+    """Signed gap of each quadrature point to the curve, with its exact gradient and
+    Hessian in the point's 20-DOF stencil (3 slave edge nodes, 7 control nodes).
+
+    Same formulas as :func:`confiner.contact._curve.point_curve_gap` followed by the
+    chain rule of ``MortarContact._compute_point_gaps``, per point.
+    """
+    n_seg = ids.shape[0]
+    b = np.empty(7)
+    db = np.empty(7)
+    d2b = np.empty(7)
+    P = np.empty((7, 2))
+    N = np.zeros((2, 16))
+    N_xi = np.zeros((2, 16))
+    C_y = np.zeros((2, 16))
+    g16 = np.empty(16)
+    xi_y = np.empty(16)
+    h16 = np.empty((16, 16))
+    n_y = np.empty((2, 16))
+    for i in range(points.shape[0]):
+        s = seg[i]
+        t = xi[i]
+        _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
+        cx = 0.0
+        cy = 0.0
+        dcx = 0.0
+        dcy = 0.0
+        d2cx = 0.0
+        d2cy = 0.0
+        for k in range(7):
+            node = ids[s, k]
+            X = x[node, 0]
+            Y = x[node, 1]
+            P[k, 0] = maps[s, k, 0, 0] * X + maps[s, k, 0, 1] * Y
+            P[k, 1] = maps[s, k, 1, 0] * X + maps[s, k, 1, 1] * Y
+            cx += b[k] * P[k, 0]
+            cy += b[k] * P[k, 1]
+            dcx += db[k] * P[k, 0]
+            dcy += db[k] * P[k, 1]
+            d2cx += d2b[k] * P[k, 0]
+            d2cy += d2b[k] * P[k, 1]
+        rx = points[i, 0] - cx
+        ry = points[i, 1] - cy
+        speed2 = dcx * dcx + dcy * dcy
+        speed = math.sqrt(speed2)
+        nx = dcy / speed
+        ny = -dcx / speed
+        line_gap = rx * nx + ry * ny
+        # N = [I, -b_k M_k], its xi-derivative, and d c' / d y (2 x 16 each).
+        N[0, 0] = 1.0
+        N[1, 1] = 1.0
+        for k in range(7):
+            for r_ in range(2):
+                for c_ in range(2):
+                    m = maps[s, k, r_, c_]
+                    N[r_, 2 + 2 * k + c_] = -b[k] * m
+                    N_xi[r_, 2 + 2 * k + c_] = -db[k] * m
+                    C_y[r_, 2 + 2 * k + c_] = db[k] * m
+        end = (s == 0 and t <= 0.0) or (s == n_seg - 1 and t >= 1.0)
+        if end:
+            # Beyond an end of the curve: the distance to the end node itself.
+            dist = math.sqrt(rx * rx + ry * ry)
+            sign = 1.0 if line_gap >= 0.0 else -1.0
+            safe = max(dist, 1e-300)
+            mx = rx / safe
+            my = ry / safe
+            gap[i] = sign * dist
+            for a in range(16):
+                g16[a] = sign * (N[0, a] * mx + N[1, a] * my)
+            k00 = sign * (1.0 - mx * mx) / safe
+            k01 = -sign * mx * my / safe
+            k11 = sign * (1.0 - my * my) / safe
+            for a in range(16):
+                t0 = N[0, a] * k00 + N[1, a] * k01
+                t1 = N[0, a] * k01 + N[1, a] * k11
+                for c in range(16):
+                    h16[a, c] = t0 * N[0, c] + t1 * N[1, c]
+        else:
+            gap[i] = line_gap
+            phi_xi = -speed2 + rx * d2cx + ry * d2cy
+            for a in range(16):
+                g16[a] = N[0, a] * nx + N[1, a] * ny
+                phi_y = N[0, a] * dcx + N[1, a] * dcy + C_y[0, a] * rx + C_y[1, a] * ry
+                xi_y[a] = -phi_y / phi_xi
+            # proj = (I - n n^T) / |c'|, PJ = proj J with J = [[0, 1], [-1, 0]].
+            p00 = (1.0 - nx * nx) / speed
+            p01 = -nx * ny / speed
+            p11 = (1.0 - ny * ny) / speed
+            pj00 = -p01
+            pj01 = p00
+            pj10 = -p11
+            pj11 = p01
+            for a in range(16):
+                n_y[0, a] = pj00 * C_y[0, a] + pj01 * C_y[1, a]
+                n_y[1, a] = pj10 * C_y[0, a] + pj11 * C_y[1, a]
+            nxi0 = pj00 * d2cx + pj01 * d2cy
+            nxi1 = pj10 * d2cx + pj11 * d2cy
+            for a in range(16):
+                left = N_xi[0, a] * nx + N_xi[1, a] * ny + N[0, a] * nxi0 + N[1, a] * nxi1
+                for c in range(16):
+                    h16[a, c] = left * xi_y[c] + N[0, a] * n_y[0, c] + N[1, a] * n_y[1, c]
+            for a in range(16):
+                for c in range(a + 1, 16):
+                    v = 0.5 * (h16[a, c] + h16[c, a])
+                    h16[a, c] = v
+                    h16[c, a] = v
+        # Chain rule from the point p = sum_k shape_k x_k to its 3 slave edge nodes.
+        for k in range(3):
+            for r_ in range(2):
+                grad[i, 2 * k + r_] = shape[i, k] * g16[r_]
+        for a in range(14):
+            grad[i, 6 + a] = g16[2 + a]
+        for k in range(3):
+            for r_ in range(2):
+                row = 2 * k + r_
+                for l_ in range(3):
+                    for c_ in range(2):
+                        hess[i, row, 2 * l_ + c_] = shape[i, k] * shape[i, l_] * h16[r_, c_]
+                for a in range(14):
+                    v = shape[i, k] * h16[r_, 2 + a]
+                    hess[i, row, 6 + a] = v
+                    hess[i, 6 + a, row] = v
+        for a in range(14):
+            for c in range(14):
+                hess[i, 6 + a, 6 + c] = h16[2 + a, 2 + c]
+
+
+def mortar_point_gaps(
+    points: Array,
+    shape: Array,
+    seg: IntArray,
+    xi: Array,
+    x: Array,
+    ids: IntArray,
+    maps: Array,
+    has_prev: Array,
+    has_next: Array,
+) -> tuple[Array, Array, Array]:
+    """Gaps (k,), gradients (k, 20) and Hessians (k, 20, 20) of quadrature points.
+
+    Parameters
+    ----------
+    points : ndarray, shape (k, 2)
+        Current positions of the points.
+    shape : ndarray, shape (k, 3)
+        Their slave edge's shape functions.
+    seg, xi : ndarray, shape (k,)
+        Closest segment and parameter (:func:`project_points`).
+    x : ndarray, shape (n_nodes, 2)
+        Current nodal positions.
+    ids, maps, has_prev, has_next
+        The master curve (:class:`~confiner.contact._curve.MasterCurve`).
+    """
+    k = len(points)
+    gap = np.empty(k)
+    grad = np.empty((k, 20))
+    hess = np.empty((k, 20, 20))
+    _mortar_point_gaps(
+        np.ascontiguousarray(points, dtype=float),
+        np.ascontiguousarray(shape, dtype=float),
+        np.ascontiguousarray(seg, dtype=np.int64),
+        np.ascontiguousarray(xi, dtype=float),
+        np.ascontiguousarray(x, dtype=float),
+        np.ascontiguousarray(ids, dtype=np.int64),
+        np.ascontiguousarray(maps, dtype=float),
+        np.ascontiguousarray(has_prev, dtype=float),
+        np.ascontiguousarray(has_next, dtype=float),
+        gap,
+        grad,
+        hess,
+    )
+    return gap, grad, hess

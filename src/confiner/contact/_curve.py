@@ -162,7 +162,7 @@ def _weights(curve: MasterCurve, seg: IntArray, xi: Array) -> tuple[Array, Array
     return _edge_weights(xi, curve.has_prev[seg], curve.has_next[seg])
 
 
-def _project(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Array]:
+def project_curve(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Array]:
     """Closest segment and parameter for every point.
 
     Chord distances to every segment pick the two nearest candidates per point;
@@ -225,7 +225,7 @@ class _Closest:
 
 
 def _closest(points: Array, x: Array, curve: MasterCurve) -> _Closest:
-    seg, xi = _project(curve, points, x)
+    seg, xi = project_curve(curve, points, x)
     P = np.einsum("nkij,nkj->nki", curve.maps[seg], x[curve.ids[seg]])
     b, db, d2b = _weights(curve, seg, xi)
     r = points - np.einsum("nk,nki->ni", b, P)

@@ -22,12 +22,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner._jit import compiled_kernels_available
-from confiner.contact._compiled import polyline_distance
+from confiner.contact._compiled import mortar_point_gaps, polyline_distance
 from confiner.contact._curve import (
     MasterCurve,
     master_curve,
     point_curve_distance,
     point_curve_gap,
+    project_curve,
 )
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._psd import project_psd
@@ -223,7 +224,15 @@ class MortarContact:
         grad = np.zeros((n_q, 20))
         hess = np.zeros((n_q, 20, 20))
         idx = np.flatnonzero(near)
-        if len(idx):
+        if len(idx) and compiled_kernels_available():
+            curve = self.curve
+            seg, xi = project_curve(curve, p[idx], x)
+            gap[idx], grad[idx], hess[idx] = mortar_point_gaps(
+                p[idx], surf.point_shape[idx], seg, xi, x, curve.ids, curve.maps,
+                curve.has_prev, curve.has_next,
+            )  # fmt: skip
+            nodes[idx, 3:] = curve.ids[seg]
+        elif len(idx):
             res = point_curve_gap(p[idx], np.zeros(len(idx), dtype=np.int64), x, self.curve)
             N = surf.point_shape[idx]  # (k, 3)
             gap[idx] = res.gap
