@@ -253,6 +253,8 @@ def test_compiled_point_gaps_match_numpy_beyond_the_curve_end(monkeypatch) -> No
         for a, b in ((got.gap, want.gap), (got.grad, want.grad), (got.hess, want.hess)):
             assert np.abs(a - b).max() <= 1e-12 * max(np.abs(b).max(), 1.0)
         assert np.array_equal(got.nodes, want.nodes)
+        c._cache = None  # the line-search path: the same gaps, bitwise
+        assert np.array_equal(c._point_distances(x), got.gap)
     assert n_end > 5
 
 
@@ -265,3 +267,24 @@ def test_forked_children_run_serial_kernels() -> None:
     context = multiprocessing.get_context("fork")
     with context.Pool(1) as pool:
         assert pool.apply(_jit.kernel_threads) == 1
+
+
+def test_force_blocks_are_the_gradient_of_contribution() -> None:
+    """The residual path's contact gradient (no Hessians) equals contribution()'s."""
+    problem = build_model(Config().with_updates({"mesh.preset": "coarse"})).problem
+    gel = next(b for b in problem.bodies if b.name == "gel")
+    u = np.zeros(problem.n_dofs)
+    u[2 * np.unique(gel.cells) + 1] = -0.52  # gel into the cell and onto the glass
+    x = problem.positions(u)
+    touched = 0
+    for c in problem.contacts:
+        c.multiplier = c.multiplier + 0.05
+        full = np.zeros(problem.n_dofs)
+        for dofs, grad, _ in c.contribution(x).blocks:
+            full += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=problem.n_dofs)
+        fast = np.zeros(problem.n_dofs)
+        for dofs, grad in c.force_blocks(x):
+            fast += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=problem.n_dofs)
+        assert np.array_equal(fast, full)
+        touched += int(np.count_nonzero(full))
+    assert touched > 20

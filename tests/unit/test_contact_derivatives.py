@@ -68,8 +68,12 @@ def test_gap_is_distance_to_the_curve() -> None:
     assert np.allclose(np.abs(res.gap[near]), best[near], atol=1e-6)
     inside = np.linalg.norm(P, axis=1) < 0.45
     assert np.all(res.gap[inside & near] < 0)
-    # The line-search path (no derivatives) gives the same gaps, ends included.
-    np.testing.assert_array_equal(point_curve_distance(x[slaves], x, curve), res.gap)
+    # The line-search path (no derivatives) gives the same gaps, ends included (a
+    # compiled loop where numba is installed: then to round-off; the compiled gap path
+    # of the contact sets is bitwise equal to it, see test_compiled_kernels.py).
+    np.testing.assert_allclose(
+        point_curve_distance(x[slaves], x, curve), res.gap, rtol=0, atol=1e-15
+    )
 
 
 def test_curve_is_c1_and_reproduces_a_straight_edge_chain() -> None:

@@ -353,3 +353,67 @@ def mortar_point_gaps(
         hess,
     )
     return gap, grad, hess
+
+
+@jit
+def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, out):
+    """Signed gap of each point to the curve at its closest (seg, xi); beyond an end of the
+    curve, the signed distance to the end node (as ``point_curve_distance``)."""
+    n_seg = ids.shape[0]
+    b = np.empty(7)
+    db = np.empty(7)
+    d2b = np.empty(7)
+    for i in range(points.shape[0]):
+        s = seg[i]
+        t = xi[i]
+        _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
+        cx = 0.0
+        cy = 0.0
+        dcx = 0.0
+        dcy = 0.0
+        for k in range(7):
+            node = ids[s, k]
+            X = x[node, 0]
+            Y = x[node, 1]
+            px = maps[s, k, 0, 0] * X + maps[s, k, 0, 1] * Y
+            py = maps[s, k, 1, 0] * X + maps[s, k, 1, 1] * Y
+            cx += b[k] * px
+            cy += b[k] * py
+            dcx += db[k] * px
+            dcy += db[k] * py
+        rx = points[i, 0] - cx
+        ry = points[i, 1] - cy
+        speed = math.sqrt(dcx * dcx + dcy * dcy)
+        # As in _mortar_point_gaps, operation for operation: the same gaps bitwise.
+        line_gap = rx * (dcy / speed) + ry * (-dcx / speed)
+        if (s == 0 and t <= 0.0) or (s == n_seg - 1 and t >= 1.0):
+            sign = 1.0 if line_gap >= 0.0 else -1.0
+            out[i] = sign * math.sqrt(rx * rx + ry * ry)
+        else:
+            out[i] = line_gap
+
+
+def curve_distance(
+    points: Array,
+    seg: IntArray,
+    xi: Array,
+    x: Array,
+    ids: IntArray,
+    maps: Array,
+    has_prev: Array,
+    has_next: Array,
+) -> Array:
+    """Signed gaps (k,) of points at their closest (seg, xi) on a master curve."""
+    out = np.empty(len(points))
+    _curve_distance(
+        np.ascontiguousarray(points, dtype=float),
+        np.ascontiguousarray(seg, dtype=np.int64),
+        np.ascontiguousarray(xi, dtype=float),
+        np.ascontiguousarray(x, dtype=float),
+        np.ascontiguousarray(ids, dtype=np.int64),
+        np.ascontiguousarray(maps, dtype=float),
+        np.ascontiguousarray(has_prev, dtype=float),
+        np.ascontiguousarray(has_next, dtype=float),
+        out,
+    )
+    return out

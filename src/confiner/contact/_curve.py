@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner._jit import compiled_kernels_available
-from confiner.contact._compiled import project_points
+from confiner.contact._compiled import curve_distance, project_points
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -241,6 +241,11 @@ def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
 
     Same values as ``point_curve_gap(...).gap``.
     """
+    if compiled_kernels_available():
+        seg, xi = project_curve(curve, points, x)
+        return curve_distance(
+            points, seg, xi, x, curve.ids, curve.maps, curve.has_prev, curve.has_next
+        )
     cl = _closest(points, x, curve)
     if not np.any(cl.end):
         return cl.line_gap

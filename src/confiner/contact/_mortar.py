@@ -317,6 +317,24 @@ class MortarContact:
             blocks.append((node_dofs, np.zeros_like(v), h_node))
         return ContactContribution(float(energy.sum()), blocks)
 
+    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
+        """Energy gradient only, as (dofs (k, 20), grad (k, 20)) blocks (the residual path).
+
+        The same gradient as :meth:`contribution`, without its Hessian blocks.
+        """
+        from confiner.contact._pairs import _al_terms, _stencil_dofs
+
+        surf = self.surface
+        pg = self._point_gaps(x)
+        coef = surf.node_coef
+        g_node = np.einsum("nt,nt->n", coef, pg.gap[surf.node_points])
+        _, d_gap, _, _ = _al_terms(g_node, surf.weight, self.penalty, self.multiplier)
+        a = np.bincount(
+            surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)
+        )
+        used = a != 0.0
+        return [(_stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used])]
+
     def pressure(self, x: Array) -> Array:
         """Nodal contact pressure <lambda - p g>_+."""
         return np.maximum(self.multiplier - self.penalty * self.weighted_gaps(x), 0.0)

@@ -106,6 +106,15 @@ class PlaneContact:
         hess = d2_gap[active, None, None] * dg[:, :, None] * dg[:, None, :]
         return ContactContribution(float(energy.sum()), [(_stencil_dofs(nodes), grad, hess)])
 
+    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
+        """Energy gradient only, as (dofs (k, 2), grad (k, 2)) blocks (the residual path)."""
+        g = self.gaps(x)
+        _, d_gap, _, active = _al_terms(g, self.surface.weight, self.penalty, self.multiplier)
+        nodes = self.surface.nodes[active][:, None]
+        grad = np.zeros((len(nodes), 2))
+        grad[:, self.axis] = d_gap[active]
+        return [(_stencil_dofs(nodes), grad)]
+
     def energy(self, x: Array) -> float:
         """Augmented-Lagrangian energy only (no derivatives; line-search path)."""
         e, _, _, _ = _al_terms(self.gaps(x), self.surface.weight, self.penalty, self.multiplier)

@@ -127,7 +127,7 @@ class Problem:
         x = self.positions(u)
         out = np.zeros(self.n_dofs)
         for c in self.contacts:
-            for dofs, grad, _ in c.contribution(x, geometric=False).blocks:
+            for dofs, grad in c.force_blocks(x):
                 out += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=self.n_dofs)
         self.contact_time += time.perf_counter() - t0
         return out
