@@ -103,6 +103,10 @@ def _row(
 
 def main() -> None:
     rows = []
+    # Warm-up: numba compiles (or loads from its disk cache) every kernel on first use,
+    # the parallel ones too (the default mesh's gel is above PARALLEL_MIN_ELEMENTS);
+    # none of that belongs in the first case's time.
+    simulate(Config().with_updates({"load.displacement": 0.05}))
     for name, updates in CASES + BASELINES_IN_PROCESS:
         r = simulate(Config().with_updates(updates))
         row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,

@@ -29,8 +29,9 @@ def compiled_kernels_available() -> bool:
 def jit(function: Function) -> Function:
     """Compile ``function`` with numba (serial, cached on disk); unchanged without numba.
 
-    ``cache=True`` keeps the machine code between processes (about 3 s of
-    compilation on first use).
+    ``cache=True`` keeps the machine code between processes: the first solve on a
+    machine compiles every kernel (about 17 s on 2 cores, measured on the default
+    model with an empty cache), later ones load it.
     """
     if numba is None:
         return function

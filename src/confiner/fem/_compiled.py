@@ -342,16 +342,11 @@ def _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_sa
     return worst
 
 
-# Chunk drivers: each kernel runs over the element ranges bounds[c]:bounds[c + 1], one
-# after the other (serial) or on numba's threads (parallel). Reductions are per
-# chunk and summed in chunk order, so both give the same numbers bitwise.
-
-
-@jit
-def _energy_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
-    for c in range(len(bounds) - 1):
-        out[c] = _energy(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c],
-                         bounds[c + 1])  # fmt: skip
+# Parallel chunk drivers: each kernel runs over the element ranges
+# bounds[c]:bounds[c + 1] on numba's threads. The serial path calls the range kernels
+# chunk by chunk from Python (no second compiled copy of each kernel: numba caches a
+# caller with its callees, and compilation is what a first run waits for). Reductions
+# are per chunk and summed in chunk order, so both give the same numbers bitwise.
 
 
 @jit_parallel
@@ -361,25 +356,11 @@ def _energy_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bo
                          bounds[c + 1])  # fmt: skip
 
 
-@jit
-def _forces_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
-    for c in range(len(bounds) - 1):
-        _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c], bounds[c + 1],
-                out)  # fmt: skip
-
-
 @jit_parallel
 def _forces_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds, out):
     for c in prange(len(bounds) - 1):
         _forces(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, bounds[c], bounds[c + 1],
                 out)  # fmt: skip
-
-
-@jit
-def _stiffness_chunks(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds, out):
-    for c in range(len(bounds) - 1):
-        _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds[c],
-                   bounds[c + 1], out)  # fmt: skip
 
 
 @jit_parallel
@@ -388,16 +369,6 @@ def _stiffness_chunks_parallel(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda,
     for c in prange(len(bounds) - 1):
         _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, mu, lmbda, convex, bounds[c],
                    bounds[c + 1], out)  # fmt: skip
-
-
-@jit
-def _min_jacobian_chunks(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples, N_samples,
-                         ref_det_samples, R_samples, on_axis_samples, dxi_dR_samples, bounds,
-                         out):  # fmt: skip
-    for c in range(len(bounds) - 1):
-        out[c] = _min_jacobian(u, dofs, dNdX, hoop, axisymmetric, reference, dN_samples,
-                               N_samples, ref_det_samples, R_samples, on_axis_samples,
-                               dxi_dR_samples, bounds[c], bounds[c + 1])  # fmt: skip
 
 
 @jit_parallel
@@ -494,7 +465,8 @@ class CompiledNeoHooke:
             with parallel_lock:
                 _energy_chunks_parallel(*args)
         else:
-            _energy_chunks(*args)
+            for c in range(len(out)):
+                out[c] = _energy(*args[:8], bounds[c], bounds[c + 1])
         return float(out.sum()) if len(out) > 1 else float(out[0])
 
     def element_forces(self, u: Array) -> Array:
@@ -507,7 +479,8 @@ class CompiledNeoHooke:
             with parallel_lock:
                 _forces_chunks_parallel(*args)
         else:
-            _forces_chunks(*args)
+            for c in range(len(bounds) - 1):
+                _forces(*args[:8], bounds[c], bounds[c + 1], out)
         return out
 
     def element_stiffness(self, u: Array, convex: bool = False) -> Array:
@@ -525,7 +498,8 @@ class CompiledNeoHooke:
             with parallel_lock:
                 _stiffness_chunks_parallel(*args)
         else:
-            _stiffness_chunks(*args)
+            for c in range(len(bounds) - 1):
+                _stiffness(*args[:9], bounds[c], bounds[c + 1], out)
         return out
 
     def min_jacobian(self, u: Array) -> float:
@@ -537,5 +511,6 @@ class CompiledNeoHooke:
             with parallel_lock:
                 _min_jacobian_chunks_parallel(*args)
         else:
-            _min_jacobian_chunks(*args)
+            for c in range(len(out)):
+                out[c] = _min_jacobian(*args[:12], bounds[c], bounds[c + 1])
         return float(out.min()) if len(out) > 1 else float(out[0])
