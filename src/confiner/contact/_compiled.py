@@ -10,11 +10,15 @@ passes over (points x candidates x 7) arrays per call.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from confiner._jit import jit
+
+if TYPE_CHECKING:
+    from confiner.contact._curve import MasterCurve
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -49,6 +53,25 @@ def _combine(l0, l1, l2, a, b, out):
     out[4] = l2 + 0.5 * a - 3.0 * b
     out[5] = 2.0 * b
     out[6] = -0.5 * b
+
+
+@jit
+def _curve_sums(P, w, dw, d2w):
+    """c, c', c'' (as cx, cy, dcx, dcy, d2cx, d2cy) from control points P (7, 2)."""
+    cx = 0.0
+    cy = 0.0
+    dcx = 0.0
+    dcy = 0.0
+    d2cx = 0.0
+    d2cy = 0.0
+    for j in range(7):
+        cx += w[j] * P[j, 0]
+        cy += w[j] * P[j, 1]
+        dcx += dw[j] * P[j, 0]
+        dcy += dw[j] * P[j, 1]
+        d2cx += d2w[j] * P[j, 0]
+        d2cy += d2w[j] * P[j, 1]
+    return cx, cy, dcx, dcy, d2cx, d2cy
 
 
 @jit
@@ -95,19 +118,7 @@ def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
             xi = start[c]
             for _ in range(6):
                 _weights_at(xi, has_prev[s], has_next[s], w, dw, d2w)
-                cx = 0.0
-                cy = 0.0
-                dcx = 0.0
-                dcy = 0.0
-                d2cx = 0.0
-                d2cy = 0.0
-                for j in range(7):
-                    cx += w[j] * P_all[s, j, 0]
-                    cy += w[j] * P_all[s, j, 1]
-                    dcx += dw[j] * P_all[s, j, 0]
-                    dcy += dw[j] * P_all[s, j, 1]
-                    d2cx += d2w[j] * P_all[s, j, 0]
-                    d2cy += d2w[j] * P_all[s, j, 1]
+                cx, cy, dcx, dcy, d2cx, d2cy = _curve_sums(P_all[s], w, dw, d2w)
                 rx = px - cx
                 ry = py - cy
                 speed2 = dcx * dcx + dcy * dcy
@@ -180,6 +191,33 @@ def polyline_distance(points: Array, chain: Array) -> Array:
 
 
 @jit
+def _frame_at(px, py, s, t, x, ids, maps, has_prev, has_next, b, db, d2b, P):
+    """The curve at (segment s, parameter t) seen from the point (px, py).
+
+    Fills the weights b, db, d2b and the control points P (7, 2); returns
+    (r, c', c'', |c'|^2, |c'|, n, r . n, end) as scalars, r = p - c and n the outward
+    normal, ``end`` whether the point lies beyond an end of the curve. One routine for
+    the gap and the distance kernels, so that their gaps agree bitwise.
+    """
+    _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
+    for k in range(7):
+        node = ids[s, k]
+        X = x[node, 0]
+        Y = x[node, 1]
+        P[k, 0] = maps[s, k, 0, 0] * X + maps[s, k, 0, 1] * Y
+        P[k, 1] = maps[s, k, 1, 0] * X + maps[s, k, 1, 1] * Y
+    cx, cy, dcx, dcy, d2cx, d2cy = _curve_sums(P, b, db, d2b)
+    rx = px - cx
+    ry = py - cy
+    speed2 = dcx * dcx + dcy * dcy
+    speed = math.sqrt(speed2)
+    nx = dcy / speed
+    ny = -dcx / speed
+    end = (s == 0 and t <= 0.0) or (s == ids.shape[0] - 1 and t >= 1.0)
+    return rx, ry, dcx, dcy, d2cx, d2cy, speed2, speed, nx, ny, rx * nx + ry * ny, end
+
+
+@jit
 def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next, gap, grad,
                        hess):  # fmt: skip
     """Signed gap of each quadrature point to the curve, with its exact gradient and
@@ -188,7 +226,6 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
     Same formulas as :func:`confiner.contact._curve.point_curve_gap` followed by the
     chain rule of ``MortarContact._compute_point_gaps``, per point.
     """
-    n_seg = ids.shape[0]
     b = np.empty(7)
     db = np.empty(7)
     d2b = np.empty(7)
@@ -202,33 +239,10 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
     n_y = np.empty((2, 16))
     for i in range(points.shape[0]):
         s = seg[i]
-        t = xi[i]
-        _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
-        cx = 0.0
-        cy = 0.0
-        dcx = 0.0
-        dcy = 0.0
-        d2cx = 0.0
-        d2cy = 0.0
-        for k in range(7):
-            node = ids[s, k]
-            X = x[node, 0]
-            Y = x[node, 1]
-            P[k, 0] = maps[s, k, 0, 0] * X + maps[s, k, 0, 1] * Y
-            P[k, 1] = maps[s, k, 1, 0] * X + maps[s, k, 1, 1] * Y
-            cx += b[k] * P[k, 0]
-            cy += b[k] * P[k, 1]
-            dcx += db[k] * P[k, 0]
-            dcy += db[k] * P[k, 1]
-            d2cx += d2b[k] * P[k, 0]
-            d2cy += d2b[k] * P[k, 1]
-        rx = points[i, 0] - cx
-        ry = points[i, 1] - cy
-        speed2 = dcx * dcx + dcy * dcy
-        speed = math.sqrt(speed2)
-        nx = dcy / speed
-        ny = -dcx / speed
-        line_gap = rx * nx + ry * ny
+        rx, ry, dcx, dcy, d2cx, d2cy, speed2, speed, nx, ny, line_gap, end = _frame_at(
+            points[i, 0], points[i, 1], s, xi[i], x, ids, maps, has_prev, has_next, b, db,
+            d2b, P,
+        )  # fmt: skip
         # N = [I, -b_k M_k], its xi-derivative, and d c' / d y (2 x 16 each).
         N[0, 0] = 1.0
         N[1, 1] = 1.0
@@ -239,7 +253,6 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
                     N[r_, 2 + 2 * k + c_] = -b[k] * m
                     N_xi[r_, 2 + 2 * k + c_] = -db[k] * m
                     C_y[r_, 2 + 2 * k + c_] = db[k] * m
-        end = (s == 0 and t <= 0.0) or (s == n_seg - 1 and t >= 1.0)
         if end:
             # Beyond an end of the curve: the distance to the end node itself.
             dist = math.sqrt(rx * rx + ry * ry)
@@ -309,15 +322,7 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
 
 
 def mortar_point_gaps(
-    points: Array,
-    shape: Array,
-    seg: IntArray,
-    xi: Array,
-    x: Array,
-    ids: IntArray,
-    maps: Array,
-    has_prev: Array,
-    has_next: Array,
+    points: Array, shape: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve
 ) -> tuple[Array, Array, Array]:
     """Gaps (k,), gradients (k, 20) and Hessians (k, 20, 20) of quadrature points.
 
@@ -331,89 +336,55 @@ def mortar_point_gaps(
         Closest segment and parameter (:func:`project_points`).
     x : ndarray, shape (n_nodes, 2)
         Current nodal positions.
-    ids, maps, has_prev, has_next
-        The master curve (:class:`~confiner.contact._curve.MasterCurve`).
+    curve : MasterCurve
     """
     k = len(points)
     gap = np.empty(k)
     grad = np.empty((k, 20))
     hess = np.empty((k, 20, 20))
-    _mortar_point_gaps(
-        np.ascontiguousarray(points, dtype=float),
-        np.ascontiguousarray(shape, dtype=float),
-        np.ascontiguousarray(seg, dtype=np.int64),
-        np.ascontiguousarray(xi, dtype=float),
-        np.ascontiguousarray(x, dtype=float),
-        np.ascontiguousarray(ids, dtype=np.int64),
-        np.ascontiguousarray(maps, dtype=float),
-        np.ascontiguousarray(has_prev, dtype=float),
-        np.ascontiguousarray(has_next, dtype=float),
-        gap,
-        grad,
-        hess,
-    )
+    p, seg_c, xi_c, x_c, ids, maps, prev, nxt = _curve_args(points, seg, xi, x, curve)
+    shape = np.ascontiguousarray(shape, dtype=float)
+    _mortar_point_gaps(p, shape, seg_c, xi_c, x_c, ids, maps, prev, nxt, gap, grad, hess)
     return gap, grad, hess
+
+
+def _curve_args(
+    points: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve
+) -> tuple[Array, IntArray, Array, Array, IntArray, Array, Array, Array]:
+    """The curve kernels' inputs as contiguous arrays of their dtypes."""
+
+    def real(a: Array) -> Array:
+        return np.ascontiguousarray(a, dtype=float)
+
+    def index(a: IntArray) -> IntArray:
+        return np.ascontiguousarray(a, dtype=np.int64)
+
+    return (real(points), index(seg), real(xi), real(x), index(curve.ids), real(curve.maps),
+            real(curve.has_prev), real(curve.has_next))  # fmt: skip
 
 
 @jit
 def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, out):
     """Signed gap of each point to the curve at its closest (seg, xi); beyond an end of the
     curve, the signed distance to the end node (as ``point_curve_distance``)."""
-    n_seg = ids.shape[0]
     b = np.empty(7)
     db = np.empty(7)
     d2b = np.empty(7)
+    P = np.empty((7, 2))
     for i in range(points.shape[0]):
-        s = seg[i]
-        t = xi[i]
-        _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
-        cx = 0.0
-        cy = 0.0
-        dcx = 0.0
-        dcy = 0.0
-        for k in range(7):
-            node = ids[s, k]
-            X = x[node, 0]
-            Y = x[node, 1]
-            px = maps[s, k, 0, 0] * X + maps[s, k, 0, 1] * Y
-            py = maps[s, k, 1, 0] * X + maps[s, k, 1, 1] * Y
-            cx += b[k] * px
-            cy += b[k] * py
-            dcx += db[k] * px
-            dcy += db[k] * py
-        rx = points[i, 0] - cx
-        ry = points[i, 1] - cy
-        speed = math.sqrt(dcx * dcx + dcy * dcy)
-        # As in _mortar_point_gaps, operation for operation: the same gaps bitwise.
-        line_gap = rx * (dcy / speed) + ry * (-dcx / speed)
-        if (s == 0 and t <= 0.0) or (s == n_seg - 1 and t >= 1.0):
+        rx, ry, _, _, _, _, _, _, _, _, line_gap, end = _frame_at(
+            points[i, 0], points[i, 1], seg[i], xi[i], x, ids, maps, has_prev, has_next, b,
+            db, d2b, P,
+        )  # fmt: skip
+        if end:
             sign = 1.0 if line_gap >= 0.0 else -1.0
             out[i] = sign * math.sqrt(rx * rx + ry * ry)
         else:
             out[i] = line_gap
 
 
-def curve_distance(
-    points: Array,
-    seg: IntArray,
-    xi: Array,
-    x: Array,
-    ids: IntArray,
-    maps: Array,
-    has_prev: Array,
-    has_next: Array,
-) -> Array:
+def curve_distance(points: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve) -> Array:
     """Signed gaps (k,) of points at their closest (seg, xi) on a master curve."""
     out = np.empty(len(points))
-    _curve_distance(
-        np.ascontiguousarray(points, dtype=float),
-        np.ascontiguousarray(seg, dtype=np.int64),
-        np.ascontiguousarray(xi, dtype=float),
-        np.ascontiguousarray(x, dtype=float),
-        np.ascontiguousarray(ids, dtype=np.int64),
-        np.ascontiguousarray(maps, dtype=float),
-        np.ascontiguousarray(has_prev, dtype=float),
-        np.ascontiguousarray(has_next, dtype=float),
-        out,
-    )
+    _curve_distance(*_curve_args(points, seg, xi, x, curve), out)
     return out

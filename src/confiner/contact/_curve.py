@@ -243,9 +243,7 @@ def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
     """
     if compiled_kernels_available():
         seg, xi = project_curve(curve, points, x)
-        return curve_distance(
-            points, seg, xi, x, curve.ids, curve.maps, curve.has_prev, curve.has_next
-        )
+        return curve_distance(points, seg, xi, x, curve)
     cl = _closest(points, x, curve)
     if not np.any(cl.end):
         return cl.line_gap

@@ -228,9 +228,8 @@ class MortarContact:
             curve = self.curve
             seg, xi = project_curve(curve, p[idx], x)
             gap[idx], grad[idx], hess[idx] = mortar_point_gaps(
-                p[idx], surf.point_shape[idx], seg, xi, x, curve.ids, curve.maps,
-                curve.has_prev, curve.has_next,
-            )  # fmt: skip
+                p[idx], surf.point_shape[idx], seg, xi, x, curve
+            )
             nodes[idx, 3:] = curve.ids[seg]
         elif len(idx):
             res = point_curve_gap(p[idx], np.zeros(len(idx), dtype=np.int64), x, self.curve)

@@ -24,6 +24,8 @@ use their numpy routines; the unit tests check both paths against each other.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -456,31 +458,44 @@ class CompiledNeoHooke:
             return np.array([0, n], dtype=np.int64), False
         return np.linspace(0, n, CHUNKS + 1).astype(np.int64), kernel_threads() > 1
 
-    def energy(self, u: Array) -> float:
-        """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
+    def _run(
+        self,
+        parallel_kernel: Callable[..., Any],
+        kernel: Callable[..., Any],
+        inputs: tuple[Any, ...],
+        out: Array,
+        per_chunk: bool,
+    ) -> None:
+        """``kernel(*inputs, start, stop[, out])`` over the element chunks, or
+        ``parallel_kernel(*inputs, bounds, out)`` on numba's threads.
+
+        With ``per_chunk`` the kernel returns one value per chunk (into ``out[c]``);
+        otherwise it writes its elements' rows of ``out``.
+        """
         bounds, parallel = self._chunks()
-        out = np.empty(len(bounds) - 1)
-        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, bounds, out)
         if parallel:
             with parallel_lock:
-                _energy_chunks_parallel(*args)
-        else:
-            for c in range(len(out)):
-                out[c] = _energy(*args[:8], bounds[c], bounds[c + 1])
+                parallel_kernel(*inputs, bounds, out)
+            return
+        for c in range(len(bounds) - 1):
+            if per_chunk:
+                out[c] = kernel(*inputs, bounds[c], bounds[c + 1])
+            else:
+                kernel(*inputs, bounds[c], bounds[c + 1], out)
+
+    def _material(self) -> tuple[Any, ...]:
+        return (*self._args, self._dV, self._axisymmetric, self._mu, self._lmbda)
+
+    def energy(self, u: Array) -> float:
+        """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
+        out = np.empty(len(self._chunks()[0]) - 1)
+        self._run(_energy_chunks_parallel, _energy, (u, *self._material()), out, True)
         return float(out.sum()) if len(out) > 1 else float(out[0])
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
-        dofs = self._args[0]
-        out = np.empty(dofs.shape)
-        bounds, parallel = self._chunks()
-        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, bounds, out)
-        if parallel:
-            with parallel_lock:
-                _forces_chunks_parallel(*args)
-        else:
-            for c in range(len(bounds) - 1):
-                _forces(*args[:8], bounds[c], bounds[c + 1], out)
+        out = np.empty(self._args[0].shape)
+        self._run(_forces_chunks_parallel, _forces, (u, *self._material()), out, False)
         return out
 
     def element_stiffness(self, u: Array, convex: bool = False) -> Array:
@@ -491,26 +506,13 @@ class CompiledNeoHooke:
         """
         dofs = self._args[0]
         out = np.empty((*dofs.shape, dofs.shape[1]))
-        bounds, parallel = self._chunks()
-        args = (u, *self._args, self._dV, self._axisymmetric, self._mu, self._lmbda, convex,
-                bounds, out)  # fmt: skip
-        if parallel:
-            with parallel_lock:
-                _stiffness_chunks_parallel(*args)
-        else:
-            for c in range(len(bounds) - 1):
-                _stiffness(*args[:9], bounds[c], bounds[c + 1], out)
+        inputs = (u, *self._material(), convex)
+        self._run(_stiffness_chunks_parallel, _stiffness, inputs, out, False)
         return out
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio over the Gauss points and the sample grid."""
-        bounds, parallel = self._chunks()
-        out = np.empty(len(bounds) - 1)
-        args = (u, *self._args, self._axisymmetric, *self._samples, bounds, out)
-        if parallel:
-            with parallel_lock:
-                _min_jacobian_chunks_parallel(*args)
-        else:
-            for c in range(len(out)):
-                out[c] = _min_jacobian(*args[:12], bounds[c], bounds[c + 1])
+        out = np.empty(len(self._chunks()[0]) - 1)
+        inputs = (u, *self._args, self._axisymmetric, *self._samples)
+        self._run(_min_jacobian_chunks_parallel, _min_jacobian, inputs, out, True)
         return float(out.min()) if len(out) > 1 else float(out[0])
