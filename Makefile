@@ -11,6 +11,8 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev,fast,excel]"
+	@echo "compiling the numba kernels (once per machine, ~20 s on 2 cores)"
+	$(BIN)/python -c "from confiner import Config, simulate; simulate(Config().with_updates({'load.displacement': 0.05}))"
 	touch $(STAMP)
 
 demo: $(STAMP)  ## default simulation with plot and ParaView files into out/
