@@ -73,8 +73,8 @@ class Problem:
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
-        #: Seconds spent in contact (energies, forces, tangent blocks) and in the PSD
-        #: projection of element matrices, summed over every call (profiling only).
+        #: Seconds spent in contact (energies, forces, tangent blocks) and in the bodies'
+        #: convexified element tangents, summed over every call (profiling only).
         self.contact_time = 0.0
         self.projection_time = 0.0
         # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
