@@ -118,6 +118,8 @@ def test_chunked_and_parallel_kernels_give_the_serial_numbers(kinematics, monkey
     whole = evaluate()
     monkeypatch.setattr(_compiled, "PARALLEL_MIN_ELEMENTS", 2)
     monkeypatch.setattr(_compiled, "CHUNKS", 4)
+    body, u = _distorted_body(kinematics)  # the ranges are fixed at construction
+    kernels = body._compiled
     assert len(kernels._chunks()[0]) == 5
     monkeypatch.setenv("CONFINER_KERNEL_THREADS", "1")
     assert not kernels._chunks()[1]

@@ -284,19 +284,11 @@ class MortarContact:
         its tangential node motions (negative stiffness), see
         :mod:`confiner.fem._psd`.
         """
-        from confiner.contact._pairs import ContactContribution, _al_terms, _stencil_dofs
+        from confiner.contact._pairs import ContactContribution, _stencil_dofs
 
         surf = self.surface
-        pg = self._point_gaps(x)
         coef = surf.node_coef
-        g_node = np.einsum("nt,nt->n", coef, pg.gap[surf.node_points])
-        energy, d_gap, d2_gap, active = _al_terms(
-            g_node, surf.weight, self.penalty, self.multiplier
-        )
-        # Per point: a_q = sum_j dPhi/dg_j * coef_jq.
-        a = np.bincount(
-            surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)
-        )
+        pg, energy, d2_gap, active, a = self._point_terms(x)
         used = a != 0.0
         point_hess = (
             a[used, None, None] * pg.hess[used]
@@ -316,21 +308,34 @@ class MortarContact:
             blocks.append((node_dofs, np.zeros_like(v), h_node))
         return ContactContribution(float(energy.sum()), blocks)
 
-    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
-        """Energy gradient only, as (dofs (k, 20), grad (k, 20)) blocks (the residual path).
+    def _point_terms(self, x: Array) -> tuple[_PointGaps, Array, Array, NDArray[np.bool_], Array]:
+        """Point gaps, nodal AL terms and a_q = sum_j dPhi/dg_j coef_jq per point.
 
-        The same gradient as :meth:`contribution`, without its Hessian blocks.
+        Returns ``(point_gaps, energy, d2_gap, active, a)``, shared by the gradient
+        (:meth:`force_blocks`) and the Hessian (:meth:`contribution`) paths.
         """
-        from confiner.contact._pairs import _al_terms, _stencil_dofs
+        from confiner.contact._pairs import _al_terms
 
         surf = self.surface
         pg = self._point_gaps(x)
         coef = surf.node_coef
         g_node = np.einsum("nt,nt->n", coef, pg.gap[surf.node_points])
-        _, d_gap, _, _ = _al_terms(g_node, surf.weight, self.penalty, self.multiplier)
-        a = np.bincount(
-            surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)
+        energy, d_gap, d2_gap, active = _al_terms(
+            g_node, surf.weight, self.penalty, self.multiplier
         )
+        a: Array = np.bincount(
+            surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)
+        ).astype(float, copy=False)
+        return pg, energy, d2_gap, active, a
+
+    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
+        """Energy gradient only, as (dofs (k, 20), grad (k, 20)) blocks (the residual path).
+
+        The same gradient as :meth:`contribution`, without its Hessian blocks.
+        """
+        from confiner.contact._pairs import _stencil_dofs
+
+        pg, _, _, _, a = self._point_terms(x)
         used = a != 0.0
         return [(_stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used])]
 

@@ -445,6 +445,12 @@ class CompiledNeoHooke:
         self._mu = float(mu)
         self._lmbda = float(lmbda)
         self._samples = tuple(np.ascontiguousarray(s) for s in samples)
+        n = len(dofs)
+        self._bounds = (
+            np.array([0, n], dtype=np.int64)
+            if n < PARALLEL_MIN_ELEMENTS
+            else np.linspace(0, n, CHUNKS + 1).astype(np.int64)
+        )
 
     def _chunks(self) -> tuple[NDArray[np.int64], bool]:
         """Element ranges for the kernels, and whether to run them in parallel.
@@ -452,11 +458,9 @@ class CompiledNeoHooke:
         A body of at least :data:`PARALLEL_MIN_ELEMENTS` elements is cut into
         :data:`CHUNKS` ranges (the same in serial and in parallel, so the numbers do
         not depend on the thread count); a smaller one is one range, run serially.
+        The ranges are fixed at construction; the thread count is read per call.
         """
-        n = self._args[0].shape[0]
-        if n < PARALLEL_MIN_ELEMENTS:
-            return np.array([0, n], dtype=np.int64), False
-        return np.linspace(0, n, CHUNKS + 1).astype(np.int64), kernel_threads() > 1
+        return self._bounds, len(self._bounds) > 2 and kernel_threads() > 1
 
     def _run(
         self,
@@ -488,9 +492,9 @@ class CompiledNeoHooke:
 
     def energy(self, u: Array) -> float:
         """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
-        out = np.empty(len(self._chunks()[0]) - 1)
+        out = np.empty(len(self._bounds) - 1)
         self._run(_energy_chunks_parallel, _energy, (u, *self._material()), out, True)
-        return float(out.sum()) if len(out) > 1 else float(out[0])
+        return float(out.sum())  # in chunk order; one chunk: its value exactly
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
@@ -512,7 +516,7 @@ class CompiledNeoHooke:
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio over the Gauss points and the sample grid."""
-        out = np.empty(len(self._chunks()[0]) - 1)
+        out = np.empty(len(self._bounds) - 1)
         inputs = (u, *self._args, self._axisymmetric, *self._samples)
         self._run(_min_jacobian_chunks_parallel, _min_jacobian, inputs, out, True)
-        return float(out.min()) if len(out) > 1 else float(out[0])
+        return float(out.min())  # NaN propagates
