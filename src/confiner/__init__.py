@@ -14,15 +14,21 @@ from confiner._errors import (
     ConfinerError,
     ConvergenceError,
     ExtrapolationWarning,
+    ImplausibleInputWarning,
     OutOfTableRangeWarning,
+    OutputFileError,
+    UsageError,
 )
 from confiner._version import __version__
-from confiner.config import Config, load_config
-from confiner.model import build_model, simulate
-from confiner.results import Result
 
-# Identification and curves pull in pandas/scipy.interpolate: imported on first use.
+# Everything else is imported on first use: the FE model pulls in numba and scipy,
+# identification pandas, so that `confiner --help` and a single look-up start fast.
 _LAZY = {
+    "Config": "confiner.config",
+    "load_config": "confiner.config",
+    "build_model": "confiner.model",
+    "simulate": "confiner.model",
+    "Result": "confiner.results",
     "identify_cells": "confiner.identify",
     "identify_one": "confiner.identify",
     "identify_file": "confiner.identify",
@@ -47,9 +53,12 @@ __all__ = [
     "ConfinerError",
     "ConvergenceError",
     "ExtrapolationWarning",
+    "ImplausibleInputWarning",
     "MasterCurve",
     "OutOfTableRangeWarning",
+    "OutputFileError",
     "Result",
+    "UsageError",
     "__version__",
     "adaptation_check",
     "build_curve",

@@ -32,6 +32,18 @@ class MeasurementTableError(ConfinerError, ValueError):
     """A measurement table as a whole cannot be used (unreadable, columns missing)."""
 
 
+class OutputFileError(ConfinerError, OSError):
+    """An output file cannot be written as asked (it is an input, exists, or is not writable)."""
+
+
+class UsageError(ConfinerError, ValueError):
+    """Options that do not fit together or a value outside its range (command line or API)."""
+
+
+class ImplausibleInputWarning(UserWarning):
+    """An input lies outside the range a lab measures (a unit typed wrong?)."""
+
+
 class OutOfTableRangeWarning(UserWarning):
     """A measurement lies outside the valid region of a master curve; the answer is NaN."""
 

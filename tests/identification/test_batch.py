@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
 
-from confiner.identify import MeasurementTableError, identify_file, read_measurements
+from confiner.identify import MeasurementTableError, identify_file, read_measurements, read_results
 from confiner.identify._batch import file_sha256
 from tests.identification._analytic import analytic_curve, lam
 
@@ -42,7 +44,7 @@ def test_every_row_gets_a_status_and_input_columns_are_kept(csv_file, tmp_path, 
         "out_of_range",
     ]
     assert report.counts == {"ok": 2, "invalid_input": 2, "out_of_range": 1}
-    back = pd.read_csv(out, comment="#")
+    back = pd.read_csv(out)  # one header line: opens without options
     assert list(back.columns[:7]) == [
         "cell_id",
         "d0_um",
@@ -60,14 +62,16 @@ def test_every_row_gets_a_status_and_input_columns_are_kept(csv_file, tmp_path, 
     assert back["e_cell_low_pa"][2] == pytest.approx(back["e_cell_pa"][2])
 
 
-def test_output_carries_provenance(csv_file, tmp_path, curve):
+def test_output_carries_provenance_in_a_sidecar(csv_file, tmp_path, curve):
     out = tmp_path / "res.tsv"
     _, report = identify_file(csv_file, out, curve=curve)
-    header = [ln for ln in out.read_text().splitlines() if ln.startswith("#")]
-    text = "\n".join(header)
-    assert file_sha256(csv_file) in text and curve.table_id in text and "confiner" in text
-    assert report.provenance["input_sha256"] == file_sha256(csv_file)
-    assert pd.read_csv(out, sep="\t", comment="#").shape[0] == 5
+    assert not any(ln.startswith("#") for ln in out.read_text().splitlines())
+    side = json.loads((tmp_path / "res.tsv.provenance.json").read_text())
+    assert side["input_sha256"] == file_sha256(csv_file) == report.provenance["input_sha256"]
+    assert side["table_id"] == curve.table_id and side["generator"].startswith("confiner")
+    assert pd.read_csv(out, sep="\t").shape[0] == 5
+    frame, provenance = read_results(out)
+    assert provenance == side and list(frame["cell_id"]) == ["a", "b", "c", "d", "e"]
 
 
 def test_excel_in_and_out(csv_file, tmp_path, curve):

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from confiner.config import Config, load_config, parse_assignments
+if TYPE_CHECKING:
+    from confiner.config import Config
 
 
 def add_config_options(p: argparse.ArgumentParser) -> None:
@@ -24,6 +25,8 @@ def add_config_options(p: argparse.ArgumentParser) -> None:
 
 def config_from_args(args: argparse.Namespace) -> Config:
     """The configuration given by ``--config`` and ``--set``."""
+    from confiner.config import Config, load_config, parse_assignments
+
     config = load_config(args.config) if getattr(args, "config", None) else Config()
     if getattr(args, "assignments", None):
         config = config.with_updates(parse_assignments(args.assignments))
@@ -63,8 +66,76 @@ def clean_json(value: Any) -> Any:
 def float_list(text: str) -> list[float]:
     """Parse ``"1,5,10"`` into floats (argparse type)."""
     try:
-        return [float(v) for v in text.split(",") if v.strip()]
+        values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"expected comma-separated numbers, got {text!r}"
         ) from None
+    if not values:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+    return values
+
+
+def positive_float_list(text: str) -> list[float]:
+    """Comma-separated numbers, each finite and > 0 (argparse type)."""
+    values = float_list(text)
+    bad = [v for v in values if not (math.isfinite(v) and v > 0)]
+    if bad:
+        raise argparse.ArgumentTypeError(f"every value must be > 0, got {bad[0]:g} in {text!r}")
+    return values
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """A number > 0 (argparse type)."""
+    value = _number(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def non_negative_float(text: str) -> float:
+    """A number >= 0 (argparse type)."""
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1 (argparse type)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text}")
+    return value
+
+
+def fraction(text: str) -> float:
+    """A number strictly between 0 and 1, e.g. a confidence level (argparse type)."""
+    value = _number(text)
+    if not 0.0 < value < 1.0:
+        hint = f" (for {value:g} % give {value / 100:g})" if 1 < value < 100 else ""
+        raise argparse.ArgumentTypeError(f"must be a fraction between 0 and 1, got {text}{hint}")
+    return value
+
+
+def significance(text: str) -> float:
+    """A significance level in (0, 0.5] (argparse type)."""
+    value = fraction(text)
+    if value > 0.5:
+        raise argparse.ArgumentTypeError(
+            f"a significance level is at most 0.5 (usually 0.05), got {text}"
+        )
+    return value

@@ -7,9 +7,14 @@ import json
 import sys
 from typing import Any
 
-import numpy as np
-
-from confiner.cli._common import add_config_options, clean_json, config_from_args, float_list
+from confiner.cli._common import (
+    add_config_options,
+    clean_json,
+    config_from_args,
+    positive_float,
+    positive_float_list,
+    positive_int,
+)
 
 
 def add_parser(subparsers: Any) -> None:
@@ -27,13 +32,14 @@ def add_parser(subparsers: Any) -> None:
         ),
     )
     b.add_argument("--out", required=True, metavar="FILE.tsv", help="table to write")
-    b.add_argument("--ratios", type=float_list, help="comma-separated E_cell/E_gel values")
-    b.add_argument("--high", type=float, default=100.0, help="stiffest ratio (default 100)")
-    b.add_argument("--low", type=float, default=0.01, help="softest ratio (default 0.01)")
-    b.add_argument("--per-decade", type=int, default=6, help="grid points per decade")
-    b.add_argument("--workers", type=int, default=1, help="parallel worker processes")
+    b.add_argument(
+        "--ratios", type=positive_float_list, help="comma-separated E_cell/E_gel values (> 0)"
+    )
+    b.add_argument("--high", type=positive_float, default=100.0, help="stiffest ratio")
+    b.add_argument("--low", type=positive_float, default=0.01, help="softest ratio")
+    b.add_argument("--per-decade", type=positive_int, default=6, help="grid points per decade")
+    b.add_argument("--workers", type=positive_int, default=1, help="parallel worker processes")
     b.add_argument("--checkpoint", metavar="FILE.jsonl", help="resume file (default: OUT.jsonl)")
-    b.add_argument("--quiet", action="store_true")
     add_config_options(b)
     b.set_defaults(run=run_build)
 
@@ -106,6 +112,8 @@ def run_show(args: argparse.Namespace) -> int:
                 f"interp. err  at most {e['lambda_d_max']:.2g} in lambda_d, "
                 f"{100 * e['ratio_rel_max']:.3g} % in E_cell (leave-one-out, upper estimate)"
             )
+            import numpy as np
+
             lam_of = dict(zip(np.round(curve.ratio, 9), curve.lambda_d, strict=True))
             useful = [
                 q for q in e.get("per_point", []) if lam_of.get(round(q["ratio"], 9), 0) >= 1.05

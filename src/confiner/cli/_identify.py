@@ -6,63 +6,129 @@ import argparse
 import json
 import sys
 import warnings
+from pathlib import Path
 from typing import Any
 
+from confiner._errors import UsageError
 from confiner.cli._common import (
     add_config_options,
     add_curve_option,
     clean_json,
     config_from_args,
     curve_from_args,
+    fraction,
+    non_negative_float,
+    positive_float,
+    positive_int,
 )
+
+FIJI_DIAMETERS = ("Feret", "MinFeret", "ellipse", "area")
+MAX_LISTED = 10
+"""Rows with problems listed on stderr before "... and N more"."""
+
+
+def _frames(text: str) -> tuple[int, int]:
+    parts = [p.strip() for p in text.split(",")]
+    try:
+        values = tuple(int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected two slice numbers like 1,2, got {text!r}"
+        ) from None
+    if len(values) != 2 or values[0] == values[1]:
+        raise argparse.ArgumentTypeError(
+            f"expected two different slice numbers like 1,2, got {text!r}"
+        )
+    return values[0], values[1]
 
 
 def add_parser(subparsers: Any) -> None:
     """Register the sub-command."""
     p = subparsers.add_parser(
         "identify",
-        help="cell modulus from diameters: one cell or a CSV/TSV/Excel table",
+        help="cell modulus from diameters: one cell or a CSV/TSV/Excel/Fiji table",
         description=(
-            "Identify E_cell from the initial and confined diameters and the gel modulus. "
-            "Give a measurement table (columns cell_id, d0_um, df_um, e_gel_kpa; optional "
-            "sigma_d_um, sigma_e_gel_rel, group, pressure_kpa) or one cell with --d0-um, "
-            "--df-um and --e-gel-kpa. Uses the master curve (instant); --exact runs forward "
-            "FE solves for one cell instead."
+            "Identify E_cell (Pa) from the initial and confined diameters (µm) and the gel "
+            "modulus (kPa). Give a measurement table (columns cell_id, d0_um, df_um, "
+            "e_gel_kpa; optional sigma_d_um, sigma_e_gel_rel, group, dish, pressure_kpa; any "
+            "other columns are kept) or a Fiji Results export (one row per object per slice), "
+            "or one cell with --d0-um, --df-um and --e-gel-kpa. Uses the master curve "
+            "(instant); --exact runs forward FE solves for one cell instead."
         ),
     )
-    p.add_argument("table", nargs="?", metavar="MEASUREMENTS", help="CSV, TSV or Excel file")
-    p.add_argument("--out", metavar="FILE", help="results table (.csv, .tsv or .xlsx)")
-    p.add_argument("--d0-um", type=float, help="initial diameter (µm), one cell")
-    p.add_argument("--df-um", type=float, help="confined diameter (µm), one cell")
-    p.add_argument("--e-gel-kpa", type=float, help="gel Young's modulus (kPa), one cell")
-    p.add_argument("--sigma-d-um", type=float, default=0.0, help="diameter uncertainty (µm)")
-    p.add_argument(
-        "--sigma-e-gel-rel", type=float, default=0.0, help="relative gel-modulus uncertainty"
+    p.add_argument("table", nargs="?", metavar="MEASUREMENTS", help="CSV, TSV, Excel or Fiji file")
+    p.add_argument("--out", metavar="FILE", help="results table: .csv, .tsv/.txt or .xlsx")
+    p.add_argument("--force", action="store_true", help="replace an existing --out file")
+    one = p.add_argument_group("one cell (or whole-table values)")
+    one.add_argument("--d0-um", type=positive_float, help="initial diameter (µm), one cell")
+    one.add_argument("--df-um", type=positive_float, help="confined diameter (µm), one cell")
+    one.add_argument(
+        "--e-gel-kpa",
+        type=positive_float,
+        help="gel Young's modulus (kPa): one cell, or every row of a table without that column",
     )
-    p.add_argument("--exact", action="store_true", help="one cell: forward FE solves (slow)")
-    p.add_argument("--lambda-tol", type=float, default=1e-4, help="--exact: tolerance on lambda_d")
-    p.add_argument("--method", choices=("delta", "monte_carlo"), default="delta")
-    p.add_argument("--samples", type=int, default=2000, help="Monte Carlo samples per cell")
-    p.add_argument("--confidence", type=float, default=0.95, help="interval level")
-    p.add_argument("--extrapolate", action="store_true", help="extrapolate beyond the table")
-    p.add_argument(
+    one.add_argument(
+        "--sigma-d-um",
+        type=non_negative_float,
+        help="diameter uncertainty (µm): one cell, or a table without that column (default 0)",
+    )
+    one.add_argument(
+        "--sigma-e-gel-rel",
+        type=non_negative_float,
+        help="relative gel-modulus uncertainty, e.g. 0.1 (default 0)",
+    )
+    m = p.add_argument_group("method")
+    m.add_argument("--exact", action="store_true", help="one cell: forward FE solves (slow)")
+    m.add_argument(
+        "--lambda-tol", type=positive_float, help="--exact: tolerance on lambda_d (default 1e-4)"
+    )
+    m.add_argument("--method", choices=("delta", "monte_carlo"), default="delta")
+    m.add_argument(
+        "--samples", type=positive_int, help="--method monte_carlo: samples per cell (default 2000)"
+    )
+    m.add_argument("--confidence", type=fraction, default=0.95, help="interval level")
+    m.add_argument(
+        "--extrapolate",
+        action="store_true",
+        help="extrapolate up to one decade beyond the table (status 'extrapolated')",
+    )
+    t = p.add_argument_group("reading the table")
+    t.add_argument(
         "--map",
         metavar="SOURCE=COLUMN",
         action="append",
         default=[],
-        help="rename an input column, e.g. --map Feret_0=d0_um (repeatable)",
+        help="rename an input column, e.g. --map 'D before=d0_um' (repeatable)",
     )
-    p.add_argument(
+    t.add_argument(
         "--imagej",
         action="store_true",
-        help="ImageJ/Fiji mapping: Label->cell_id, Feret_0->d0_um, Feret_f->df_um",
+        help="a one-row-per-cell table with Label, Feret_0 and Feret_f columns",
     )
-    p.add_argument("--sheet", default=0, help="Excel sheet name or index")
-    p.add_argument(
+    t.add_argument(
+        "--fiji-diameter",
+        choices=FIJI_DIAMETERS,
+        help="Fiji Results: which measure is the diameter (default Feret)",
+    )
+    t.add_argument("--frames", type=_frames, help="Fiji Results: before,after slice numbers")
+    t.add_argument(
+        "--pair-by",
+        choices=("auto", "label", "centroid"),
+        help="Fiji Results: pair objects by ROI name or nearest centroid (default auto)",
+    )
+    t.add_argument(
+        "--max-drift",
+        type=positive_float,
+        help="Fiji Results, centroid pairing: largest distance after drift correction, in the "
+        "table's unit (default: half the median diameter)",
+    )
+    t.add_argument("--sheet", help="Excel sheet name or 0-based index (default: the first)")
+    t.add_argument(
+        "--pixel-size-um",
         "--diameter-scale",
-        type=float,
-        default=1.0,
-        help="multiply diameters by this to get µm (e.g. µm per pixel)",
+        dest="pixel_size_um",
+        type=positive_float,
+        help="the diameters are in pixels of this size (µm); sigma_d_um stays in µm",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     add_curve_option(p)
@@ -76,128 +142,295 @@ def _column_map(args: argparse.Namespace) -> dict[str, str]:
     mapping = dict(IMAGEJ_MAPPING) if args.imagej else {}
     for item in args.map:
         source, sep, target = item.partition("=")
-        if not sep or not source or not target:
-            raise SystemExit(f"confiner identify: --map expects SOURCE=COLUMN, got {item!r}")
+        if not sep or not source.strip() or not target.strip():
+            raise UsageError(f"--map expects SOURCE=COLUMN, got {item!r}")
         mapping[source.strip()] = target.strip()
     return mapping
 
 
+def _fiji(args: argparse.Namespace) -> dict[str, Any] | None:
+    given = {
+        "diameter": args.fiji_diameter,
+        "frames": args.frames,
+        "pair_by": args.pair_by,
+        "max_drift": args.max_drift,
+    }
+    options = {k: v for k, v in given.items() if v is not None}
+    return options or None
+
+
 def _options(args: argparse.Namespace) -> dict[str, Any]:
-    return {
+    options: dict[str, Any] = {
         "method": args.method,
-        "n_samples": args.samples,
         "confidence": args.confidence,
         "extrapolate": args.extrapolate,
     }
+    if args.samples is not None:
+        options["n_samples"] = args.samples
+    return options
+
+
+def _refuse(args: argparse.Namespace, names: list[str], why: str) -> None:
+    given = [
+        n
+        for n in names
+        if getattr(args, n.lstrip("-").replace("-", "_"), None) not in (None, False, [])
+    ]
+    if given:
+        raise UsageError(f"{', '.join(given)} {why}")
+
+
+def _check_combinations(args: argparse.Namespace) -> None:
+    if args.samples is not None and args.method != "monte_carlo":
+        raise UsageError("--samples applies to --method monte_carlo only")
+    if args.lambda_tol is not None and not args.exact:
+        raise UsageError("--lambda-tol applies to --exact only")
+    if args.table is not None:
+        _refuse(
+            args, ["--d0-um", "--df-um"], "describe one cell: give a table or one cell, not both"
+        )
+        _refuse(
+            args,
+            ["--exact"],
+            "works on one cell (forward solves); a table uses the master curve. "
+            "Identify one cell with --d0-um, --df-um, --e-gel-kpa --exact",
+        )
+    else:
+        _refuse(
+            args,
+            [
+                "--map",
+                "--imagej",
+                "--sheet",
+                "--fiji-diameter",
+                "--frames",
+                "--pair-by",
+                "--max-drift",
+                "--pixel-size-um",
+            ],
+            "apply to a table; none was given",
+        )
+        missing = [n for n in ("d0_um", "df_um", "e_gel_kpa") if getattr(args, n) is None]
+        if missing:
+            raise UsageError(
+                "give a measurement table, or --d0-um, --df-um and --e-gel-kpa for one cell "
+                f"(missing: {', '.join('--' + m.replace('_', '-') for m in missing)})"
+            )
+    if args.exact:
+        _refuse(
+            args,
+            ["--sigma-d-um", "--sigma-e-gel-rel", "--samples", "--extrapolate"],
+            "apply to the look-up path, not to --exact",
+        )
+        if args.method != "delta":
+            raise UsageError("--method applies to the look-up path, not to --exact")
 
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner identify``; returns the exit code."""
+    from confiner.identify._results_file import check_results_path
+
+    _check_combinations(args)
+    if args.out:
+        inputs = [args.table] if args.table else []
+        check_results_path(args.out, inputs=inputs, force=args.force)
+    if args.table is None:
+        return _run_exact(args) if args.exact else _run_single(args)
+    return _run_table(args)
+
+
+def _run_table(args: argparse.Namespace) -> int:
     from confiner.identify import identify_file
 
-    single = (args.d0_um, args.df_um, args.e_gel_kpa)
-    if args.table is None:
-        if any(v is None for v in single):
-            print(
-                "confiner identify: give a measurement table, or --d0-um, --df-um and "
-                "--e-gel-kpa for one cell",
-                file=sys.stderr,
-            )
-            return 2
-        return _run_single(args)
     curve = curve_from_args(args)
-    sheet: str | int = int(args.sheet) if str(args.sheet).isdigit() else args.sheet
+    sheet: str | int | None = args.sheet
+    if isinstance(sheet, str) and sheet.isdigit():
+        sheet = int(sheet)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # out-of-range rows are reported per row
+        warnings.simplefilter("ignore")  # per-row statuses and the summary below say it all
         frame, report = identify_file(
             args.table,
             args.out,
             curve=curve,
             column_map=_column_map(args),
             sheet=sheet,
-            diameter_scale=args.diameter_scale,
+            fiji=_fiji(args),
+            force=args.force,
+            pixel_size_um=args.pixel_size_um,
+            e_gel_kpa=args.e_gel_kpa,
+            sigma_d_um=args.sigma_d_um,
+            sigma_e_gel_rel=args.sigma_e_gel_rel,
             **_options(args),
         )
-    summary = {"rows": report.n_rows, "counts": report.counts, "table_id": curve.table_id}
+    summary: dict[str, Any] = {
+        "rows": report.n_rows,
+        "counts": report.counts,
+        "table_id": curve.table_id,
+        "renamed_input_columns": report.renamed,
+    }
     if report.output is not None:
         summary["output"] = str(report.output)
+    problems = frame[frame["status"].astype(str) != "ok"]
     if args.json:
         print(json.dumps(clean_json(summary)))
     else:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(report.counts.items()))
-        print(f"{report.n_rows} rows: {counts} (table {curve.table_id})")
-        if report.output is not None:
-            print(f"wrote {report.output}")
-        else:
+        print(f"{report.n_rows} rows: {counts} (master curve {curve.table_id})")
+        if report.output is None and not args.out:
             cols = ["cell_id", "lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status"]
             print(frame[cols].to_string(index=False, float_format=lambda v: f"{v:.5g}"))
+    if not args.quiet:
+        for n, (idx, row) in enumerate(
+            zip(problems.index.tolist(), problems.to_dict("records"), strict=True)
+        ):
+            if n == MAX_LISTED:
+                print(
+                    f"  ... and {len(problems) - MAX_LISTED} more (see the status column)",
+                    file=sys.stderr,
+                )
+                break
+            note = f" ({row['note']})" if str(row.get("note", "")) else ""
+            print(f"  row {idx + 1}, cell {row['cell_id']}: {row['status']}{note}", file=sys.stderr)
+        for old, new in report.renamed.items():
+            print(
+                f"  input column {old!r} kept as {new!r} (the output writes its own)",
+                file=sys.stderr,
+            )
+    if report.n_computed == 0:
+        kept = " (the existing file was left as it was)" if args.out and args.force else ""
+        print(
+            f"confiner identify: no row could be identified; nothing written{kept}",
+            file=sys.stderr,
+        )
+        return 1
+    if report.output is not None and not args.json:
+        side = (
+            "" if report.output.suffix == ".xlsx" else f" (+ {report.output.name}.provenance.json)"
+        )
+        print(f"wrote {report.output}{side}")
     return 0
 
 
+def _single_columns(ident: Any, curve: Any) -> dict[str, Any]:
+    data = {k: (v[0].item() if hasattr(v[0], "item") else v[0]) for k, v in ident.columns().items()}
+    data["modulus_ratio"] = float(ident.modulus_ratio[0])
+    data["table_id"] = curve.table_id
+    return data
+
+
 def _run_single(args: argparse.Namespace) -> int:
-    from confiner.identify import identify_cells, identify_one
+    from confiner.identify import identify_cells
 
-    if args.exact:
-        config = config_from_args(args)
-        curve = None
-        if args.curve:
-            from confiner.curves import MasterCurve
-
-            curve = MasterCurve.load(args.curve)
-
-        def progress(entry: dict[str, Any]) -> None:
-            if not args.json:
-                print(
-                    f"  E_cell/E_gel {entry['ratio']:.6g}: lambda_d {entry['lambda_d']:.6f} "
-                    f"({entry['status']}, {entry['wall_time_s']:.1f} s)",
-                    file=sys.stderr,
-                )
-
-        res = identify_one(
+    curve = curve_from_args(args)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ident = identify_cells(
             args.d0_um,
             args.df_um,
             args.e_gel_kpa,
-            config=config,
+            sigma_d_um=args.sigma_d_um or 0.0,
+            sigma_e_gel_rel=args.sigma_e_gel_rel or 0.0,
             curve=curve,
-            lambda_tol=args.lambda_tol,
-            progress=progress,
+            **_options(args),
         )
-        data: dict[str, Any] = {
-            "status": res.status,
-            "reason": res.reason,
-            "lambda_d_target": res.lambda_d_target,
-            "lambda_d": res.lambda_d,
-            "e_cell_pa": res.e_cell_pa,
-            "modulus_ratio": res.modulus_ratio,
-            "forward_solves": res.n_solves,
-            "bisection_solves_estimate": res.bisection_solves_estimate,
-            "wall_time_s": res.wall_time_s,
-        }
-        ok = res.status == "ok"
-    else:
-        curve = curve_from_args(args)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            ident = identify_cells(
-                args.d0_um,
-                args.df_um,
-                args.e_gel_kpa,
-                sigma_d_um=args.sigma_d_um,
-                sigma_e_gel_rel=args.sigma_e_gel_rel,
-                curve=curve,
-                **_options(args),
-            )
-        data = {
-            k: (v[0].item() if hasattr(v[0], "item") else v[0]) for k, v in ident.columns().items()
-        }
-        data["modulus_ratio"] = float(ident.modulus_ratio[0])
-        data["table_id"] = curve.table_id
-        ok = data["status"] == "ok"
+    data = _single_columns(ident, curve)
+    if args.out:
+        _write_single(args, data, curve)
+    _print(args, data, units=_UNITS)
+    status = str(data["status"])
+    if status != "ok" and not args.json:
+        print(f"confiner identify: status {status}: {data['note']}", file=sys.stderr)
+    return 0 if status in ("ok", "implausible", "extrapolated") else 1
+
+
+def _write_single(args: argparse.Namespace, data: dict[str, Any], curve: Any) -> None:
+    import pandas as pd
+
+    from confiner._version import __version__
+    from confiner.identify import write_results
+
+    row = {
+        "cell_id": "1",
+        "d0_um": args.d0_um,
+        "df_um": args.df_um,
+        "e_gel_kpa": args.e_gel_kpa,
+        "sigma_d_um": args.sigma_d_um or 0.0,
+        "sigma_e_gel_rel": args.sigma_e_gel_rel or 0.0,
+        **{
+            k: data[k]
+            for k in ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", "note")
+        },
+    }
+    provenance = {
+        "generator": f"confiner {__version__} identify (one cell)",
+        "table_id": curve.table_id,
+        "table_content_hash": curve.content_hash(),
+        "method": args.method,
+        "confidence": args.confidence,
+    }
+    out = write_results(pd.DataFrame([row]), Path(args.out), provenance)
+    print(f"wrote {out}", file=sys.stderr)
+
+
+_UNITS = {
+    "lambda_d": "Df/D0",
+    "lambda_d_target": "Df/D0",
+    "e_cell_pa": "Pa",
+    "e_cell_low_pa": "Pa",
+    "e_cell_high_pa": "Pa",
+    "modulus_ratio": "E_cell/E_gel",
+    "wall_time_s": "s",
+}
+
+
+def _print(args: argparse.Namespace, data: dict[str, Any], *, units: dict[str, str]) -> None:
     if args.json:
         print(json.dumps(clean_json(data)))
-    else:
-        width = max(map(len, data))
-        for key, value in data.items():
-            text = f"{value:.6g}" if isinstance(value, float) else str(value)
-            print(f"{key:<{width}}  {text}")
-    return 0 if ok else 1
+        return
+    width = max(map(len, data))
+    for key, value in data.items():
+        text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        unit = f"  ({units[key]})" if key in units and isinstance(value, float) else ""
+        print(f"{key:<{width}}  {text}{unit}")
+
+
+def _run_exact(args: argparse.Namespace) -> int:
+    from confiner.identify import identify_one
+
+    config = config_from_args(args)
+    curve = None
+    if args.curve:
+        from confiner.curves import MasterCurve
+
+        curve = MasterCurve.load(args.curve)
+
+    def progress(entry: dict[str, Any]) -> None:
+        if not args.json and not args.quiet:
+            print(
+                f"  E_cell/E_gel {entry['ratio']:.6g}: lambda_d {entry['lambda_d']:.6f} "
+                f"({entry['status']}, {entry['wall_time_s']:.1f} s)",
+                file=sys.stderr,
+            )
+
+    res = identify_one(
+        args.d0_um,
+        args.df_um,
+        args.e_gel_kpa,
+        config=config,
+        curve=curve,
+        lambda_tol=args.lambda_tol if args.lambda_tol is not None else 1e-4,
+        progress=progress,
+    )
+    data: dict[str, Any] = {
+        "status": res.status,
+        "reason": res.reason,
+        "lambda_d_target": res.lambda_d_target,
+        "lambda_d": res.lambda_d,
+        "e_cell_pa": res.e_cell_pa,
+        "modulus_ratio": res.modulus_ratio,
+        "forward_solves": res.n_solves,
+        "bisection_solves_estimate": res.bisection_solves_estimate,
+        "wall_time_s": res.wall_time_s,
+    }
+    _print(args, data, units=_UNITS)
+    return 0 if res.status == "ok" else 1

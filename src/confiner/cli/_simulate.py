@@ -26,18 +26,24 @@ def add_parser(subparsers: Any) -> None:
         "--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)"
     )
     p.add_argument("--plot", metavar="PATH", help="plot the deformed configuration (png/svg/pdf)")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--force", action="store_true", help="replace existing --plot/--vtu files")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner simulate``; returns the exit code."""
     from confiner import __version__
+    from confiner._files import check_output
     from confiner.model import simulate
     from confiner.plots import plot_deformed
     from confiner.results import write_vtu
 
     config = config_from_args(args)
+    if args.plot:
+        check_output(args.plot, force=args.force, suffixes=(".png", ".svg", ".pdf"), what="plot")
+    if args.vtu:
+        pvd = args.vtu if args.vtu.lower().endswith(".pvd") else f"{args.vtu}.pvd"
+        check_output(pvd, force=args.force, what="ParaView file")
 
     def progress(step: Any) -> None:
         if not (args.quiet or args.json):
@@ -55,11 +61,23 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         data = result.to_dict()
         data["confiner_version"] = __version__
+        data["units"] = "dimensionless: lengths in D0, stresses in E_gel, energy in E_gel D0^3"
+        if not result.converged:
+            # A failed solve has no answer: its last converged state is labelled as such.
+            data["last_converged_lambda_d"] = data.pop("lambda_d", None)
+            data["lambda_d"] = None
         print(json.dumps(clean_json(data)))
     else:
+        print("(dimensionless: lengths in initial cell diameters D0, stresses in E_gel)")
         print(f"status          {result.status} ({result.reason})")
         print(f"E_cell/E_gel    {config.modulus_ratio:g}")
-        print(f"lambda_d        {result.lambda_d:.6f}")
+        if result.converged:
+            print(f"lambda_d        {result.lambda_d:.6f}  (Df/D0)")
+        else:
+            print(
+                f"lambda_d        none: not converged (the last converged step had "
+                f"{result.lambda_d:.6f}; not an answer)"
+            )
         print(f"height / D0     {result.height:.6f}")
         print(f"contact radius  {result.contact_radius:.6f} D0")
         print(f"piston travel   {result.displacement:.6f} D0")

@@ -14,12 +14,13 @@ import io
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from confiner._files import write_atomic
 
 FORMAT = "confiner-master-curve"
 FORMAT_VERSION = 1
@@ -141,18 +142,3 @@ def _body_text(points: dict[str, np.ndarray]) -> str:
                 row.append(str(v).replace("\t", " ").replace("\n", " "))
         writer.writerow(row)
     return buf.getvalue()
-
-
-def write_atomic(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path

@@ -8,12 +8,16 @@ from confiner.identify._batch import (
     identify_file,
     identify_frame,
     read_measurements,
+    status_counts,
 )
 from confiner.identify._exact import ExactIdentification, bisection_solve_count, identify_one
-from confiner.identify._lookup import Identification, identify_cells
+from confiner.identify._fiji import fiji_measurements
+from confiner.identify._lookup import STATUSES, Identification, identify_cells
+from confiner.identify._results_file import provenance_path, read_results, write_results
 
 __all__ = [
     "IMAGEJ_MAPPING",
+    "STATUSES",
     "AdaptationReport",
     "BatchReport",
     "ExactIdentification",
@@ -21,9 +25,14 @@ __all__ = [
     "MeasurementTableError",
     "adaptation_check",
     "bisection_solve_count",
+    "fiji_measurements",
     "identify_cells",
     "identify_file",
     "identify_frame",
     "identify_one",
+    "provenance_path",
     "read_measurements",
+    "read_results",
+    "status_counts",
+    "write_results",
 ]

@@ -1,20 +1,22 @@
 """Batch identification: a measurement table in, the same table with moduli out.
 
 Input: CSV, TSV or Excel with the columns ``cell_id, d0_um, df_um, e_gel_kpa``
-and optionally ``pressure_kpa, group, sigma_d_um, sigma_e_gel_rel``; other
-columns are carried through. A column mapping renames a lab's own columns
-(e.g. ImageJ/Fiji ``Feret`` exports) onto these names. Every row is validated
-on its own: a bad row gets ``status = "invalid_input: <reason>"`` and the others
-are still computed. Outputs are written atomically and carry provenance (input
-file hash, table identifier, package version).
+and optionally ``pressure_kpa, group, dish, sigma_d_um, sigma_e_gel_rel``; other
+columns are carried through unchanged. A column mapping renames a lab's own
+columns onto these names; a Fiji/ImageJ Results export (one row per object per
+frame) is paired into cells (see :mod:`confiner.identify._fiji`). Every row is
+validated on its own: a bad row gets ``status = "invalid_input: <reason>"``, an
+implausible one ``implausible``, and the others are still computed. A user's
+column is never replaced: an input column that carries an output's name
+(``status``, ``lambda_d``, ...) is kept as ``input_<name>``. Outputs are written
+atomically, never over an input, and carry provenance (input file hash, table
+identifier, package version) in a sidecar file.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 import hashlib
-import io
-import json
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -24,27 +26,53 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from confiner._errors import MeasurementTableError
+from confiner._errors import MeasurementTableError, UsageError
 from confiner._version import __version__
-from confiner.curves import CurveInterpolant, MasterCurve, write_atomic
+from confiner.curves import CurveInterpolant, MasterCurve
+from confiner.identify._fiji import fiji_measurements, is_fiji_results
 from confiner.identify._lookup import identify_cells
+from confiner.identify._read import empty_cells, numeric_column, read_table
+from confiner.identify._results_file import check_results_path, write_results
 
 REQUIRED = ("d0_um", "df_um", "e_gel_kpa")
 OPTIONAL = ("cell_id", "pressure_kpa", "group", "sigma_d_um", "sigma_e_gel_rel")
 OUTPUT = ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", "note")
 
 IMAGEJ_MAPPING: dict[str, str] = {"Label": "cell_id", "Feret_0": "d0_um", "Feret_f": "df_um"}
-"""Documented mapping for ImageJ/Fiji Results exports of two frames (see docs/identification.md)."""
+"""Mapping for a *wide* table with one row per cell and Feret columns of two frames
+named ``Feret_0``/``Feret_f``. Fiji's own Results export (one row per object per
+frame) is recognised and paired without a mapping (:func:`fiji_measurements`)."""
 
 
 @dataclass
 class BatchReport:
-    """Summary of a batch identification."""
+    """Summary of a batch identification.
+
+    Attributes
+    ----------
+    n_rows : int
+        Cells in the table.
+    counts : dict
+        Rows per status kind (``ok``, ``implausible``, ...).
+    output : pathlib.Path or None
+        The results file written (None when none was asked for, or when no row
+        could be computed: an earlier file is then left as it was).
+    provenance : dict
+        What the sidecar file holds.
+    renamed : dict
+        Input columns kept under a new name because an output has their name.
+    """
 
     n_rows: int
     counts: dict[str, int]
     output: Path | None
     provenance: dict[str, Any] = field(default_factory=dict)
+    renamed: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def n_computed(self) -> int:
+        """Rows with a modulus (``ok``, ``implausible`` or ``extrapolated``)."""
+        return sum(v for k, v in self.counts.items() if k not in ("invalid_input", "out_of_range"))
 
 
 def file_sha256(path: str | os.PathLike[str]) -> str:
@@ -56,23 +84,36 @@ def file_sha256(path: str | os.PathLike[str]) -> str:
     return h.hexdigest()
 
 
+def _unique(name: str, taken: set[str]) -> str:
+    candidate, k = f"input_{name}", 2
+    while candidate in taken:
+        candidate, k = f"input_{name}_{k}", k + 1
+    return candidate
+
+
 def read_measurements(
     path: str | os.PathLike[str],
     *,
     column_map: Mapping[str, str] | None = None,
-    sheet: str | int = 0,
+    sheet: str | int | None = None,
+    fiji: Mapping[str, Any] | None = None,
 ) -> pd.DataFrame:
     """Read a CSV/TSV/Excel measurement table and rename mapped columns.
 
     Parameters
     ----------
     path : path
-        ``.csv``, ``.tsv``/``.txt`` or ``.xlsx``/``.xls``; lines starting with
-        ``#`` in text files are comments.
+        ``.csv``, ``.tsv``/``.txt`` or ``.xlsx``; encoding, separator and decimal
+        comma are recognised (see :mod:`confiner.identify._read`). Nothing is a
+        comment: ``#1`` is a cell id.
     column_map : mapping, optional
-        ``{source_column: canonical_name}``, e.g. ``{"Feret_0": "d0_um"}``.
-    sheet : str or int
-        Excel sheet.
+        ``{source_column: canonical_name}``, e.g. ``{"Feret_before": "d0_um"}``.
+    sheet : str or int, optional
+        Excel sheet (an error for a text file).
+    fiji : mapping, optional
+        Options of :func:`fiji_measurements` (``diameter``, ``frames``,
+        ``pair_by``, ``max_drift``). A Fiji Results table (``Feret``/``Area``
+        columns, no ``d0_um``) is recognised without it.
 
     Raises
     ------
@@ -81,18 +122,7 @@ def read_measurements(
         message lists the columns found).
     """
     path = Path(path)
-    suffix = path.suffix.lower()
-    try:
-        if suffix in (".xlsx", ".xlsm", ".xls"):
-            frame = pd.read_excel(path, sheet_name=sheet, dtype=object)
-        else:
-            sep = "\t" if suffix in (".tsv", ".tab", ".txt") else ","
-            frame = pd.read_csv(path, sep=sep, comment="#", dtype=str, skipinitialspace=True)
-    except FileNotFoundError:
-        raise MeasurementTableError(f"{path}: no such file") from None
-    except (ValueError, OSError, ImportError) as exc:
-        raise MeasurementTableError(f"{path}: cannot be read as a table ({exc})") from exc
-    frame.columns = [str(c).strip() for c in frame.columns]
+    frame = read_table(path, sheet=sheet)
     if column_map:
         unknown = [c for c in column_map if c not in frame.columns]
         if unknown:
@@ -101,12 +131,17 @@ def read_measurements(
                 f"it has {', '.join(map(repr, frame.columns))}"
             )
         frame = frame.rename(columns=dict(column_map))
+    if fiji is not None or is_fiji_results(frame):
+        try:
+            frame = fiji_measurements(frame, **dict(fiji or {}))
+        except MeasurementTableError as exc:
+            raise MeasurementTableError(f"{path}: {exc}") from None
     missing = [c for c in REQUIRED if c not in frame.columns]
     if missing:
         raise MeasurementTableError(
             f"{path}: required column(s) {', '.join(missing)} missing; the file has "
             f"{', '.join(map(repr, frame.columns))} (rename with a column mapping, "
-            "e.g. --map Feret_0=d0_um)"
+            "e.g. --map 'D before=d0_um', or give --e-gel-kpa for the whole file)"
         )
     if "cell_id" not in frame.columns:
         frame.insert(0, "cell_id", [str(i + 1) for i in range(len(frame))])
@@ -116,60 +151,99 @@ def read_measurements(
 def _numeric(frame: pd.DataFrame, name: str, default: float) -> np.ndarray:
     if name not in frame.columns:
         return np.full(len(frame), default)
-    col = frame[name]
-    empty = col.isna() | (col.astype(str).str.strip() == "")
-    values = pd.to_numeric(col, errors="coerce").to_numpy(dtype=float)
+    values = numeric_column(frame, name)
     # An empty optional cell means "not given"; text that is not a number stays NaN (invalid).
     if name in OPTIONAL:
-        values = np.where(empty.to_numpy(), default, values)
+        values = np.where(empty_cells(frame, name), default, values)
     return values
+
+
+def _fill(frame: pd.DataFrame, name: str, value: float | None, option: str) -> pd.DataFrame:
+    """A whole-file value given as an option becomes a column (never over the file's own)."""
+    if value is None:
+        return frame
+    if name in frame.columns:
+        raise UsageError(
+            f"the table already has a {name} column; drop {option}, or remove the column"
+        )
+    out = frame.copy()
+    out[name] = value
+    return out
 
 
 def identify_frame(
     frame: pd.DataFrame,
     curve: MasterCurve | CurveInterpolant | None = None,
     *,
-    diameter_scale: float = 1.0,
+    pixel_size_um: float | None = None,
+    diameter_scale: float | None = None,
+    e_gel_kpa: float | None = None,
+    sigma_d_um: float | None = None,
+    sigma_e_gel_rel: float | None = None,
     **options: Any,
 ) -> pd.DataFrame:
     """Identify every row of a measurement frame (see :func:`identify_cells` for options).
 
-    ``diameter_scale`` converts the diameter columns to µm (e.g. µm per pixel).
-    Returns the input columns followed by :data:`OUTPUT`.
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Columns ``d0_um, df_um, e_gel_kpa`` (or the options below) and any others.
+    curve : MasterCurve or CurveInterpolant, optional
+        Default: the shipped curve of the default configuration.
+    pixel_size_um : float, optional
+        The diameter columns hold pixels of this size (µm). They are kept as
+        ``d0_px``/``df_px`` and ``d0_um``/``df_um`` hold µm; ``sigma_d_um`` is in
+        µm already and is not scaled. ``diameter_scale`` is the older name.
+    e_gel_kpa, sigma_d_um, sigma_e_gel_rel : float, optional
+        One value for the whole table, where the table has no such column.
+    **options
+        ``method``, ``confidence``, ``n_samples``, ``extrapolate``, ...
+
+    Returns
+    -------
+    pandas.DataFrame
+        The input columns (any named as an output kept as ``input_<name>``,
+        listed in ``attrs["renamed"]``) followed by :data:`OUTPUT`.
     """
+    scale = pixel_size_um if pixel_size_um is not None else diameter_scale
+    if scale is not None and not (np.isfinite(scale) and scale > 0):
+        raise UsageError(f"the pixel size must be > 0 µm, got {scale!r}")
+    taken = set(frame.columns)
+    renamed = {c: _unique(c, taken) for c in OUTPUT if c in frame.columns}
+    work = frame.rename(columns=renamed)
+    work = _fill(work, "e_gel_kpa", e_gel_kpa, "--e-gel-kpa")
+    work = _fill(work, "sigma_d_um", sigma_d_um, "--sigma-d-um")
+    work = _fill(work, "sigma_e_gel_rel", sigma_e_gel_rel, "--sigma-e-gel-rel")
+    if scale is not None and scale != 1.0:
+        for name in ("d0", "df"):
+            if f"{name}_px" in work.columns:
+                raise UsageError(f"the table has a {name}_px column already; rename it")
+            px = work[f"{name}_um"]
+            position = int(list(work.columns).index(f"{name}_um"))
+            work = work.drop(columns=f"{name}_um")
+            work.insert(position, f"{name}_px", px)
+            work.insert(position + 1, f"{name}_um", _numeric(work, f"{name}_px", np.nan) * scale)
     ident = identify_cells(
-        _numeric(frame, "d0_um", np.nan) * diameter_scale,
-        _numeric(frame, "df_um", np.nan) * diameter_scale,
-        _numeric(frame, "e_gel_kpa", np.nan),
-        sigma_d_um=_numeric(frame, "sigma_d_um", 0.0) * diameter_scale,
-        sigma_e_gel_rel=_numeric(frame, "sigma_e_gel_rel", 0.0),
+        _numeric(work, "d0_um", np.nan),
+        _numeric(work, "df_um", np.nan),
+        _numeric(work, "e_gel_kpa", np.nan),
+        sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
+        sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
         curve=curve,
         **options,
     )
-    out = frame.copy()
+    out = work.copy()
     for name, values in ident.columns().items():
         out[name] = values
     out.attrs["identification"] = ident.metadata
+    out.attrs["renamed"] = renamed
     return out
 
 
-def _write_table(frame: pd.DataFrame, path: Path, provenance: dict[str, Any]) -> Path:
-    suffix = path.suffix.lower()
-    if suffix in (".xlsx", ".xlsm"):
-        buf = io.BytesIO()
-        prov = pd.DataFrame(
-            {"key": list(provenance), "value": [json.dumps(v) for v in provenance.values()]}
-        )
-        with pd.ExcelWriter(buf, engine="openpyxl") as writer:
-            frame.to_excel(writer, sheet_name="results", index=False)
-            prov.to_excel(writer, sheet_name="provenance", index=False)
-        tmp = path.with_name(f".{path.name}.tmp")
-        tmp.write_bytes(buf.getvalue())
-        os.replace(tmp, path)
-        return path
-    sep = "\t" if suffix in (".tsv", ".tab", ".txt") else ","
-    header = "".join(f"# {k}: {json.dumps(v)}\n" for k, v in provenance.items())
-    return write_atomic(path, header + frame.to_csv(sep=sep, index=False, float_format="%.6g"))
+def status_counts(status: pd.Series) -> dict[str, int]:
+    """Rows per status kind (the text before any ``:``)."""
+    kinds = status.astype(str).str.split(":").str[0]
+    return {str(k): int(v) for k, v in kinds.value_counts().items()}
 
 
 def identify_file(
@@ -178,25 +252,49 @@ def identify_file(
     *,
     curve: MasterCurve | None = None,
     column_map: Mapping[str, str] | None = None,
-    sheet: str | int = 0,
-    diameter_scale: float = 1.0,
+    sheet: str | int | None = None,
+    fiji: Mapping[str, Any] | None = None,
+    force: bool = False,
     **options: Any,
 ) -> tuple[pd.DataFrame, BatchReport]:
     """Identify a whole measurement file; write the results if ``out`` is given.
 
-    The output has every input column plus ``lambda_d, e_cell_pa,
-    e_cell_low_pa, e_cell_high_pa, status, note``; text outputs start with
-    ``# key: value`` provenance lines (read back with ``pandas.read_csv(...,
-    comment="#")``), Excel outputs have a ``provenance`` sheet.
+    Parameters
+    ----------
+    path : path
+        The measurement table (see :func:`read_measurements`).
+    out : path, optional
+        ``.csv``, ``.tsv``/``.txt`` or ``.xlsx``: the input's columns plus
+        ``lambda_d, e_cell_pa, e_cell_low_pa, e_cell_high_pa, status, note``. Text
+        results have one header line; their provenance is the sidecar
+        ``<out>.provenance.json``; Excel results have a ``provenance`` sheet.
+    force : bool
+        Replace an existing ``out`` (never the input).
+    **options
+        :func:`identify_frame` and :func:`identify_cells` options.
+
+    Returns
+    -------
+    frame : pandas.DataFrame
+    report : BatchReport
+        ``report.output`` is None when no row could be computed: nothing is
+        written then, and an earlier file at ``out`` is left as it was.
+
+    Raises
+    ------
+    OutputFileError
+        ``out`` is the input, exists without ``force``, or has another ending.
+    MeasurementTableError
+        The table cannot be read or lacks a required column.
     """
     from confiner.curves import default_curve
 
+    target = check_results_path(out, inputs=[path], force=force) if out is not None else None
     curve = curve if curve is not None else default_curve()
-    frame = read_measurements(path, column_map=column_map, sheet=sheet)
-    result = identify_frame(frame, curve, diameter_scale=diameter_scale, **options)
-    status = result["status"].astype(str)
-    kinds = status.str.split(":").str[0]
-    counts = {str(k): int(v) for k, v in kinds.value_counts().items()}
+    frame = read_measurements(path, column_map=column_map, sheet=sheet, fiji=fiji)
+    result = identify_frame(frame, curve, **options)
+    counts = status_counts(result["status"])
+    scale = options.get("pixel_size_um", options.get("diameter_scale"))
     provenance: dict[str, Any] = {
         "generator": f"confiner {__version__} identify",
         "created_utc": dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
@@ -205,11 +303,29 @@ def identify_file(
         "table_id": curve.table_id,
         "table_content_hash": curve.content_hash(),
         "table_git_commit": curve.metadata.get("git_commit"),
+        "curve_config": curve.metadata.get("config", {}),
         "column_map": dict(column_map or {}),
-        "diameter_scale_um": diameter_scale,
+        "renamed_input_columns": result.attrs.get("renamed", {}),
+        "pixel_size_um": scale,
+        "e_gel_kpa_option": options.get("e_gel_kpa"),
+        "sigma_d_um_option": options.get("sigma_d_um"),
+        "sigma_e_gel_rel_option": options.get("sigma_e_gel_rel"),
         **result.attrs.get("identification", {}),
         "counts": counts,
-        "units": {"d0_um": "µm", "df_um": "µm", "e_gel_kpa": "kPa", "e_cell_pa": "Pa"},
+        "statuses": {
+            "ok": "use as it is",
+            "implausible": "computed, but an input is outside what a lab measures (units?)",
+            "extrapolated": "computed beyond the master curve, on request: not verified",
+            "out_of_range": "outside the master curve: no number",
+            "invalid_input": "a value is missing or impossible: no number",
+        },
+        "units": {
+            "d0_um": "µm",
+            "df_um": "µm",
+            "e_gel_kpa": "kPa",
+            "e_cell_pa": "Pa",
+            "lambda_d": "Df/D0",
+        },
     }
     if (
         "pressure_kpa" in result.columns
@@ -218,5 +334,7 @@ def identify_file(
         provenance["pressure_kpa"] = (
             "carried through, not used: the table is for a fixed piston travel"
         )
-    written = _write_table(result, Path(out), provenance) if out is not None else None
-    return result, BatchReport(len(result), counts, written, provenance)
+    report = BatchReport(len(result), counts, None, provenance, result.attrs.get("renamed", {}))
+    if target is not None and report.n_computed > 0:
+        report.output = write_results(result, target, provenance)
+    return result, report

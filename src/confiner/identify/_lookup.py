@@ -20,20 +20,30 @@ takes percentiles of the identified moduli (no linearisation).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from scipy.stats import norm
 
+from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
+from confiner.identify._plausible import implausible_reasons
 
 STATUS_OK = "ok"
 STATUS_OUT_OF_RANGE = "out_of_range"
 STATUS_INVALID = "invalid_input"
+STATUS_IMPLAUSIBLE = "implausible"
+STATUS_EXTRAPOLATED = "extrapolated"
+STATUSES = (STATUS_OK, STATUS_IMPLAUSIBLE, STATUS_EXTRAPOLATED, STATUS_OUT_OF_RANGE, STATUS_INVALID)
+"""Every status a cell can get; only ``ok`` is a number to use without a second look."""
 
 WIDE_INTERVAL_FACTOR = 10.0
-"""Intervals with high/low above this are flagged: the curve is flat there."""
+"""Intervals with high/low above this are flagged in the note, with their cause."""
+
+MAX_EXTRAPOLATION_DECADES = 1.0
+"""``extrapolate=True`` goes at most this far beyond the table in log10(E_cell/E_gel)."""
 
 
 @dataclass
@@ -49,7 +59,9 @@ class Identification:
     e_cell_pa, e_cell_low_pa, e_cell_high_pa : numpy.ndarray
         Cell modulus and its interval (Pa) at ``confidence``.
     status : numpy.ndarray of str
-        ``ok``, ``out_of_range`` or ``invalid_input: <reason>``.
+        ``ok``; ``implausible`` (computed, but an input lies outside what a lab
+        measures: a unit typed wrong?); ``extrapolated`` (computed beyond the
+        table, on request); ``out_of_range``; or ``invalid_input: <reason>``.
     note : numpy.ndarray of str
         Details: why out of range, ``wide_interval`` flags, extrapolation.
     metadata : dict
@@ -128,7 +140,9 @@ def identify_cells(
     seed : int or None
         Monte Carlo random seed (reproducible by default).
     extrapolate : bool
-        Extrapolate beyond the table (warns) instead of returning NaN.
+        Extrapolate beyond the table, at most :data:`MAX_EXTRAPOLATION_DECADES`,
+        instead of returning NaN; such cells get status ``extrapolated`` and an
+        :class:`~confiner.ExtrapolationWarning` is issued.
 
     Returns
     -------
@@ -143,9 +157,14 @@ def identify_cells(
     ('ok', 1.2)
     """
     if method not in ("delta", "monte_carlo"):
-        raise ValueError(f"method must be 'delta' or 'monte_carlo', got {method!r}")
+        raise UsageError(f"method must be 'delta' or 'monte_carlo', got {method!r}")
     if not 0.0 < confidence < 1.0:
-        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+        hint = f" (for {confidence:g} % give {confidence / 100:g})" if 1 < confidence < 100 else ""
+        raise UsageError(f"confidence must be a fraction in (0, 1), got {confidence!r}{hint}")
+    if method == "monte_carlo" and not (
+        isinstance(n_samples, int | np.integer) and n_samples >= 10
+    ):
+        raise UsageError(f"n_samples must be an integer >= 10, got {n_samples!r}")
     interp = _as_interpolant(curve)
     d0, df, egel, sd, se = _broadcast(d0_um, df_um, e_gel_kpa, sigma_d_um, sigma_e_gel_rel)
     n = len(d0)
@@ -155,7 +174,9 @@ def identify_cells(
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
         x, inside = interp.log10_ratio(lam, extrapolate=extrapolate, warn=False)
-        ok = ~bad & (inside | extrapolate)
+        lo_x, hi_x = interp.log_ratio_range
+        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
+        ok = ~bad & (inside | (extrapolate & near))
         ratio = np.where(ok, 10.0**x, np.nan)
         e_gel_pa = 1e3 * egel
         e_cell = ratio * e_gel_pa
@@ -174,6 +195,12 @@ def identify_cells(
 
     status = np.full(n, STATUS_OK, dtype=object)
     note = np.full(n, "", dtype=object)
+    extrapolated = ok & ~inside
+    implausible = implausible_reasons(d0, df, egel, sd, se)
+    suspect = ok & (implausible != "")
+    note[suspect] = implausible[suspect]
+    status[extrapolated] = STATUS_EXTRAPOLATED
+    status[suspect] = STATUS_IMPLAUSIBLE
     out = ~bad & ~ok
     status[out] = STATUS_OUT_OF_RANGE
     lam_lo, lam_hi = interp.lambda_range
@@ -186,19 +213,43 @@ def identify_cells(
     note[soft] = f"lambda_d above {lam_hi:.5g}: softer than E_cell/E_gel = " + (
         f"{10 ** interp.log_ratio_range[0]:g}"
     )
-    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
     if extrapolate:
-        note[~bad & ~inside] = "extrapolated beyond the table"
+        far = out & ~bad
+        note[far] = np.char.add(
+            note[far].astype(str),
+            f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: not extrapolated",
+        ).astype(object)
+    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
+    for i in np.flatnonzero(out & (implausible != "")):
+        _append(note, i, implausible[i])
+    for i in np.flatnonzero(extrapolated):
+        _append(note, i, f"extrapolated beyond the table (lambda_d {lam_lo:.5g}..{lam_hi:.5g})")
     with np.errstate(divide="ignore", invalid="ignore"):
         wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-    flat = "wide_interval: the curve is flat here (lambda_d near 1), the modulus is poorly resolved"
-    if wide.any():
-        prior = note[wide].astype(str)
-        note[wide] = np.where(prior == "", flat, np.char.add(prior, "; " + flat)).astype(object)
+        amplification = np.abs(np.log(10.0) * interp.slope(lam)) * np.sqrt(1.0 + lam**2)
+    for i in np.flatnonzero(wide):
+        _append(
+            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
+        )
     if method == "monte_carlo":
         partial = ok & (mc_outside > 0)
         for i in np.flatnonzero(partial):
             note[i] += f"{'; ' if note[i] else ''}{mc_outside[i]:.0%} of samples outside the table"
+    if extrapolated.any():
+        warnings.warn(
+            f"{int(extrapolated.sum())} cell(s) extrapolated beyond master curve "
+            f"{interp.curve.table_id!r} (lambda_d {lam_lo:.5g}..{lam_hi:.5g}); their status "
+            "is 'extrapolated'",
+            ExtrapolationWarning,
+            stacklevel=2,
+        )
+    if suspect.any():
+        warnings.warn(
+            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
+            f"{implausible[np.flatnonzero(suspect)[0]]}",
+            ImplausibleInputWarning,
+            stacklevel=2,
+        )
     return Identification(
         lambda_d=lam,
         modulus_ratio=ratio,
@@ -215,6 +266,26 @@ def identify_cells(
             "extrapolate": extrapolate,
         },
     )
+
+
+def _append(note: np.ndarray, i: int | np.integer, text: str) -> None:
+    note[i] = f"{note[i]}; {text}" if note[i] else text
+
+
+def _wide_note(factor: float, sd_rel: float, amplification: float, se: float, lam: float) -> str:
+    """Why an interval is wide: name the dominant uncertainty and the curve's slope."""
+    parts = []
+    d_term, e_term = sd_rel * amplification, se
+    if sd_rel > 0 and d_term >= e_term:
+        parts.append(
+            f"the diameter uncertainty (sigma_d/D0 = {sd_rel:.1%}) is amplified "
+            f"{amplification:.0f}x by the curve's slope here"
+        )
+        if lam < 1.05:
+            parts.append("the curve is flat at lambda_d near 1: little widening, little resolution")
+    elif se > 0:
+        parts.append(f"the gel-modulus uncertainty (sigma_e_gel_rel = {se:.0%}) dominates")
+    return f"wide_interval (high/low = {factor:.3g}): " + ", and ".join(parts)
 
 
 def _invalid_reasons(

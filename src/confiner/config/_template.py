@@ -1,0 +1,96 @@
+"""A fully commented default configuration (``confiner config template``).
+
+Values come from the configuration classes themselves, so the template is the
+defaults; the comments say what each key means and what it allows (the long
+form is docs/configuration.md). A test checks that every key is described and
+that the template reads back as ``Config()``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from typing import Any
+
+from confiner.config._schema import _SECTIONS
+
+SECTION_NOTES: dict[str, str] = {
+    "geometry": "cell shape and gel size; lengths in initial cell diameters D0",
+    "cell": "cell material; stresses in the gel's Young's modulus E_gel",
+    "gel": "gel material",
+    "model": "2D model of the 3D problem",
+    "load": "what the piston does",
+    "mesh": "resolution",
+    "contact": "frictionless contact (augmented Lagrangian); the answer does not depend on it",
+    "solver": "Newton and load stepping",
+}
+
+KEY_NOTES: dict[str, str] = {
+    "geometry.cell_shape": "attached_hemisphere | suspended_sphere",
+    "geometry.cell_base": "bonded | sliding (attached cell: glued to the glass or frictionless)",
+    "geometry.gel_height": "gel slab height / D0, 0.1-1000 (seed: 39)",
+    "geometry.gel_radius": "gel radius (plane strain: half-width) / D0, 2-1000",
+    "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
+    "cell.nu": "Poisson's ratio, [0, 0.5)",
+    "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",
+    "cell.formulation": "displacement | mixed (locking-free volumetric term for nu near 0.5)",
+    "gel.nu": "Poisson's ratio, [0, 0.5)",
+    "gel.E_pa": "physical gel modulus in Pa, > 0",
+    "gel.formulation": "displacement | mixed",
+    "model.kinematics": "axisymmetric | plane_strain",
+    "load.mode": "displacement (piston travel) | pressure",
+    "load.displacement": "piston travel / D0, (0, 2]",
+    "load.pressure_ratio": "piston pressure / E_gel, (0, 10] (pressure mode)",
+    "mesh.preset": "coarse | default | fine | seed (~1.8k, 3.2k, 10.9k, 16.4k nodes)",
+    "mesh.refinement": "extra factor on element counts, 0.25-4",
+    "mesh.gel_layout": "transition (coarsening 3:1 away from the cell) | tensor",
+    "contact.penalty": "penalty x E/h, > 0",
+    "contact.gap_tolerance": "largest contact residual at the result / D0, (0, 0.01]",
+    "contact.max_augmentations": "multiplier updates at the final load, 1-1000",
+    "contact.ramp_penalty": "factor on the penalty during the load ramp, (0, 1]",
+    "solver.linear_solver": "auto | superlu | pardiso (auto: PARDISO if installed)",
+    "solver.residual_rtol": "Newton: residual / internal-force norm, (0, 1e-3]",
+    "solver.increment_atol": "Newton: last increment / D0, (0, 1e-2]",
+    "solver.max_iterations": "Newton iterations per load-step attempt, 1-500",
+    "solver.initial_step": "first load increment as a fraction of the load, (0, 1]",
+    "solver.min_step": "smallest load increment, (0, 0.5]",
+    "solver.max_step": "largest load increment, (0, 1]",
+}
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)
+    return repr(value)
+
+
+def config_template() -> str:
+    """The default configuration as commented TOML.
+
+    Keys without a default value (unset) are written commented out.
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from confiner.config import Config
+    >>> Config.from_dict(tomllib.loads(config_template())) == Config()
+    True
+    """
+    lines = [
+        "# confiner configuration: every key with its default value.",
+        "# Dimensionless: lengths in initial cell diameters D0, stresses in E_gel.",
+        "# Check a file with `confiner config check FILE.toml`; details in docs/configuration.md.",
+    ]
+    for section, cls in _SECTIONS.items():
+        lines += ["", f"[{section}]  # {SECTION_NOTES[section]}"]
+        for f in dataclasses.fields(cls):
+            key = f"{section}.{f.name}"
+            default = f.default if f.default is not dataclasses.MISSING else None
+            note = KEY_NOTES[key]
+            if default is None:
+                lines.append(f"# {f.name} =   # {note}; unset by default")
+            else:
+                lines.append(f"{f.name} = {_toml_value(default)}  # {note}")
+    return "\n".join(lines) + "\n"
