@@ -228,10 +228,10 @@ def _check_combinations(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner identify``; returns the exit code."""
-    from confiner.identify._results_file import check_results_path
-
     _check_combinations(args)
     if args.out:
+        from confiner.identify._results_file import check_results_path
+
         inputs = [args.table] if args.table else []
         check_results_path(args.out, inputs=inputs, force=args.force)
     if args.table is None:

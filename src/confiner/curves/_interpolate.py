@@ -15,9 +15,9 @@ import warnings
 from typing import Any
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from confiner._errors import ExtrapolationWarning, OutOfTableRangeWarning
+from confiner.curves._pchip import Pchip
 from confiner.curves._table import MasterCurve
 
 
@@ -72,9 +72,9 @@ class CurveInterpolant:
         self.curve = curve
         self.log_ratio_range = (float(x[0]), float(x[-1]))
         self.lambda_range = (float(y[-1]), float(y[0]))
-        self._forward = PchipInterpolator(x, y, extrapolate=False)
-        self._inverse = PchipInterpolator(y[::-1], x[::-1], extrapolate=False)
-        self._inverse_slope = self._inverse.derivative()
+        self._forward = Pchip(x, y)
+        self._inverse = Pchip(y[::-1], x[::-1])
+        self._inverse_slope = self._inverse.slope
         # End slopes d(log10 ratio)/d(lambda_d) for opt-in linear extrapolation.
         self._end = {
             "low": (float(y[-1]), float(x[-1]), float(self._inverse_slope(y[-1]))),
@@ -157,6 +157,8 @@ def leave_one_out_error(curve: MasterCurve) -> dict[str, Any]:
         at the dropped ratio), ``n_points``, and ``per_point``: the same two
         errors at each interior ratio (the local error estimate).
     """
+    from scipy.interpolate import PchipInterpolator  # build time only: keeps look-ups light
+
     idx = valid_run(curve)
     x = np.log10(curve.ratio[idx])[::-1]
     y = curve.lambda_d[idx][::-1]

@@ -21,11 +21,11 @@ takes percentiles of the identified moduli (no linearisation).
 from __future__ import annotations
 
 import warnings
+from statistics import NormalDist
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.stats import norm
 
 from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
@@ -180,7 +180,7 @@ def identify_cells(
         ratio = np.where(ok, 10.0**x, np.nan)
         e_gel_pa = 1e3 * egel
         e_cell = ratio * e_gel_pa
-        z = float(norm.ppf(0.5 + 0.5 * confidence))
+        z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
         if method == "delta":
             sigma_lam = sd / d0 * np.sqrt(1.0 + lam**2)
             slope = np.log(10.0) * interp.slope(lam)
