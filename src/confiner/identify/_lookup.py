@@ -21,8 +21,8 @@ takes percentiles of the identified moduli (no linearisation).
 from __future__ import annotations
 
 import warnings
-from statistics import NormalDist
 from dataclasses import dataclass, field
+from statistics import NormalDist
 from typing import Any
 
 import numpy as np
