@@ -77,3 +77,19 @@ def test_unconverged_run_exits_nonzero(capsys) -> None:
     out = capsys.readouterr().out
     assert code == 1
     assert "failed" in out
+    # A failed solve prints no lambda_d as if it were the answer, and says the units.
+    assert "lambda_d        none: not converged" in out
+    assert "dimensionless: lengths in initial cell diameters D0" in out
+    code = main(
+        [
+            "simulate",
+            *SMALL,
+            "--set",
+            "solver.max_iterations=2",
+            "--set",
+            "solver.min_step=0.05",
+            "--json",
+        ]
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert code == 1 and data["lambda_d"] is None and "last_converged_lambda_d" in data

@@ -74,6 +74,8 @@ def check_output(
                 f"{out} is also the input: confiner never writes over its input; "
                 "choose another output name"
             )
+    if out.is_dir():
+        raise OutputFileError(f"{out} is a folder; give a file name for the {what}")
     if suffixes is not None:
         allowed = tuple(s.lower() for s in suffixes)
         if out.suffix.lower() not in allowed:
@@ -81,8 +83,6 @@ def check_output(
                 f"{out}: a {what} must end in {', '.join(allowed)} (the file type follows "
                 "the name); choose one of those"
             )
-    if out.is_dir():
-        raise OutputFileError(f"{out} is a folder; give a file name for the {what}")
     if out.exists() and not force:
         raise OutputFileError(
             f"{out} exists; use --force to replace it, or choose another output name"

@@ -63,6 +63,11 @@ def describe_curve(curve: MasterCurve) -> str:
     return ", ".join(parts)
 
 
+def group_labels(values: pd.Series) -> pd.Series:
+    """Group values as text; numbers without trailing zeros (5.0 -> "5")."""
+    return values.map(lambda v: f"{v:g}" if isinstance(v, float | np.floating) else str(v))
+
+
 def natural_order(values: Sequence[object]) -> list[str]:
     """Distinct values as text, numbers in numeric order first ("1, 5, 15"), then text.
 
@@ -251,9 +256,8 @@ def plot_population(
         provenance).
     """
     ok = cells[cells["status"].astype(str) == "ok"].copy()
-    if by not in ok.columns:
-        ok[by] = "all"
-    groups = natural_order(list(ok[by].astype(str).unique()))
+    ok[by] = group_labels(ok[by]) if by in ok.columns else "all"
+    groups = natural_order(list(ok[by].unique()))
     fig, ax = plt.subplots(figsize=(max(4.0, 1.3 * len(groups) + 2), 4.5))
     rng = np.random.default_rng(0)
     for i, g in enumerate(groups):

@@ -82,7 +82,12 @@ def add_parser(subparsers: Any) -> None:
     m.add_argument(
         "--lambda-tol", type=positive_float, help="--exact: tolerance on lambda_d (default 1e-4)"
     )
-    m.add_argument("--method", choices=("delta", "monte_carlo"), default="delta")
+    m.add_argument(
+        "--method",
+        choices=("delta", "monte_carlo"),
+        default="delta",
+        help="interval: linearised through the curve's slope, or sampled",
+    )
     m.add_argument(
         "--samples", type=positive_int, help="--method monte_carlo: samples per cell (default 2000)"
     )

@@ -97,6 +97,7 @@ def read_measurements(
     column_map: Mapping[str, str] | None = None,
     sheet: str | int | None = None,
     fiji: Mapping[str, Any] | None = None,
+    supplied: tuple[str, ...] = (),
 ) -> pd.DataFrame:
     """Read a CSV/TSV/Excel measurement table and rename mapped columns.
 
@@ -114,6 +115,9 @@ def read_measurements(
         Options of :func:`fiji_measurements` (``diameter``, ``frames``,
         ``pair_by``, ``max_drift``). A Fiji Results table (``Feret``/``Area``
         columns, no ``d0_um``) is recognised without it.
+    supplied : tuple of str
+        Required columns that the caller gives for the whole table (e.g.
+        ``("e_gel_kpa",)`` from ``--e-gel-kpa``): not required in the file.
 
     Raises
     ------
@@ -136,7 +140,7 @@ def read_measurements(
             frame = fiji_measurements(frame, **dict(fiji or {}))
         except MeasurementTableError as exc:
             raise MeasurementTableError(f"{path}: {exc}") from None
-    missing = [c for c in REQUIRED if c not in frame.columns]
+    missing = [c for c in REQUIRED if c not in frame.columns and c not in supplied]
     if missing:
         raise MeasurementTableError(
             f"{path}: required column(s) {', '.join(missing)} missing; the file has "
@@ -291,7 +295,10 @@ def identify_file(
 
     target = check_results_path(out, inputs=[path], force=force) if out is not None else None
     curve = curve if curve is not None else default_curve()
-    frame = read_measurements(path, column_map=column_map, sheet=sheet, fiji=fiji)
+    supplied = ("e_gel_kpa",) if options.get("e_gel_kpa") is not None else ()
+    frame = read_measurements(
+        path, column_map=column_map, sheet=sheet, fiji=fiji, supplied=supplied
+    )
     result = identify_frame(frame, curve, **options)
     counts = status_counts(result["status"])
     scale = options.get("pixel_size_um", options.get("diameter_scale"))

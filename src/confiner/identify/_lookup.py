@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from confiner import _progress
 from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
 from confiner.identify._plausible import implausible_reasons
@@ -334,18 +335,57 @@ def _monte_carlo(
     q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
     rows = np.flatnonzero(ok)
     chunk = max(1, 2_000_000 // max(n_samples, 1))
-    for start in range(0, len(rows), chunk):
-        idx = rows[start : start + chunk]
-        shape = (len(idx), n_samples)
-        d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-        df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-        # Log-normal gel modulus: positive, relative spread sigma_e_gel_rel.
-        egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
-        x_s, inside = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
-        e_s = 10.0**x_s * 1e3 * egel_s
-        outside[idx] = 1.0 - inside.mean(axis=1)
-        has = np.isfinite(e_s).any(axis=1)
-        if has.any():
-            pct = np.nanpercentile(e_s[has], q, axis=1)
-            low[idx[has]], high[idx[has]] = pct[0], pct[1]
+    show = len(rows) > chunk  # a bar only when there is more than one chunk of work
+    with _progress.bar(len(rows) if show else 0, desc="Monte Carlo", unit="cell") as bar:
+        for start in range(0, len(rows), chunk):
+            idx = rows[start : start + chunk]
+            _mc_chunk(
+                interp,
+                d0,
+                df,
+                egel,
+                sd,
+                se,
+                idx,
+                n_samples,
+                q,
+                rng,
+                extrapolate,
+                low,
+                high,
+                outside,
+            )
+            if show:
+                bar.update(len(idx))
     return low, high, outside
+
+
+def _mc_chunk(
+    interp: CurveInterpolant,
+    d0: np.ndarray,
+    df: np.ndarray,
+    egel: np.ndarray,
+    sd: np.ndarray,
+    se: np.ndarray,
+    idx: np.ndarray,
+    n_samples: int,
+    q: np.ndarray,
+    rng: np.random.Generator,
+    extrapolate: bool,
+    low: np.ndarray,
+    high: np.ndarray,
+    outside: np.ndarray,
+) -> None:
+    """Sample one chunk of cells; fills ``low``, ``high`` and ``outside`` at ``idx``."""
+    shape = (len(idx), n_samples)
+    d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+    df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+    # Log-normal gel modulus: positive, relative spread sigma_e_gel_rel.
+    egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
+    x_s, inside = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
+    e_s = 10.0**x_s * 1e3 * egel_s
+    outside[idx] = 1.0 - inside.mean(axis=1)
+    has = np.isfinite(e_s).any(axis=1)
+    if has.any():
+        pct = np.nanpercentile(e_s[has], q, axis=1)
+        low[idx[has]], high[idx[has]] = pct[0], pct[1]

@@ -27,7 +27,7 @@ PLAUSIBLE_SIGMA_E_GEL_REL = 1.0
 def _hint_length(value: float) -> str:
     lo, hi = PLAUSIBLE_D_UM
     if value < lo:
-        return "in mm?" if value * 1e3 >= lo else "not a cell diameter?"
+        return "in mm?" if lo <= value * 1e3 <= hi else "not a cell diameter?"
     return "in pixels? give --pixel-size-um" if value > hi else ""
 
 
