@@ -256,7 +256,7 @@ def test_binary_and_misnamed_files_are_clear_errors(tmp_path):
     book = tmp_path / "book.csv"
     pd.DataFrame({"a": [1]}).to_excel(tmp_path / "x.xlsx", index=False)
     book.write_bytes((tmp_path / "x.xlsx").read_bytes())
-    with pytest.raises(ValueError, match="rename it to .xlsx"):
+    with pytest.raises(ValueError, match=r"rename it to \.xlsx"):
         read_table(book)
     (tmp_path / "old.xls").write_bytes(b"\xd0\xcf\x11\xe0")
     with pytest.raises(ValueError, match=r"\.xls"):
