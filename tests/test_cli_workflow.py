@@ -361,3 +361,16 @@ def test_json_summary_reports_renamed_columns(tmp_path, curve_file, capsys):
     assert main(["identify", str(src), "--curve", str(curve_file), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["renamed_input_columns"] == {"status": "input_status"}
+
+
+def test_verbose_and_log_file(table, curve_file, tmp_path, capsys):
+    log = tmp_path / "run.log"
+    argv = ["identify", str(table), "--curve", str(curve_file), "--log-file", str(log)]
+    assert main(argv) == 0
+    assert "cells identified" not in _err(capsys)  # default: warnings only on screen
+    text = log.read_text()
+    assert "separator ','" in text and "5 cells identified" in text
+    assert main(["identify", str(table), "--curve", str(curve_file), "-v"]) == 0
+    assert "5 cells identified" in _err(capsys)
+    assert main(["identify", str(table), "--curve", str(curve_file), "-q"]) == 0
+    assert _err(capsys) == ""  # --quiet: not even the list of bad rows

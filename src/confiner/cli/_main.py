@@ -14,7 +14,6 @@ Exit codes, the same for every command:
 from __future__ import annotations
 
 import argparse
-import logging
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -98,10 +97,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _setup_logging(args: argparse.Namespace) -> None:
+    import logging
+
     from confiner import _progress
 
     logger = logging.getLogger("confiner")
-    logger.handlers.clear()
+    _close_logging()
     logger.propagate = False
     quiet, verbose = getattr(args, "quiet", False), getattr(args, "verbose", 0)
     level = (
@@ -119,6 +120,15 @@ def _setup_logging(args: argparse.Namespace) -> None:
         logger.addHandler(handler)
         logger.debug("confiner %s", " ".join(sys.argv))
     _progress.set_enabled(not quiet)
+
+
+def _close_logging() -> None:
+    import logging
+
+    logger = logging.getLogger("confiner")
+    for handler in list(logger.handlers):
+        logger.removeHandler(handler)
+        handler.close()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -155,6 +165,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         what = getattr(exc, "strerror", None) or str(exc)
         print(f"{prefix}: {name + ': ' if name else ''}{what}", file=sys.stderr)
         return EXIT_USAGE
+    finally:
+        _close_logging()
 
 
 if __name__ == "__main__":  # pragma: no cover

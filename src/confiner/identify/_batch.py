@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import datetime as dt
 import hashlib
+import logging
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -33,6 +34,8 @@ from confiner.identify._fiji import fiji_measurements, is_fiji_results
 from confiner.identify._lookup import identify_cells
 from confiner.identify._read import empty_cells, numeric_column, read_table
 from confiner.identify._results_file import check_results_path, write_results
+
+LOG = logging.getLogger("confiner.identify")
 
 REQUIRED = ("d0_um", "df_um", "e_gel_kpa")
 OPTIONAL = ("cell_id", "pressure_kpa", "group", "sigma_d_um", "sigma_e_gel_rel")
@@ -342,6 +345,8 @@ def identify_file(
             "carried through, not used: the table is for a fixed piston travel"
         )
     report = BatchReport(len(result), counts, None, provenance, result.attrs.get("renamed", {}))
+    LOG.info("%s: %d cells identified with %s: %s", path, len(result), curve.table_id, counts)
     if target is not None and report.n_computed > 0:
         report.output = write_results(result, target, provenance)
+        LOG.info("wrote %s", report.output)
     return result, report

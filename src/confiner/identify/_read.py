@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import codecs
 import io
+import logging
 import os
 import re
 from pathlib import Path
@@ -25,6 +26,8 @@ import numpy as np
 import pandas as pd
 
 from confiner._errors import MeasurementTableError
+
+LOG = logging.getLogger("confiner.identify")
 
 EXCEL_SUFFIXES = (".xlsx", ".xlsm")
 TEXT_SUFFIXES = (".csv", ".tsv", ".tab", ".txt")
@@ -150,7 +153,16 @@ def read_table(path: str | os.PathLike[str], *, sheet: str | int | None = None) 
     except (ValueError, pd.errors.ParserError) as exc:
         first = str(exc).splitlines()[0]
         raise MeasurementTableError(f"{path}: cannot be read as a table ({first})") from None
-    return _normalise(frame, decimal_comma=sep != ",")
+    frame = _normalise(frame, decimal_comma=sep != ",")
+    LOG.debug(
+        "%s: %d rows, separator %r, %d legacy header line(s) skipped, columns %s",
+        path,
+        len(frame),
+        sep,
+        skip,
+        list(frame.columns),
+    )
+    return frame
 
 
 def _read_excel(path: Path, sheet: str | int) -> pd.DataFrame:
