@@ -374,3 +374,30 @@ def test_verbose_and_log_file(table, curve_file, tmp_path, capsys):
     assert "5 cells identified" in _err(capsys)
     assert main(["identify", str(table), "--curve", str(curve_file), "-q"]) == 0
     assert _err(capsys) == ""  # --quiet: not even the list of bad rows
+
+
+def test_unwritable_place_is_one_line_even_as_root(table, curve_file, capsys):
+    # /sys is a read-only file system: the write itself fails, and says so.
+    argv = ["identify", str(table), "--curve", str(curve_file), "--out", "/sys/confiner-r.csv"]
+    assert main(argv) == 2
+    assert "cannot write /sys/confiner-r.csv" in _err(capsys)
+
+
+def test_large_monte_carlo_batch_shows_progress(monkeypatch, capsys):
+    from confiner.identify import identify_cells
+
+    monkeypatch.setenv("CONFINER_PROGRESS", "1")
+    curve = analytic_curve(per_decade=12)
+    n = 60  # 2e6 samples per chunk / 1e5 samples: 20 cells a chunk, 3 chunks
+    ident = identify_cells(
+        [15.0] * n,
+        [18.0] * n,
+        [5.0] * n,
+        sigma_d_um=0.2,
+        curve=curve,
+        method="monte_carlo",
+        n_samples=100_000,
+    )
+    assert (ident.status == "ok").all()
+    err = capsys.readouterr().err
+    assert "Monte Carlo" in err and "60/60" in err
