@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test test-all bench bench-curve lint verify tables study clean
+.PHONY: demo test test-all bench bench-curve lint verify tables study docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -53,10 +53,13 @@ verify: $(STAMP)  ## tests + studies -> docs/verification.md (~15 min on 2 cores
 study: $(STAMP)  ## the seed thesis's identification study from the shipped curves
 	$(BIN)/confiner study seed --out docs/seed_study.md
 
+docs: $(STAMP)  ## the documentation site into site/ (open site/index.html; warnings are errors)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
+
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples studies
 	$(BIN)/ruff format --check src tests benchmarks examples studies
 	$(BIN)/mypy
 
 clean:
-	rm -rf out .pytest_cache build *.egg-info src/*.egg-info
+	rm -rf out site .pytest_cache build *.egg-info src/*.egg-info
