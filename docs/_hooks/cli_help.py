@@ -21,7 +21,7 @@ HELP_MARKER = re.compile(r"<!--\s*confiner-help:\s*([a-z -]*?)\s*-->")
 HELP_ALL_MARKER = re.compile(r"<!--\s*confiner-help-all\s*-->")
 ROLE = re.compile(r":(?:func|class|meth|data|mod|attr|exc|obj):\s*<code>(~?)([\w.]+)</code>")
 DIRECTIVE = re.compile(r"^:::\s*([\w.]+)", re.MULTILINE)
-HELP_WIDTH = "88"  # argparse wraps at $COLUMNS - 2; fixed so the page does not depend on the shell
+HELP_WIDTH = "78"  # argparse wraps at $COLUMNS - 2; fixed so the page does not depend on the shell
 
 
 _PAGE_MODULE: dict[str, str] = {}

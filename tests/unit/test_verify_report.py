@@ -35,12 +35,16 @@ def test_report_states_order_richardson_value_and_failures(tmp_path) -> None:
         {"kind": "figure", "test": "t.py::test_a", "check": "patch", "measured": "1e-12",
          "reference": "exact", "tolerance": "1e-8", "why": "round-off"},
         {"kind": "outcome", "test": "t.py::test_a", "outcome": "passed", "duration_s": 0.1},
+        {"kind": "figure", "test": "t.py::test_c", "check": "step", "measured": "max |dq| 3e-15",
+         "reference": "exact", "tolerance": "1e-9", "why": ""},
         {"kind": "outcome", "test": "t.py::test_b", "outcome": "failed", "duration_s": 0.1},
     ]  # fmt: skip
     text = render_report({"commit": "abc1234", "date": "today"}, log, runs, ccx)
     assert "commit `abc1234`" in text
     assert "| patch | 1e-12 | exact | 1e-8 | round-off | `test_a` | passed |" in text
     assert "**Failed tests:** `t.py::test_b`" in text
+    # A pipe inside a figure is escaped, so the row keeps its seven cells.
+    assert "| step | max \\|dq\\| 3e-15 | exact | 1e-9 |  | `test_c` | ? |" in text
     assert "observed order 2.00, Richardson value 1.100000" in text
     assert "did not finish: too many cutbacks" in text
     # The checkpoint round trip keeps only the rows of the asked commit.

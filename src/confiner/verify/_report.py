@@ -57,6 +57,11 @@ def _status_cell(row: dict[str, Any] | None) -> str:
     return f"{row.get('status')}: {row.get('reason', '')}"
 
 
+def _table_text(text: object) -> str:
+    """A table cell's text with its pipes escaped (``max |dq|`` would split the cell)."""
+    return str(text).replace("|", "\\|")
+
+
 def checks_section(log: Iterable[dict[str, Any]]) -> list[str]:
     """Table of the recorded test figures with each test's outcome."""
     entries = list(log)
@@ -80,10 +85,8 @@ def checks_section(log: Iterable[dict[str, Any]]) -> list[str]:
         test = e["test"]
         result = outcome.get(test, {}).get("outcome", "?")
         short = test.split("::", 1)[-1]
-        lines.append(
-            f"| {e['check']} | {e['measured']} | {e['reference']} | {e['tolerance']} | "
-            f"{e['why']} | `{short}` | {result} |"
-        )
+        cells = [e[k] for k in ("check", "measured", "reference", "tolerance", "why")]
+        lines.append("| " + " | ".join(map(_table_text, cells)) + f" | `{short}` | {result} |")
     failed = [t for t, e in outcome.items() if e["outcome"] == "failed"]
     if failed:
         lines += ["", "**Failed tests:** " + ", ".join(f"`{t}`" for t in failed)]
