@@ -65,21 +65,26 @@ plugins:
             filters: ["!^_"]
             heading_level: 2
 
+# One line per page. A page in docs/ but not here still builds (reported as INFO); a
+# line naming a missing page fails the strict build, so uncomment a line below only
+# together with its page.
 nav:
   - Home: index.md
   - Getting started: getting_started.md
-  # Experimentalist's guide: add a page with one line each (e.g. `- Measuring images: measuring_images.md`).
   - Guide:
       - How to measure D0 and Df: measuring.md
+      # - Measuring images: measuring_images.md
       - Input format: input_format.md
       - Identification: identification.md
       - Interpreting results: results.md
+      # - Comparing conditions: comparing_conditions.md
+      # - The HTML report: report.md
       - Command line: cli.md
-  # Model, verification and code.
   - Model:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md
       - Configuration: configuration.md
+      # - Sweeps: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:
       - Verification report: verification.md
