@@ -170,7 +170,10 @@ def _fiji_export(drift=(0.0, 0.0), labels=True):
             x, y, d0, ratio = cells[k]
             d = d0 if scale is None else d0 * float(lam(ratio))
             dx, dy = drift if slice_ == 2 else (0.0, 0.0)
-            label = f"stack.tif:cell{k + 1}" if labels else f"stack.tif:000{slice_}-{n:04d}"
+            # Fiji: image:roi:slice for a named ROI in a stack, image:slice-y-x unnamed.
+            label = (
+                f"stack.tif:cell{k + 1}:{slice_}" if labels else f"stack.tif:000{slice_}-{n:04d}"
+            )
             rows.append(
                 f"{n},{label},{np.pi * d * d / 4:.4f},{x + dx:.3f},{y + dy:.3f},{d:.4f},"
                 f"{0.97 * d:.4f},{slice_}"
@@ -191,6 +194,8 @@ def test_fiji_results_export_is_paired(tmp_path, curve, labels):
         assert by_d0.loc[round(d0, 3), "e_cell_pa"] == pytest.approx(ratio * 5e3, rel=3e-3)
     assert frame["pairing"].str.startswith("label" if labels else "centroid").all()
     assert "Area_before" in frame.columns and "Area_after" in frame.columns
+    if labels:
+        assert sorted(frame["cell_id"]) == ["cell1", "cell2", "cell3"]
 
 
 def test_fiji_unpaired_object_is_reported(tmp_path, curve):

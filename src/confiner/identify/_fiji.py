@@ -6,8 +6,9 @@ row-number column, ``Label`` (with *Display label*), ``X``/``Y`` (*Centroid*),
 ``Area`` and ``Slice`` (*Stack position*). A before/after pair is two slices of a
 stack (or two frames): each cell appears once in each. Pairing:
 
-- ``label``: the ROI names (the last ``:``-separated part of ``Label``) match
-  between the two slices, as when each cell's ROI is named in the ROI Manager;
+- ``label``: the ROI names in ``Label`` (``image:roi``, or ``image:roi:slice`` in a
+  stack) match between the two slices, as when each cell's ROI is named in the ROI
+  Manager;
 - ``centroid``: nearest centroids after removing the common drift (the median
   displacement of mutual nearest neighbours), one-to-one (Hungarian assignment),
   refusing pairs farther apart than ``max_drift`` after the drift is removed;
@@ -64,8 +65,22 @@ def _diameter(frame: pd.DataFrame, measure: str) -> np.ndarray:
     return numeric_column(frame, measure)
 
 
+def roi_name(label: str) -> str:
+    """The ROI name in a Fiji label: ``image:roi`` or, in a stack, ``image:roi:slice``.
+
+    Examples
+    --------
+    >>> roi_name("plate1.tif:cell1:2"), roi_name("plate1.tif:cell1"), roi_name("plate1.tif")
+    ('cell1', 'cell1', '')
+    """
+    parts = [p.strip() for p in str(label).split(":")]
+    if len(parts) <= 1:
+        return ""
+    return ":".join(parts[1:-1] if len(parts) > 2 else parts[1:])
+
+
 def _roi_names(labels: pd.Series) -> pd.Series:
-    return labels.astype(str).str.split(":").str[-1].str.strip()
+    return labels.astype(str).map(roi_name)
 
 
 def _pair_by_label(before: pd.DataFrame, after: pd.DataFrame) -> list[tuple[int, int]] | None:
