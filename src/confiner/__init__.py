@@ -7,7 +7,7 @@ Young's modulus E_gel.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from confiner._errors import (
     ConfigError,
@@ -37,6 +37,13 @@ _LAZY = {
     "build_curve": "confiner.curves",
     "default_curve": "confiner.curves",
 }
+
+if TYPE_CHECKING:  # the names for type checkers and the API reference
+    from confiner.config import Config, load_config
+    from confiner.curves import MasterCurve, build_curve, default_curve
+    from confiner.identify import adaptation_check, identify_cells, identify_file, identify_one
+    from confiner.model import build_model, simulate
+    from confiner.results import Result
 
 
 def __getattr__(name: str) -> Any:
