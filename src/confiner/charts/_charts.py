@@ -133,8 +133,14 @@ def plot_abacus(
         their intervals, each in the colour of its gel's line; how many cells were
         left out (other statuses) is stated in the legend.
 
-    The E_cell axis spans the cells (x/÷ 10) when there are any, else the range
-    where the curves are resolved (lambda_d >= 1.01).
+    Returns
+    -------
+    pathlib.Path
+
+    Notes
+    -----
+    The E_cell axis spans the cells (times and divided by 10) when there are any,
+    else the range where the curves are resolved (lambda_d >= 1.01).
     """
     interp = CurveInterpolant(curve)
     ratio, lam = _dense(interp)
