@@ -7,5 +7,13 @@ from confiner.charts._charts import (
     plot_gel_sweep,
     plot_population,
 )
+from confiner.charts._comparison import plot_comparison
 
-__all__ = ["DEFAULT_GELS_KPA", "plot_abacus", "plot_curve", "plot_gel_sweep", "plot_population"]
+__all__ = [
+    "DEFAULT_GELS_KPA",
+    "plot_abacus",
+    "plot_comparison",
+    "plot_curve",
+    "plot_gel_sweep",
+    "plot_population",
+]

@@ -9,6 +9,15 @@ from confiner.identify._batch import (
     identify_frame,
     read_measurements,
 )
+from confiner.identify._compare import (
+    Comparison,
+    GroupContrast,
+    GroupSummary,
+    MixedContrast,
+    MixedModelResult,
+    compare_groups,
+    natural_order,
+)
 from confiner.identify._exact import ExactIdentification, bisection_solve_count, identify_one
 from confiner.identify._lookup import Identification, identify_cells
 
@@ -16,14 +25,21 @@ __all__ = [
     "IMAGEJ_MAPPING",
     "AdaptationReport",
     "BatchReport",
+    "Comparison",
     "ExactIdentification",
+    "GroupContrast",
+    "GroupSummary",
     "Identification",
     "MeasurementTableError",
+    "MixedContrast",
+    "MixedModelResult",
     "adaptation_check",
     "bisection_solve_count",
+    "compare_groups",
     "identify_cells",
     "identify_file",
     "identify_frame",
     "identify_one",
+    "natural_order",
     "read_measurements",
 ]

@@ -1,0 +1,1 @@
+"""The shipped synthetic example experiment (see README.md here)."""
