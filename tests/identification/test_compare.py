@@ -191,7 +191,7 @@ def test_mixed_model_needs_two_replicates_per_group():
 
 
 def test_without_statsmodels_the_replicate_path_says_what_to_install(monkeypatch):
-    monkeypatch.setitem(sys.modules, "statsmodels.api", None)
+    monkeypatch.setitem(sys.modules, "statsmodels.regression.mixed_linear_model", None)
     frame = dishes(0.5, n_dish=3, n_cell=5, dish_sd=0.2, cell_sd=0.3)
     cmp = compare_groups(frame)
     assert cmp.contrasts[0].ratio_high < 1.0 and np.isfinite(cmp.contrasts[0].p_welch)
@@ -200,7 +200,7 @@ def test_without_statsmodels_the_replicate_path_says_what_to_install(monkeypatch
 
 
 def test_failed_mixed_fit_falls_back_to_replicate_means(monkeypatch):
-    sm = pytest.importorskip("statsmodels.api")
+    sm = pytest.importorskip("statsmodels.regression.mixed_linear_model")
 
     def fail(*args, **kwargs):
         raise np.linalg.LinAlgError("Singular matrix")

@@ -519,7 +519,7 @@ def _mixed(
     n_clusters = int(cluster.nunique())
     df = float(n_clusters - len(names))
     try:
-        import statsmodels.api as sm
+        from statsmodels.regression.mixed_linear_model import MixedLM
         from statsmodels.tools.sm_exceptions import ConvergenceWarning
     except ImportError:
         return MixedModelResult(
@@ -536,7 +536,7 @@ def _mixed(
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            fit = sm.MixedLM(frame["y"].to_numpy(), exog, groups=cluster.to_numpy()).fit(reml=True)
+            fit = MixedLM(frame["y"].to_numpy(), exog, groups=cluster.to_numpy()).fit(reml=True)
         converged = bool(getattr(fit, "converged", True))
         messages = [str(w.message) for w in caught if issubclass(w.category, ConvergenceWarning)]
         params = np.asarray(fit.fe_params, dtype=float)
