@@ -15,11 +15,20 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -c "from confiner import Config, simulate; simulate(Config().with_updates({'load.displacement': 0.05}))"
 	touch $(STAMP)
 
-demo: $(STAMP)  ## default simulation with plot and ParaView files into out/
+demo: $(STAMP)  ## default simulation, then the shipped example experiment identified, compared and reported, into out/
 	mkdir -p out
 	$(BIN)/confiner simulate --plot out/demo.png --vtu out/demo.pvd --json > out/demo.json
 	$(BIN)/python -c "import json; d = json.load(open('out/demo.json')); print('status', d['status'], '| lambda_d', round(d['lambda_d'], 5), '| height', round(d['height'], 5), '| %.1f s' % d['wall_time_s'])"
 	@echo "wrote out/demo.json, out/demo.png, out/demo.pvd (+ VTU per load step)"
+	@echo "identifying the shipped synthetic example experiment (36 cells, 2 conditions, 3 dishes each)"
+	rm -f out/results.csv out/results.csv.provenance.json out/abacus.png out/population.png
+	$(BIN)/confiner identify "$$($(BIN)/python -c 'import confiner.data as d; print(d.example_experiment())')" --out out/results.csv
+	$(BIN)/confiner chart abacus --results out/results.csv --gels-kpa 5,15 --out out/abacus.png
+	$(BIN)/confiner chart population --results out/results.csv --out out/population.png
+	$(BIN)/confiner compare out/results.csv --reference control --chart out/comparison.png --force
+	$(BIN)/confiner report out/results.csv --reference control --out out/report.html --force
+	@echo "out/: demo.json, demo.png, demo.pvd (simulation); results.csv (identified example cells),"
+	@echo "      abacus.png, population.png, comparison.png (charts); report.html (open in a browser)"
 
 test: $(STAMP)  ## fast suite (slow studies deselected)
 	$(BIN)/python -m pytest -m "not slow" $(PYTEST_ARGS)
