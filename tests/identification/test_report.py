@@ -112,6 +112,12 @@ def test_report_refuses_its_input_and_other_file_types(tmp_path):
         build_report(results, provenance, res, results_path=res)
     with pytest.raises(ValueError, match=r"name it \*\.html"):
         build_report(results, provenance, tmp_path / "r.pdf")
+    # Without provenance: no curve to draw or describe, and the page says so.
+    bare = build_report(results.drop(columns=["group"]), {}, tmp_path / "bare.html")
+    raw = bare.read_text(encoding="utf-8")
+    assert "No abacus: the master curve of these results is not known" in raw
+    assert "configuration cannot be shown here" in raw and "None found" in raw
+    assert "Comparison of conditions" not in raw
 
 
 def test_read_results_keeps_text_ids_and_reads_the_sidecar(tmp_path):

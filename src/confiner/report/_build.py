@@ -265,6 +265,10 @@ def _section_charts(
                 f"(lines: the master curve), the identified cells on it. {left_out}",
             )
         )
+    else:
+        out.append(
+            "<p>No abacus: the master curve of these results is not known (see Assumptions).</p>"
+        )
     png = _png(lambda p: charts.plot_population(frame, p, by=by))
     out.append(
         h.image(
