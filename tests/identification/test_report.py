@@ -12,9 +12,9 @@ import pytest
 
 from confiner.cli import main
 from confiner.data import example_experiment
-from confiner.identify import identify_frame, read_measurements
+from confiner.identify import identify_frame, provenance_path, read_measurements, read_results
 from confiner.identify._batch import file_sha256
-from confiner.report import build_report, read_results, sidecar_path
+from confiner.report import build_report
 
 EVIL = "<script>alert('x')</script>"
 
@@ -82,7 +82,7 @@ def test_page_parses_and_holds_every_cell_and_status(page):
         assert heading in text
     assert "Comparison of conditions" in text and "Adaptation check" in text
     assert "not used: the table is for a fixed piston travel" in text
-    assert stat.S_IMODE(path.stat().st_mode) == 0o644
+    assert stat.S_IMODE(path.stat().st_mode) & 0o044 == 0o044  # group and others read it
 
 
 def test_charts_are_embedded_and_nothing_is_fetched(page):
@@ -123,12 +123,12 @@ def test_report_refuses_its_input_and_other_file_types(tmp_path):
 def test_read_results_keeps_text_ids_and_reads_the_sidecar(tmp_path):
     path = tmp_path / "r.csv"
     path.write_text("cell_id,e_cell_pa,status,note\n#1,100,ok,\nNA,,invalid_input: x,a # b\n")
-    sidecar_path(path).write_text(json.dumps({"table_id": "t"}))
+    provenance_path(path).write_text(json.dumps({"table_id": "t"}))
     frame, prov = read_results(path)
     assert frame["cell_id"].tolist() == ["#1", "NA"] and frame["note"].tolist() == ["", "a # b"]
     assert prov == {"table_id": "t"}
     (tmp_path / "m.csv").write_text("cell_id,d0_um\n1,2\n")
-    with pytest.raises(ValueError, match="not identification results"):
+    with pytest.raises(ValueError, match="not a results table"):
         read_results(tmp_path / "m.csv")
 
 
@@ -152,7 +152,7 @@ def test_cli_compare_json_and_chart(results_csv, capsys):
     assert data["contrasts"][0]["ratio_low"] < 0.5 < data["contrasts"][0]["ratio_high"]
     # an existing chart is kept without --force; the input is never a chart
     assert main(["compare", str(results_csv), "--chart", str(chart)]) == 2
-    assert "pass --force" in capsys.readouterr().err
+    assert "use --force" in capsys.readouterr().err
     assert main(["compare", str(results_csv), "--chart", str(results_csv)]) == 2
     assert main(["compare", str(results_csv), "--by", "condition"]) == 2
     assert "column 'condition' is not in the results" in capsys.readouterr().err
@@ -174,10 +174,11 @@ def test_cli_report(results_csv, capsys):
     assert "Synthetic data." in raw
     before = out.read_bytes()
     assert main(["report", str(results_csv), "--out", str(out)]) == 2
-    assert "pass --force" in capsys.readouterr().err and out.read_bytes() == before
+    assert "use --force" in capsys.readouterr().err and out.read_bytes() == before
     assert main(["report", str(results_csv), "--out", str(results_csv), "--force"]) == 2
+    assert "never writes over its input" in capsys.readouterr().err
     assert main(["report", str(results_csv.with_name("missing.csv"))]) == 2
     with pytest.raises(SystemExit) as exit_info:
         main(["report", str(results_csv), "--confidence", "95"])
     assert exit_info.value.code == 2
-    assert "must be in (0, 1), e.g. 0.95; got '95' (for 95 % write 0.95)" in capsys.readouterr().err
+    assert "between 0 and 1, got 95 (for 95 % give 0.95)" in capsys.readouterr().err

@@ -2,6 +2,8 @@
 
 from confiner.charts._charts import (
     DEFAULT_GELS_KPA,
+    describe_curve,
+    natural_order,
     plot_abacus,
     plot_curve,
     plot_gel_sweep,
@@ -11,6 +13,8 @@ from confiner.charts._comparison import plot_comparison
 
 __all__ = [
     "DEFAULT_GELS_KPA",
+    "describe_curve",
+    "natural_order",
     "plot_abacus",
     "plot_comparison",
     "plot_curve",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 
@@ -13,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from confiner._files import write_bytes_atomic
+from confiner.charts._charts import _save
 from confiner.identify._compare import Comparison, compare_groups
 
 _MARKERS = "osD^vP*Xph<>"
@@ -124,23 +123,4 @@ def plot_comparison(
         lines.append(f"marker shape: {rep_col} within a group")
     ax.set_title("\n".join(lines), fontsize=7.5, loc="left")
     ax.grid(True, axis="y", which="both", alpha=0.3)
-    return save_figure(fig, path)
-
-
-def save_figure(fig: plt.Figure, path: str | os.PathLike[str]) -> Path:
-    """Save atomically (temporary file + rename, mode 0644); format from the suffix.
-
-    Raises
-    ------
-    ValueError
-        If the suffix is not .png, .svg or .pdf.
-    """
-    path = Path(path)
-    fmt = path.suffix.lower().lstrip(".")
-    if fmt not in ("png", "svg", "pdf"):
-        plt.close(fig)
-        raise ValueError(f"{path}: a chart is written as .png, .svg or .pdf, not {path.suffix!r}")
-    buf = io.BytesIO()
-    fig.savefig(buf, format=fmt, dpi=150, bbox_inches="tight")
-    plt.close(fig)
-    return write_bytes_atomic(path, buf.getvalue())
+    return _save(fig, path)

@@ -7,8 +7,9 @@ import json
 import sys
 from typing import Any
 
-from confiner.cli._common import clean_json
-from confiner.cli._output import confidence_level, output_problem
+from confiner.cli._common import clean_json, fraction
+
+CHART_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def add_parser(subparsers: Any) -> None:
@@ -24,7 +25,6 @@ def add_parser(subparsers: Any) -> None:
             "(needs statsmodels: pip install 'confiner[stats]'). Cells whose status is not "
             "ok are left out and counted."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
         "results", metavar="RESULTS", help="output of `confiner identify` (csv/tsv/xlsx)"
@@ -38,7 +38,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--reference", metavar="NAME", help="reference group (default: first in natural order)"
     )
-    p.add_argument("--confidence", type=confidence_level, default=0.95, help="interval level")
+    p.add_argument("--confidence", type=fraction, default=0.95, help="interval level")
     p.add_argument("--chart", metavar="FILE.png", help="comparison chart (.png, .svg, .pdf)")
     p.add_argument("--force", action="store_true", help="replace an existing --chart file")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -47,15 +47,17 @@ def add_parser(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner compare``; returns the exit code."""
+    from confiner._files import check_output
+
     if args.chart:
-        problem = output_problem(
-            args.chart, [args.results], force=args.force, suffixes=(".png", ".svg", ".pdf")
+        check_output(
+            args.chart,
+            inputs=[args.results],
+            force=args.force,
+            suffixes=CHART_SUFFIXES,
+            what="chart",
         )
-        if problem:
-            print(f"confiner compare: {problem}", file=sys.stderr)
-            return 2
-    from confiner.identify import compare_groups
-    from confiner.report import read_results
+    from confiner.identify import compare_groups, read_results
 
     frame, _ = read_results(args.results)
     if not (frame["status"].astype(str).str.split(":").str[0].str.strip() == "ok").any():

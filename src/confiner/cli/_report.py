@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from confiner.cli._output import confidence_level, output_problem
+from confiner.cli._common import fraction
 
 
 def add_parser(subparsers: Any) -> None:
@@ -22,7 +22,6 @@ def add_parser(subparsers: Any) -> None:
             "the comparison of conditions (group column; mixed model with dish/experiment), "
             "the adaptation check (two gels or more) and the provenance of each number."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
         "results", metavar="RESULTS", help="output of `confiner identify` (csv/tsv/xlsx)"
@@ -34,7 +33,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--by", default="group", help="grouping column")
     p.add_argument("--replicate", metavar="COL", help="replicate column (default: dish/experiment)")
     p.add_argument("--reference", metavar="NAME", help="reference group (default: first)")
-    p.add_argument("--confidence", type=confidence_level, default=0.95, help="interval level")
+    p.add_argument("--confidence", type=fraction, default=0.95, help="interval level")
     p.add_argument("--title", help="page title")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.set_defaults(run=run)
@@ -44,16 +43,17 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``confiner report``; returns the exit code."""
     results = Path(args.results)
     out = Path(args.out) if args.out else results.with_name(results.name + ".report.html")
-    problem = output_problem(
+    from confiner._files import check_output
+
+    check_output(
         out,
-        [results, *([args.curve] if args.curve else [])],
+        inputs=[results, *([args.curve] if args.curve else [])],
         force=args.force,
         suffixes=(".html", ".htm"),
+        what="report",
     )
-    if problem:
-        print(f"confiner report: {problem}", file=sys.stderr)
-        return 2
-    from confiner.report import build_report, read_results
+    from confiner.identify import read_results
+    from confiner.report import build_report
 
     frame, provenance = read_results(results)
     curve = None

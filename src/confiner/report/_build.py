@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from confiner._errors import MeasurementTableError
-from confiner._files import write_bytes_atomic
+from confiner._files import write_atomic
 from confiner._version import __version__
 from confiner.curves import MasterCurve
 from confiner.report import _html as h
@@ -577,4 +577,4 @@ def build_report(
     if len(_gels(ok)) >= 2:
         body += _section_adaptation(ok, by)
     body += _section_provenance(provenance, meta)
-    return write_bytes_atomic(out_path, h.page(title, body).encode("utf-8"))
+    return write_atomic(out_path, h.page(title, body))
