@@ -11,10 +11,14 @@ import pandas as pd
 import pytest
 
 from confiner.cli import main
+from confiner.curves import default_curve
 from confiner.data import example_experiment
 from confiner.identify import identify_frame, provenance_path, read_measurements, read_results
 from confiner.identify._batch import file_sha256
 from confiner.report import build_report
+from confiner.report._build import _section_assumptions, _section_provenance
+
+META_KEYS = ("confiner_version", "git_commit", "confidence", "created_utc")
 
 EVIL = "<script>alert('x')</script>"
 
@@ -112,12 +116,20 @@ def test_report_refuses_its_input_and_other_file_types(tmp_path):
         build_report(results, provenance, res, results_path=res)
     with pytest.raises(ValueError, match=r"name it \*\.html"):
         build_report(results, provenance, tmp_path / "r.pdf")
-    # Without provenance: no curve to draw or describe, and the page says so.
-    bare = build_report(results.drop(columns=["group"]), {}, tmp_path / "bare.html")
+    # A curve that is not shipped: no abacus, the assumptions from the recorded configuration.
+    config = default_curve().metadata["config"]
+    bare = build_report(
+        results.drop(columns=["group"]),
+        {"table_id": "somebody-elses-curve", "curve_config": config},
+        tmp_path / "bare.html",
+    )
     raw = bare.read_text(encoding="utf-8")
     assert "No abacus: the master curve of these results is not known" in raw
-    assert "configuration cannot be shown here" in raw and "None found" in raw
+    assert "From the configuration recorded" in raw and "fixed piston travel of 0.5 D0" in raw
     assert "Comparison of conditions" not in raw
+    # Nothing recorded at all: said, not guessed.
+    assert "configuration cannot be shown here" in "".join(_section_assumptions(None, {}))
+    assert "None found" in "".join(_section_provenance({}, {k: "" for k in META_KEYS}))
 
 
 def test_read_results_keeps_text_ids_and_reads_the_sidecar(tmp_path):

@@ -31,6 +31,8 @@ from confiner.report._html import Raw
 
 _STATUS_HELP = {
     "ok": "identified; E_cell and its interval are given",
+    "implausible": "computed, but an input is outside what a lab measures (units?): not compared",
+    "extrapolated": "computed beyond the master curve, on request: not verified, not compared",
     "out_of_range": "lambda_d outside the master curve's valid region: no modulus (see note)",
     "invalid_input": "a value of the row is missing or impossible: nothing computed (see status)",
 }
@@ -123,7 +125,17 @@ def _section_inputs(
 
 def _section_assumptions(curve: MasterCurve | None, provenance: dict[str, Any]) -> list[str]:
     out = ["<h2>Assumptions</h2>"]
-    if curve is None:
+    recorded = provenance.get("curve_config")
+    if curve is not None:
+        meta: dict[str, Any] = curve.metadata
+    elif isinstance(recorded, dict):
+        # Neither shipped nor given, but the results file recorded the configuration.
+        meta = {"table_id": provenance.get("table_id"), "config": recorded}
+        out.append(
+            '<p class="note">From the configuration recorded in the results\' provenance '
+            "(the table itself is not available here).</p>"
+        )
+    else:
         out.append(
             "<p>The master curve "
             f"<code>{h.text(provenance.get('table_id', 'not recorded'))}</code> is neither "
@@ -131,7 +143,7 @@ def _section_assumptions(curve: MasterCurve | None, provenance: dict[str, Any]) 
             "configuration cannot be shown here.</p>"
         )
         return out
-    cfg = curve.metadata.get("config", {})
+    cfg = meta.get("config", {})
     geo, cell, gel = cfg.get("geometry", {}), cfg.get("cell", {}), cfg.get("gel", {})
     load, model, mesh = cfg.get("load", {}), cfg.get("model", {}), cfg.get("mesh", {})
     fixed_travel = load.get("mode") == "displacement"
@@ -145,10 +157,10 @@ def _section_assumptions(curve: MasterCurve | None, provenance: dict[str, Any]) 
             f"piston pressure p / E_gel = {load.get('pressure_ratio')} (load.mode = pressure)"
         )
         pressure = f"p / E_gel = {load.get('pressure_ratio')}"
-    valid = curve.metadata.get("valid_region", {})
-    err = curve.metadata.get("interpolation_error", {})
+    valid = meta.get("valid_region", {})
+    err = meta.get("interpolation_error", {})
     rows: list[tuple[str, Any]] = [
-        ("master curve", curve.table_id),
+        ("master curve", meta.get("table_id")),
         ("kinematics", model.get("kinematics")),
         ("cell shape", geo.get("cell_shape")),
         ("cell base", geo.get("cell_base")),
@@ -162,27 +174,35 @@ def _section_assumptions(curve: MasterCurve | None, provenance: dict[str, Any]) 
             f"thickness {geo.get('gel_height')}, radius {geo.get('gel_radius')}",
         ),
         ("mesh", f"{mesh.get('preset')} (refinement {mesh.get('refinement')})"),
-        (
-            "valid region",
-            Raw(
-                f"E_cell/E_gel {h.number(valid.get('ratio_min'))} .. "
-                f"{h.number(valid.get('ratio_max'))}; lambda_d "
-                f"{h.number(valid.get('lambda_d_min'), 6)} .. "
-                f"{h.number(valid.get('lambda_d_max'), 6)}"
-            ),
-        ),
-        (
-            "interpolation error (leave-one-out, upper estimate)",
-            Raw(f"E_cell up to {h.number(100 * float(err.get('ratio_rel_max', math.nan)), 2)} %")
-            if err
-            else None,
-        ),
-        (
-            "built with",
-            f"confiner {curve.metadata.get('confiner_version')}, "
-            f"commit {curve.metadata.get('git_commit')}, {curve.metadata.get('created_utc')}",
-        ),
     ]
+    if valid:
+        rows.append(
+            (
+                "valid region",
+                Raw(
+                    f"E_cell/E_gel {h.number(valid.get('ratio_min'))} .. "
+                    f"{h.number(valid.get('ratio_max'))}; lambda_d "
+                    f"{h.number(valid.get('lambda_d_min'), 6)} .. "
+                    f"{h.number(valid.get('lambda_d_max'), 6)}"
+                ),
+            )
+        )
+    if err:
+        rel = 100 * float(err.get("ratio_rel_max", math.nan))
+        rows.append(
+            (
+                "interpolation error (leave-one-out, upper estimate)",
+                Raw(f"E_cell up to {h.number(rel, 2)} %"),
+            )
+        )
+    if meta.get("confiner_version"):
+        rows.append(
+            (
+                "built with",
+                f"confiner {meta.get('confiner_version')}, commit {meta.get('git_commit')}, "
+                f"{meta.get('created_utc')}",
+            )
+        )
     out.append(_kv(rows))
     out.append(
         '<p class="note">E_cell = E_gel x ratio(Df / D0): the model is scale-free, so one '

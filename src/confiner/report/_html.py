@@ -14,7 +14,14 @@ from collections.abc import Iterable, Sequence
 from html import escape
 from typing import Any
 
-STATUS_CLASS = {"ok": "ok", "out_of_range": "range", "invalid_input": "bad"}
+STATUS_CLASS = {
+    "ok": "ok",
+    "implausible": "range",
+    "extrapolated": "range",
+    "out_of_range": "range",
+    "invalid_input": "bad",
+}
+"""Colour of each status: green (use it), amber (a second look, or no number), red."""
 
 CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 0;
