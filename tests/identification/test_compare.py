@@ -181,6 +181,21 @@ def test_balanced_mixed_model_effect_is_the_difference_of_group_means():
     assert cmp.mixed.contrasts[0].ratio == pytest.approx(closed_form, rel=1e-9)
 
 
+def test_a_boundary_fit_is_said():
+    pytest.importorskip("statsmodels")
+    cells = np.array([900.0, 1000.0, 1100.0, 1250.0])  # every dish the same: no dish effect
+    rows = [
+        {"group": g, "dish": d, "e_cell_pa": v * f, "status": "ok"}
+        for g, f in (("a", 1.0), ("b", 0.5))
+        for d in (1, 2, 3)
+        for v in cells
+    ]
+    mixed = compare_groups(pd.DataFrame(rows)).mixed
+    assert mixed is not None and mixed.fitted and mixed.note.startswith("boundary fit")
+    assert mixed.contrasts[0].ratio == pytest.approx(0.5, rel=1e-9)
+    assert mixed.replicate_sd < 1e-3 * mixed.residual_sd
+
+
 def test_mixed_model_needs_two_replicates_per_group():
     pytest.importorskip("statsmodels")
     frame = dishes(0.5, n_dish=3, n_cell=5, dish_sd=0.2, cell_sd=0.3)

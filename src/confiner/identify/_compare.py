@@ -537,15 +537,16 @@ def _mixed(
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             fit = MixedLM(frame["y"].to_numpy(), exog, groups=cluster.to_numpy()).fit(reml=True)
+            params = np.asarray(fit.fe_params, dtype=float)
+            cov = np.asarray(fit.cov_params(), dtype=float)[: len(params), : len(params)]
+            rep_var = float(np.asarray(fit.cov_re, dtype=float).ravel()[0])
+            resid_var = float(fit.scale)
         converged = bool(getattr(fit, "converged", True))
         messages = [str(w.message) for w in caught if issubclass(w.category, ConvergenceWarning)]
-        params = np.asarray(fit.fe_params, dtype=float)
-        cov = np.asarray(fit.cov_params(), dtype=float)[: len(params), : len(params)]
         if not converged or not np.all(np.isfinite(params)) or not np.all(np.isfinite(cov)):
             raise np.linalg.LinAlgError("; ".join(messages) or "the optimiser did not converge")
-        rep_var = float(np.asarray(fit.cov_re, dtype=float).ravel()[0])
-        resid_var = float(fit.scale)
-        if rep_var <= 1e-10 * max(resid_var, 1e-300):
+        # A replicate SD under 0.1 % of the cell SD is zero to the optimiser's precision.
+        if rep_var <= 1e-6 * max(resid_var, 1e-300):
             notes.append(
                 "boundary fit: the replicate variance is estimated at 0 (no dish-to-dish "
                 "scatter beyond the cell scatter), so the model equals a test ignoring replicates"
