@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import datetime as dt
 import hashlib
+import logging
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -33,6 +34,8 @@ from confiner.identify._fiji import fiji_measurements, is_fiji_results
 from confiner.identify._lookup import identify_cells
 from confiner.identify._read import empty_cells, numeric_column, read_table
 from confiner.identify._results_file import check_results_path, write_results
+
+LOG = logging.getLogger("confiner.identify")
 
 REQUIRED = ("d0_um", "df_um", "e_gel_kpa")
 OPTIONAL = ("cell_id", "pressure_kpa", "group", "sigma_d_um", "sigma_e_gel_rel")
@@ -97,6 +100,7 @@ def read_measurements(
     column_map: Mapping[str, str] | None = None,
     sheet: str | int | None = None,
     fiji: Mapping[str, Any] | None = None,
+    supplied: tuple[str, ...] = (),
 ) -> pd.DataFrame:
     """Read a CSV/TSV/Excel measurement table and rename mapped columns.
 
@@ -114,6 +118,9 @@ def read_measurements(
         Options of :func:`fiji_measurements` (``diameter``, ``frames``,
         ``pair_by``, ``max_drift``). A Fiji Results table (``Feret``/``Area``
         columns, no ``d0_um``) is recognised without it.
+    supplied : tuple of str
+        Required columns that the caller gives for the whole table (e.g.
+        ``("e_gel_kpa",)`` from ``--e-gel-kpa``): not required in the file.
 
     Raises
     ------
@@ -136,7 +143,7 @@ def read_measurements(
             frame = fiji_measurements(frame, **dict(fiji or {}))
         except MeasurementTableError as exc:
             raise MeasurementTableError(f"{path}: {exc}") from None
-    missing = [c for c in REQUIRED if c not in frame.columns]
+    missing = [c for c in REQUIRED if c not in frame.columns and c not in supplied]
     if missing:
         raise MeasurementTableError(
             f"{path}: required column(s) {', '.join(missing)} missing; the file has "
@@ -291,7 +298,10 @@ def identify_file(
 
     target = check_results_path(out, inputs=[path], force=force) if out is not None else None
     curve = curve if curve is not None else default_curve()
-    frame = read_measurements(path, column_map=column_map, sheet=sheet, fiji=fiji)
+    supplied = ("e_gel_kpa",) if options.get("e_gel_kpa") is not None else ()
+    frame = read_measurements(
+        path, column_map=column_map, sheet=sheet, fiji=fiji, supplied=supplied
+    )
     result = identify_frame(frame, curve, **options)
     counts = status_counts(result["status"])
     scale = options.get("pixel_size_um", options.get("diameter_scale"))
@@ -335,6 +345,8 @@ def identify_file(
             "carried through, not used: the table is for a fixed piston travel"
         )
     report = BatchReport(len(result), counts, None, provenance, result.attrs.get("renamed", {}))
+    LOG.info("%s: %d cells identified with %s: %s", path, len(result), curve.table_id, counts)
     if target is not None and report.n_computed > 0:
         report.output = write_results(result, target, provenance)
+        LOG.info("wrote %s", report.output)
     return result, report
