@@ -25,7 +25,16 @@ from confiner._errors import (
     OutputFileError,
     UsageError,
 )
-from confiner.cli import _chart, _config, _curve, _identify, _simulate, _study
+from confiner.cli import (
+    _chart,
+    _compare,
+    _config,
+    _curve,
+    _identify,
+    _report,
+    _simulate,
+    _study,
+)
 
 EXIT_OK, EXIT_NO_RESULT, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -91,7 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"confiner {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.add_parser = _with_common(sub.add_parser, _common_options())  # type: ignore[method-assign]
-    for module in (_simulate, _identify, _curve, _chart, _study, _config):
+    for module in (_simulate, _identify, _curve, _chart, _study, _config, _compare, _report):
         module.add_parser(sub)
     return parser
 
