@@ -3,7 +3,6 @@
 from confiner.charts._charts import (
     DEFAULT_GELS_KPA,
     describe_curve,
-    natural_order,
     plot_abacus,
     plot_curve,
     plot_gel_sweep,
@@ -14,7 +13,6 @@ from confiner.charts._comparison import plot_comparison
 __all__ = [
     "DEFAULT_GELS_KPA",
     "describe_curve",
-    "natural_order",
     "plot_abacus",
     "plot_comparison",
     "plot_curve",

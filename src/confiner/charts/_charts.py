@@ -19,6 +19,7 @@ import pandas as pd
 
 from confiner._errors import OutputFileError
 from confiner._files import write_atomic
+from confiner._order import natural_order
 from confiner.curves import CurveInterpolant, MasterCurve
 
 DEFAULT_GELS_KPA = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
@@ -66,24 +67,6 @@ def describe_curve(curve: MasterCurve) -> str:
 def group_labels(values: pd.Series) -> pd.Series:
     """Group values as text; numbers without trailing zeros (5.0 -> "5")."""
     return values.map(lambda v: f"{v:g}" if isinstance(v, float | np.floating) else str(v))
-
-
-def natural_order(values: Sequence[object]) -> list[str]:
-    """Distinct values as text, numbers in numeric order first ("1, 5, 15"), then text.
-
-    Examples
-    --------
-    >>> natural_order(["15", "5", "1", "ctrl"])
-    ['1', '5', '15', 'ctrl']
-    """
-
-    def key(text: str) -> tuple[int, float, str]:
-        try:
-            return (0, float(text), text)
-        except ValueError:
-            return (1, 0.0, text)
-
-    return sorted({str(v) for v in values}, key=key)
 
 
 def _dense(interp: CurveInterpolant, n: int = 300) -> tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,7 @@ _LAZY = {
     "MixedContrast": "confiner.identify._compare",
     "MixedModelResult": "confiner.identify._compare",
     "compare_groups": "confiner.identify._compare",
-    "natural_order": "confiner.identify._compare",
+    "natural_order": "confiner._order",
     "ExactIdentification": "confiner.identify._exact",
     "bisection_solve_count": "confiner.identify._exact",
     "identify_one": "confiner.identify._exact",
@@ -39,6 +39,7 @@ _LAZY = {
 """Public name -> the private module that defines it (imported on first use)."""
 
 if TYPE_CHECKING:
+    from confiner._order import natural_order
     from confiner.identify._adaptation import AdaptationReport, adaptation_check
     from confiner.identify._batch import (
         IMAGEJ_MAPPING,
@@ -56,7 +57,6 @@ if TYPE_CHECKING:
         MixedContrast,
         MixedModelResult,
         compare_groups,
-        natural_order,
     )
     from confiner.identify._exact import ExactIdentification, bisection_solve_count, identify_one
     from confiner.identify._fiji import fiji_measurements

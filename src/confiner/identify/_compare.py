@@ -28,9 +28,8 @@ is valid and only slightly conservative.)
 from __future__ import annotations
 
 import math
-import re
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -39,36 +38,10 @@ import pandas as pd
 from scipy import special, stats
 
 from confiner._errors import MeasurementTableError
+from confiner._order import natural_order
 
 REPLICATE_COLUMNS = ("dish", "experiment")
 """Columns recognised as replicates, in order of preference."""
-
-_NUMBER = re.compile(r"(\d+(?:\.\d+)?)")
-
-
-def natural_key(text: object) -> tuple[tuple[int, float, str], ...]:
-    """Sort key ordering embedded numbers by value: ``"gel 5" < "gel 15"``.
-
-    Examples
-    --------
-    >>> sorted(["15", "5", "1"], key=natural_key)
-    ['1', '5', '15']
-    >>> sorted(["dish 10", "dish 9", "control"], key=natural_key)
-    ['control', 'dish 9', 'dish 10']
-    """
-    parts = _NUMBER.split(str(text).strip().lower())
-    key: list[tuple[int, float, str]] = []
-    for i, part in enumerate(parts):
-        if i % 2:
-            key.append((0, float(part), ""))
-        elif part:
-            key.append((1, 0.0, part))
-    return tuple(key)
-
-
-def natural_order(values: Iterable[object]) -> list[str]:
-    """Distinct values as text, in natural order (see :func:`natural_key`)."""
-    return sorted({str(v) for v in values}, key=natural_key)
 
 
 @dataclass(frozen=True)
