@@ -17,11 +17,12 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)  ## default simulation, then the shipped example experiment identified, compared and reported, into out/
 	mkdir -p out
-	$(BIN)/confiner simulate --plot out/demo.png --vtu out/demo.pvd --json > out/demo.json
+	$(BIN)/confiner simulate --plot out/demo.png --vtu out/demo.pvd --force --json > out/demo.json
 	$(BIN)/python -c "import json; d = json.load(open('out/demo.json')); print('status', d['status'], '| lambda_d', round(d['lambda_d'], 5), '| height', round(d['height'], 5), '| %.1f s' % d['wall_time_s'])"
 	@echo "wrote out/demo.json, out/demo.png, out/demo.pvd (+ VTU per load step)"
 	@echo "identifying the shipped synthetic example experiment (36 cells, 2 conditions, 3 dishes each)"
-	$(BIN)/confiner identify "$$($(BIN)/python -c 'import confiner.data as d; print(d.example_experiment())')" --out out/results.csv --force
+	$(BIN)/confiner example --out out/example_experiment.csv --force
+	$(BIN)/confiner identify out/example_experiment.csv --out out/results.csv --force
 	$(BIN)/confiner chart abacus --results out/results.csv --gels-kpa 5,15 --out out/abacus.png --force
 	$(BIN)/confiner chart population --results out/results.csv --out out/population.png --force
 	$(BIN)/confiner compare out/results.csv --reference control --chart out/comparison.png --force

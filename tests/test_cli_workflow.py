@@ -401,3 +401,14 @@ def test_large_monte_carlo_batch_shows_progress(monkeypatch, capsys):
     assert (ident.status == "ok").all()
     err = capsys.readouterr().err
     assert "Monte Carlo" in err and "60/60" in err
+
+
+def test_example_experiment_is_written_and_identified(tmp_path, capsys):
+    out = tmp_path / "example.csv"
+    assert main(["example", "--out", str(out)]) == 0
+    assert "SYNTHETIC" in capsys.readouterr().out
+    assert main(["example", "--out", str(out)]) == 2  # exists: --force to replace
+    res = tmp_path / "r.csv"
+    assert main(["identify", str(out), "--out", str(res)]) == 0
+    frame = pd.read_csv(res)
+    assert len(frame) == 36 and (frame["status"] == "ok").sum() == 35

@@ -30,6 +30,7 @@ from confiner.cli import (
     _compare,
     _config,
     _curve,
+    _example,
     _identify,
     _report,
     _simulate,
@@ -100,7 +101,17 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"confiner {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.add_parser = _with_common(sub.add_parser, _common_options())  # type: ignore[method-assign]
-    for module in (_simulate, _identify, _curve, _chart, _study, _config, _compare, _report):
+    for module in (
+        _simulate,
+        _example,
+        _identify,
+        _compare,
+        _report,
+        _chart,
+        _curve,
+        _study,
+        _config,
+    ):
         module.add_parser(sub)
     return parser
 
