@@ -7,7 +7,7 @@ Young's modulus E_gel.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from confiner._errors import (
     ConfigError,
@@ -19,6 +19,7 @@ from confiner._errors import (
     OutputFileError,
     UsageError,
 )
+from confiner._lazy import lazy_getattr
 from confiner._version import __version__
 
 # Everything else is imported on first use: the FE model pulls in numba and scipy,
@@ -46,12 +47,7 @@ if TYPE_CHECKING:  # the names for type checkers and the API reference
     from confiner.results import Result
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'confiner' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 __all__ = [

@@ -5,8 +5,9 @@ Names are imported on first use, so that a look-up does not load the FE model.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from confiner._lazy import lazy_getattr
 
 _LAZY = {
     "compute_points": "confiner.curves._build",
@@ -35,12 +36,7 @@ if TYPE_CHECKING:
     from confiner.curves._table import MasterCurve, write_atomic
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 __all__ = [

@@ -5,8 +5,9 @@ Names are imported on first use: a single look-up loads neither pandas nor the F
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from confiner._lazy import lazy_getattr
 
 _LAZY = {
     "IMAGEJ_MAPPING": "confiner.identify._batch",
@@ -64,12 +65,7 @@ if TYPE_CHECKING:
     from confiner.identify._results_file import provenance_path, read_results, write_results
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 __all__ = [
