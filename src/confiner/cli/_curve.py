@@ -33,6 +33,13 @@ def add_parser(subparsers: Any) -> None:
     b.add_argument("--per-decade", type=int, default=6, help="grid points per decade")
     b.add_argument("--workers", type=int, default=1, help="parallel worker processes")
     b.add_argument("--checkpoint", metavar="FILE.jsonl", help="resume file (default: OUT.jsonl)")
+    b.add_argument(
+        "--from",
+        dest="from_store",
+        metavar="STORE",
+        help="build the tables of a finished sweep store (`confiner sweep`) instead of "
+        "solving: one per configuration; --out is a folder when there are several",
+    )
     b.add_argument("--quiet", action="store_true")
     add_config_options(b)
     b.set_defaults(run=run_build)
@@ -50,27 +57,51 @@ def run_build(args: argparse.Namespace) -> int:
     """Execute ``confiner curve build``."""
     from confiner.curves import build_curve, log_ratio_grid
 
+    if args.from_store:
+        return _build_from_store(args)
     config = config_from_args(args)
     ratios = args.ratios or log_ratio_grid(args.high, args.low, args.per_decade)
     checkpoint = args.checkpoint or f"{args.out}.jsonl"
-
-    def progress(point: dict[str, Any]) -> None:
-        if not args.quiet:
-            print(
-                f"  E_cell/E_gel {point['ratio']:<9g} {point['status']:<10} "
-                f"lambda_d {point.get('lambda_d', float('nan')):.6f}  "
-                f"{point.get('wall_time_s', float('nan')):.1f} s",
-                file=sys.stderr,
-                flush=True,
-            )
-
     curve = build_curve(
-        config, ratios, checkpoint=checkpoint, workers=args.workers, progress=progress
+        config, ratios, checkpoint=checkpoint, workers=args.workers, bar=not args.quiet
     )
     curve.save(args.out)
     counts = curve.metadata["status_counts"]
     print(f"wrote {args.out}: {len(curve)} points {counts}, table {curve.table_id}")
     return 0 if counts.get("converged", 0) == len(curve) else 1
+
+
+def _build_from_store(args: argparse.Namespace) -> int:
+    """``confiner curve build --from STORE``: the tables of a finished sweep store."""
+    from pathlib import Path
+
+    from confiner.curves import curves_from_store
+
+    store = Path(args.from_store)
+    if not store.is_file():
+        print(f"confiner curve build: sweep store {args.from_store} not found", file=sys.stderr)
+        return 2
+    try:
+        curves = curves_from_store(store)
+    except ValueError as exc:
+        print(f"confiner curve build: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    if len(curves) > 1 and out.suffix:
+        print(
+            f"confiner curve build: {args.from_store} holds {len(curves)} curves; give a "
+            f"folder as --out (not {args.out})",
+            file=sys.stderr,
+        )
+        return 2
+    usable = True
+    for curve in curves:
+        path = out if len(curves) == 1 and out.suffix else out / f"{curve.table_id}.tsv"
+        curve.save(path)
+        counts = curve.metadata["status_counts"]
+        usable &= "valid_region" in curve.metadata  # >= 2 converged points in a run
+        print(f"wrote {path}: {len(curve)} points {counts}, table {curve.table_id}")
+    return 0 if usable else 1
 
 
 def run_show(args: argparse.Namespace) -> int:

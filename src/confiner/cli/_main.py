@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 
 from confiner._errors import ConfigError, MeasurementTableError
-from confiner.cli import _chart, _curve, _identify, _simulate, _study
+from confiner.cli import _chart, _curve, _identify, _simulate, _study, _sweep
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -25,6 +25,7 @@ def build_parser() -> argparse.ArgumentParser:
     _curve.add_parser(sub)
     _chart.add_parser(sub)
     _study.add_parser(sub)
+    _sweep.add_parser(sub)
     return parser
 
 

@@ -3,39 +3,21 @@
 Every point is its own :func:`confiner.simulate` run from the undeformed state
 along the piston ramp, so each lies on the physical load-path branch (no
 continuation in the modulus ratio, which can end on metastable branches).
-Points are independent, so they run in parallel on any
-:class:`concurrent.futures.Executor` (processes by default; a Dask
-``Client.get_executor()`` works the same), and every finished point is
-appended to a JSON-lines checkpoint so an interrupted build resumes.
+Points are independent: they run as a sweep (:mod:`confiner.sweep`: local
+processes by default, or a Dask cluster), and every finished point is written to
+the checkpoint (a sweep store) at once, so an interrupted build resumes.
 """
 
 from __future__ import annotations
 
-import json
 import os
-import traceback
-from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
-from contextlib import contextmanager
+import tempfile
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
 from confiner.config import Config
-
-POINT_FIELDS = (
-    "lambda_d",
-    "height",
-    "contact_radius",
-    "piston_force",
-    "piston_pressure",
-    "displacement",
-    "volume_ratio",
-    "energy",
-    "min_jacobian",
-    "max_penetration",
-    "newton_iterations",
-    "wall_time_s",
-)
+from confiner.sweep import Store, Task, run_tasks, simulate_point
 
 
 def curve_base_config(config: Config) -> Config:
@@ -86,48 +68,73 @@ def curve_key(config: Config) -> str:
 def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
     """One curve point (runs in a worker): a full load-ramp solve at ``ratio``.
 
-    Never raises: an unexpected error becomes status ``"failed"`` with the
-    exception in the reason, so one bad point cannot stop a build.
+    Returns the ratio and :data:`confiner.sweep.RESULT_FIELDS`; the sweep engine
+    adds the key, commit, timings and provenance (and turns an exception into a
+    point with status ``"error"``, so one bad point cannot stop a build).
     """
-    from confiner._version import __version__
-    from confiner.curves._curve import git_commit
-    from confiner.model import simulate  # imported in the worker
+    config = Config.from_dict(config_data).with_updates({"cell.modulus_ratio": ratio})
+    return {"ratio": ratio, **simulate_point(config.to_dict())}
 
-    # Provenance of the code that computed this point (a checkpoint may mix runs).
-    point: dict[str, Any] = {"ratio": ratio, "confiner_version": __version__}
-    point["git_commit"] = git_commit()
-    try:
-        config = Config.from_dict(config_data).with_updates({"cell.modulus_ratio": ratio})
-        result = simulate(config)
-        point["status"], point["reason"] = result.status, result.reason
-        point.update({name: getattr(result, name) for name in POINT_FIELDS})
-    except Exception as exc:  # pragma: no cover - defensive; reported, never hidden
-        point["status"] = "failed"
-        point["reason"] = f"error: {type(exc).__name__}: {exc}"
-        point["traceback"] = traceback.format_exc(limit=5)
-    return point
+
+def _solve_task(config_data: dict[str, Any]) -> dict[str, Any]:
+    """The sweep's solve of a curve task (its configuration carries the ratio)."""
+    return solve_point(config_data, float(config_data["cell"]["modulus_ratio"]))
+
+
+def curve_tasks(config: Config, ratios: Iterable[float]) -> list[Task]:
+    """The sweep tasks of a curve: one per ratio, on ``config`` without its moduli.
+
+    Each records ``ratio``, ``config_hash`` (of the curve's configuration) and
+    ``curve_key``; its alias (``curve_key@ratio``) lets a point computed with other
+    :data:`PATH_CONTROLS` stand in for it.
+    """
+    base = curve_base_config(config)
+    config_hash, key = base.digest(), curve_key(config)
+    return [
+        Task(
+            base.with_updates({"cell.modulus_ratio": r}),
+            fields={"ratio": r, "config_hash": config_hash, "curve_key": key},
+            solve=_solve_task,
+            alias=f"{key}@{r!r}",
+            priority=(r,),
+        )
+        for r in dict.fromkeys(float(r) for r in ratios)
+    ]
+
+
+def _adopt_legacy(tasks: list[Task]) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    """Give the lines of confiner <= 0.3's curve checkpoints (no ``key``) the store's
+    ``key`` (when they are points of these tasks' configuration) and ``alias``."""
+    keys = {(t.fields["config_hash"], t.fields["ratio"]): t.key for t in tasks}
+
+    def adopt(row: dict[str, Any]) -> dict[str, Any]:
+        if "key" in row or "ratio" not in row:
+            return row
+        ratio, row = float(row["ratio"]), dict(row)
+        key = keys.get((row.get("config_hash"), ratio))
+        if key is not None:
+            row["key"] = key
+        if row.get("curve_key"):
+            row["alias"] = f"{row['curve_key']}@{ratio!r}"
+        return row
+
+    return adopt
 
 
 def read_checkpoint(
     path: Path, config_hash: str, key: str | None = None
 ) -> dict[float, dict[str, Any]]:
-    """Points already computed for ``config_hash`` in a JSON-lines checkpoint.
+    """Points already computed for ``config_hash`` in a checkpoint (a sweep store).
 
     With ``key`` (the :func:`curve_key`), points whose configuration differed only
     in the :data:`PATH_CONTROLS` count too: a change of a step-control default then
     resumes the build instead of recomputing it (points written before the key was
-    recorded match by ``config_hash`` only).
+    recorded match by ``config_hash`` only). Cut or altered lines are left out.
     """
     done: dict[float, dict[str, Any]] = {}
-    if not path.exists():
-        return done
-    for line in path.read_text().splitlines():
-        if not line.strip():
+    for row in Store(path).rows():
+        if "ratio" not in row:
             continue
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            continue  # a line cut by an interruption: recomputed
         ratio = float(row["ratio"])
         same = row.get("config_hash") == config_hash
         # A point of this very configuration wins over one from other step controls.
@@ -137,37 +144,21 @@ def read_checkpoint(
     return done
 
 
-@contextmanager
-def _single_threaded_workers() -> Iterator[None]:
-    """Worker processes each use one BLAS/MKL thread and serial kernels (they share the cores)."""
-    names = (
-        "OMP_NUM_THREADS",
-        "MKL_NUM_THREADS",
-        "OPENBLAS_NUM_THREADS",
-        "CONFINER_KERNEL_THREADS",
-    )
-    saved = {n: os.environ.get(n) for n in names}
-    os.environ.update({n: "1" for n in names})
-    try:
-        yield
-    finally:
-        for n, v in saved.items():
-            if v is None:
-                os.environ.pop(n, None)
-            else:
-                os.environ[n] = v
-
-
 def compute_points(
     config: Config,
     ratios: Iterable[float],
     *,
     checkpoint: str | os.PathLike[str] | None = None,
     workers: int = 1,
-    executor: Executor | None = None,
+    executor: Any = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
+    bar: bool = False,
 ) -> list[dict[str, Any]]:
     """Solve the curve points not yet in the checkpoint; return all points, stiff to soft.
+
+    The points run through :func:`confiner.sweep.run_tasks`; the checkpoint is a
+    sweep store, and points of any code commit are reused (a table is rebuilt from
+    its checkpoint; delete the file to recompute).
 
     Parameters
     ----------
@@ -176,51 +167,40 @@ def compute_points(
     ratios : iterable of float
         Modulus ratios E_cell/E_gel.
     checkpoint : path, optional
-        JSON-lines file; existing points with the same configuration hash are
-        reused and each new point is appended as soon as it is done.
+        JSON-lines store; existing points with the same configuration hash (or
+        differing only in step controls) are reused and each new point is
+        written as soon as it is done. Default: a temporary store.
     workers : int
         Worker processes when no ``executor`` is given (1: run in this process).
-    executor : concurrent.futures.Executor, optional
-        Where to run the points (e.g. ``dask.distributed.Client(...).get_executor()``).
+    executor : optional
+        Where to run the points: a Dask ``Client``, any
+        :class:`concurrent.futures.Executor`, or a sweep executor.
     progress : callable, optional
         Called with each newly finished point.
+    bar : bool
+        Show a progress bar on stderr.
     """
-    base = curve_base_config(config)
-    config_hash = base.digest()
-    data = base.to_dict()
     wanted = [float(r) for r in ratios]
-    path = Path(checkpoint) if checkpoint is not None else None
-    key = curve_key(config)
-    done = read_checkpoint(path, config_hash, key) if path is not None else {}
-    todo = [r for r in wanted if r not in done]
-    # Softest (slowest) first keeps the workers busy to the end.
-    todo.sort()
+    tasks = curve_tasks(config, wanted)
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(checkpoint if checkpoint is not None else Path(tmp) / "points.jsonl")
+        result = run_tasks(
+            tasks,
+            store,
+            executor=executor,
+            workers=workers,
+            any_commit=True,
+            adopt=_adopt_legacy(tasks),
+            progress=bar,
+            label="curve",
+            callback=progress,
+        )
+    by_ratio = {t.fields["ratio"]: e for t, e in zip(result.tasks, result.entries, strict=True)}
+    return sorted((_point(by_ratio[r], r) for r in wanted), key=lambda p: -p["ratio"])
 
-    def record(point: dict[str, Any]) -> None:
-        point["config_hash"] = config_hash
-        point["curve_key"] = key
-        done[point["ratio"]] = point
-        if path is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            with path.open("a") as fh:
-                fh.write(json.dumps(point) + "\n")
-        if progress is not None:
-            progress(point)
 
-    if todo and executor is None and workers <= 1:
-        for r in todo:
-            record(solve_point(data, r))
-    elif todo:
-        with _single_threaded_workers():
-            own = executor is None
-            pool = executor or ProcessPoolExecutor(max_workers=workers)
-            try:
-                futures: list[Future[dict[str, Any]]] = [
-                    pool.submit(solve_point, data, r) for r in todo
-                ]
-                for fut in as_completed(futures):
-                    record(fut.result())
-            finally:
-                if own:
-                    pool.shutdown(cancel_futures=True)
-    return sorted((done[r] for r in wanted), key=lambda p: -p["ratio"])
+def _point(entry: dict[str, Any] | None, ratio: float) -> dict[str, Any]:
+    """A curve point from its store record (the record as it is, with its ratio)."""
+    if entry is None:  # pragma: no cover - run_tasks returns every point or raises
+        raise RuntimeError(f"no point computed at E_cell/E_gel = {ratio:g}")
+    return {**entry, "ratio": float(entry.get("ratio", ratio))}

@@ -7,7 +7,6 @@ import os
 import platform
 import subprocess
 from collections.abc import Callable, Iterable
-from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any
 
@@ -112,8 +111,9 @@ def build_curve(
     *,
     checkpoint: str | os.PathLike[str] | None = None,
     workers: int = 1,
-    executor: Executor | None = None,
+    executor: Any = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
+    bar: bool = False,
 ) -> MasterCurve:
     """Compute a master curve lambda_d(E_cell/E_gel) for one configuration.
 
@@ -125,13 +125,16 @@ def build_curve(
     ratios : iterable of float, optional
         Modulus ratios; default :func:`log_ratio_grid` (100 to 0.01, 6 per decade).
     checkpoint : path, optional
-        JSON-lines checkpoint: reused points are not recomputed (resume).
+        Sweep store (JSON lines): reused points are not recomputed (resume).
     workers : int
         Parallel worker processes (ignored when ``executor`` is given).
-    executor : concurrent.futures.Executor, optional
-        E.g. a Dask ``client.get_executor()`` to scale out.
+    executor : optional
+        A Dask ``Client`` to scale out (its workers get the worker settings), any
+        :class:`concurrent.futures.Executor`, or a :mod:`confiner.sweep` executor.
     progress : callable, optional
         Called with each finished point (a dict).
+    bar : bool
+        Show a progress bar (points, failures, ETA) on stderr.
 
     Returns
     -------
@@ -142,6 +145,58 @@ def build_curve(
     config = config or Config()
     grid = log_ratio_grid() if ratios is None else np.asarray(list(ratios), dtype=float)
     points = compute_points(
-        config, grid, checkpoint=checkpoint, workers=workers, executor=executor, progress=progress
+        config,
+        grid,
+        checkpoint=checkpoint,
+        workers=workers,
+        executor=executor,
+        progress=progress,
+        bar=bar,
     )
     return curve_from_points(config, points)
+
+
+def curves_from_store(store: str | os.PathLike[str]) -> list[MasterCurve]:
+    """The master curves in a finished sweep store, one per configuration.
+
+    The points of the store are grouped by their configuration without moduli
+    (:func:`curve_base_config`); each group is one curve over its modulus ratios.
+    A sweep over further axes (say ``cell.nu`` and ``model.kinematics``) gives one
+    curve per combination of them. The latest record of each point counts;
+    points with status ``"error"`` are left out.
+
+    Parameters
+    ----------
+    store : path
+        A store written by :func:`confiner.sweep.run_sweep` (``confiner sweep``).
+
+    Returns
+    -------
+    list of MasterCurve
+        In the order of their first point in the store.
+
+    Raises
+    ------
+    ValueError
+        If no point of the store records its configuration.
+    """
+    from confiner.sweep import Store, select_rows
+
+    rows = select_rows(Store(store).rows(), None, None)
+    groups: dict[str, tuple[Config, list[dict[str, Any]]]] = {}
+    for row in rows.values():
+        if not isinstance(row.get("config"), dict):
+            continue
+        config = Config.from_dict(row["config"])
+        base = curve_base_config(config)
+        point = {**row, "ratio": float(config.modulus_ratio)}
+        groups.setdefault(base.digest(), (base, []))[1].append(point)
+    if not groups:
+        raise ValueError(
+            f"no point in {os.fspath(store)!r} records its configuration (a sweep store "
+            "from `confiner sweep` does; for a curve checkpoint use --checkpoint)"
+        )
+    return [
+        curve_from_points(base, sorted(points, key=lambda p: -p["ratio"]))
+        for base, points in groups.values()
+    ]

@@ -2,24 +2,23 @@
 
 Every study is a list of :class:`Case` objects: one forward solve each, on its own
 load ramp from the undeformed state, identified by the configuration digest. The
-cases run in parallel worker processes and every finished case is appended to a
-JSON-lines checkpoint, so an interrupted ``make verify`` resumes where it stopped
-(the checkpoint is keyed by the configuration *and* the code commit, so a rerun
-on new code recomputes).
+cases run as a sweep (:mod:`confiner.sweep`: parallel worker processes) and every
+finished case is written to the sweep store ``runs.jsonl`` at once, so an
+interrupted ``make verify`` resumes where it stopped (a case counts as done for
+the configuration *and* the code commit, so a rerun on new code recomputes).
 """
 
 from __future__ import annotations
 
-import json
+import functools
 import os
-import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from confiner.config import Config
+from confiner.sweep import Store, Task, commit_id, run_tasks, select_rows, simulate_point
 
 #: Modulus ratios of the mesh study: stiff, reference, the experimental range and
 #: a soft cell (lambda_d ~ 2.2; the shipped curves reach 0.0046, 3x the cost per solve).
@@ -65,24 +64,6 @@ SHAPE_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("plane strain", {"model.kinematics": "plane_strain"}),
     ("sliding base", {"geometry.cell_base": "sliding"}),
     ("suspended sphere", {"geometry.cell_shape": "suspended_sphere"}),
-)
-
-RESULT_FIELDS = (
-    "status",
-    "reason",
-    "lambda_d",
-    "height",
-    "contact_radius",
-    "piston_force",
-    "volume_ratio",
-    "energy",
-    "min_jacobian",
-    "max_penetration",
-    "newton_iterations",
-    "load_steps",
-    "augmentations",
-    "wall_time_s",
-    "n_nodes",
 )
 
 
@@ -145,24 +126,8 @@ def all_cases() -> list[Case]:
 
 
 def solve_case(config_data: dict[str, Any]) -> dict[str, Any]:
-    """Run one configuration (in a worker); never raises."""
-    from confiner.curves._curve import git_commit
-    from confiner.model import simulate
-
-    row: dict[str, Any] = {"git_commit": git_commit()}
-    try:
-        result = simulate(Config.from_dict(config_data))
-        row.update({name: getattr(result, name) for name in RESULT_FIELDS})
-    except Exception as exc:  # pragma: no cover - reported, never hidden
-        row.update({"status": "failed", "reason": f"error: {type(exc).__name__}: {exc}"})
-    return row
-
-
-def commit_id(commit: str) -> tuple[str, bool]:
-    """(short sha, dirty) of a commit label: ``abc1234-dirty`` and ``abc1234...+dirty`` match."""
-    dirty = commit.endswith(("-dirty", "+dirty"))
-    sha = commit[: -len("-dirty")] if dirty else commit
-    return sha[:7], dirty
+    """Run one configuration (in a worker); :func:`confiner.sweep.simulate_point`."""
+    return simulate_point(config_data)
 
 
 def read_runs(path: Path, commit: str | Iterable[str] | None = None) -> dict[str, dict[str, Any]]:
@@ -170,14 +135,10 @@ def read_runs(path: Path, commit: str | Iterable[str] | None = None) -> dict[str
     wanted = [commit] if isinstance(commit, str) else None if commit is None else list(commit)
     commits = None if wanted is None else {commit_id(c) for c in wanted}
     runs: dict[str, dict[str, Any]] = {}
-    if not path.exists():
-        return runs
-    for line in path.read_text().splitlines():
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            continue  # a line cut by an interruption: recomputed
-        if commits is None or commit_id(str(row.get("git_commit", ""))) in commits:
+    for row in Store(path).rows():
+        if "key" in row and (
+            commits is None or commit_id(str(row.get("git_commit", ""))) in commits
+        ):
             runs[row["key"]] = row
     return runs
 
@@ -187,13 +148,25 @@ def load_runs(
 ) -> dict[str, dict[str, Any]]:
     """Rows of ``commit`` plus the converged rows of ``reuse_commit`` (one or several;
     later commits and then ``commit`` win)."""
-    done: dict[str, dict[str, Any]] = {}
     reuse = [reuse_commit] if isinstance(reuse_commit, str) else list(reuse_commit or [])
-    for old in reuse:
-        rows = read_runs(path, old)
-        done.update({k: r for k, r in rows.items() if r.get("status") == "converged"})
-    done.update(read_runs(path, commit))
-    return done
+    return select_rows(Store(path).rows(), None, commit, reuse_converged=reuse)
+
+
+def case_task(case: Case) -> Task:
+    """The sweep task of a case: its configuration, ratio and updates recorded; the
+    slowest first (CalculiX, then the softest cells)."""
+    if case.study == "calculix":
+        solve: Callable[[dict[str, Any]], dict[str, Any]] = functools.partial(
+            solve_calculix_case, timeout=calculix_timeout(case)
+        )
+    else:
+        solve = solve_case
+    return Task(
+        case.config(),
+        fields={"ratio": case.ratio, "updates": case.updates},
+        solve=solve,
+        priority=(case.study != "calculix", case.ratio),
+    )
 
 
 def run_cases(
@@ -208,47 +181,33 @@ def run_cases(
     """Solve every case not yet in ``checkpoint`` (for ``commit``); return runs by digest.
 
     Converged rows of ``reuse_commit`` are reused too (a failed one is recomputed).
-
-    Each case runs in a worker process (one BLAS/MKL thread each); cases of the
-    ``"calculix"`` study also run CalculiX (capped, see ``CALCULIX_CASES``). The
-    slowest cases (CalculiX, then the softest) are submitted first so that the
-    workers stay busy to the end.
+    The cases run through :func:`confiner.sweep.run_tasks`: each in a worker
+    process (one BLAS/MKL thread each); cases of the ``"calculix"`` study also run
+    CalculiX (capped, see ``CALCULIX_CASES``).
     """
     path = Path(checkpoint)
-    done = load_runs(path, commit, reuse_commit)
-    unique: dict[str, Case] = {}
+    reuse = [reuse_commit] if isinstance(reuse_commit, str) else list(reuse_commit or [])
+    by_key: dict[str, Case] = {}
     for case in cases:
-        unique.setdefault(case.key, case)
-    todo = sorted(
-        (c for k, c in unique.items() if k not in done),
-        key=lambda c: (c.study != "calculix", c.ratio),
-    )
-    if not todo:
-        return done
-    from confiner.curves._build import _single_threaded_workers
+        by_key.setdefault(case.key, case)
 
-    with _single_threaded_workers(), ProcessPoolExecutor(max_workers=workers) as pool:
-        futures: dict[Future[dict[str, Any]], Case] = {}
-        for c in todo:
-            if c.study == "calculix":
-                fut = pool.submit(solve_calculix_case, c.config().to_dict(), calculix_timeout(c))
-            else:
-                fut = pool.submit(solve_case, c.config().to_dict())
-            futures[fut] = c
-        for fut in as_completed(futures):
-            case = futures[fut]
-            row = {"key": case.key, "ratio": case.ratio, "updates": case.updates, **fut.result()}
-            if commit is not None:
-                # The run's label (taken before the run writes its own data files, which
-                # are tracked and would make the worker's tree look modified).
-                row["git_commit"] = commit
-            row["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
-            done[case.key] = row
-            path.parent.mkdir(parents=True, exist_ok=True)
-            with path.open("a") as fh:
-                fh.write(json.dumps(row) + "\n")
-            if progress is not None:
-                progress(case, row)
+    def report(entry: dict[str, Any]) -> None:
+        if progress is not None:
+            progress(by_key[entry["key"]], entry)
+
+    result = run_tasks(
+        [case_task(c) for c in by_key.values()],
+        path,
+        workers=workers,
+        commit=commit,
+        any_commit=commit is None,
+        reuse_converged=reuse,
+        progress=False,
+        label="verify",
+        callback=report,
+    )
+    done = load_runs(path, commit, reuse) if commit is not None else read_runs(path)
+    done.update({t.key: e for t, e in zip(result.tasks, result.entries, strict=True) if e})
     return done
 
 
