@@ -153,3 +153,19 @@ def test_sweep_worker_processes_get_the_worker_environment(tmp_path) -> None:
         assert entry["provenance"]["executor"] == "local, 2 processes"
         for name in ("key", "git_commit", "status", "timings", "config", "confiner_version"):
             assert name in entry
+
+
+def test_sweep_without_dask_says_how_to_install(monkeypatch) -> None:
+    import importlib.util
+
+    from confiner import ConfigError
+    from confiner.sweep import resolve_executor
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "distributed" else real(name)
+    )
+    with pytest.raises(ConfigError, match=r"pip install 'confiner\[dask\]'"):
+        resolve_executor(scheduler="tcp://127.0.0.1:8786")
+    executor, owned = resolve_executor(workers=2)  # the local path needs no Dask
+    assert isinstance(executor, LocalExecutor) and owned

@@ -73,9 +73,9 @@ def run(args: argparse.Namespace) -> int:
     grid = Grid.from_toml(args.spec)
     executor = None
     if args.dask and args.scheduler is None:
-        from confiner.sweep._run import _dask_module
+        from confiner.sweep import DaskExecutor
 
-        executor = _dask_module().DaskExecutor.local(args.workers)
+        executor = DaskExecutor.local(args.workers)
     try:
         result = run_sweep(
             grid,

@@ -14,6 +14,8 @@ Examples
 2
 """
 
+from typing import Any
+
 from confiner.sweep._executors import FuturesExecutor, LocalExecutor, SweepExecutor
 from confiner.sweep._grid import Grid
 from confiner.sweep._run import (
@@ -35,10 +37,23 @@ from confiner.sweep._worker import (
     worker_environment,
 )
 
+#: The Dask side, imported on first use (it needs the ``dask`` extra).
+_DASK = ("DaskExecutor", "WorkerEnvironment", "jobqueue_cluster", "local_cluster")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _DASK:
+        from confiner.sweep._run import _dask_module
+
+        return getattr(_dask_module(), name)
+    raise AttributeError(f"module 'confiner.sweep' has no attribute {name!r}")
+
+
 __all__ = [
     "RESULT_FIELDS",
     "STATUS_ERROR",
     "WORKER_ENV",
+    "DaskExecutor",
     "FuturesExecutor",
     "Grid",
     "LocalExecutor",
@@ -47,8 +62,11 @@ __all__ = [
     "SweepExecutor",
     "SweepResult",
     "Task",
+    "WorkerEnvironment",
     "commit_id",
     "execute",
+    "jobqueue_cluster",
+    "local_cluster",
     "resolve_executor",
     "run_sweep",
     "run_tasks",

@@ -18,10 +18,13 @@ import os
 from collections.abc import Generator, Sequence
 from typing import Any
 
-from distributed import Client, LocalCluster, WorkerPlugin, as_completed
-
 from confiner.sweep._executors import Call, lost_row
 from confiner.sweep._worker import WORKER_ENV, execute
+
+try:
+    from distributed import WorkerPlugin
+except ImportError:  # pragma: no cover - without the dask extra (only imported with it)
+    WorkerPlugin = object  # type: ignore[assignment,misc]
 
 
 class WorkerEnvironment(WorkerPlugin):
@@ -39,7 +42,7 @@ class WorkerEnvironment(WorkerPlugin):
         threadpool_limits(1)
 
 
-def worker_environment_of(client: Client) -> dict[str, dict[str, str | None]]:
+def worker_environment_of(client: Any) -> dict[str, dict[str, str | None]]:
     """:data:`WORKER_ENV`'s variables as every worker of ``client`` sees them (by address)."""
 
     def read() -> dict[str, str | None]:
@@ -61,7 +64,7 @@ class DaskExecutor:
         A cluster the executor made for itself, closed with it.
     """
 
-    def __init__(self, client: Client, *, own: bool = False, cluster: Any = None) -> None:
+    def __init__(self, client: Any, *, own: bool = False, cluster: Any = None) -> None:
         self.client = client
         self.own = own
         self.cluster = cluster
@@ -73,11 +76,15 @@ class DaskExecutor:
     @classmethod
     def connect(cls, address: str) -> DaskExecutor:
         """An executor on the running scheduler at ``address`` (``tcp://host:port``)."""
+        from distributed import Client
+
         return cls(Client(address), own=True)
 
     @classmethod
     def local(cls, workers: int) -> DaskExecutor:
         """An executor on a fresh :func:`local_cluster` of ``workers`` processes."""
+        from distributed import Client
+
         cluster = local_cluster(workers)
         return cls(Client(cluster), own=True, cluster=cluster)
 
@@ -90,6 +97,8 @@ class DaskExecutor:
 
     def run(self, calls: Sequence[Call]) -> Generator[tuple[int, dict[str, Any]], None, None]:
         """Submit every call (first ones first); yield rows as they finish."""
+        from distributed import as_completed
+
         futures = {
             self.client.submit(execute, solve, data, pure=False, priority=len(calls) - i): i
             for i, (solve, data) in enumerate(calls)
@@ -110,11 +119,13 @@ class DaskExecutor:
                 self.client.cancel(list(pending))
 
 
-def local_cluster(workers: int, **kwargs: Any) -> LocalCluster:
+def local_cluster(workers: int, **kwargs: Any) -> Any:
     """A ``LocalCluster`` of ``workers`` single-threaded processes with :data:`WORKER_ENV`.
 
     Keyword arguments go to ``LocalCluster`` (e.g. ``dashboard_address=":8787"``).
     """
+    from distributed import LocalCluster
+
     options: dict[str, Any] = {
         "n_workers": workers,
         "threads_per_worker": 1,

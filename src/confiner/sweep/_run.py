@@ -198,12 +198,13 @@ def resolve_executor(
 
 
 def _dask_module() -> Any:
-    try:
-        from confiner.sweep import _dask
-    except ImportError:
-        raise ConfigError(
-            "the Dask executor needs dask distributed: pip install 'confiner[dask]'"
-        ) from None
+    """:mod:`confiner.sweep._dask`, or a clear error without the dask extra."""
+    import importlib.util
+
+    if importlib.util.find_spec("distributed") is None:
+        raise ConfigError("the Dask executor needs dask distributed: pip install 'confiner[dask]'")
+    from confiner.sweep import _dask
+
     return _dask
 
 

@@ -64,7 +64,8 @@ class StoreScan:
     Attributes
     ----------
     rows : list of dict
-        Every intact record, in file order (a point computed twice appears twice).
+        Every intact record (without its checksum), in file order (a point computed
+        twice appears twice).
     corrupt : list of int
         Line numbers (1-based) of cut or altered lines; their points are not done.
     legacy : int
@@ -137,7 +138,7 @@ class Store:
             elif CHECKSUM not in row:
                 found.legacy += 1
                 found.rows.append(row)
-            elif row[CHECKSUM] == checksum(row):
+            elif row.pop(CHECKSUM) == checksum(row):
                 found.rows.append(row)
             else:
                 found.corrupt.append(number)

@@ -18,7 +18,15 @@ from pathlib import Path
 from typing import Any
 
 from confiner.config import Config
-from confiner.sweep import Store, Task, commit_id, run_tasks, select_rows, simulate_point
+from confiner.sweep import (
+    LocalExecutor,
+    Store,
+    Task,
+    commit_id,
+    run_tasks,
+    select_rows,
+    simulate_point,
+)
 
 #: Modulus ratios of the mesh study: stiff, reference, the experimental range and
 #: a soft cell (lambda_d ~ 2.2; the shipped curves reach 0.0046, 3x the cost per solve).
@@ -198,7 +206,7 @@ def run_cases(
     result = run_tasks(
         [case_task(c) for c in by_key.values()],
         path,
-        workers=workers,
+        executor=LocalExecutor(workers, processes=True),
         commit=commit,
         any_commit=commit is None,
         reuse_converged=reuse,
