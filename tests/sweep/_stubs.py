@@ -53,3 +53,8 @@ def environment_solve(config_data: dict[str, Any]) -> dict[str, Any]:
     row["env"] = {name: os.environ.get(name) for name in WORKER_ENV}
     row["kernel_threads"] = kernel_threads()
     return row
+
+
+def always_raising_solve(config_data: dict[str, Any]) -> dict[str, Any]:
+    """Raise every time."""
+    raise RuntimeError("no solve here")

@@ -124,3 +124,16 @@ def test_sweep_make_tables_resume_from_shipped_checkpoints(
     assert curve.content_hash() == shipped.content_hash()
     assert curve.table_id == shipped.table_id
     assert copy.read_bytes() == (ROOT / "data" / "curves" / f"{checkpoint}.jsonl").read_bytes()
+
+
+@pytest.mark.slow  # starts a Dask cluster (~10 s on 2 busy cores)
+def test_sweep_cli_on_a_local_dask_cluster(tmp_path, capsys) -> None:
+    pytest.importorskip("distributed")
+    spec, store = tmp_path / "spec.toml", tmp_path / "sweep.jsonl"
+    spec.write_text(SPEC.replace("[0.45, 0.49]", "[0.45]"))
+    assert main(["sweep", str(spec), "--out", str(store), "--workers", "2", "--dask"]) == 0
+    captured = capsys.readouterr()
+    assert "Dask dashboard at http" in captured.err
+    assert "2 points (2 computed" in captured.out
+    executors = {row["provenance"]["executor"] for row in Store(store).rows()}
+    assert len(executors) == 1 and executors.pop().startswith("dask tcp://")

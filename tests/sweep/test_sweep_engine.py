@@ -169,3 +169,15 @@ def test_sweep_without_dask_says_how_to_install(monkeypatch) -> None:
         resolve_executor(scheduler="tcp://127.0.0.1:8786")
     executor, owned = resolve_executor(workers=2)  # the local path needs no Dask
     assert isinstance(executor, LocalExecutor) and owned
+
+
+def test_sweep_progress_bar_counts_points_and_failures(tmp_path, capsys) -> None:
+    grid = Grid(axes={"cell.modulus_ratio": [1.0, 0.1]})
+    store = tmp_path / "s.jsonl"
+    run_sweep(Grid(axes={"cell.modulus_ratio": [1.0]}), store, solve=_stubs.fake_solve,
+              progress=False)  # fmt: skip
+    run_sweep(grid, store, solve=_stubs.always_raising_solve, progress=True)
+    err = capsys.readouterr().err
+    assert "sweep" in err and "2/2" in err and "failed=1" in err  # 1 from the store, 1 failed
+    run_sweep(grid, store, solve=_stubs.fake_solve, progress=False)
+    assert capsys.readouterr().err == ""  # --quiet: nothing on stderr

@@ -72,3 +72,15 @@ def test_sweep_grid_errors_name_the_problem(tmp_path, text, message) -> None:
 def test_sweep_grid_missing_spec(tmp_path) -> None:
     with pytest.raises(ConfigError, match="not found"):
         Grid.from_toml(tmp_path / "none.toml")
+
+
+def test_sweep_grid_specs_in_the_docs_are_valid() -> None:
+    import re
+    import tomllib
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "sweeps.md").read_text()
+    blocks = re.findall(r"```toml\n(.*?)```", text, flags=re.S)
+    grids = [Grid.from_dict(tomllib.loads(block)) for block in blocks]
+    assert [len(g) for g in grids] == [12, 2]  # the three-axis product and two points
+    assert len(grids[0].axes) == 3
