@@ -19,11 +19,16 @@ def fake_solve(config_data: dict[str, Any]) -> dict[str, Any]:
 
 
 def dying_solve(config_data: dict[str, Any]) -> dict[str, Any]:
-    """Kill this worker process (SIGKILL, mid-task) the first time ratio 0.1 is solved."""
+    """Kill this worker process (SIGKILL, mid-task) the first time ratio 0.1 is solved
+    (by any worker: the marker file is created exclusively, so exactly one dies)."""
     ratio = float(config_data["cell"]["modulus_ratio"])
-    marker = Path(os.environ[MARKERS]) / f"died-{ratio:g}"
-    if ratio == 0.1 and not marker.exists():
-        marker.write_text(str(os.getpid()))
+    if ratio == 0.1:
+        marker = Path(os.environ[MARKERS]) / f"died-{ratio:g}"
+        try:
+            fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            return fake_solve(config_data)
+        os.close(fd)
         os.kill(os.getpid(), signal.SIGKILL)
     return fake_solve(config_data)
 
