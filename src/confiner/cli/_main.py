@@ -35,6 +35,7 @@ from confiner.cli import (
     _report,
     _simulate,
     _study,
+    _sweep,
 )
 
 EXIT_OK, EXIT_NO_RESULT, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -109,6 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
         _report,
         _chart,
         _curve,
+        _sweep,
         _study,
         _config,
     ):

@@ -17,6 +17,7 @@ _LAZY = {
     "build_curve": "confiner.curves._curve",
     "curve_from_points": "confiner.curves._curve",
     "curve_label": "confiner.curves._curve",
+    "curves_from_store": "confiner.curves._curve",
     "log_ratio_grid": "confiner.curves._grid",
     "CurveInterpolant": "confiner.curves._interpolate",
     "leave_one_out_error": "confiner.curves._interpolate",
@@ -29,7 +30,12 @@ _LAZY = {
 
 if TYPE_CHECKING:
     from confiner.curves._build import compute_points, curve_base_config, curve_key, solve_point
-    from confiner.curves._curve import build_curve, curve_from_points, curve_label
+    from confiner.curves._curve import (
+        build_curve,
+        curve_from_points,
+        curve_label,
+        curves_from_store,
+    )
     from confiner.curves._grid import log_ratio_grid
     from confiner.curves._interpolate import CurveInterpolant, leave_one_out_error
     from confiner.curves._shipped import default_curve, shipped_curves
@@ -48,6 +54,7 @@ __all__ = [
     "curve_from_points",
     "curve_key",
     "curve_label",
+    "curves_from_store",
     "default_curve",
     "leave_one_out_error",
     "log_ratio_grid",
