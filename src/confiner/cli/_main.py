@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 
 from confiner._errors import ConfigError, MeasurementTableError
-from confiner.cli import _chart, _curve, _identify, _simulate, _study
+from confiner.cli import _chart, _curve, _identify, _measure, _simulate, _study
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -22,6 +22,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     _simulate.add_parser(sub)
     _identify.add_parser(sub)
+    _measure.add_parser(sub)
     _curve.add_parser(sub)
     _chart.add_parser(sub)
     _study.add_parser(sub)
