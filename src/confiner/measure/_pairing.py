@@ -70,19 +70,28 @@ def pair_cells(
     The one-to-one assignment minimises the summed distances (Hungarian method).
     The drift is then re-estimated from the matched pairs and the assignment
     redone once, so a phase-correlation estimate biased by the cells' widening
-    does not decide the pairs.
+    does not decide the pairs. This is done from ``drift_px`` and from no drift;
+    the start that pairs more cells wins, on a tie the smaller drift (a cell
+    that left the field must not pull the correlation onto another cell).
     """
     p0 = np.array([[c.x_px, c.y_px] for c in before]).reshape(-1, 2)
     p1 = np.array([[c.x_px, c.y_px] for c in after]).reshape(-1, 2)
     gate = max_offset * np.array([c.diameter_px for c in before])
-    drift = np.asarray(drift_px, dtype=float)
-    pairs: list[tuple[int, int]] = []
-    for _ in range(2):
-        pairs = _assign(p0, p1 - drift, gate)
-        if not pairs:
-            break
-        i, j = np.array(pairs).T
-        drift = np.median(p1[j] - p0[i], axis=0)
+    best: tuple[tuple[int, float], list[tuple[int, int]], NDArray[np.float64]] | None = None
+    for guess in (np.asarray(drift_px, dtype=float), np.zeros(2)):
+        drift = guess
+        pairs: list[tuple[int, int]] = []
+        for _ in range(2):
+            pairs = _assign(p0, p1 - drift, gate)
+            if not pairs:
+                break
+            i, j = np.array(pairs).T
+            drift = np.median(p1[j] - p0[i], axis=0)
+        score = (-len(pairs), float(np.hypot(*drift)))
+        if best is None or score < best[0]:
+            best = (score, pairs, drift)
+    assert best is not None
+    _, pairs, drift = best
     return pairs, (float(drift[0]), float(drift[1]))
 
 

@@ -30,9 +30,9 @@ class CellShape:
         Area-equivalent diameter ``d = sqrt(4 A / π)`` with the blur's curvature
         shift removed, ``d + 2 σ² / d`` (px; see :func:`measure_cells`).
     feret_min_px, feret_max_px : float
-        Smallest and largest caliper widths of the contour (px).
+        Smallest and largest caliper widths of the contour (px), curvature-corrected.
     ellipse_major_px, ellipse_minor_px : float
-        Full axes of the ellipse with the contour's area moments (px).
+        Full axes of the ellipse with the contour's area moments (px), same correction.
     orientation : float
         Angle of the major axis from +x towards +y (radians).
     blur_px : float
@@ -119,8 +119,7 @@ def feret_diameters(xy: NDArray[np.float64]) -> tuple[float, float]:
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     proj = hull @ normals.T
     fmin = float((proj.max(axis=0) - proj.min(axis=0)).min())
-    d = hull[:, None, :] - hull[None, :, :]
-    fmax = float(np.sqrt((d**2).sum(axis=-1)).max())
+    fmax = max(float(np.hypot(*(hull - q).T).max()) for q in hull)  # O(n) memory
     return fmin, fmax
 
 
@@ -171,7 +170,8 @@ def measure_cells(
     inwards by ``σ² / (2 R)`` to first order (the blurred step is not symmetric
     on a curved edge), so the area-equivalent diameter is corrected to
     ``d + 2 σ² / d`` with the blur measured on the same edge; for σ = 3 px and
-    a 30 px cell that is 0.6 px (2 %).
+    a 30 px cell that is 0.6 px (2 %). The Feret widths and ellipse axes get the
+    same shift (exact for a disc, first order for a near-round cell).
     """
     from scipy import ndimage as ndi
     from skimage.segmentation import expand_labels
@@ -225,17 +225,18 @@ def measure_cells(
         sat = float(saturated[win][own].mean()) if saturated is not None else 0.0
         major = evecs[:, 1]
         d_raw = math.sqrt(4.0 * area / math.pi)
+        shift = 2.0 * blur**2 / d_raw  # the blur's curvature shift, see Notes
         shapes.append(
             CellShape(
                 label=lab,
                 x_px=float(cx),
                 y_px=float(cy),
                 area_px2=float(area),
-                diameter_px=d_raw + 2.0 * blur**2 / d_raw,
-                feret_min_px=fmin,
-                feret_max_px=fmax,
-                ellipse_major_px=4.0 * math.sqrt(max(evals[1], 0.0)),
-                ellipse_minor_px=4.0 * math.sqrt(max(evals[0], 0.0)),
+                diameter_px=d_raw + shift,
+                feret_min_px=fmin + shift,
+                feret_max_px=fmax + shift,
+                ellipse_major_px=4.0 * math.sqrt(max(evals[1], 0.0)) + shift,
+                ellipse_minor_px=4.0 * math.sqrt(max(evals[0], 0.0)) + shift,
                 orientation=math.atan2(major[1], major[0]),
                 blur_px=blur,
                 contrast=fg - bg,

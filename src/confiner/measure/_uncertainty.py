@@ -39,7 +39,7 @@ def diameter_sigma_um(pixel_size_um: ArrayLike, blur_px: ArrayLike) -> NDArray[n
     and the shift from not knowing the boundary's grey level better than
     ``LEVEL_UNCERTAINTY`` = 20 % of the contrast: on a Gaussian edge of width σ
     that is ``kappa σ p`` with ``kappa = 0.2 sqrt(2π) = 0.50``. A sharp edge at
-    0.1 µm per pixel gives 0.041 µm; a 2 px blur 0.147 µm. Noise is averaged
+    0.1 µm per pixel gives 0.041 µm; a 2 px blur 0.148 µm. Noise is averaged
     over the perimeter and neglected. ``confiner identify`` applies the same
     ``sigma_d_um`` independently to D0 and Df.
 
@@ -48,7 +48,7 @@ def diameter_sigma_um(pixel_size_um: ArrayLike, blur_px: ArrayLike) -> NDArray[n
     >>> round(float(diameter_sigma_um(0.1, 0.0)), 4)
     0.0408
     >>> round(float(diameter_sigma_um(0.1, 2.0)), 4)
-    0.1467
+    0.1476
     """
     p = np.asarray(pixel_size_um, dtype=float)
     b = np.asarray(blur_px, dtype=float)

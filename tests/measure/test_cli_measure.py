@@ -1,0 +1,131 @@
+"""``confiner measure`` in process: pair, folder, stack, overwrite rules, and the table
+feeding ``confiner identify`` unchanged."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+pytest.importorskip("skimage")
+tifffile = pytest.importorskip("tifffile")
+
+from confiner.cli import main  # noqa: E402
+from tests.measure import _scene  # noqa: E402
+
+
+def _write_pair(folder, name="cells"):
+    before, after = _scene.images()
+    paths = []
+    for role, img in (("before", before), ("after", after)):
+        path = folder / f"{name}_{role}.tif"
+        tifffile.imwrite(
+            path, (img * 4000).astype(np.uint16), imagej=True,
+            resolution=(1 / _scene.PIXEL_UM, 1 / _scene.PIXEL_UM), metadata={"unit": "um"},
+        )  # fmt: skip
+        paths.append(path)
+    return paths
+
+
+def test_pair_to_identify(tmp_path, capsys) -> None:
+    before, after = _write_pair(tmp_path)
+    out = tmp_path / "cells.csv"
+    args = ["measure", str(before), str(after), "--out", str(out), "--e-gel-kpa", "5"]
+    assert main(args) == 0
+    text = out.read_text()
+    assert text.splitlines()[0].startswith("cell_id,d0_um,df_um,sigma_d_um,e_gel_kpa,measure_flag")
+    assert "#" not in text  # plain CSV, one header line
+    table = pd.read_csv(out)
+    assert len(table) == len(_scene.BEFORE)
+    assert set(table["measure_flag"]) == {"ok", "touching", "border"}
+    prov = json.loads((tmp_path / "cells.csv.provenance.json").read_text())
+    assert prov["pixel_size_source"] == ["ImageJ metadata", "ImageJ metadata"]
+    assert [i["path"] for i in prov["inputs"]] == [str(before), str(after)]
+    assert all(len(i["sha256"]) == 64 for i in prov["inputs"])
+    assert (tmp_path / "cells_qc" / "df_vs_d0.png").stat().st_size > 1000
+    assert len(list((tmp_path / "cells_qc").glob("*_overlay.png"))) == 2
+    assert oct(out.stat().st_mode & 0o777) == "0o644"
+    capsys.readouterr()
+    # The table feeds identify as it is: the measured cells are identified, the
+    # truncated border cell is reported per row.
+    res = tmp_path / "results.csv"
+    assert main(["identify", str(out), "--out", str(res)]) == 0
+    results = pd.read_csv(res, comment="#")
+    status = dict(zip(results["cell_id"], results["status"], strict=True))
+    border = table.loc[table["measure_flag"] == "border", "cell_id"].item()
+    assert status.pop(border).startswith("invalid_input")
+    assert set(status.values()) == {"ok"}
+    assert (results["measure_flag"] == table["measure_flag"]).all()  # carried through
+
+
+def test_overwrite_rules(tmp_path, capsys) -> None:
+    before, after = _write_pair(tmp_path)
+    out = tmp_path / "cells.csv"
+    out.write_text("precious\n")
+    assert main(["measure", str(before), str(after), "--out", str(out)]) == 2
+    assert "exists; pass --force" in capsys.readouterr().err
+    assert out.read_text() == "precious\n"
+    # An input is never an output, even with --force.
+    original = before.read_bytes()
+    assert main(["measure", str(before), str(after), "--out", str(before), "--force"]) == 2
+    assert "is one of the inputs" in capsys.readouterr().err
+    assert before.read_bytes() == original
+    assert main(["measure", str(before), str(after), "--out", str(out), "--force", "--no-qc"]) == 0
+    assert out.read_text().startswith("cell_id,")
+
+
+def test_errors_are_one_line(tmp_path, capsys) -> None:
+    import imageio.v3 as iio
+
+    png = tmp_path / "a.png"
+    iio.imwrite(png, np.zeros((32, 32), np.uint8))
+    assert main(["measure", str(png), str(png)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pixel size unknown" in err
+    assert main(["measure", str(png), str(png), "--pixel-size-um", "0.1"]) == 2
+    assert "blank image" in capsys.readouterr().err
+    assert main(["measure", str(tmp_path / "missing.tif"), str(png)]) == 2
+    assert "no such file" in capsys.readouterr().err
+    assert main(["measure", str(png), str(png), "--pixel-size-um", "-1"]) == 2
+    assert "--pixel-size-um -1.0: must be a number > 0" in capsys.readouterr().err
+
+
+def test_no_cell_in_both_frames_exits_1(tmp_path, capsys) -> None:
+    from confiner.measure import SyntheticCell, synthetic_image
+
+    for role, x in (("before", 40), ("after", 200)):
+        img = synthetic_image([SyntheticCell(x, 60, 20)], (120, 260), noise=0.02, seed=x)
+        tifffile.imwrite(tmp_path / f"c_{role}.tif", (img * 1000).astype(np.uint16))
+    code = main(["measure", str(tmp_path / "c_before.tif"), str(tmp_path / "c_after.tif"),
+                 "--pixel-size-um", "0.1"])  # fmt: skip
+    assert code == 1
+    assert "no cell was measured in both frames" in capsys.readouterr().err
+
+
+def test_folder_of_pairs_and_stack(tmp_path, capsys) -> None:
+    folder = tmp_path / "pairs"
+    folder.mkdir()
+    _write_pair(folder, "dishA")
+    _write_pair(folder, "dishB")
+    out = tmp_path / "all.tsv"
+    assert main(["measure", str(folder), "--out", str(out), "--json", "--no-qc"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["rows"] == 2 * len(_scene.BEFORE)
+    table = pd.read_csv(out, sep="\t")
+    assert set(table["image"]) == {"dishA", "dishB"}
+    assert table["cell_id"].str.startswith(("dishA-", "dishB-")).all()
+    # A time-lapse stack: one row per cell and frame after the first.
+    before, after = _scene.images()
+    stack = tmp_path / "lapse.tif"
+    tifffile.imwrite(
+        stack, (np.stack([before, after, after]) * 4000).astype(np.uint16), imagej=True,
+        resolution=(10.0, 10.0), metadata={"unit": "um", "axes": "TYX"},
+    )  # fmt: skip
+    out2 = tmp_path / "lapse.csv"
+    assert main(["measure", str(stack), "--out", str(out2)]) == 0
+    lapse = pd.read_csv(out2)
+    assert sorted(set(lapse["frame"])) == [1, 2]
+    assert len(lapse) == 2 * len(_scene.BEFORE)
+    assert (tmp_path / "lapse_qc").is_dir()
