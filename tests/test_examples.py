@@ -37,3 +37,18 @@ def test_identify_experiment() -> None:
     assert (ok["e_cell_low_pa"] < ok["e_cell_pa"]).all()
     assert (ok["e_cell_pa"] < ok["e_cell_high_pa"]).all()
     assert {r.group for r in ex.adaptation} == {"control", "treated"}
+
+
+def test_measure_images() -> None:
+    pytest.importorskip("skimage")
+    ex = _load("measure_images")
+    flags = dict(zip(ex.results["cell_id"], ex.results["measure_flag"], strict=True))
+    assert flags == {"1": "ok", "2": "ok", "3": "touching", "4": "touching", "5": "border"}
+    ok = ex.results[ex.results["measure_flag"] != "border"]
+    for cid, (cell, lam) in zip(["1", "2", "3", "4"], ex.CELLS, strict=False):
+        row = ok[ok["cell_id"] == cid].iloc[0]
+        # Issue 19's acceptance: within 1 % of the drawn diameters.
+        assert row["d0_um"] == pytest.approx(cell.diameter_px * ex.PIXEL_UM, rel=0.01)
+        assert row["df_um"] == pytest.approx(cell.diameter_px * lam * ex.PIXEL_UM, rel=0.01)
+    assert (ok["status"] == "ok").all()
+    assert ex.results.loc[ex.results["cell_id"] == "5", "status"].item().startswith("invalid")

@@ -129,3 +129,31 @@ def test_folder_of_pairs_and_stack(tmp_path, capsys) -> None:
     assert sorted(set(lapse["frame"])) == [1, 2]
     assert len(lapse) == 2 * len(_scene.BEFORE)
     assert (tmp_path / "lapse_qc").is_dir()
+
+
+def test_labels_option(tmp_path, capsys) -> None:
+    from confiner.measure import SyntheticCell, synthetic_image
+
+    cells = [SyntheticCell(50, 50, 18), SyntheticCell(150, 60, 18)]
+    yy, xx = np.mgrid[:120, :220]
+    files = []
+    for role, shift in (("before", 0), ("after", 30)):  # a drift larger than the gate
+        moved = [c.shifted(shift, 0) for c in cells]
+        img = synthetic_image(moved, (120, 220), noise=0.02, seed=shift)
+        tifffile.imwrite(tmp_path / f"c_{role}.tif", (img * 1000).astype(np.uint16))
+        lab = np.zeros((120, 220), np.uint16)
+        for value, c in zip((1, 2), moved, strict=True):
+            lab[(xx - c.x) ** 2 + (yy - c.y) ** 2 < 22**2] = value
+        tifffile.imwrite(tmp_path / f"l_{role}.tif", lab)
+        files += [tmp_path / f"c_{role}.tif", tmp_path / f"l_{role}.tif"]
+    out = tmp_path / "cells.csv"
+    args = ["measure", str(files[0]), str(files[2]), "--labels", str(files[1]), str(files[3])]
+    assert main([*args, "--pixel-size-um", "0.1", "--out", str(out), "--no-qc"]) == 0
+    table = pd.read_csv(out)
+    assert list(table["measure_flag"]) == ["ok", "ok"]
+    assert table["d0_um"].to_numpy() == pytest.approx([3.6, 3.6], rel=0.01)
+    prov = json.loads((tmp_path / "cells.csv.provenance.json").read_text())
+    assert len(prov["inputs"]) == 4  # the label images are inputs too
+    # Written onto a label image: refused.
+    assert main([*args, "--pixel-size-um", "0.1", "--out", str(files[1]), "--force"]) == 2
+    assert "is one of the inputs" in capsys.readouterr().err

@@ -10,7 +10,7 @@ from confiner.measure import MeasureOptions, as_micrograph, measure_frame  # noq
 
 #: skimage.data.cell(): a quantitative-phase image of one cell in saline, 0.107 µm/px
 #: (its docstring). Our area-equivalent diameter, measured once and documented in
-#: docs/measuring_images.md: 125.0 px = 13.37 µm, Feret 122.9-126.7 px, edge blur 4.8 px.
+#: docs/measuring_images.md: 125.0 px = 13.37 µm, Feret 123.2-127.1 px, edge blur 4.8 px.
 EXPECTED_D_UM = 13.37
 PIXEL_UM = 0.107
 

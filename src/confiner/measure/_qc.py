@@ -34,8 +34,10 @@ def overlay_figure(frame: FrameMeasurement, *, width_in: float = 6.0) -> Figure:
     printed under the id).
     """
     rows, cols = frame.image.shape
-    fig = _new_figure(width_in, width_in * rows / cols + 0.4)
-    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0 - 0.4 / (width_in * rows / cols + 0.4)))
+    band = 0.25  # title band (inches)
+    height = width_in * rows / cols + band
+    fig = _new_figure(width_in, height)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0 - band / height))
     lo, hi = np.percentile(frame.image, [0.5, 99.5])
     ax.imshow(frame.image, cmap="gray", vmin=lo, vmax=hi, interpolation="nearest")
     for shape in frame.shapes:
@@ -54,7 +56,8 @@ def overlay_figure(frame: FrameMeasurement, *, width_in: float = 6.0) -> Figure:
     ax.set_ylim(rows - 0.5, -0.5)
     ax.set_axis_off()
     n_flag = sum(frame.flags.get(s.label, "ok") != "ok" for s in frame.shapes)
-    fig.suptitle(f"{frame.title}: {len(frame.shapes)} cells, {n_flag} flagged", fontsize=9, y=0.995)
+    title = f"{frame.title}: {len(frame.shapes)} cells, {n_flag} flagged"
+    fig.text(0.5, 1.0 - 0.5 * band / height, title, fontsize=9, ha="center", va="center")
     return fig
 
 

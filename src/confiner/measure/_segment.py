@@ -36,7 +36,7 @@ class SegmentOptions:
     min_diameter_px : float
         Objects with a smaller area-equivalent diameter are dropped (px).
     split_touching : bool
-        Split touching cells by a watershed on the distance transform.
+        Split touching cells by a watershed (markers from the distance transform).
     split_depth_px : float
         Two distance-transform maxima are separate cells when the saddle between
         them is at least this much lower (px; the watershed's h-maxima depth).
@@ -133,8 +133,11 @@ def segment(image: NDArray[np.float64], options: SegmentOptions | None = None) -
        from the cells and subtracted; steps 1-2 are done twice.
     3. Threshold (Otsu or local), holes filled, objects below
        ``min_diameter_px`` dropped.
-    4. Touching cells: watershed of the negated distance transform from its
-       h-maxima (``split_depth_px``).
+    4. Touching cells: one marker per h-maximum of the distance transform
+       (``split_depth_px``), then a watershed of the negated smoothed image, so
+       that the split follows the intensity valley between the cells (for two
+       tangent discs that is their tangent line; the distance transform's own
+       split line was up to a pixel off and biased the left cell by +0.8 %).
     """
     from scipy import ndimage as ndi
     from skimage.filters import threshold_local, threshold_otsu
@@ -180,7 +183,7 @@ def segment(image: NDArray[np.float64], options: SegmentOptions | None = None) -
             keep = np.concatenate([[False], np.asarray(height) >= opts.split_depth_px - 1e-9])
             tops = np.where(keep[tops], tops, 0)
         markers = tops
-        labels = watershed(-dist, markers, mask=mask)
+        labels = watershed(-smooth, markers, mask=mask)
     else:
         labels, _ = ndi.label(mask)
     # Keep numbering compact (a watershed basin without pixels leaves a gap).
