@@ -4,6 +4,7 @@ feeding ``confiner identify`` unchanged."""
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pandas as pd
@@ -32,10 +33,9 @@ def _write_pair(folder, name="cells"):
 def test_pair_to_identify(tmp_path, capsys) -> None:
     before, after = _write_pair(tmp_path)
     out = tmp_path / "cells.csv"
-    args = ["measure", str(before), str(after), "--out", str(out), "--e-gel-kpa", "5"]
-    assert main(args) == 0
+    assert main(["measure", str(before), str(after), "--out", str(out)]) == 0
     text = out.read_text()
-    assert text.splitlines()[0].startswith("cell_id,d0_um,df_um,sigma_d_um,e_gel_kpa,measure_flag")
+    assert text.splitlines()[0].startswith("cell_id,d0_um,df_um,sigma_d_um,measure_flag")
     assert "#" not in text  # plain CSV, one header line
     table = pd.read_csv(out)
     assert len(table) == len(_scene.BEFORE)
@@ -46,12 +46,14 @@ def test_pair_to_identify(tmp_path, capsys) -> None:
     assert all(len(i["sha256"]) == 64 for i in prov["inputs"])
     assert (tmp_path / "cells_qc" / "df_vs_d0.png").stat().st_size > 1000
     assert len(list((tmp_path / "cells_qc").glob("*_overlay.png"))) == 2
-    assert oct(out.stat().st_mode & 0o777) == "0o644"
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask  # 0644 under the usual 022
     capsys.readouterr()
-    # The table feeds identify as it is: the measured cells are identified, the
-    # truncated border cell is reported per row.
+    # The table feeds identify as it is (the gel modulus given there): the measured
+    # cells are identified, the truncated border cell is reported per row.
     res = tmp_path / "results.csv"
-    assert main(["identify", str(out), "--out", str(res)]) == 0
+    assert main(["identify", str(out), "--e-gel-kpa", "5", "--out", str(res)]) == 0
     results = pd.read_csv(res, comment="#")
     status = dict(zip(results["cell_id"], results["status"], strict=True))
     border = table.loc[table["measure_flag"] == "border", "cell_id"].item()
@@ -65,12 +67,12 @@ def test_overwrite_rules(tmp_path, capsys) -> None:
     out = tmp_path / "cells.csv"
     out.write_text("precious\n")
     assert main(["measure", str(before), str(after), "--out", str(out)]) == 2
-    assert "exists; pass --force" in capsys.readouterr().err
+    assert "exists; use --force to replace it" in capsys.readouterr().err
     assert out.read_text() == "precious\n"
     # An input is never an output, even with --force.
     original = before.read_bytes()
     assert main(["measure", str(before), str(after), "--out", str(before), "--force"]) == 2
-    assert "is one of the inputs" in capsys.readouterr().err
+    assert "is also the input" in capsys.readouterr().err
     assert before.read_bytes() == original
     assert main(["measure", str(before), str(after), "--out", str(out), "--force", "--no-qc"]) == 0
     assert out.read_text().startswith("cell_id,")
@@ -90,6 +92,10 @@ def test_errors_are_one_line(tmp_path, capsys) -> None:
     assert "no such file" in capsys.readouterr().err
     assert main(["measure", str(png), str(png), "--pixel-size-um", "-1"]) == 2
     assert "--pixel-size-um -1.0: must be a number > 0" in capsys.readouterr().err
+    assert main(["measure", str(png), str(png), str(png)]) == 2
+    assert "3 inputs; give BEFORE AFTER" in capsys.readouterr().err
+    assert main(["measure", str(png), str(png), "--pixel-size-um", "0.1", "--out", "x.xlsx"]) == 2
+    assert "must end in .csv, .tsv" in capsys.readouterr().err
 
 
 def test_no_cell_in_both_frames_exits_1(tmp_path, capsys) -> None:
@@ -110,10 +116,14 @@ def test_folder_of_pairs_and_stack(tmp_path, capsys) -> None:
     _write_pair(folder, "dishA")
     _write_pair(folder, "dishB")
     out = tmp_path / "all.tsv"
-    assert main(["measure", str(folder), "--out", str(out), "--json", "--no-qc"]) == 0
+    args = ["measure", str(folder), "--out", str(out), "--json", "--no-qc", "--e-gel-kpa", "2"]
+    assert main(args) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["rows"] == 2 * len(_scene.BEFORE)
     table = pd.read_csv(out, sep="\t")
+    assert (table["e_gel_kpa"] == 2.0).all()
+    # With the gel-modulus column, identify needs nothing more.
+    assert main(["identify", str(out), "--out", str(tmp_path / "res.tsv")]) == 0
     assert set(table["image"]) == {"dishA", "dishB"}
     assert table["cell_id"].str.startswith(("dishA-", "dishB-")).all()
     # A time-lapse stack: one row per cell and frame after the first.
@@ -156,4 +166,4 @@ def test_labels_option(tmp_path, capsys) -> None:
     assert len(prov["inputs"]) == 4  # the label images are inputs too
     # Written onto a label image: refused.
     assert main([*args, "--pixel-size-um", "0.1", "--out", str(files[1]), "--force"]) == 2
-    assert "is one of the inputs" in capsys.readouterr().err
+    assert "is also the input" in capsys.readouterr().err

@@ -57,11 +57,20 @@ def test_user_labels_decide_cells_and_pairs() -> None:
     )  # fmt: skip
     by_x = sorted(res.rows, key=lambda r: r["x0_um"])
     assert [r["measure_flag"] for r in by_x] == ["ok", "ok"]
+    assert [r["cell_id"] for r in by_x] == ["7", "3"]  # the user's numbers are the ids
     for row, c, m in zip(by_x, CELLS, moved, strict=True):
         # The edge is still found on the image inside the user's (larger) mask.
         assert row["d0_um"] == pytest.approx(c.diameter_px * 0.1, rel=0.01)
         assert row["df_um"] == pytest.approx(m.diameter_px * 0.1, rel=0.01)
     assert res.drifts_px[0] == pytest.approx((4.0, 2.0), abs=0.3)
+    # A label missing in the after frame: unpaired, saying so.
+    lost = measure_pair(
+        as_micrograph(before, 0.1), as_micrograph(after, 0.1),
+        labels=(labels(CELLS, [7, 3]), labels(moved[:1], [7])),
+    )  # fmt: skip
+    row = next(r for r in lost.rows if r["cell_id"] == "3")
+    assert row["measure_flag"] == "unpaired"
+    assert row["measure_note"] == "label 3 missing in the after labels"
 
 
 def test_blurred_cell_flagged_out_of_focus() -> None:

@@ -17,12 +17,14 @@ def add_parser(subparsers: Any) -> None:
         "measure",
         help="D0 and Df from micrographs: a before/after pair, a folder of pairs or a stack",
         description=(
-            "Segment the cells, measure their diameters on a sub-pixel edge, pair them "
-            "between frames (drift corrected) and write the identify input table "
-            "(cell_id, d0_um, df_um, sigma_d_um, optional e_gel_kpa, measure_flag, "
-            "measure_note, Feret and ellipse diameters). Give BEFORE AFTER, a FOLDER of "
-            "<name>_before/<name>_after images, or one time-lapse STACK. Needs "
-            "pip install 'confiner[images]'."
+            "Segment the cells, measure their diameters on a sub-pixel edge, pair them\n"
+            "between frames (drift corrected) and write the identify input table:\n"
+            "cell_id, d0_um, df_um, sigma_d_um, [e_gel_kpa], measure_flag, measure_note,\n"
+            "Feret and ellipse diameters, centroids, edge blur.\n\n"
+            "  confiner measure BEFORE AFTER --pixel-size-um 0.1 --out cells.csv\n"
+            "  confiner measure FOLDER --out cells.csv   # <name>_before.* with <name>_after.*\n"
+            "  confiner measure STACK.tif --out series.csv   # one diameter series per cell\n\n"
+            "Needs pip install 'confiner[images]'; see docs/measuring_images.md."
         ),
     )
     p.add_argument("inputs", nargs="+", metavar="IMAGE", help="BEFORE AFTER | FOLDER | STACK")
@@ -36,15 +38,25 @@ def add_parser(subparsers: Any) -> None:
         help="label images (same value = same cell) instead of the segmentation and pairing",
     )
     p.add_argument("--channel", type=int, help="channel of a multi-channel file")
-    p.add_argument("--polarity", choices=("auto", "bright", "dark"), default="auto")
-    p.add_argument("--threshold", choices=("otsu", "local"), default="otsu")
+    p.add_argument(
+        "--polarity",
+        choices=("auto", "bright", "dark"),
+        default="auto",
+        help="cells brighter (fluorescence, phase) or darker (bright field) than the background",
+    )
+    p.add_argument(
+        "--threshold",
+        choices=("otsu", "local"),
+        default="otsu",
+        help="global Otsu threshold or local blocks (after the background correction)",
+    )
     p.add_argument("--min-diameter-px", type=float, default=8.0, help="smaller objects dropped")
     p.add_argument("--no-split", action="store_true", help="no watershed split of touching cells")
     p.add_argument(
         "--diameter",
         choices=("area", "feret_mean", "ellipse_mean"),
         default="area",
-        help="diameter written to d0_um/df_um (default: area-equivalent)",
+        help="diameter written to d0_um/df_um: area-equivalent, mean Feret or mean ellipse axis",
     )
     p.add_argument("--max-blur-px", type=float, default=3.5, help="out-of-focus limit (px)")
     p.add_argument("--max-offset", type=float, default=0.5, help="pairing gate (before-diameters)")
@@ -84,23 +96,13 @@ def _read_labels(path: str) -> Any:
 
 def _measure(args: argparse.Namespace, options: Any) -> tuple[Any, list[Path], list[Any]]:
     """Run the measurement; returns it, the input files and the micrographs read."""
-    from confiner.measure import (
-        ImageError,
-        Measurement,
-        find_pairs,
-        measure_pair,
-        measure_stack,
-        read_image,
-    )
+    from confiner._progress import progress
+    from confiner.measure import Measurement, find_pairs, measure_pair, measure_stack, read_image
 
     def read(path: Path) -> Any:
         return read_image(path, args.pixel_size_um, channel=args.channel)
 
     paths = [Path(p) for p in args.inputs]
-    if len(paths) > 2:
-        raise ImageError(f"{len(paths)} inputs; give BEFORE AFTER, one FOLDER or one STACK")
-    if args.labels and len(paths) != 2:
-        raise ImageError("--labels goes with a BEFORE AFTER pair")
     if len(paths) == 2:
         before, after = read(paths[0]), read(paths[1])
         labels = None
@@ -110,7 +112,8 @@ def _measure(args: argparse.Namespace, options: Any) -> tuple[Any, list[Path], l
         return measure_pair(before, after, options, labels=labels), paths, [before, after]
     if paths[0].is_dir():
         result, files, images = Measurement(), [], []
-        for name, b, a in find_pairs(paths[0]):
+        pairs = find_pairs(paths[0])
+        for name, b, a in progress(pairs, total=len(pairs), desc="pairs", unit="pair"):
             before, after = read(b), read(a)
             one = measure_pair(before, after, options, prefix=f"{name}-")
             for row in one.rows:
@@ -133,20 +136,22 @@ def _qc_paths(args: argparse.Namespace, result: Any) -> tuple[Path | None, list[
 
 
 def run(args: argparse.Namespace) -> int:
-    """Execute ``confiner measure``; returns the exit code (0 done, 1 no cell, 2 bad input)."""
-    try:
-        from confiner.measure import ImageError, OutputError
-    except ImportError as exc:  # pragma: no cover - the extra is missing
-        print(f"confiner measure: needs pip install 'confiner[images]' ({exc})", file=sys.stderr)
-        return 2
-    from confiner._errors import ConfigError
+    """Execute ``confiner measure``; returns the exit code (0 done, 1 no cell, 2 bad input).
+
+    Option, configuration and output-file errors propagate to :func:`confiner.cli.main`
+    (exit code 2, one line); image errors and a missing optional package are
+    reported here the same way.
+    """
+    from confiner.measure import ImageError
 
     try:
         return _run(args)
-    except (ImageError, OutputError, ConfigError) as exc:
+    except ImageError as exc:
         print(f"confiner measure: {exc}", file=sys.stderr)
         return 2
     except ModuleNotFoundError as exc:
+        if exc.name not in ("skimage", "tifffile", "imageio"):
+            raise
         print(
             f"confiner measure: needs the optional package {exc.name!r}: "
             "pip install 'confiner[images]'",
@@ -155,40 +160,40 @@ def run(args: argparse.Namespace) -> int:
         return 2
 
 
+def _check_values(args: argparse.Namespace) -> None:
+    from confiner._errors import UsageError
+
+    for name, unit in (("e_gel_kpa", "kPa"), ("pixel_size_um", "µm")):
+        value = getattr(args, name)
+        if value is not None and not (math.isfinite(value) and value > 0):
+            flag = "--" + name.replace("_", "-")
+            raise UsageError(f"{flag} {value}: must be a number > 0 ({unit})")
+    if len(args.inputs) > 2:
+        raise UsageError(f"{len(args.inputs)} inputs; give BEFORE AFTER, one FOLDER or one STACK")
+    if args.labels and len(args.inputs) != 2:
+        raise UsageError("--labels goes with a BEFORE AFTER pair")
+
+
 def _run(args: argparse.Namespace) -> int:
     from dataclasses import asdict
 
+    from confiner._files import write_atomic
     from confiner.cli._common import clean_json
-    from confiner.measure import (
-        ImageError,
-        chart_figure,
-        check_outputs,
-        overlay_figure,
-        sidecar_path,
-        write_table,
-    )
+    from confiner.measure import chart_figure, check_outputs, overlay_figure, write_table
     from confiner.measure._qc import png_bytes
-    from confiner.measure._table import provenance, write_bytes_atomic
+    from confiner.measure._table import provenance
 
-    if args.e_gel_kpa is not None and not (math.isfinite(args.e_gel_kpa) and args.e_gel_kpa > 0):
-        raise ImageError(f"--e-gel-kpa {args.e_gel_kpa}: must be a number > 0 (kPa)")
-    if args.pixel_size_um is not None and not (
-        math.isfinite(args.pixel_size_um) and args.pixel_size_um > 0
-    ):
-        raise ImageError(f"--pixel-size-um {args.pixel_size_um}: must be a number > 0 (µm)")
+    _check_values(args)
     options = _options(args)
     # Refuse an existing output before the (slow) measurement when we can tell already.
-    outs = [Path(args.out), sidecar_path(args.out)] if args.out else []
-    inputs = [Path(p) for p in args.inputs if Path(p).is_file()] + [
-        Path(p) for p in (args.labels or [])
-    ]
-    check_outputs(outs, inputs, force=args.force)
+    inputs = [Path(p) for p in (*args.inputs, *(args.labels or [])) if Path(p).is_file()]
+    check_outputs(args.out, [], inputs, force=args.force)
     result, files, images = _measure(args, options)
     if args.e_gel_kpa is not None:
         for row in result.rows:
             row["e_gel_kpa"] = args.e_gel_kpa
     qc_dir, qc_files = _qc_paths(args, result)
-    check_outputs(outs + qc_files, files, force=args.force)
+    check_outputs(args.out, qc_files, files, force=args.force)
     both = [r for r in result.rows if math.isfinite(r["d0_um"]) and math.isfinite(r["df_um"])]
     counts: dict[str, int] = {}
     for row in result.rows:
@@ -210,8 +215,8 @@ def _run(args: argparse.Namespace) -> int:
         summary |= {"output": str(table), "provenance": str(side)}
     if qc_dir is not None:
         for frame, path in zip(result.frames, qc_files, strict=False):
-            write_bytes_atomic(path, png_bytes(overlay_figure(frame)))
-        write_bytes_atomic(qc_files[-1], png_bytes(chart_figure(result.rows)))
+            write_atomic(path, png_bytes(overlay_figure(frame)))
+        write_atomic(qc_files[-1], png_bytes(chart_figure(result.rows)))
         summary["qc"] = str(qc_dir)
     if args.json:
         print(json.dumps(clean_json(summary)))

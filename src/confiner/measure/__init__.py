@@ -10,7 +10,7 @@ measure_note, ...`` (:func:`measure_pair`, :func:`measure_stack`) ->
 tifffile, imageio).
 """
 
-from confiner.measure._errors import ImageError, OutputError
+from confiner.measure._errors import ImageError
 from confiner.measure._flags import FLAGS, FlagOptions
 from confiner.measure._folder import find_pairs
 from confiner.measure._io import Micrograph, as_micrograph, read_image
@@ -40,7 +40,6 @@ __all__ = [
     "MeasureOptions",
     "Measurement",
     "Micrograph",
-    "OutputError",
     "SegmentOptions",
     "Segmentation",
     "SyntheticCell",

@@ -11,7 +11,3 @@ class ImageError(ConfinerError, ValueError):
     The message names the file, the value found, what is allowed and the fix
     (e.g. an unknown pixel size, frames of different sizes, a one-frame stack).
     """
-
-
-class OutputError(ConfinerError, ValueError):
-    """An output would replace an existing file without ``force``, or an input file."""

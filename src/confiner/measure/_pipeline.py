@@ -163,13 +163,19 @@ def _pair_rows(
     p: float,
     options: MeasureOptions,
     prefix: str,
+    by_labels: bool = False,
 ) -> list[dict[str, Any]]:
     partner = dict(pairs)
     taken = set(partner.values())
-    ids0 = {s.label: f"{prefix}{k + 1}" for k, s in enumerate(f0.shapes)}
     extra = [j for j in range(len(f1.shapes)) if j not in taken]
-    ids1 = {f1.shapes[j].label: ids0[f0.shapes[i].label] for i, j in pairs}
-    ids1 |= {f1.shapes[j].label: f"{prefix}{len(f0.shapes) + n + 1}" for n, j in enumerate(extra)}
+    if by_labels:  # the user's numbers are the ids
+        ids0 = {s.label: f"{prefix}{s.label}" for s in f0.shapes}
+        ids1 = {s.label: f"{prefix}{s.label}" for s in f1.shapes}
+    else:
+        ids0 = {s.label: f"{prefix}{k + 1}" for k, s in enumerate(f0.shapes)}
+        ids1 = {f1.shapes[j].label: ids0[f0.shapes[i].label] for i, j in pairs}
+        n0 = len(f0.shapes)
+        ids1 |= {f1.shapes[j].label: f"{prefix}{n0 + n + 1}" for n, j in enumerate(extra)}
     f0.ids.update(ids0)
     f1.ids.update(ids1)
     rows = []
@@ -188,11 +194,18 @@ def _pair_rows(
         if s1 is None:
             flags.add(
                 "unpaired",
-                f"no cell in the {f1.name} frame within {options.max_offset:g} D0 of its "
-                f"position after the drift ({drift[0]:+.1f}, {drift[1]:+.1f}) px",
+                f"label {s0.label} missing in the {f1.name} labels"  # type: ignore[union-attr]
+                if by_labels
+                else f"no cell in the {f1.name} frame within {options.max_offset:g} D0 of "
+                f"its position after the drift ({drift[0]:+.1f}, {drift[1]:+.1f}) px",
             )
         if s0 is None:
-            flags.add("unpaired", f"no cell in the {f0.name} frame at this position")
+            flags.add(
+                "unpaired",
+                f"label {s1.label} missing in the {f0.name} labels"  # type: ignore[union-attr]
+                if by_labels
+                else f"no cell in the {f0.name} frame at this position",
+            )
         cell_id = ids0[s0.label] if s0 is not None else ids1[s1.label]  # type: ignore[union-attr]
         for frame, s in ((f0, s0), (f1, s1)):
             if s is not None:
@@ -254,7 +267,7 @@ def measure_pair(
     options : MeasureOptions, optional
     labels : (ndarray, ndarray), optional
         User label images (0 = background, the same value = the same cell in both
-        frames): they replace the segmentation and decide the pairs.
+        frames): they replace the segmentation, decide the pairs and give the ids.
     prefix : str
         Prepended to the cell ids (``"img3-"`` for a folder of pairs).
 
@@ -277,7 +290,9 @@ def measure_pair(
         saturated=sat[1], labels=lab[1],
     )  # fmt: skip
     pairs, drift = _pairs(f0, f1, opts, labels is not None)
-    rows = _pair_rows(f0, f1, pairs, drift, before.pixel_size_um, opts, prefix)
+    rows = _pair_rows(
+        f0, f1, pairs, drift, before.pixel_size_um, opts, prefix, by_labels=labels is not None
+    )
     return Measurement(rows, [f0, f1], [drift])
 
 
@@ -307,6 +322,8 @@ def measure_stack(stack: Micrograph, options: MeasureOptions | None = None) -> M
             f"{stack.path or 'stack'}: 1 frame; a time-lapse needs >= 2 frames (for one "
             "before/after pair give BEFORE AFTER)"
         )
+    from confiner._progress import progress
+
     frames = [
         measure_frame(
             stack.frames[k],
@@ -315,7 +332,7 @@ def measure_stack(stack: Micrograph, options: MeasureOptions | None = None) -> M
             title=_title(stack, f"frame {k}"),
             saturated=stack.saturated[k] if stack.saturated is not None else None,
         )
-        for k in range(n)
+        for k in progress(range(n), total=n, desc="frames", unit="frame")
     ]
     p = stack.pixel_size_um
     first = frames[0]

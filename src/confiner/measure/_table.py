@@ -7,12 +7,14 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from confiner.measure._errors import OutputError
+from confiner._files import check_output, write_atomic
+
+#: Table file types: comma-separated, or tab-separated for these endings.
+TABLE_SUFFIXES = (".csv", ".tsv", ".txt", ".tab")
 
 #: Output columns, in order, with their meaning (units in the names).
 COLUMNS: dict[str, str] = {
@@ -43,15 +45,6 @@ COLUMNS: dict[str, str] = {
 }
 
 
-def file_sha256(path: str | os.PathLike[str]) -> str:
-    """SHA-256 of a file's bytes."""
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def sidecar_path(path: str | os.PathLike[str]) -> Path:
     """``<file>.provenance.json`` next to a results file."""
     p = Path(path)
@@ -59,43 +52,28 @@ def sidecar_path(path: str | os.PathLike[str]) -> Path:
 
 
 def check_outputs(
-    outputs: Iterable[str | os.PathLike[str]],
+    table: str | os.PathLike[str] | None,
+    figures: Iterable[str | os.PathLike[str]],
     inputs: Iterable[str | os.PathLike[str]],
     *,
     force: bool = False,
 ) -> None:
-    """Refuse to write over an input, or over an existing file without ``force``.
+    """Apply the output rule to every file a run will write, before it writes any.
+
+    An existing file is replaced only with ``force``; an input never (see
+    :func:`confiner._files.check_output`).
 
     Raises
     ------
-    OutputError
+    OutputFileError
         Naming the file and the fix.
     """
-    ins = {Path(p).resolve() for p in inputs}
-    for out in outputs:
-        p = Path(out).resolve()
-        if p in ins:
-            raise OutputError(
-                f"{out} is one of the inputs; it is never overwritten (pick another --out)"
-            )
-        if p.exists() and not force:
-            raise OutputError(f"{out} exists; pass --force to replace it (or pick another --out)")
-
-
-def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` via a temporary file in the same folder and a rename (mode 0644)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    ins = list(inputs)
+    if table is not None:
+        check_output(table, inputs=ins, force=force, suffixes=TABLE_SUFFIXES, what="table")
+        check_output(sidecar_path(table), inputs=ins, force=force, what="provenance file")
+    for fig in figures:
+        check_output(fig, inputs=ins, force=force, suffixes=(".png",), what="QC figure")
 
 
 def _cell(value: Any) -> str:
@@ -124,6 +102,15 @@ def table_text(rows: Sequence[Mapping[str, Any]], sep: str = ",") -> str:
     return buf.getvalue()
 
 
+def file_sha256(path: str | os.PathLike[str]) -> str:
+    """SHA-256 of a file's bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
 def provenance(
     inputs: Sequence[str | os.PathLike[str]], extra: Mapping[str, Any]
 ) -> dict[str, Any]:
@@ -147,15 +134,14 @@ def write_table(
 ) -> tuple[Path, Path]:
     """Write the table (``.tsv``/``.txt`` tab-separated, otherwise CSV) and its sidecar.
 
-    Returns the table's and the sidecar's paths. The caller checks overwriting
-    with :func:`check_outputs` first.
+    Both are written atomically (temporary file and rename). Returns the table's
+    and the sidecar's paths. The caller checks overwriting with
+    :func:`check_outputs` first.
     """
     p = Path(path)
     sep = "\t" if p.suffix.lower() in (".tsv", ".tab", ".txt") else ","
     used = [c for c in COLUMNS if any(c in row for row in rows)]
     meta = {**prov, "columns": {c: COLUMNS[c] for c in used}}
-    table = write_bytes_atomic(p, table_text(rows, sep).encode("utf-8"))
-    side = write_bytes_atomic(
-        sidecar_path(p), (json.dumps(meta, indent=2, default=str) + "\n").encode()
-    )
+    table = write_atomic(p, table_text(rows, sep))
+    side = write_atomic(sidecar_path(p), json.dumps(meta, indent=2, ensure_ascii=False) + "\n")
     return table, side
