@@ -147,3 +147,16 @@ def test_vendor_reader_missing_names_the_extra(tmp_path, monkeypatch, suffix, mo
     path.write_bytes(b"not really")
     with pytest.raises(ImageError, match=rf"needs the optional package '{module}'.*vendor-images"):
         read_image(path)
+
+
+def test_importing_measure_needs_no_optional_package() -> None:
+    # `confiner measure --help` and `import confiner.measure` work without the extra:
+    # scikit-image, tifffile and imageio are imported where they are used.
+    import subprocess
+
+    code = (
+        "import sys, confiner.measure, confiner.cli; "
+        "print(sorted(m for m in ('skimage', 'tifffile', 'imageio') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

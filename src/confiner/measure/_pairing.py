@@ -40,6 +40,23 @@ def _assign(
     return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < big]
 
 
+def _pair_from(
+    p0: NDArray[np.float64],
+    p1: NDArray[np.float64],
+    gate: NDArray[np.float64],
+    drift: NDArray[np.float64],
+) -> tuple[list[tuple[int, int]], NDArray[np.float64]]:
+    """Assign from a drift estimate, refine the drift on the pairs, assign again."""
+    pairs: list[tuple[int, int]] = []
+    for _ in range(2):
+        pairs = _assign(p0, p1 - drift, gate)
+        if not pairs:
+            break
+        i, j = np.array(pairs).T
+        drift = np.median(p1[j] - p0[i], axis=0)
+    return pairs, drift
+
+
 def pair_cells(
     before: Sequence[CellShape],
     after: Sequence[CellShape],
@@ -77,21 +94,11 @@ def pair_cells(
     p0 = np.array([[c.x_px, c.y_px] for c in before]).reshape(-1, 2)
     p1 = np.array([[c.x_px, c.y_px] for c in after]).reshape(-1, 2)
     gate = max_offset * np.array([c.diameter_px for c in before])
-    best: tuple[tuple[int, float], list[tuple[int, int]], NDArray[np.float64]] | None = None
-    for guess in (np.asarray(drift_px, dtype=float), np.zeros(2)):
-        drift = guess
-        pairs: list[tuple[int, int]] = []
-        for _ in range(2):
-            pairs = _assign(p0, p1 - drift, gate)
-            if not pairs:
-                break
-            i, j = np.array(pairs).T
-            drift = np.median(p1[j] - p0[i], axis=0)
-        score = (-len(pairs), float(np.hypot(*drift)))
-        if best is None or score < best[0]:
-            best = (score, pairs, drift)
-    assert best is not None
-    _, pairs, drift = best
+    tries = [
+        _pair_from(p0, p1, gate, start) for start in (np.asarray(drift_px, float), np.zeros(2))
+    ]
+    # Most pairs first, then the smaller drift.
+    pairs, drift = min(tries, key=lambda t: (-len(t[0]), float(np.hypot(*t[1]))))
     return pairs, (float(drift[0]), float(drift[1]))
 
 
