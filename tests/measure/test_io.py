@@ -160,3 +160,36 @@ def test_importing_measure_needs_no_optional_package() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_nd2_glue_with_a_stand_in_reader(tmp_path, monkeypatch) -> None:
+    # The nd2 package's interface (ND2File: sizes, asarray, voxel_size in µm), stood in
+    # for here because no .nd2 sample ships with it: axes, frames and pixel size pass.
+    import types
+    from collections import namedtuple
+
+    stack = np.stack([_img(), _img()])
+
+    class ND2File:
+        def __init__(self, path) -> None:
+            self.sizes = {"T": 2, "Y": 96, "X": 128}
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc) -> None:
+            return None
+
+        def asarray(self):
+            return stack
+
+        def voxel_size(self):
+            return namedtuple("VoxelSize", "x y z")(0.325, 0.325, 1.0)
+
+    monkeypatch.setitem(sys.modules, "nd2", types.SimpleNamespace(ND2File=ND2File))
+    path = tmp_path / "lapse.nd2"
+    path.write_bytes(b"stand-in")
+    mg = read_image(path)
+    assert mg.frames.shape == (2, 96, 128)
+    assert mg.pixel_size_um == 0.325 and mg.pixel_size_source == "nd2 metadata"
+    assert mg.name == "lapse"

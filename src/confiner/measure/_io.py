@@ -193,6 +193,7 @@ def _read_vendor(path: Path, channel: int | None) -> tuple[NDArray[Any], float |
             data = f.asarray()
             axes = "".join(f.sizes)
             vx = f.voxel_size()
+            # nd2 reports 1.0 µm when the file is not calibrated: treated as unknown.
             size = _square(float(vx.x), float(vx.y), where) if vx.x and vx.x != 1 else None
         return _frames_from_axes(data, axes, where, channel), size, "nd2 metadata"
     if suffix == ".czi":
