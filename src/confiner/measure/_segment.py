@@ -140,7 +140,14 @@ def _markers(dist: NDArray[np.float64], depth: float) -> NDArray[np.int64]:
         count += len(keep)
         view = markers[sl]
         view[tops > 0] = np.maximum(view[tops > 0], lut[tops[tops > 0]])
-    return markers
+    # Number the markers in raster order of their first pixel (cells then read
+    # top to bottom, left to right, whatever the objects' order).
+    values, first = np.unique(markers.ravel(), return_index=True)
+    order = values[np.argsort(first)]
+    order = order[order > 0]
+    lut = np.zeros(count + 1, dtype=np.int64)
+    lut[order] = np.arange(1, len(order) + 1)
+    return lut[markers]
 
 
 def segment(image: NDArray[np.float64], options: SegmentOptions | None = None) -> Segmentation:
