@@ -73,18 +73,17 @@ nav:
   - Getting started: getting_started.md
   - Guide:
       - How to measure D0 and Df: measuring.md
-      # - Measuring images: measuring_images.md
+      - Measuring cells from images: measuring_images.md
       - Input format: input_format.md
       - Identification: identification.md
       - Interpreting results: results.md
-      # - Comparing conditions: comparing_conditions.md
-      # - The HTML report: report.md
+      - Comparing conditions and the HTML report: report.md
       - Command line: cli.md
   - Model:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md
       - Configuration: configuration.md
-      # - Sweeps: sweeps.md
+      - Sweeps on Dask: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:
       - Verification report: verification.md
