@@ -93,3 +93,10 @@ def test_unconverged_run_exits_nonzero(capsys) -> None:
     )
     data = json.loads(capsys.readouterr().out)
     assert code == 1 and data["lambda_d"] is None and "last_converged_lambda_d" in data
+
+
+def test_simulate_progress_bar_on_a_terminal(capsys, monkeypatch) -> None:
+    monkeypatch.setenv("CONFINER_PROGRESS", "1")
+    assert main(["simulate", *SMALL]) == 0
+    err = capsys.readouterr().err
+    assert "load:" in err and "100/100" in err

@@ -35,6 +35,7 @@ def run(args: argparse.Namespace) -> int:
     from confiner import __version__
     from confiner._files import check_output
     from confiner.model import simulate
+    from confiner.model._simulate import piston_area
     from confiner.plots import plot_deformed
     from confiner.results import write_vtu
 
@@ -45,15 +46,34 @@ def run(args: argparse.Namespace) -> int:
         pvd = args.vtu if args.vtu.lower().endswith(".pvd") else f"{args.vtu}.pvd"
         check_output(pvd, force=args.force, what="ParaView file")
 
+    from confiner import _progress
+
+    # A bar over the load (percent of the travel, or of the piston force in pressure
+    # mode) on a terminal; one line per converged step otherwise (logs of batch jobs).
+    bar = _progress.bar(100, desc="load", unit="%") if _progress.enabled() else None
+    shown = [0]
+
     def progress(step: Any) -> None:
-        if not (args.quiet or args.json):
+        if bar is not None:
+            if config.load.mode == "displacement":
+                done = step.load / config.load.displacement
+            else:
+                done = step.piston_force / (config.load.pressure_ratio * piston_area(config))
+            percent = int(min(max(done, 0.0), 1.0) * 100)
+            bar.update(percent - shown[0])
+            shown[0] = percent
+        elif not (args.quiet or args.json):
             print(
                 f"  travel {step.load:.4f} D0: {step.iterations} Newton iterations, "
                 f"piston force {step.piston_force:.5g}",
                 file=sys.stderr,
             )
 
-    result = simulate(config, callback=progress)
+    try:
+        result = simulate(config, callback=progress)
+    finally:
+        if bar is not None:
+            bar.close()
     if args.vtu and result.steps:
         write_vtu(result, args.vtu)
     if args.plot and result.steps:
