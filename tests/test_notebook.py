@@ -38,8 +38,11 @@ def test_notebook_executes_and_writes_the_report(tmp_path):
     text = "\n".join(_text(c.outputs) for c in nb.cells if c.cell_type == "code")
     assert "statuses: {'ok': 35, 'invalid_input': 1}" in text
     assert "blebbistatin / control: ratio" in text and "mixed model over dish" in text
+    assert "touching" in text and "border" in text  # the micrograph section's flags
+    assert "5 rows: 1 invalid_input, 4 ok" in text
     out = tmp_path / "notebook_out"
-    for name in ("results.csv", "results.csv.provenance.json", "abacus.png", "report.html"):
+    for name in ("results.csv", "results.csv.provenance.json", "abacus.png", "report.html",
+                 "before.tif", "cells.csv", "cells_results.csv", "cells_report.html"):
         assert (out / name).stat().st_size > 0
     images = [
         o
