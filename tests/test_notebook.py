@@ -41,8 +41,16 @@ def test_notebook_executes_and_writes_the_report(tmp_path):
     assert "touching" in text and "border" in text  # the micrograph section's flags
     assert "5 rows: 1 invalid_input, 4 ok" in text
     out = tmp_path / "notebook_out"
-    for name in ("results.csv", "results.csv.provenance.json", "abacus.png", "report.html",
-                 "before.tif", "cells.csv", "cells_results.csv", "cells_report.html"):
+    for name in (
+        "results.csv",
+        "results.csv.provenance.json",
+        "abacus.png",
+        "report.html",
+        "before.tif",
+        "cells.csv",
+        "cells_results.csv",
+        "cells_report.html",
+    ):
         assert (out / name).stat().st_size > 0
     images = [
         o

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from confiner.contact import master_curve, mortar_surface, point_curve_gap
+from confiner.contact import mortar_surface, point_curve_gap, smooth_master_curve
 from confiner.contact._curve import _edge_weights, point_curve_distance
 from confiner.fem import Axisymmetric, PlaneStrain
 
@@ -23,7 +23,7 @@ def test_gap_gradient_and_hessian_match_finite_differences() -> None:
     P = rng.uniform(0.0, 0.7, size=(40, 2))
     x = np.vstack([V, P])
     slaves = np.arange(len(V), len(x))
-    curve = master_curve(edges)
+    curve = smooth_master_curve(edges)
     res = point_curve_gap(x[slaves], slaves, x, curve)
     eps = 1e-6
     checked = 0
@@ -50,7 +50,7 @@ def test_gap_gradient_and_hessian_match_finite_differences() -> None:
 
 def test_gap_is_distance_to_the_curve() -> None:
     V, edges = _arc_master()
-    curve = master_curve(edges)
+    curve = smooth_master_curve(edges)
     P = np.random.default_rng(2).uniform(0.1, 0.6, size=(30, 2))
     x = np.vstack([V, P])
     slaves = np.arange(len(V), len(x))
@@ -79,7 +79,7 @@ def test_gap_is_distance_to_the_curve() -> None:
 def test_curve_is_c1_and_reproduces_a_straight_edge_chain() -> None:
     x = np.column_stack([np.linspace(1.0, 0.0, 9), np.full(9, 0.3)])
     edges = np.array([[0, 1, 2], [2, 3, 4], [4, 5, 6], [6, 7, 8]])
-    curve = master_curve(edges)
+    curve = smooth_master_curve(edges)
     p = np.array([[0.37, 0.25], [0.81, 0.4]])
     res = point_curve_gap(p, np.zeros(2, dtype=np.int64), x, curve)
     # body on the left of a chain running toward -x is below: the normal points up

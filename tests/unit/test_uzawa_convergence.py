@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.contact._pairs import kkt_residual
+from confiner.contact._terms import kkt_residual
 from confiner.solver._anderson import AndersonMixer
 
 

@@ -1,21 +1,27 @@
 """Frictionless contact: master curves, weighted-gap (mortar) pairs and the rigid glass."""
 
-from confiner.contact._curve import CurveGap, MasterCurve, master_curve, point_curve_gap
+from confiner.contact._curve import (
+    CurveGap,
+    SmoothMasterCurve,
+    point_curve_gap,
+    smooth_master_curve,
+)
 from confiner.contact._mortar import MortarContact, MortarSurface, mortar_surface
-from confiner.contact._pairs import ContactContribution, ContactSet, PlaneContact
+from confiner.contact._pairs import ContactSet, PlaneContact
 from confiner.contact._surface import SurfacePoints, surface_nodes
+from confiner.contact._terms import ContactContribution
 
 __all__ = [
     "ContactContribution",
     "ContactSet",
     "CurveGap",
-    "MasterCurve",
     "MortarContact",
     "MortarSurface",
     "PlaneContact",
+    "SmoothMasterCurve",
     "SurfacePoints",
-    "master_curve",
     "mortar_surface",
     "point_curve_gap",
+    "smooth_master_curve",
     "surface_nodes",
 ]

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from confiner._jit import jit
 
 if TYPE_CHECKING:
-    from confiner.contact._curve import MasterCurve
+    from confiner.contact._curve import SmoothMasterCurve
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -322,7 +322,7 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
 
 
 def mortar_point_gaps(
-    points: Array, shape: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve
+    points: Array, shape: Array, seg: IntArray, xi: Array, x: Array, curve: SmoothMasterCurve
 ) -> tuple[Array, Array, Array]:
     """Gaps (k,), gradients (k, 20) and Hessians (k, 20, 20) of quadrature points.
 
@@ -336,7 +336,7 @@ def mortar_point_gaps(
         Closest segment and parameter (:func:`project_points`).
     x : ndarray, shape (n_nodes, 2)
         Current nodal positions.
-    curve : MasterCurve
+    curve : SmoothMasterCurve
     """
     k = len(points)
     gap = np.empty(k)
@@ -349,7 +349,7 @@ def mortar_point_gaps(
 
 
 def _curve_args(
-    points: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve
+    points: Array, seg: IntArray, xi: Array, x: Array, curve: SmoothMasterCurve
 ) -> tuple[Array, IntArray, Array, Array, IntArray, Array, Array, Array]:
     """The curve kernels' inputs as contiguous arrays of their dtypes."""
 
@@ -383,7 +383,9 @@ def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, out):
             out[i] = line_gap
 
 
-def curve_distance(points: Array, seg: IntArray, xi: Array, x: Array, curve: MasterCurve) -> Array:
+def curve_distance(
+    points: Array, seg: IntArray, xi: Array, x: Array, curve: SmoothMasterCurve
+) -> Array:
     """Signed gaps (k,) of points at their closest (seg, xi) on a master curve."""
     out = np.empty(len(points))
     _curve_distance(*_curve_args(points, seg, xi, x, curve), out)

@@ -75,7 +75,7 @@ def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, A
 
 
 @dataclass(frozen=True)
-class MasterCurve:
+class SmoothMasterCurve:
     """C1 curve on a chain of quadratic master edges.
 
     Attributes
@@ -101,7 +101,7 @@ class MasterCurve:
         return len(self.ids)
 
 
-def master_curve(edges: IntArray, mirror_end: bool = True) -> MasterCurve:
+def smooth_master_curve(edges: IntArray, mirror_end: bool = True) -> SmoothMasterCurve:
     """Build the curve on ordered quadratic edges (body on the left).
 
     Parameters
@@ -131,7 +131,7 @@ def master_curve(edges: IntArray, mirror_end: bool = True) -> MasterCurve:
         maps[-1, 5] = maps[-1, 6] = np.diag([-1.0, 1.0])
     else:
         has_next[-1] = 0.0
-    return MasterCurve(ids=ids, maps=maps, has_prev=has_prev, has_next=has_next)
+    return SmoothMasterCurve(ids=ids, maps=maps, has_prev=has_prev, has_next=has_next)
 
 
 @dataclass(frozen=True)
@@ -158,11 +158,11 @@ class CurveGap:
     hess: Array
 
 
-def _weights(curve: MasterCurve, seg: IntArray, xi: Array) -> tuple[Array, Array, Array]:
+def _weights(curve: SmoothMasterCurve, seg: IntArray, xi: Array) -> tuple[Array, Array, Array]:
     return _edge_weights(xi, curve.has_prev[seg], curve.has_next[seg])
 
 
-def project_curve(curve: MasterCurve, points: Array, x: Array) -> tuple[IntArray, Array]:
+def project_curve(curve: SmoothMasterCurve, points: Array, x: Array) -> tuple[IntArray, Array]:
     """Closest segment and parameter for every point.
 
     Chord distances to every segment pick the two nearest candidates per point;
@@ -224,7 +224,7 @@ class _Closest:
     end: NDArray[np.bool_]  # beyond an end of the curve
 
 
-def _closest(points: Array, x: Array, curve: MasterCurve) -> _Closest:
+def _closest(points: Array, x: Array, curve: SmoothMasterCurve) -> _Closest:
     seg, xi = project_curve(curve, points, x)
     P = np.einsum("nkij,nkj->nki", curve.maps[seg], x[curve.ids[seg]])
     b, db, d2b = _weights(curve, seg, xi)
@@ -236,7 +236,7 @@ def _closest(points: Array, x: Array, curve: MasterCurve) -> _Closest:
     return _Closest(seg, xi, P, (b, db, d2b), r, dc, normal, line_gap, end)
 
 
-def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
+def point_curve_distance(points: Array, x: Array, curve: SmoothMasterCurve) -> Array:
     """Signed gap of points to the master curve, without derivatives (line-search path).
 
     Same values as ``point_curve_gap(...).gap``.
@@ -251,7 +251,9 @@ def point_curve_distance(points: Array, x: Array, curve: MasterCurve) -> Array:
     return np.where(cl.end, np.where(cl.line_gap >= 0.0, 1.0, -1.0) * dist, cl.line_gap)
 
 
-def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterCurve) -> CurveGap:
+def point_curve_gap(
+    points: Array, slave_ids: IntArray, x: Array, curve: SmoothMasterCurve
+) -> CurveGap:
     """Signed gap of slave nodes to the master curve, with exact derivatives.
 
     Parameters
@@ -261,7 +263,7 @@ def point_curve_gap(points: Array, slave_ids: IntArray, x: Array, curve: MasterC
     slave_ids : ndarray of int, shape (n,)
     x : ndarray, shape (n_nodes, 2)
         Current positions of all nodes.
-    curve : MasterCurve
+    curve : SmoothMasterCurve
 
     Notes
     -----

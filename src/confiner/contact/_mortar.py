@@ -24,12 +24,13 @@ from numpy.typing import NDArray
 from confiner._jit import compiled_kernels_available
 from confiner.contact._compiled import mortar_point_gaps, polyline_distance
 from confiner.contact._curve import (
-    MasterCurve,
-    master_curve,
+    SmoothMasterCurve,
     point_curve_distance,
     point_curve_gap,
     project_curve,
+    smooth_master_curve,
 )
+from confiner.contact._terms import ContactContribution, al_terms, stencil_dofs
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._psd import project_psd
 from confiner.fem._quad9 import edge_shape_functions, gauss_legendre_1d
@@ -174,12 +175,12 @@ class MortarContact:
     penalty: Array
     near: float = 0.25
     multiplier: Array = field(init=False)
-    curve: MasterCurve = field(init=False)
+    curve: SmoothMasterCurve = field(init=False)
     _cache: tuple[Array, _PointGaps] | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
         self.multiplier = np.zeros(len(self.surface))
-        self.curve = master_curve(self.master, mirror_end=True)
+        self.curve = smooth_master_curve(self.master, mirror_end=True)
 
     def coupled_dofs(self) -> IntArray:
         """Every DOF this contact can couple (slave and master nodes)."""
@@ -261,9 +262,7 @@ class MortarContact:
 
     def energy(self, x: Array) -> float:
         """Augmented-Lagrangian energy only (no Hessian blocks; line-search path)."""
-        from confiner.contact._pairs import _al_terms
-
-        e, _, _, _ = _al_terms(
+        e, _, _, _ = al_terms(
             self.weighted_gaps(x), self.surface.weight, self.penalty, self.multiplier
         )
         return float(e.sum())
@@ -284,8 +283,6 @@ class MortarContact:
         its tangential node motions (negative stiffness), see
         :mod:`confiner.fem._psd`.
         """
-        from confiner.contact._pairs import ContactContribution, _stencil_dofs
-
         surf = self.surface
         coef = surf.node_coef
         pg, energy, d2_gap, active, a = self._point_terms(x)
@@ -297,13 +294,13 @@ class MortarContact:
         )
         if convex and geometric:
             point_hess = project_psd(point_hess)
-        blocks = [(_stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used], point_hess)]
+        blocks = [(stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used], point_hess)]
         # Per active node: d2Phi (grad g_j)(grad g_j)^T over the union of its points' stencils.
         act = np.flatnonzero(active)
         if len(act):
             pts = surf.node_points[act]  # (k, t)
             v = (coef[act][:, :, None] * pg.grad[pts]).reshape(len(act), -1)
-            node_dofs = _stencil_dofs(pg.nodes[pts].reshape(len(act), -1))
+            node_dofs = stencil_dofs(pg.nodes[pts].reshape(len(act), -1))
             h_node = d2_gap[act, None, None] * v[:, :, None] * v[:, None, :]
             blocks.append((node_dofs, np.zeros_like(v), h_node))
         return ContactContribution(float(energy.sum()), blocks)
@@ -314,15 +311,11 @@ class MortarContact:
         Returns ``(point_gaps, energy, d2_gap, active, a)``, shared by the gradient
         (:meth:`force_blocks`) and the Hessian (:meth:`contribution`) paths.
         """
-        from confiner.contact._pairs import _al_terms
-
         surf = self.surface
         pg = self._point_gaps(x)
         coef = surf.node_coef
         g_node = np.einsum("nt,nt->n", coef, pg.gap[surf.node_points])
-        energy, d_gap, d2_gap, active = _al_terms(
-            g_node, surf.weight, self.penalty, self.multiplier
-        )
+        energy, d_gap, d2_gap, active = al_terms(g_node, surf.weight, self.penalty, self.multiplier)
         a: Array = np.bincount(
             surf.node_points.ravel(), weights=(d_gap[:, None] * coef).ravel(), minlength=len(pg.gap)
         ).astype(float, copy=False)
@@ -333,11 +326,9 @@ class MortarContact:
 
         The same gradient as :meth:`contribution`, without its Hessian blocks.
         """
-        from confiner.contact._pairs import _stencil_dofs
-
         pg, _, _, _, a = self._point_terms(x)
         used = a != 0.0
-        return [(_stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used])]
+        return [(stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used])]
 
     def pressure(self, x: Array) -> Array:
         """Nodal contact pressure <lambda - p g>_+."""

@@ -17,52 +17,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.contact._mortar import MortarContact
 from confiner.contact._surface import SurfacePoints
+from confiner.contact._terms import ContactContribution, al_terms, stencil_dofs
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-
-
-@dataclass
-class ContactContribution:
-    """Energy and its derivatives for one contact set, in global DOF numbering.
-
-    ``blocks`` holds (dofs (k, d), grad (k, d), hess (k, d, d)) triples; blocks of
-    different stencil widths are kept apart.
-    """
-
-    energy: float
-    blocks: list[tuple[IntArray, Array, Array]]
-
-
-def _stencil_dofs(nodes: IntArray) -> IntArray:
-    return (2 * nodes[:, :, None] + np.arange(2)).reshape(len(nodes), 2 * nodes.shape[1])
-
-
-def _al_terms(
-    gap: Array, weight: Array, penalty: Array, multiplier: Array
-) -> tuple[Array, Array, Array, NDArray[np.bool_]]:
-    """Energy and its first/second derivatives w.r.t. the gap, per point."""
-    zeta = multiplier - penalty * gap
-    # Points just touching (zeta = 0) carry no force but keep their stiffness: a
-    # body held only by contact (the suspended sphere) is then not free at the start.
-    active = zeta >= 0.0
-    zp = np.where(active, zeta, 0.0)
-    energy = weight / (2.0 * penalty) * zp**2
-    d_gap = -weight * zp
-    d2_gap = np.where(active, weight * penalty, 0.0)
-    return energy, d_gap, d2_gap, active
-
-
-def kkt_residual(gap: Array, penalty: Array, multiplier: Array) -> Array:
-    """|<lambda - p g>_+ - lambda| / p = |min(g, lambda / p)| per point (D0).
-
-    Zero exactly when gap and multiplier are complementary (g >= 0, lambda >= 0,
-    lambda g = 0): |g| where the point carries pressure, the penetration where it
-    does not, and lambda / p where a pressure holds open surfaces apart. It is
-    the size of the next Uzawa step.
-    """
-    return np.abs(np.minimum(gap, multiplier / penalty))
 
 
 @dataclass
@@ -81,7 +41,7 @@ class PlaneContact:
 
     def coupled_dofs(self) -> IntArray:
         """Every DOF this contact can couple (its slave nodes; the plane is rigid)."""
-        return _stencil_dofs(self.surface.nodes[:, None]).ravel()
+        return stencil_dofs(self.surface.nodes[:, None]).ravel()
 
     def gaps(self, x: Array) -> Array:
         """Current gaps of all points."""
@@ -96,7 +56,7 @@ class PlaneContact:
         the common interface).
         """
         g = self.gaps(x)
-        energy, d_gap, d2_gap, active = _al_terms(
+        energy, d_gap, d2_gap, active = al_terms(
             g, self.surface.weight, self.penalty, self.multiplier
         )
         nodes = self.surface.nodes[active][:, None]
@@ -104,20 +64,20 @@ class PlaneContact:
         dg[:, self.axis] = 1.0
         grad = d_gap[active, None] * dg
         hess = d2_gap[active, None, None] * dg[:, :, None] * dg[:, None, :]
-        return ContactContribution(float(energy.sum()), [(_stencil_dofs(nodes), grad, hess)])
+        return ContactContribution(float(energy.sum()), [(stencil_dofs(nodes), grad, hess)])
 
     def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
         """Energy gradient only, as (dofs (k, 2), grad (k, 2)) blocks (the residual path)."""
         g = self.gaps(x)
-        _, d_gap, _, active = _al_terms(g, self.surface.weight, self.penalty, self.multiplier)
+        _, d_gap, _, active = al_terms(g, self.surface.weight, self.penalty, self.multiplier)
         nodes = self.surface.nodes[active][:, None]
         grad = np.zeros((len(nodes), 2))
         grad[:, self.axis] = d_gap[active]
-        return [(_stencil_dofs(nodes), grad)]
+        return [(stencil_dofs(nodes), grad)]
 
     def energy(self, x: Array) -> float:
         """Augmented-Lagrangian energy only (no derivatives; line-search path)."""
-        e, _, _, _ = _al_terms(self.gaps(x), self.surface.weight, self.penalty, self.multiplier)
+        e, _, _, _ = al_terms(self.gaps(x), self.surface.weight, self.penalty, self.multiplier)
         return float(e.sum())
 
     def point_gaps(self, x: Array) -> Array:
@@ -136,7 +96,5 @@ class PlaneContact:
         """Uzawa update of the multipliers."""
         self.multiplier = self.pressure(x)
 
-
-from confiner.contact._mortar import MortarContact  # noqa: E402
 
 ContactSet = PlaneContact | MortarContact

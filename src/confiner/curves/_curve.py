@@ -5,13 +5,12 @@ from __future__ import annotations
 import datetime as dt
 import os
 import platform
-import subprocess
 from collections.abc import Callable, Iterable
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from confiner._provenance import git_commit
 from confiner._version import __version__
 from confiner.config import Config
 from confiner.curves._build import compute_points, curve_base_config
@@ -28,27 +27,6 @@ def curve_label(config: Config) -> str:
         f"d{load.displacement:g}" if load.mode == "displacement" else f"p{load.pressure_ratio:g}"
     )
     return f"{m.kinematics}-{shape}-{load_part}"
-
-
-def git_commit() -> str:
-    """Commit of the source tree confiner runs from (``+dirty`` if modified), or ``unknown``."""
-    here = Path(__file__).resolve().parent
-    try:
-        sha = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
-        )
-        if sha.returncode != 0:
-            return "unknown"
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=10,
-        )
-        return sha.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def curve_from_points(config: Config, points: list[dict[str, Any]]) -> MasterCurve:

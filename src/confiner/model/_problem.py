@@ -11,7 +11,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from confiner.contact import ContactSet
-from confiner.contact._pairs import kkt_residual
+from confiner.contact._terms import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
 
 Array = NDArray[np.float64]
@@ -183,7 +183,7 @@ class Problem:
 
         Two-sided: a penetration, and a pressure that holds separated surfaces
         apart, both count (the size of the next Uzawa step, see
-        :func:`confiner.contact._pairs.kkt_residual`).
+        :func:`confiner.contact._terms.kkt_residual`).
         """
         x = self.positions(u)
         worst = 0.0

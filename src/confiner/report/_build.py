@@ -562,7 +562,7 @@ def build_report(
         raise MeasurementTableError(f"not identification results: no {', '.join(missing)} column")
     frame = results_frame.reset_index(drop=True)
     curve = _find_curve(provenance, curve)
-    from confiner.curves._curve import git_commit
+    from confiner._provenance import git_commit
 
     created = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     meta = {

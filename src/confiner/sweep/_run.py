@@ -252,7 +252,7 @@ def run_tasks(
     -------
     SweepResult
     """
-    from confiner.curves._curve import git_commit
+    from confiner._provenance import git_commit
 
     unique: dict[str, Task] = {}
     for task in tasks:

@@ -26,7 +26,7 @@ from confiner.verify._studies import Case, all_cases, calculix_cases, load_runs,
 
 
 def _commit() -> str:
-    from confiner.curves._curve import git_commit
+    from confiner._provenance import git_commit
 
     commit = git_commit()
     sha, dirty = commit.removesuffix("+dirty"), commit.endswith("+dirty")
