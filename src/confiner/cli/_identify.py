@@ -185,7 +185,8 @@ def _refuse(args: argparse.Namespace, names: list[str], why: str) -> None:
         raise UsageError(f"{', '.join(given)} {why}")
 
 
-def _check_combinations(args: argparse.Namespace) -> None:
+def check_combinations(args: argparse.Namespace) -> None:
+    """Refuse options that do not fit together (:class:`UsageError`, one line)."""
     if args.samples is not None and args.method != "monte_carlo":
         raise UsageError("--samples applies to --method monte_carlo only")
     if args.lambda_tol is not None and not args.exact:
@@ -233,7 +234,7 @@ def _check_combinations(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``confiner identify``; returns the exit code."""
-    _check_combinations(args)
+    check_combinations(args)
     if args.out:
         from confiner.identify._results_file import check_results_path
 
@@ -244,29 +245,45 @@ def run(args: argparse.Namespace) -> int:
     return _run_table(args)
 
 
-def _run_table(args: argparse.Namespace) -> int:
-    from confiner.identify import identify_file
+def table_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The keyword arguments of :func:`confiner.identify.identify_file` for a table.
 
-    curve = curve_from_args(args)
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed ``confiner identify`` options with a table (checked by
+        :func:`check_combinations`). The web page's API builds the same namespace.
+
+    Returns
+    -------
+    dict
+        ``curve`` (the master curve), ``column_map``, ``sheet``, ``fiji`` and the
+        identification options; ``path``, ``out`` and ``force`` are the caller's.
+    """
     sheet: str | int | None = args.sheet
     if isinstance(sheet, str) and sheet.isdigit():
         sheet = int(sheet)
+    return {
+        "curve": curve_from_args(args),
+        "column_map": _column_map(args),
+        "sheet": sheet,
+        "fiji": _fiji(args),
+        "pixel_size_um": args.pixel_size_um,
+        "e_gel_kpa": args.e_gel_kpa,
+        "sigma_d_um": args.sigma_d_um,
+        "sigma_e_gel_rel": args.sigma_e_gel_rel,
+        **_options(args),
+    }
+
+
+def _run_table(args: argparse.Namespace) -> int:
+    from confiner.identify import identify_file
+
+    options = table_options(args)
+    curve = options["curve"]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # per-row statuses and the summary below say it all
-        frame, report = identify_file(
-            args.table,
-            args.out,
-            curve=curve,
-            column_map=_column_map(args),
-            sheet=sheet,
-            fiji=_fiji(args),
-            force=args.force,
-            pixel_size_um=args.pixel_size_um,
-            e_gel_kpa=args.e_gel_kpa,
-            sigma_d_um=args.sigma_d_um,
-            sigma_e_gel_rel=args.sigma_e_gel_rel,
-            **_options(args),
-        )
+        frame, report = identify_file(args.table, args.out, force=args.force, **options)
     summary: dict[str, Any] = {
         "rows": report.n_rows,
         "counts": report.counts,

@@ -33,6 +33,7 @@ from confiner.cli import (
     _example,
     _identify,
     _report,
+    _serve,
     _simulate,
     _study,
 )
@@ -111,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
         _curve,
         _study,
         _config,
+        _serve,
     ):
         module.add_parser(sub)
     return parser

@@ -503,6 +503,46 @@ def _section_provenance(provenance: dict[str, Any], report_meta: dict[str, Any])
     return out
 
 
+def analysis_sections(
+    frame: pd.DataFrame,
+    curve: MasterCurve | None,
+    *,
+    by: str = "group",
+    replicate: str | None = None,
+    reference: str | None = None,
+    confidence: float = 0.95,
+) -> list[str]:
+    """The report's charts, comparison and adaptation sections as HTML fragments.
+
+    The abacus with the cells and the population chart; the comparison of the
+    ``by`` groups (where the column exists); the adaptation check (two gels or
+    more among the ``ok`` cells). The web page shows the same fragments.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Identification results (``e_cell_pa`` in Pa, ``status``, the inputs).
+    curve : MasterCurve or None
+        The results' master curve (no abacus without it).
+    by, replicate, reference, confidence
+        As in :func:`build_report`.
+
+    Returns
+    -------
+    list of str
+        HTML fragments (images inline as PNG data), in page order.
+    """
+    frame = frame.reset_index(drop=True)
+    ok = frame[_status_kind(frame["status"]) == "ok"]
+    body = _section_charts(frame, curve, by, ok)
+    if by in frame.columns:
+        section, _ = _section_comparison(frame, by, replicate, reference, confidence)
+        body += section
+    if len(_gels(ok)) >= 2:
+        body += _section_adaptation(ok, by)
+    return body
+
+
 def build_report(
     results_frame: pd.DataFrame,
     provenance: dict[str, Any],
@@ -585,16 +625,12 @@ def build_report(
             "</code> from known medians (control 800 Pa, blebbistatin 400 Pa) through the "
             "master curve, with measurement noise; no cell was measured.</p>"
         )
-    ok = frame[_status_kind(frame["status"]) == "ok"]
     body += _section_inputs(provenance, res_path, curve)
     body += _section_assumptions(curve, provenance)
     body += _section_status(frame)
     body += _section_results(frame)
-    body += _section_charts(frame, curve, by, ok)
-    if by in frame.columns:
-        section, _ = _section_comparison(frame, by, replicate, reference, confidence)
-        body += section
-    if len(_gels(ok)) >= 2:
-        body += _section_adaptation(ok, by)
+    body += analysis_sections(
+        frame, curve, by=by, replicate=replicate, reference=reference, confidence=confidence
+    )
     body += _section_provenance(provenance, meta)
     return write_atomic(out_path, h.page(title, body))
