@@ -110,8 +110,14 @@ def _job(fragment: str) -> str:
     return fragment.split('data-job="')[1].split('"')[0]
 
 
-def test_page_fragment_table_charts_and_downloads(server, measurements, cli_results) -> None:
-    html = _page_identify(server, measurements.read_bytes(), "measurements.csv")
+@pytest.fixture(scope="module")
+def page(server, measurements) -> str:
+    """The page's fragment for the example experiment (charts included: ~3 s)."""
+    return _page_identify(server, measurements.read_bytes(), "measurements.csv")
+
+
+def test_page_fragment_table_charts_and_downloads(server, page, cli_results) -> None:
+    html = page
     assert "36 rows" in html and 'class="pill ok"' in html and 'class="pill bad"' in html
     assert html.count("<tr>") >= 36 and 'class="bad"' in html  # the invalid row, in red
     for alt in ("abacus", "population"):
@@ -131,8 +137,8 @@ def test_page_fragment_table_charts_and_downloads(server, measurements, cli_resu
     assert b"measurements.csv" in body and b"Adaptation check" in body
 
 
-def test_sorting_is_by_the_column_clicked(server, measurements) -> None:
-    job = _job(_page_identify(server, measurements.read_bytes()))
+def test_sorting_is_by_the_column_clicked(server, page) -> None:
+    job = _job(page)
     status, _, body = request(f"{server.url}identify/{job}/table?sort=e_cell_pa&order=desc")
     assert status == 200
     cells = body.decode().split('data-column="e_cell_pa" class="num">')[1:]

@@ -29,7 +29,7 @@ def add_parser(subparsers: Any) -> None:
             "browser: upload a measurement table and get E_cell, the charts and the report, "
             "or run a simulation. Scripts can POST a table to /api/identify (form field "
             "'file', other fields named as the options of `confiner identify`, e.g. "
-            "e_gel_kpa) and get the results CSV. Uploads are limited to 50 MB. Stop with "
+            "e_gel_kpa) and get the results CSV. Uploads are limited to 50 MiB. Stop with "
             "Ctrl-C (exit code 0)."
         ),
     )

@@ -270,7 +270,7 @@ def create_app(max_upload_bytes: int = MAX_UPLOAD_BYTES) -> Guard:
     Parameters
     ----------
     max_upload_bytes : int
-        Largest request body, bytes (default 50 MB).
+        Largest request body, bytes (default 50 MiB).
 
     Returns
     -------

@@ -234,7 +234,10 @@ _NUMBER_LABELS = (
 
 def simulation(run: Any) -> str:
     """The simulate fragment: progress while running (polled), then shape and numbers."""
-    head = f'<div id="simulation" data-job="{run.job_id}" data-state="{run.state}">'
+    head = (
+        f'<div id="simulation" data-job="{run.job_id}" data-state="{run.state}" '
+        f'data-steps="{run.steps}">'
+    )
     percent = round(100 * run.progress)
     if run.state == "running":
         note = f"<p class='note'>{h.text(run.message)}</p>" if run.message else ""

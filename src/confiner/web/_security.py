@@ -20,7 +20,7 @@ from collections.abc import Awaitable, Callable, MutableMapping
 from typing import Any
 
 MAX_UPLOAD_BYTES = 50 * 1024 * 1024
-"""Largest request body (an uploaded table with its form), 50 MB."""
+"""Largest request body (an uploaded table with its form): 50 MiB (52.4 MB)."""
 
 LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 """Host names the server answers to."""
@@ -99,7 +99,7 @@ class Guard:
             return
         limit = self.max_body_bytes
         too_large = (
-            f"the upload is larger than {limit / 1e6:g} MB, the limit: split the table, or "
+            f"the upload is larger than the limit, {limit / 2**20:g} MiB: split the table, or "
             "save it as CSV (smaller than Excel)"
         )
         length = headers.get("content-length", "")

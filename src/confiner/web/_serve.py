@@ -48,7 +48,7 @@ class LocalServer:
     port : int, optional
         The port; default: a free one (see :attr:`url`).
     max_upload_bytes : int
-        Request-body limit, bytes (default 50 MB).
+        Request-body limit, bytes (default 50 MiB).
 
     Attributes
     ----------
