@@ -37,3 +37,15 @@ def cli_results(measurements, tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "r.csv"
     assert main(["identify", str(measurements), "--out", str(out), "-q"]) == 0
     return out.read_bytes()
+
+
+CHEAP_SOLVE = {"load.displacement": 0.05, "mesh.preset": "coarse", "cell.modulus_ratio": 0.5}
+"""A small simulation (coarse mesh, 0.05 D0 of travel): ~1.5 s."""
+
+
+@pytest.fixture(scope="session")
+def cheap_solve():
+    """:data:`CHEAP_SOLVE` solved directly (what the page must show)."""
+    from confiner import Config, simulate
+
+    return simulate(Config().with_updates(CHEAP_SOLVE))

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-from confiner import Config, simulate
 from confiner.cli import main
 from tests.web._http import post_form, request
 
@@ -37,7 +36,7 @@ def _job(text: str) -> str:
     return text.split('data-job="')[1].split('"')[0]
 
 
-def test_simulation_gives_the_solver_numbers_and_the_shape(server) -> None:
+def test_simulation_gives_the_solver_numbers_and_the_shape(server, cheap_solve) -> None:
     status, _, body = post_form(server.url + "simulate", CHEAP)
     assert status == 200
     first = body.decode()
@@ -45,14 +44,9 @@ def test_simulation_gives_the_solver_numbers_and_the_shape(server) -> None:
     done = _poll(server, _job(first))
     assert 'data-state="done"' in done and 'id="shape"' in done
     shown = float(done.split('data-key="lambda_d">')[1].split("<")[0])
-    direct = simulate(
-        Config().with_updates(
-            {"load.displacement": 0.05, "mesh.preset": "coarse", "cell.modulus_ratio": 0.5}
-        )
-    )
     # the page shows 6 significant digits of the same deterministic solve: half a unit of
     # the 6th digit
-    assert shown == pytest.approx(direct.lambda_d, abs=5e-6)
+    assert shown == pytest.approx(cheap_solve.lambda_d, abs=5e-6)
 
 
 def test_a_running_simulation_can_be_cancelled(server) -> None:
