@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test test-all bench bench-curve lint verify tables study docs clean
+.PHONY: demo test test-all bench bench-curve lint verify tables study docs clean browser screenshots
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,7 +31,19 @@ demo: $(STAMP)  ## default simulation, then the shipped example experiment ident
 	@echo "      abacus.png, population.png, comparison.png (charts); report.html (open in a browser)"
 
 test: $(STAMP)  ## fast suite (slow studies deselected)
+	@if [ "$$(id -u)" = 0 ]; then $(MAKE) --no-print-directory browser; fi
 	$(BIN)/python -m pytest -m "not slow" $(PYTEST_ARGS)
+
+browser:  ## headless Chromium for the browser tests (Debian's chromium + chromium-driver; as root)
+	@if command -v chromium >/dev/null && command -v chromedriver >/dev/null; then :; \
+	elif command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
+		(apt-get install -y -q chromium chromium-driver >/dev/null 2>&1 || \
+		 (apt-get update -q >/dev/null && apt-get install -y -q chromium chromium-driver >/dev/null)) \
+		|| echo "chromium could not be installed: the browser tests will be skipped"; \
+	else echo "no chromium/chromedriver (apt-get install chromium chromium-driver as root): the browser tests will be skipped"; fi
+
+screenshots: $(STAMP) browser  ## the screenshots of docs/browser.md, taken by the browser tests
+	CONFINER_SCREENSHOTS=docs/img $(BIN)/python -m pytest tests/web/test_browser.py -q
 
 test-all: $(STAMP)
 	$(BIN)/python -m pytest $(PYTEST_ARGS)

@@ -4,7 +4,7 @@ import importlib.util
 
 # confiner.web needs the optional extra confiner[web]; without it its doctests are not
 # collected (tests/web skips itself with the reason).
-_WEB = ("starlette", "uvicorn", "multipart")
+_WEB = ("starlette", "uvicorn", "python_multipart")
 collect_ignore_glob = (
     [] if all(importlib.util.find_spec(m) for m in _WEB) else ["src/confiner/web/*.py"]
 )

@@ -80,6 +80,7 @@ nav:
       # - Comparing conditions: comparing_conditions.md
       # - The HTML report: report.md
       - Command line: cli.md
+      - Using confiner in the browser: browser.md
   - Model:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("starlette", reason="the web page needs confiner[web]")
 pytest.importorskip("uvicorn", reason="the web page needs confiner[web]")
-pytest.importorskip("multipart", reason="the web page needs confiner[web]")
+pytest.importorskip("python_multipart", reason="the web page needs confiner[web]")
 
 
 @pytest.fixture(scope="session")

@@ -106,7 +106,10 @@ def test_identify_in_the_page(browser, server, measurements, cli_results, downlo
             assert text == "" and "bad" in status.get_attribute("class").split()
     assert browser.find_elements(By.CSS_SELECTOR, 'img[alt="abacus"]')
     assert browser.find_elements(By.CSS_SELECTOR, 'img[alt="population"]')
+    browser.execute_script("document.getElementById('identify-summary').scrollIntoView()")
     _screenshot(browser, "browser-identify.png", tmp_path)
+    browser.execute_script("document.querySelector('img[alt=abacus]').scrollIntoView()")
+    _screenshot(browser, "browser-charts.png", tmp_path)
 
     # sort by E_cell with a click on its head
     head = browser.find_element(By.CSS_SELECTOR, 'button.sort[data-column="e_cell_pa"]')
@@ -161,4 +164,5 @@ def test_simulate_in_the_page(browser, server, cheap_solve, tmp_path):
     # 6 significant digits shown: half a unit of the 6th
     assert float(shown) == pytest.approx(cheap_solve.lambda_d, abs=5e-6)
     assert browser.find_element(By.ID, "shape").is_displayed()
+    browser.execute_script("document.getElementById('simulation').scrollIntoView()")
     _screenshot(browser, "browser-simulate.png", tmp_path)

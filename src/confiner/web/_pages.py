@@ -223,7 +223,7 @@ _NUMBER_LABELS = (
     ("height", "cell height / D0", ""),
     ("contact_radius", "gel-cell contact radius / D0", ""),
     ("displacement", "piston travel / D0", ""),
-    ("piston_force", "piston force / (E_gel D0²)", "per unit depth in plane strain"),
+    ("piston_force", "piston force / (E_gel D0)", "per unit depth (plane strain)"),
     ("piston_pressure", "piston pressure / E_gel", ""),
     ("volume_ratio", "cell volume / initial volume", ""),
     ("load_steps", "load steps", ""),
@@ -258,10 +258,12 @@ def simulation(run: Any) -> str:
     else:
         parts.append(f"<p class='done'>Converged in {run.numbers['wall_time_s']:.1f} s.</p>")
     if run.numbers:
+        plane = run.config.model.kinematics == "plane_strain"
         rows = "".join(
             f'<tr><td>{h.text(label)}</td><td class="num" data-key="{key}">'
             f"{h.number(run.numbers.get(key), 6)}</td><td>{h.text(note)}</td></tr>"
             for key, label, note in _NUMBER_LABELS
+            if key != "piston_force" or plane
         )
         parts.append(f'<table class="numbers"><tbody>{rows}</tbody></table>')
         parts.append(
