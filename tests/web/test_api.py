@@ -120,7 +120,7 @@ def test_page_fragment_table_charts_and_downloads(server, page, cli_results) -> 
     html = page
     assert "36 rows" in html and 'class="pill ok"' in html and 'class="pill bad"' in html
     assert html.count("<tr>") >= 36 and 'class="bad"' in html  # the invalid row, in red
-    for alt in ("abacus", "population"):
+    for alt in ("abacus", "population", "comparison"):
         assert f'alt="{alt}"' in html
     assert "Comparison of conditions" in html and "Adaptation check" in html
     job = _job(html)
@@ -156,3 +156,46 @@ def test_values_from_a_file_are_escaped(server) -> None:
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in html
     _status, _, body = post_form(server.url + "api/identify", files=[("file", "m.csv", data)])
     assert b"=1+1," in body  # a formula-looking id stays text: nothing evaluates it
+
+
+def test_an_uploaded_curve_is_used_as_with_curve(server, measurements, tmp_path) -> None:
+    from importlib import resources
+
+    curve = tmp_path / "my_curve.tsv"
+    name = "plane_strain-bonded-hemisphere-d0.5.tsv"
+    curve.write_bytes(resources.files("confiner.data.curves").joinpath(name).read_bytes())
+    out = tmp_path / "cli.csv"
+    assert (
+        main(["identify", str(measurements), "--curve", str(curve), "--out", str(out), "-q"]) == 0
+    )
+    status, _, body = post_form(
+        server.url + "api/identify",
+        files=[
+            ("file", "m.csv", measurements.read_bytes()),
+            ("curve", "my_curve.tsv", curve.read_bytes()),
+        ],
+    )
+    assert status == 200, body
+    assert body == out.read_bytes()
+    status, _, body = post_form(
+        server.url + "api/identify",
+        files=[("file", "m.csv", measurements.read_bytes()), ("curve", "c.tsv", b"not a curve")],
+    )
+    assert status == 400 and b"Traceback" not in body and body.count(b"\n") == 1
+
+
+def test_an_unexpected_failure_is_said_in_words(server, measurements, monkeypatch) -> None:
+    from confiner.web import _app
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk on fire")
+
+    monkeypatch.setattr(_app, "identify_upload", broken)
+    status, _, body = post_form(
+        server.url + "identify",
+        files=[("file", "m.csv", measurements.read_bytes())],
+        headers={"HX-Request": "true"},
+    )
+    text = body.decode()
+    assert status == 500 and "could not finish this (RuntimeError: disk on fire)" in text
+    assert 'class="error"' in text and "Traceback" not in text and "File " not in text

@@ -175,6 +175,12 @@ def identify_upload(
 
     argv = [str(table), *form_arguments(fields)]
     if curve_file is not None:
+        from confiner.curves import MasterCurve
+
+        try:  # read once here: an unreadable curve is the user's file, said as such
+            MasterCurve.load(curve_file)
+        except (ValueError, KeyError, UnicodeError) as exc:
+            raise UsageError(f"not a master curve from `confiner curve build`: {exc}") from None
         argv += ["--curve", str(curve_file)]
     args = identify_parser().parse_args(argv)
     check_combinations(args)
