@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from confiner import Config
 from confiner.cli import main
 from tests.web._http import post_form, request
 
@@ -142,3 +143,26 @@ def test_serve_command_answers_curl_like_the_cli(tmp_path, measurements, cli_res
     assert proc.returncode == 0, stderr
     assert f"confiner serves http://127.0.0.1:{port}/" in stdout
     assert "Traceback" not in stderr
+
+
+class _Step:
+    def __init__(self, load: float, piston_force: float) -> None:
+        self.load, self.piston_force = load, piston_force
+
+
+def test_progress_is_the_load_over_its_target(tmp_path) -> None:
+    from confiner.model._simulate import piston_area
+    from confiner.web._simulate import CancelledError, SimulationRun
+
+    travel = SimulationRun("0" * 32, tmp_path, Config().with_updates({"load.displacement": 0.4}))
+    travel._callback(_Step(0.1, 0.0))
+    assert travel.progress == pytest.approx(0.25, abs=1e-12) and travel.steps == 1
+    config = Config().with_updates({"load.mode": "pressure", "load.pressure_ratio": 0.02})
+    force = SimulationRun("1" * 32, tmp_path, config)
+    target = 0.02 * piston_area(config)
+    force._callback(_Step(0.3, -0.5 * target))  # the force's sign is the solver's convention
+    assert force.progress == pytest.approx(0.5, abs=1e-12)
+    force.cancel()
+    assert "cancelling" in force.message
+    with pytest.raises(CancelledError):
+        force._callback(_Step(0.4, 0.6 * target))
