@@ -79,6 +79,7 @@ nav:
       - Interpreting results: results.md
       - Comparing conditions and the HTML report: report.md
       - Command line: cli.md
+      - Using confiner in the browser: browser.md
   - Model:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md

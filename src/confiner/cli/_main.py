@@ -34,6 +34,7 @@ from confiner.cli import (
     _identify,
     _measure,
     _report,
+    _serve,
     _simulate,
     _study,
     _sweep,
@@ -115,6 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
         _sweep,
         _study,
         _config,
+        _serve,
     ):
         module.add_parser(sub)
     return parser
