@@ -412,3 +412,13 @@ def test_example_experiment_is_written_and_identified(tmp_path, capsys):
     assert main(["identify", str(out), "--out", str(res)]) == 0
     frame = pd.read_csv(res)
     assert len(frame) == 36 and (frame["status"] == "ok").sum() == 35
+
+
+def test_a_file_that_is_not_a_curve_is_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.tsv"
+    bad.write_text("garbage\n1,2\n")
+    argv = ["identify", "--d0-um", "15", "--df-um", "18", "--e-gel-kpa", "5", "--curve"]
+    assert main([*argv, str(bad)]) == 2
+    assert "not a master curve of `confiner curve build`" in _err(capsys)
+    assert main([*argv, str(tmp_path / "none.tsv")]) == 2
+    assert "no such file" in _err(capsys)

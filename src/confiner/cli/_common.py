@@ -45,11 +45,27 @@ def add_curve_option(p: argparse.ArgumentParser) -> None:
 
 def curve_from_args(args: argparse.Namespace) -> Any:
     """The master curve named by ``--curve``, else the shipped one for the configuration."""
-    from confiner.curves import MasterCurve, default_curve
+    from confiner.curves import default_curve
 
     if getattr(args, "curve", None):
-        return MasterCurve.load(args.curve)
+        return load_curve(args.curve)
     return default_curve(config_from_args(args))
+
+
+def load_curve(path: str) -> Any:
+    """A master-curve file, or a one-line error saying why it is not one."""
+    from confiner._errors import UsageError
+    from confiner.curves import MasterCurve
+
+    try:
+        return MasterCurve.load(path)
+    except FileNotFoundError:
+        raise UsageError(f"--curve {path}: no such file") from None
+    except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        text = str(exc).removeprefix(f"{path}: ")
+        raise UsageError(
+            f"--curve {path}: not a master curve of `confiner curve build` ({text})"
+        ) from None
 
 
 def clean_json(value: Any) -> Any:

@@ -17,6 +17,7 @@ from confiner.cli._common import (
     config_from_args,
     curve_from_args,
     fraction,
+    load_curve,
     non_negative_float,
     positive_float,
     positive_int,
@@ -420,11 +421,7 @@ def _run_exact(args: argparse.Namespace) -> int:
     from confiner.identify import identify_one
 
     config = config_from_args(args)
-    curve = None
-    if args.curve:
-        from confiner.curves import MasterCurve
-
-        curve = MasterCurve.load(args.curve)
+    curve = load_curve(args.curve) if args.curve else None
 
     def progress(entry: dict[str, Any]) -> None:
         if not args.json and not args.quiet:

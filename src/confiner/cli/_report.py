@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -56,15 +55,9 @@ def run(args: argparse.Namespace) -> int:
     from confiner.report import build_report
 
     frame, provenance = read_results(results)
-    curve = None
-    if args.curve:
-        from confiner.curves import MasterCurve
+    from confiner.cli._common import load_curve
 
-        try:
-            curve = MasterCurve.load(args.curve)
-        except (OSError, ValueError) as exc:
-            print(f"confiner report: --curve {args.curve}: {exc}", file=sys.stderr)
-            return 2
+    curve = load_curve(args.curve) if args.curve else None
     page = build_report(
         frame,
         provenance,
