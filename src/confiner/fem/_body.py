@@ -7,12 +7,13 @@ import os
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._compiled import CompiledNeoHooke, compiled_kernels_available
+from confiner.fem._compiled import CompiledBody
+from confiner.fem._kernels import compiled_body
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
 from confiner.fem._psd import project_psd
 from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
-from confiner.materials import Hyperelastic, NeoHooke, SplitHyperelastic
+from confiner.materials import CompilableLaw, Hyperelastic, SplitHyperelastic
 from confiner.materials._tensor import det2, det3, inv2
 
 Array = NDArray[np.float64]
@@ -144,9 +145,11 @@ class SolidBody:
             self._linear_qp_to_nodes = linear(NODE_XI) @ np.linalg.pinv(linear(qp))
         self._compiled = self._compile(self._law)
 
-    def _compile(self, law: Hyperelastic) -> CompiledNeoHooke | None:
-        """Compiled kernels for the Gauss-point law, where there are some (see _compiled)."""
-        if type(law) is not NeoHooke or not compiled_kernels_available():
+    def _compile(self, law: Hyperelastic) -> CompiledBody | None:
+        """Compiled kernels for the Gauss-point law, where it names some through its
+        ``compiled_law()`` hook (:class:`~confiner.materials.CompilableLaw`)."""
+        spec = law.compiled_law() if isinstance(law, CompilableLaw) else None
+        if spec is None:
             return None
         samples = (
             self.reference,
@@ -159,9 +162,7 @@ class SolidBody:
         )
         axisymmetric = self._hoop is not None
         hoop = self._hoop if self._hoop is not None else np.zeros(self._dNdX.shape[:3])
-        return CompiledNeoHooke(
-            self.dofs, self._dNdX, hoop, self.dV, axisymmetric, law.mu, law.lmbda, samples
-        )
+        return compiled_body(spec, self.dofs, self._dNdX, hoop, self.dV, axisymmetric, samples)
 
     @property
     def compiled(self) -> bool:

@@ -39,7 +39,12 @@ from confiner._jit import (
     prange,
 )
 
-__all__ = ["CompiledNeoHooke", "compiled_kernels_available", "scatter_add"]
+__all__ = [
+    "CompiledBody",
+    "CompiledNeoHooke",
+    "compiled_kernels_available",
+    "scatter_add",
+]
 
 Array = NDArray[np.float64]
 
@@ -402,8 +407,13 @@ def scatter_add(positions: NDArray[np.int64], values: Array, data: Array) -> Non
     _scatter_add(positions, values, data)
 
 
-class CompiledNeoHooke:
+class CompiledBody:
     """Energy, element forces, element tangents and the J check of one body, compiled.
+
+    The geometry and the chunked driver shared by every compiled law; a subclass
+    names its kernels (``_kernels``: the parallel and serial energy, force and
+    stiffness kernels) and passes its law's arguments (``law_args``, placed after
+    ``axisymmetric`` in every kernel call).
 
     Parameters
     ----------
@@ -417,12 +427,15 @@ class CompiledNeoHooke:
         Gauss weights times reference volume factors.
     axisymmetric : bool
         Whether the hoop stretch 1 + u_r / R is active.
-    mu, lmbda : float
-        Lamé parameters of the neo-Hooke law.
+    law_args : tuple
+        The law's arguments of the kernels.
     samples : tuple of arrays
         ``(reference (E, 9, 2), dN (S, 9, 2), N (S, 9), ref_det (E, S),
         R (E, S), on_axis (E, S))`` of the J check's sample grid.
     """
+
+    #: (energy parallel, energy, forces parallel, forces, stiffness parallel, stiffness)
+    _kernels: tuple[Callable[..., Any], ...] = ()
 
     def __init__(
         self,
@@ -431,8 +444,7 @@ class CompiledNeoHooke:
         hoop: Array,
         dV: Array,
         axisymmetric: bool,
-        mu: float,
-        lmbda: float,
+        law_args: tuple[Any, ...],
         samples: tuple[Array, Array, Array, Array, Array, NDArray[np.bool_], Array],
     ) -> None:
         self._args = (
@@ -442,8 +454,7 @@ class CompiledNeoHooke:
         )
         self._dV = np.ascontiguousarray(dV, dtype=float)
         self._axisymmetric = bool(axisymmetric)
-        self._mu = float(mu)
-        self._lmbda = float(lmbda)
+        self._law_args = law_args
         self._samples = tuple(np.ascontiguousarray(s) for s in samples)
         n = len(dofs)
         self._bounds = (
@@ -488,30 +499,30 @@ class CompiledNeoHooke:
                 kernel(*inputs, bounds[c], bounds[c + 1], out)
 
     def _material(self) -> tuple[Any, ...]:
-        return (*self._args, self._dV, self._axisymmetric, self._mu, self._lmbda)
+        return (*self._args, self._dV, self._axisymmetric, *self._law_args)
 
     def energy(self, u: Array) -> float:
         """Strain energy of the body; +inf if J <= 0 at a Gauss point."""
         out = np.empty(len(self._bounds) - 1)
-        self._run(_energy_chunks_parallel, _energy, (u, *self._material()), out, True)
+        self._run(self._kernels[0], self._kernels[1], (u, *self._material()), out, True)
         return float(out.sum())  # in chunk order; one chunk: its value exactly
 
     def element_forces(self, u: Array) -> Array:
         """Element internal-force vectors, shape (E, 18)."""
         out = np.empty(self._args[0].shape)
-        self._run(_forces_chunks_parallel, _forces, (u, *self._material()), out, False)
+        self._run(self._kernels[2], self._kernels[3], (u, *self._material()), out, False)
         return out
 
     def element_stiffness(self, u: Array, convex: bool = False) -> Array:
         """Element tangent matrices, shape (E, 18, 18).
 
         With ``convex``, of the Gauss-point tangents projected onto the positive
-        semi-definite cone (a PSD matrix; see :func:`_pointwise_modes`).
+        semi-definite cone (a PSD matrix).
         """
         dofs = self._args[0]
         out = np.empty((*dofs.shape, dofs.shape[1]))
         inputs = (u, *self._material(), convex)
-        self._run(_stiffness_chunks_parallel, _stiffness, inputs, out, False)
+        self._run(self._kernels[4], self._kernels[5], inputs, out, False)
         return out
 
     def min_jacobian(self, u: Array) -> float:
@@ -520,3 +531,34 @@ class CompiledNeoHooke:
         inputs = (u, *self._args, self._axisymmetric, *self._samples)
         self._run(_min_jacobian_chunks_parallel, _min_jacobian, inputs, out, True)
         return float(out.min())  # NaN propagates
+
+
+class CompiledNeoHooke(CompiledBody):
+    """The compiled body of the neo-Hooke law of seed eq. (5) (closed-form tangent
+    contraction and analytic PSD projection, see :func:`_pointwise_modes`).
+
+    Parameters are those of :class:`CompiledBody` with ``law_args`` = (mu, lmbda),
+    the Lamé parameters.
+    """
+
+    _kernels = (
+        _energy_chunks_parallel,
+        _energy,
+        _forces_chunks_parallel,
+        _forces,
+        _stiffness_chunks_parallel,
+        _stiffness,
+    )
+
+    def __init__(
+        self,
+        dofs: NDArray[np.int64],
+        dNdX: Array,
+        hoop: Array,
+        dV: Array,
+        axisymmetric: bool,
+        mu: float,
+        lmbda: float,
+        samples: tuple[Array, Array, Array, Array, Array, NDArray[np.bool_], Array],
+    ) -> None:
+        super().__init__(dofs, dNdX, hoop, dV, axisymmetric, (float(mu), float(lmbda)), samples)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -54,4 +55,38 @@ class SplitHyperelastic(Hyperelastic, Protocol):
         ``keep_pointwise`` is the bulk stiffness, as a multiple of the shear modulus,
         left in the first law (evaluated at every Gauss point); 0 moves it all.
         """
+        ...
+
+
+@dataclass(frozen=True)
+class CompiledLaw:
+    """What compiled element kernels need to evaluate a law: the kernel family and its
+    parameters (see :meth:`CompilableLaw.compiled_law` and :mod:`confiner.fem._compiled`).
+
+    Parameters
+    ----------
+    kernel : str
+        Name of the compiled kernel family (``"neo_hooke"``).
+    parameters : tuple of float
+        The law's parameters in the order that family takes them (neo-Hooke: mu,
+        lambda).
+    """
+
+    kernel: str
+    parameters: tuple[float, ...]
+
+
+@runtime_checkable
+class CompilableLaw(Protocol):
+    """The compiled-kernel hook: a law that compiled element kernels can evaluate.
+
+    A body runs its element loops compiled when its law's ``compiled_law()`` names a
+    kernel family that :mod:`confiner.fem._compiled` has (and numba is available);
+    otherwise, and for any law without the method, it uses the law's numpy
+    ``energy``/``stress``/``tangent``. A subclass that changes the energy must
+    override the method (return None, or its own kernel family).
+    """
+
+    def compiled_law(self) -> CompiledLaw | None:
+        """The kernel family and parameters of this law, or None (numpy path)."""
         ...

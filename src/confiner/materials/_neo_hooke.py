@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from confiner.materials._base import Array
+from confiner.materials._base import Array, CompiledLaw
 from confiner.materials._tensor import det3, inv3
 
 
@@ -49,6 +49,16 @@ class NeoHooke:
         """Build from Young's modulus E and Poisson's ratio nu."""
         mu, lmbda = lame_parameters(youngs_modulus, poisson_ratio)
         return cls(mu=mu, lmbda=lmbda)
+
+    def compiled_law(self) -> CompiledLaw | None:
+        """The compiled kernels of eq. (5) (:class:`confiner.fem._compiled.CompiledNeoHooke`).
+
+        Only for this exact class: a subclass may change the energy, so it gets the
+        numpy path unless it overrides this method.
+        """
+        if type(self) is not NeoHooke:
+            return None
+        return CompiledLaw("neo_hooke", (self.mu, self.lmbda))
 
     def split_volumetric(self, keep_pointwise: float = 0.0) -> tuple[NeoHooke, LogVolumetric]:
         r"""W = [\mu/2 (I_C - 3) - \mu \ln J + \lambda_k/2 (\ln J)^2]
