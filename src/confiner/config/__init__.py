@@ -2,6 +2,7 @@
 
 from confiner.config._io import load_config, parse_assignments, parse_value
 from confiner.config._schema import (
+    MATERIALS,
     CellConfig,
     Config,
     ContactConfig,
@@ -14,6 +15,7 @@ from confiner.config._schema import (
 )
 
 __all__ = [
+    "MATERIALS",
     "CellConfig",
     "Config",
     "ContactConfig",

@@ -42,6 +42,64 @@ def _check_choice(key: str, value: str, choices: tuple[str, ...]) -> None:
 
 FORMULATIONS = ("displacement", "mixed")
 
+#: The material laws a configuration may name (``cell.material``, ``gel.material``);
+#: each is a factory in :data:`confiner.materials.LAWS`.
+MATERIALS = ("neo_hooke", "mooney_rivlin", "ogden")
+#: Largest accepted C01 / (C10 + C01) (1 would leave no I1 term).
+MAX_C01_FRACTION = 0.9
+#: Largest accepted |alpha| of an Ogden term.
+MAX_OGDEN_ALPHA = 30.0
+
+
+def _number_list(key: str, value: Any) -> tuple[float, ...]:
+    """A TOML list (or one number) of numbers as a tuple of floats."""
+    items = [value] if isinstance(value, int | float) and not isinstance(value, bool) else value
+    if not isinstance(items, list | tuple) or not items:
+        raise ConfigError(
+            f"{key} must be a non-empty list of numbers, got {value!r} "
+            f'(TOML: {key.split(".")[1]} = [2.0]; --set "{key}=[2.0]")'
+        )
+    for item in items:
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            raise ConfigError(f"{key} must be a list of numbers, got {value!r}")
+    return tuple(float(item) for item in items)
+
+
+def _check_material(section: Any, name: str) -> None:
+    """Validate (and normalise the lists of) the material keys of a cell/gel section."""
+    _check_choice(f"{name}.material", section.material, MATERIALS)
+    fraction = section.mooney_rivlin_c01_fraction
+    _check_range(f"{name}.mooney_rivlin_c01_fraction", fraction, 0.0, MAX_C01_FRACTION)
+    alpha = _number_list(f"{name}.ogden_alpha", section.ogden_alpha)
+    shares = _number_list(f"{name}.ogden_mu_fractions", section.ogden_mu_fractions)
+    object.__setattr__(section, "ogden_alpha", alpha)
+    object.__setattr__(section, "ogden_mu_fractions", shares)
+    for a in alpha:
+        if a == 0.0 or not abs(a) <= MAX_OGDEN_ALPHA:
+            raise ConfigError(
+                f"{name}.ogden_alpha = {list(alpha)!r}: every exponent must be non-zero and "
+                f"within [-{MAX_OGDEN_ALPHA:g}, {MAX_OGDEN_ALPHA:g}]"
+            )
+    if len(shares) != len(alpha):
+        raise ConfigError(
+            f"{name}.ogden_mu_fractions = {list(shares)!r} has {len(shares)} entries but "
+            f"{name}.ogden_alpha has {len(alpha)}; give one share per exponent"
+        )
+    if any(not 0.0 < f <= 1.0 for f in shares) or abs(sum(shares) - 1.0) > 1e-9:
+        raise ConfigError(
+            f"{name}.ogden_mu_fractions = {list(shares)!r}: each term's share of the initial "
+            "shear modulus must be in (0, 1] and the shares must sum to 1"
+        )
+    if section.material == "mooney_rivlin":
+        # lambda = lambda_Lame - 4 C01 (small-strain E and nu kept) must stay >= 0.
+        nu_min = fraction / (1.0 + 2.0 * fraction)
+        if section.nu < nu_min:
+            raise ConfigError(
+                f"{name}.mooney_rivlin_c01_fraction = {fraction!r} needs {name}.nu >= "
+                f"{nu_min:.4g} (got {section.nu!r}); its (ln J)^2 coefficient lambda - 4 C01 "
+                "would be negative. Lower the fraction or raise nu"
+            )
+
 
 @dataclass(frozen=True)
 class GeometryConfig:
@@ -63,13 +121,19 @@ class GeometryConfig:
 
 @dataclass(frozen=True)
 class CellConfig:
-    """Cell material: ratio E_cell/E_gel (or a physical modulus), Poisson's ratio and
-    element formulation (``mixed``: locking-free volumetric term, for nu -> 1/2)."""
+    """Cell material: ratio E_cell/E_gel (or a physical modulus), Poisson's ratio,
+    element formulation (``mixed``: locking-free volumetric term, for nu -> 1/2) and
+    the hyperelastic law (``material``; E and nu are its small-strain moduli; the
+    Ogden lists may be given as TOML lists and are stored as tuples)."""
 
     modulus_ratio: float | None = None
     nu: float = 0.49
     E_pa: float | None = None
     formulation: str = "displacement"
+    material: str = "neo_hooke"
+    mooney_rivlin_c01_fraction: float = 0.0
+    ogden_alpha: tuple[float, ...] = (2.0,)
+    ogden_mu_fractions: tuple[float, ...] = (1.0,)
 
     def __post_init__(self) -> None:
         _check_choice("cell.formulation", self.formulation, FORMULATIONS)
@@ -78,21 +142,28 @@ class CellConfig:
         if self.E_pa is not None:
             _check_range("cell.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("cell.nu", self.nu, 0.0, 0.5, open_high=True)
+        _check_material(self, "cell")
 
 
 @dataclass(frozen=True)
 class GelConfig:
-    """Gel material: Poisson's ratio, element formulation (optionally a physical modulus)."""
+    """Gel material: Poisson's ratio, element formulation, the hyperelastic law (the
+    keys of :class:`CellConfig`), optionally a physical modulus."""
 
     nu: float = 0.49
     E_pa: float | None = None
     formulation: str = "displacement"
+    material: str = "neo_hooke"
+    mooney_rivlin_c01_fraction: float = 0.0
+    ogden_alpha: tuple[float, ...] = (2.0,)
+    ogden_mu_fractions: tuple[float, ...] = (1.0,)
 
     def __post_init__(self) -> None:
         _check_choice("gel.formulation", self.formulation, FORMULATIONS)
         if self.E_pa is not None:
             _check_range("gel.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("gel.nu", self.nu, 0.0, 0.5, open_high=True)
+        _check_material(self, "gel")
 
 
 @dataclass(frozen=True)

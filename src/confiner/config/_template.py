@@ -34,9 +34,17 @@ KEY_NOTES: dict[str, str] = {
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",
     "cell.formulation": "displacement | mixed (locking-free volumetric term for nu near 0.5)",
+    "cell.material": "neo_hooke | mooney_rivlin | ogden (small-strain E and nu as given)",
+    "cell.mooney_rivlin_c01_fraction": "Mooney-Rivlin C01 / (C10 + C01), [0, 0.9]",
+    "cell.ogden_alpha": "Ogden exponents alpha_p, a list of non-zero numbers in [-30, 30]",
+    "cell.ogden_mu_fractions": "each Ogden term's share of the shear modulus, sums to 1",
     "gel.nu": "Poisson's ratio, [0, 0.5)",
     "gel.E_pa": "physical gel modulus in Pa, > 0",
     "gel.formulation": "displacement | mixed",
+    "gel.material": "neo_hooke | mooney_rivlin | ogden",
+    "gel.mooney_rivlin_c01_fraction": "Mooney-Rivlin C01 / (C10 + C01), [0, 0.9]",
+    "gel.ogden_alpha": "Ogden exponents (list)",
+    "gel.ogden_mu_fractions": "Ogden shares of the shear modulus (list, sums to 1)",
     "model.kinematics": "axisymmetric | plane_strain",
     "load.mode": "displacement (piston travel) | pressure",
     "load.displacement": "piston travel / D0, (0, 2]",
@@ -63,6 +71,8 @@ def _toml_value(value: Any) -> str:
         return "true" if value else "false"
     if isinstance(value, str):
         return json.dumps(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     return repr(value)
 
 

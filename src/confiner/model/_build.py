@@ -12,7 +12,7 @@ from confiner.config import Config
 from confiner.contact import MortarContact, PlaneContact, mortar_surface, surface_nodes
 from confiner.fem import SolidBody, kinematics_from_name
 from confiner.fem._kinematics import Kinematics
-from confiner.materials import NeoHooke
+from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
 from confiner.model._problem import Problem
 
@@ -63,7 +63,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     cell = SolidBody(
         mesh.points,
         mesh.cell_cells,
-        NeoHooke.from_youngs(e_cell, config.cell.nu),
+        law_from_settings(e_cell, config.cell),
         kin,
         name="cell",
         formulation=config.cell.formulation,
@@ -71,7 +71,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     gel = SolidBody(
         mesh.points,
         mesh.gel_cells,
-        NeoHooke.from_youngs(1.0, config.gel.nu),
+        law_from_settings(1.0, config.gel),
         kin,
         name="gel",
         formulation=config.gel.formulation,
