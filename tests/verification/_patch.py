@@ -6,7 +6,7 @@ import numpy as np
 
 from confiner.fem import SolidBody
 from confiner.fem._kinematics import Kinematics
-from confiner.materials import NeoHooke
+from confiner.materials import Hyperelastic, NeoHooke
 from confiner.mesh import block_cells, merge_blocks, transfinite_block
 from confiner.mesh._block import line
 from confiner.model import Problem
@@ -44,9 +44,14 @@ def solve_patch(
     nu: float,
     prescribed: np.ndarray,
     values: np.ndarray,
+    material: Hyperelastic | None = None,
 ) -> tuple[np.ndarray, SolidBody]:
-    """Solve with the given prescribed DOF values (load ramp from zero); return u, body."""
-    body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu), kinematics)
+    """Solve with the given prescribed DOF values (load ramp from zero); return u, body.
+
+    The body is neo-Hookean with E = 1 and ``nu`` unless ``material`` is given.
+    """
+    law = NeoHooke.from_youngs(1.0, nu) if material is None else material
+    body = SolidBody(points, cells, law, kinematics)
     problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
     result = ramp(
         problem,
