@@ -49,8 +49,14 @@ def test_the_template_writes_lists_as_toml() -> None:
         ({"cell.ogden_alpha": [0.0]}, "every exponent must be non-zero"),
         ({"cell.ogden_alpha": [2.0, 4.0]}, "has 1 entries but cell.ogden_alpha has 2"),
         ({"cell.ogden_mu_fractions": [0.5]}, "must sum to 1"),
-        ({"cell.material": "mooney_rivlin", "cell.nu": 0.2,
-          "cell.mooney_rivlin_c01_fraction": 0.5}, "needs cell.nu >= 0.25"),  # fmt: skip
+        (
+            {
+                "cell.material": "mooney_rivlin",
+                "cell.nu": 0.2,
+                "cell.mooney_rivlin_c01_fraction": 0.5,
+            },
+            "needs cell.nu >= 0.25",
+        ),
     ],
 )
 def test_bad_material_settings_give_one_line_errors(updates, message) -> None:
@@ -65,3 +71,20 @@ def test_the_cli_names_the_bad_value(capsys) -> None:
     code = main(["simulate", "--set", "cell.ogden_mu_fractions=[0.5, 0.6]", "--json"])
     assert code == 2
     assert "cell.ogden_mu_fractions" in capsys.readouterr().err
+
+
+def test_a_curve_of_another_law_has_its_own_label_and_key() -> None:
+    from confiner.curves import curve_key
+    from confiner.curves._curve import curve_label
+
+    ogden = Config().with_updates({"cell.material": "ogden", "cell.ogden_alpha": [5.0]})
+    assert curve_label(Config()) == "axisymmetric-bonded-hemisphere-d0.5"  # shipped names
+    assert curve_label(ogden) == "axisymmetric-bonded-hemisphere-d0.5-cell-ogden5"
+    assert curve_key(ogden) != curve_key(Config())
+    # an old table's configuration (no material keys) reads back as neo-Hooke
+    old = Config().to_dict()
+    for section in ("cell", "gel"):
+        for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha",
+                    "ogden_mu_fractions"):  # fmt: skip
+            del old[section][key]
+    assert curve_key(Config.from_dict(old)) == curve_key(Config())

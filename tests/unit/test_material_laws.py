@@ -151,7 +151,7 @@ def test_parameters_from_young_and_nu() -> None:
     assert og.shear_modulus == pytest.approx(mu, rel=1e-15)
     assert og.lmbda == lmbda
     assert ogden_moduli(mu, (2.0,), (1.0,)) == (mu,)
-    with pytest.raises(ValueError, match="nu >= 0.3214"):
+    with pytest.raises(ValueError, match=r"nu >= 0\.3214"):
         MooneyRivlin.from_youngs(1.0, 0.3, 0.9)
     with pytest.raises(ValueError, match="non-zero"):
         Ogden.from_youngs(1.0, 0.3, (0.0,), (1.0,))

@@ -8,12 +8,14 @@ softening laws converge to valid states over the modulus range.
 
 import json
 
+import numpy as np
 import pytest
 
 from confiner import simulate
 from confiner.cli import main
+from confiner.curves import MasterCurve
 
-from ..conftest import SMALL, small_config
+from ..conftest import SMALL
 
 LIMIT_TOL = 1e-8
 
@@ -33,14 +35,29 @@ def test_ogden_alpha_2_from_the_cli_is_neo_hooke(small_result, capsys, record) -
     assert diff < LIMIT_TOL
 
 
-def test_mooney_rivlin_without_c01_is_neo_hooke(small_result, record) -> None:
-    config = small_config(**{"cell.material": "mooney_rivlin", "gel.material": "mooney_rivlin"})
-    result = simulate(config)
-    diff = abs(result.lambda_d - small_result.lambda_d)
+def test_a_mooney_rivlin_curve_without_c01_is_neo_hooke(small_result, tmp_path, capsys,
+                                                        record) -> None:  # fmt: skip
+    """`confiner curve build --set cell.material=...` and `identify --curve` for another law."""
+    out = tmp_path / "mr.tsv"
+    small = [item for key, value in SMALL.items() for item in ("--set", f"{key}={value}")]
+    laws = ["--set", "cell.material=mooney_rivlin", "--set", "gel.material=mooney_rivlin"]
+    args = ["curve", "build", "-q", "--out", str(out), "--ratios", "1,0.5", *small, *laws]
+    assert main(args) == 0
+    curve = MasterCurve.load(out)
+    assert curve.metadata["config"]["cell"]["material"] == "mooney_rivlin"
+    at_one = float(curve.lambda_d[np.argmin(np.abs(curve.ratio - 1.0))])
+    diff = abs(at_one - small_result.lambda_d)
     record("Mooney-Rivlin C01 = 0 (cell and gel) vs neo-Hooke, full solve", f"{diff:.1e}",
            "lambda_d of eq. (5)", "1e-8", "solver tolerances")  # fmt: skip
-    assert result.converged
     assert diff < LIMIT_TOL
+    capsys.readouterr()
+    lam = 0.5 * (curve.lambda_d.min() + curve.lambda_d.max())
+    ident = ["identify", "--json", "--curve", str(out), "--d0-um", "10", "--df-um",
+             f"{10 * lam}", "--e-gel-kpa", "1"]  # fmt: skip
+    assert main(ident) == 0
+    found = json.loads(capsys.readouterr().out)
+    assert found["status"] == "ok" and found["table_id"] == curve.metadata["table_id"]
+    assert 0.5 < found["modulus_ratio"] < 1.0
 
 
 @pytest.mark.slow

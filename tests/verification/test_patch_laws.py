@@ -68,4 +68,3 @@ def test_simple_shear_plane_strain(name) -> None:
     F = body.deformation_gradient(u)
     expected = law.stress(np.array([[1.0, gamma, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))
     assert np.abs(body.material.stress(F) - expected).max() < TOL
-

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from confiner._version import __version__
-from confiner.config import Config
+from confiner.config import CellConfig, Config, GelConfig
 from confiner.curves._build import compute_points, curve_base_config
 from confiner.curves._grid import log_ratio_grid
 from confiner.curves._interpolate import leave_one_out_error, valid_run
@@ -28,7 +28,25 @@ def curve_label(config: Config) -> str:
     load_part = (
         f"d{load.displacement:g}" if load.mode == "displacement" else f"p{load.pressure_ratio:g}"
     )
-    return f"{m.kinematics}-{shape}-{load_part}"
+    laws = "".join(
+        f"-{name}-{_law_tag(section)}"
+        for name, section in (("cell", config.cell), ("gel", config.gel))
+        if section.material != "neo_hooke"
+    )
+    return f"{m.kinematics}-{shape}-{load_part}{laws}"
+
+
+def _law_tag(section: CellConfig | GelConfig) -> str:
+    """Short name of a non-default material law, e.g. ``mooney_rivlin0.5``, ``ogden5``."""
+    if section.material == "mooney_rivlin":
+        return f"mooney_rivlin{section.mooney_rivlin_c01_fraction:g}"
+    if section.material == "ogden":
+        terms = "_".join(
+            f"{a:g}" if f == 1.0 else f"{a:g}x{f:g}"
+            for a, f in zip(section.ogden_alpha, section.ogden_mu_fractions, strict=True)
+        )
+        return f"ogden{terms}"
+    return section.material
 
 
 def git_commit() -> str:
