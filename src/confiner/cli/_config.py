@@ -46,8 +46,12 @@ def run_check(args: argparse.Namespace) -> int:
 
     config = load_config(args.file)  # ConfigError -> exit 2 with the key, value and range
     default = Config().to_dict()
+
+    def shown(value: object) -> object:  # tuples (the Ogden lists) as the TOML lists
+        return list(value) if isinstance(value, tuple) else value
+
     changed = [
-        f"  {section}.{key} = {value!r} (default {default[section][key]!r})"
+        f"  {section}.{key} = {shown(value)!r} (default {shown(default[section][key])!r})"
         for section, values in config.to_dict().items()
         for key, value in values.items()
         if value != default[section][key]
