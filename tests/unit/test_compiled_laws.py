@@ -64,3 +64,19 @@ def test_the_hook_picks_the_kernels_and_a_subclass_gets_numpy() -> None:
     assert not body.compiled  # the subclass may change the energy: numpy path
     body.material = NeoHooke.from_youngs(1.0, 0.45)
     assert body.compiled
+
+
+def test_pointwise_psd_projection_matches_lapack() -> None:
+    """Cholesky test + Jacobi rotations == eigh, clip, reassemble (random 4x4, 5x5)."""
+    from confiner.fem._compiled_laws import _project_psd
+
+    rng = np.random.default_rng(11)
+    for m in (4, 5):
+        for _ in range(50):
+            M = rng.normal(size=(m, m))
+            A = M + M.T + rng.uniform(-2, 4) * np.eye(m)
+            w, V = np.linalg.eigh(A)
+            expected = (V * np.maximum(w, 0.0)) @ V.T
+            got = A.copy()
+            _project_psd(got, m, np.zeros((m, m)), np.zeros((m, m)))
+            assert np.abs(got - expected).max() < 1e-13 * np.abs(A).max()

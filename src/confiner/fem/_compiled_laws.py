@@ -67,27 +67,57 @@ def _gram(F, C, B):
 
 
 @jit
-def _ogden_parts(params, F, S, D, n, f):
-    """Eigen-decomposition of C = F^T F, S = s(C), the divided differences D and
-    f_a = F n_a (columns), as :class:`~confiner.materials.Ogden` computes them."""
+def _block_eigen(F00, F01, F10, F11, F22, c, n):
+    """Eigenpairs of C = F^T F for the block-diagonal F of these kinematics, closed form.
+
+    The in-plane 2x2 block: c_big = mean + sqrt(half_diff^2 + C01^2), c_small from
+    the determinant (J2^2, no cancellation), the axis at theta = atan2(2 C01, C00 -
+    C11) / 2 (any axis when the two are equal); the third pair is (F22^2, e_3).
+    """
+    C00 = F00 * F00 + F10 * F10
+    C01 = F00 * F01 + F10 * F11
+    C11 = F01 * F01 + F11 * F11
+    J2 = F00 * F11 - F01 * F10
+    half = 0.5 * (C00 - C11)
+    big = 0.5 * (C00 + C11) + math.sqrt(half * half + C01 * C01)
+    c[0] = big
+    c[1] = J2 * J2 / big
+    c[2] = F22 * F22
+    theta = 0.5 * math.atan2(2.0 * C01, C00 - C11)
+    cs = math.cos(theta)
+    sn = math.sin(theta)
+    n[0, 0] = cs
+    n[1, 0] = sn
+    n[0, 1] = -sn
+    n[1, 1] = cs
+    n[2, 2] = 1.0
+    n[0, 2] = 0.0
+    n[1, 2] = 0.0
+    n[2, 0] = 0.0
+    n[2, 1] = 0.0
+
+
+@jit
+def _ogden_parts(params, F, c, S, D, n, f, want_tangent):
+    """Eigenpairs (c_a, n_a) of C, S = s(C), the divided differences D and f_a = F n_a
+    (columns), as :class:`~confiner.materials.Ogden` computes them (D and f only with
+    ``want_tangent``)."""
     n_terms = (len(params) - 1) // 2
-    C = np.zeros((3, 3))
-    B = np.zeros((3, 3))
-    _gram(F, C, B)
-    c, vec = np.linalg.eigh(C)
+    _block_eigen(F[0, 0], F[0, 1], F[1, 0], F[1, 1], F[2, 2], c, n)
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for p in range(n_terms):
+        mu = params[1 + p]
+        e = 0.5 * params[1 + n_terms + p] - 1.0
+        s0 += mu * c[0] ** e
+        s1 += mu * c[1] ** e
+        s2 += mu * c[2] ** e
     for a in range(3):
         for b in range(3):
-            n[a, b] = vec[a, b]
-    s = np.zeros(3)
-    for a in range(3):
-        for p in range(n_terms):
-            s[a] += params[1 + p] * c[a] ** (0.5 * params[1 + n_terms + p] - 1.0)
-    for a in range(3):
-        for b in range(3):
-            v = 0.0
-            for k in range(3):
-                v += n[a, k] * s[k] * n[b, k]
-            S[a, b] = v
+            S[a, b] = n[a, 0] * s0 * n[b, 0] + n[a, 1] * s1 * n[b, 1] + n[a, 2] * s2 * n[b, 2]
+            if not want_tangent:
+                continue
             t = math.log(c[a] / c[b])
             d = 0.0
             for p in range(n_terms):
@@ -95,13 +125,89 @@ def _ogden_parts(params, F, S, D, n, f):
                 ratio = beta if t == 0.0 else math.expm1(beta * t) / math.expm1(t)
                 d += params[1 + p] * c[b] ** (beta - 1.0) * ratio
             D[a, b] = d
-    for i in range(3):
-        for a in range(3):
+    if want_tangent:
+        for i in range(3):
+            for a in range(3):
+                f[i, a] = F[i, 0] * n[0, a] + F[i, 1] * n[1, a] + F[i, 2] * n[2, a]
+
+
+@jit
+def _project_psd(A, m, W, V):
+    """A (m x m, m <= 5) -> its nearest PSD matrix (negative eigenvalues set to zero).
+
+    A Cholesky test first (a positive-definite A is kept); otherwise cyclic Jacobi
+    rotations to round-off (allocation-free; the numpy path's LAPACK eigh gives the
+    same projection to round-off).
+    """
+    for p in range(m):
+        for r in range(m):
+            W[p, r] = 0.5 * (A[p, r] + A[r, p])
+    # Cholesky on V's storage: all pivots > 0 <=> positive definite.
+    definite = True
+    for j in range(m):
+        d = W[j, j]
+        for k in range(j):
+            d -= V[j, k] * V[j, k]
+        if not d > 0.0:
+            definite = False
+            break
+        V[j, j] = math.sqrt(d)
+        for i in range(j + 1, m):
+            v = W[i, j]
+            for k in range(j):
+                v -= V[i, k] * V[j, k]
+            V[i, j] = v / V[j, j]
+    if definite:
+        for p in range(m):
+            for r in range(m):
+                A[p, r] = W[p, r]
+        return
+    for p in range(m):
+        for r in range(m):
+            V[p, r] = 1.0 if p == r else 0.0
+    for _ in range(60):
+        off = 0.0
+        total = 0.0
+        for p in range(m):
+            total += W[p, p] * W[p, p]
+            for r in range(p + 1, m):
+                off += W[p, r] * W[p, r]
+        if off <= 1e-32 * (total + 2.0 * off):
+            break
+        for p in range(m - 1):
+            for r in range(p + 1, m):
+                apr = W[p, r]
+                if apr == 0.0:
+                    continue
+                theta = (W[r, r] - W[p, p]) / (2.0 * apr)
+                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                if theta < 0.0:
+                    t = -t
+                cs = 1.0 / math.sqrt(t * t + 1.0)
+                sn = t * cs
+                for k in range(m):
+                    wkp = W[k, p]
+                    wkr = W[k, r]
+                    W[k, p] = cs * wkp - sn * wkr
+                    W[k, r] = sn * wkp + cs * wkr
+                for k in range(m):
+                    wpk = W[p, k]
+                    wrk = W[r, k]
+                    W[p, k] = cs * wpk - sn * wrk
+                    W[r, k] = sn * wpk + cs * wrk
+                for k in range(m):
+                    vkp = V[k, p]
+                    vkr = V[k, r]
+                    V[k, p] = cs * vkp - sn * vkr
+                    V[k, r] = sn * vkp + cs * vkr
+    for p in range(m):
+        for r in range(m):
             v = 0.0
-            for k in range(3):
-                v += F[i, k] * n[k, a]
-            f[i, a] = v
-    return c
+            for k in range(m):
+                lam = W[k, k]
+                if lam > 0.0:
+                    v += V[p, k] * lam * V[r, k]
+            A[p, r] = v
 
 
 @jit
@@ -124,16 +230,13 @@ def _point_energy(kind, params, F00, F01, F10, F11, F22):
         i2 = 0.5 * (i1 * i1 - (C00 * C00 + 2.0 * C01 * C01 + C11 * C11 + C22 * C22))
         return c10 * (i1 - 3.0) + c01 * (i2 - 3.0) - m * log_j + 0.5 * params[2] * log_j**2
     n_terms = (len(params) - 1) // 2
-    F = np.zeros((3, 3))
-    F[0, 0] = F00
-    F[0, 1] = F01
-    F[1, 0] = F10
-    F[1, 1] = F11
-    F[2, 2] = F22
-    C = np.zeros((3, 3))
-    B = np.zeros((3, 3))
-    _gram(F, C, B)
-    c = np.linalg.eigvalsh(C)
+    C00 = F00 * F00 + F10 * F10
+    C01 = F00 * F01 + F10 * F11
+    C11 = F01 * F01 + F11 * F11
+    half = 0.5 * (C00 - C11)
+    big = 0.5 * (C00 + C11) + math.sqrt(half * half + C01 * C01)
+    J2 = F00 * F11 - F01 * F10
+    c = (big, J2 * J2 / big, F22 * F22)
     psi = 0.0
     m = 0.0
     for p in range(n_terms):
@@ -146,7 +249,8 @@ def _point_energy(kind, params, F00, F01, F10, F11, F22):
 
 
 @jit
-def _point_stress_tangent(kind, params, F, Fi, J, n_comp, want_tangent, P, A, S, D, n, f):
+def _point_stress_tangent(kind, params, F, Fi, J, n_comp, want_tangent, P, A, S, D, n, f, C,
+                          B, c):  # fmt: skip
     """First Piola-Kirchhoff stress P (3x3) and, with ``want_tangent``, the tangent's
     active components A (n_comp x n_comp) at one point."""
     log_j = math.log(J)
@@ -155,8 +259,6 @@ def _point_stress_tangent(kind, params, F, Fi, J, n_comp, want_tangent, P, A, S,
         c01 = params[1]
         lmbda = params[2]
         m = 2.0 * (c10 + 2.0 * c01)
-        C = np.zeros((3, 3))
-        B = np.zeros((3, 3))
         _gram(F, C, B)
         i1 = C[0, 0] + C[1, 1] + C[2, 2]
         for i in range(3):
@@ -187,7 +289,7 @@ def _point_stress_tangent(kind, params, F, Fi, J, n_comp, want_tangent, P, A, S,
     m = 0.0
     for p in range(n_terms):
         m += params[1 + p]
-    _ogden_parts(params, F, S, D, n, f)
+    _ogden_parts(params, F, c, S, D, n, f, want_tangent)
     for i in range(3):
         for jj in range(3):
             fs = F[i, 0] * S[0, jj] + F[i, 1] * S[1, jj] + F[i, 2] * S[2, jj]
@@ -233,13 +335,16 @@ def _forces(u, dofs, dNdX, hoop, dV, axisymmetric, kind, params, start, stop, ou
     D = np.zeros((3, 3))
     n = np.zeros((3, 3))
     f = np.zeros((3, 3))
+    C = np.zeros((3, 3))
+    B = np.zeros((3, 3))
+    c = np.zeros(3)
     for e in range(start, stop):
         for i in range(2 * n_nodes):
             out[e, i] = 0.0
         for q in range(dNdX.shape[1]):
             F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
             J = _fill(F00, F01, F10, F11, F22, F, Fi)
-            _point_stress_tangent(kind, params, F, Fi, J, 5, False, P, A, S, D, n, f)
+            _point_stress_tangent(kind, params, F, Fi, J, 5, False, P, A, S, D, n, f, C, B, c)
             w = dV[e, q]
             for a in range(n_nodes):
                 gr = dNdX[e, q, a, 0]
@@ -266,7 +371,11 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, kind, params, convex, star
     D = np.zeros((3, 3))
     vec = np.zeros((3, 3))
     f = np.zeros((3, 3))
-    Bq = np.zeros((n_comp, n))
+    C = np.zeros((3, 3))
+    B = np.zeros((3, 3))
+    c = np.zeros(3)
+    W = np.zeros((n_comp, n_comp))
+    V = np.zeros((n_comp, n_comp))
     AB = np.zeros((n_comp, n))
     for e in range(start, stop):
         for i in range(n):
@@ -275,41 +384,35 @@ def _stiffness(u, dofs, dNdX, hoop, dV, axisymmetric, kind, params, convex, star
         for q in range(dNdX.shape[1]):
             F00, F01, F10, F11, F22 = _state(u, dofs, dNdX, hoop, e, q, axisymmetric)
             J = _fill(F00, F01, F10, F11, F22, F, Fi)
-            _point_stress_tangent(kind, params, F, Fi, J, n_comp, True, P, A, S, D, vec, f)
+            _point_stress_tangent(kind, params, F, Fi, J, n_comp, True, P, A, S, D, vec, f, C,
+                                  B, c)  # fmt: skip
             if convex:
-                sym = np.empty((n_comp, n_comp))
-                for p in range(n_comp):
-                    for r in range(n_comp):
-                        sym[p, r] = 0.5 * (A[p, r] + A[r, p])
-                w_eig, V = np.linalg.eigh(sym)
-                for p in range(n_comp):
-                    for r in range(n_comp):
-                        v = 0.0
-                        for s in range(n_comp):
-                            v += V[p, s] * max(w_eig[s], 0.0) * V[r, s]
-                        A[p, r] = v
+                _project_psd(A, n_comp, W, V)
+            w = dV[e, q]
+            # B's column of DOF (a, r) has gr, gz, N_a/R at components 0, 1, 4; that of
+            # (a, z) has gr, gz at components 2, 3.
             for a in range(n_nodes):
                 gr = dNdX[e, q, a, 0]
                 gz = dNdX[e, q, a, 1]
-                Bq[0, 2 * a] = gr
-                Bq[1, 2 * a] = gz
-                Bq[2, 2 * a + 1] = gr
-                Bq[3, 2 * a + 1] = gz
-                if axisymmetric:
-                    Bq[4, 2 * a] = hoop[e, q, a]
-            w = dV[e, q]
-            for p in range(n_comp):
-                for j in range(n):
-                    v = 0.0
-                    for r in range(n_comp):
-                        v += A[p, r] * Bq[r, j]
-                    AB[p, j] = w * v
-            for i in range(n):
+                h = hoop[e, q, a] if axisymmetric else 0.0
+                for p in range(n_comp):
+                    v = A[p, 0] * gr + A[p, 1] * gz
+                    if axisymmetric:
+                        v += A[p, 4] * h
+                    AB[p, 2 * a] = w * v
+                    AB[p, 2 * a + 1] = w * (A[p, 2] * gr + A[p, 3] * gz)
+            for a in range(n_nodes):
+                gr = dNdX[e, q, a, 0]
+                gz = dNdX[e, q, a, 1]
+                h = hoop[e, q, a] if axisymmetric else 0.0
+                i = 2 * a
                 for j in range(i, n):
-                    v = 0.0
-                    for p in range(n_comp):
-                        v += Bq[p, i] * AB[p, j]
+                    v = gr * AB[0, j] + gz * AB[1, j]
+                    if axisymmetric:
+                        v += h * AB[4, j]
                     out[e, i, j] += v
+                for j in range(i + 1, n):
+                    out[e, i + 1, j] += gr * AB[2, j] + gz * AB[3, j]
         for i in range(n):  # the lower triangle from the upper one
             for k in range(i + 1, n):
                 out[e, k, i] = out[e, i, k]
