@@ -84,6 +84,7 @@ nav:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md
       - Configuration: configuration.md
+      - Material laws: materials.md
       # - Sweeps: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:
