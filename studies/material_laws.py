@@ -195,6 +195,16 @@ On the command line: `--set cell.material=ogden --set "cell.ogden_alpha=[5.0]"`
 for any law and `confiner identify --curve FILE` uses it. The same keys exist for
 the gel (`gel.material`, ...).
 
+## Cost
+
+A body with Mooney-Rivlin or Ogden runs compiled element kernels too
+(`fem/_compiled_laws.py`: the law per Gauss point, closed-form eigenpairs of the
+block-diagonal C, an allocation-free PSD projection). `python benchmarks/materials.py`
+times the default solve with the law in the cell against neo-Hooke in the same run;
+on the shared 2-core development machine (fastest of 2, heavily loaded) it measured
+1.14x (Mooney-Rivlin 0.5), 1.20x (Ogden alpha = 5) and 1.21x (Ogden, 3 terms) the
+neo-Hooke time, 1.12-1.18x per Newton iteration.
+
 ## How it is checked
 
 Tangents against central finite differences (1e-6 relative, including F = I and
