@@ -156,10 +156,12 @@ identification (rerunning the script completes the table).
 
 {table}
 
-{summary} Even the smallest widening differs by far more than the identification
-tolerance: the cell under the gel is strained well beyond the linear range locally
-(contact edge, lateral bulge) even when lambda_d is close to 1, so the choice of law is
-a first-order modelling decision, as the seed thesis says.
+{summary}
+
+Even at the smallest widening the laws differ by far more than the identification
+tolerance, so the confined cell is strained beyond the range where the small-strain
+moduli alone decide the answer: with E and nu fixed, the choice of law is a
+first-order modelling decision, as the seed thesis says.
 
 ## The laws and their parameters
 
