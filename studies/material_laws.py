@@ -75,7 +75,8 @@ def _save(rows: list[dict[str, Any]]) -> None:
 
 
 def compute(workers: int) -> list[dict[str, Any]]:
-    rows = [r for r in _load() if r["status"] == "ok"]
+    # an out-of-range answer is an answer (a cell softer than the search limit)
+    rows = [r for r in _load() if r["status"] in ("ok", "out_of_range")]
     done = {(r["law"], r["lambda_d_target"]) for r in rows}
     # target by target, so that an interrupted run leaves whole columns
     todo = [(law, t) for t in TARGETS for law in LAWS if (law, t) not in done]
@@ -91,6 +92,8 @@ def compute(workers: int) -> list[dict[str, Any]]:
 
 
 def render(rows: list[dict[str, Any]]) -> str:
+    from confiner.identify._exact import LOG10_RATIO_LIMITS
+
     table = {(r["law"], r["lambda_d_target"]): r for r in rows}
     base = "neo-Hooke (eq. 5)"
     head = "| law | " + " | ".join(f"lambda_d = {t:g}" for t in TARGETS) + " |"
@@ -99,6 +102,11 @@ def render(rows: list[dict[str, Any]]) -> str:
         cells = []
         for t in TARGETS:
             row, ref = table.get((law, t)), table.get((base, t))
+            if row is not None and row["status"] == "out_of_range":
+                cells.append(
+                    f"< {10.0 ** LOG10_RATIO_LIMITS[0]:.3g} (softer than the search limit)"
+                )
+                continue
             if row is None or row["status"] != "ok":
                 cells.append("not computed" if row is None else row["status"])
                 continue
@@ -116,14 +124,20 @@ def render(rows: list[dict[str, Any]]) -> str:
         if ref is None or ref["status"] != "ok" or not done:
             continue
         change = [100.0 * (r["modulus_ratio"] / ref["modulus_ratio"] - 1.0) for r in done]
-        spread.append(f"{min(change):+.1f} % to {max(change):+.1f} % at lambda_d = {t:g}")
+        beyond = sum(1 for r in others if r is not None and r["status"] == "out_of_range")
+        extra = f" ({beyond} more beyond the search limit)" if beyond else ""
+        spread.append(f"{min(change):+.1f} % to {max(change):+.1f} %{extra} at lambda_d = {t:g}")
     summary = (
         "Relative to neo-Hooke, the other laws identify E_cell from " + "; ".join(spread) + "."
         if spread
         else ""
     )
     return TEMPLATE.format(
-        table="\n".join(lines), n_solves=n_solves, summary=summary, tol_e=_e_tolerance()
+        table="\n".join(lines),
+        n_solves=n_solves,
+        summary=summary,
+        tol_e=_e_tolerance(),
+        limit=10.0 ** LOG10_RATIO_LIMITS[0],
     )
 
 
@@ -151,6 +165,8 @@ laws that all have the **same small-strain Young's modulus and Poisson's ratio**
 Each entry is E_cell/E_gel from exact forward solves (`confiner.identify.identify_one`,
 |lambda_d - Df/D0| <= 1e-4, at most {tol_e} in E by the neo-Hooke curve's slope
 d lambda_d / d ln E at these lambda_d); in brackets the difference from neo-Hooke.
+The exact search stops at E_cell/E_gel = {limit:.3g}, the softest modulus it tries; a
+law that needs a softer cell for that lambda_d is marked so.
 {n_solves} forward solves in all. "not computed": the study was stopped before that
 identification (rerunning the script completes the table).
 
