@@ -138,6 +138,12 @@ def render(rows: list[dict[str, Any]]) -> str:
         summary=summary,
         tol_e=_e_tolerance(),
         limit=10.0 ** LOG10_RATIO_LIMITS[0],
+        missing=(
+            ' "not computed": the study was stopped before that identification (rerunning '
+            "the script completes the table)."
+            if any((law, t) not in table for law in LAWS for t in TARGETS)
+            else ""
+        ),
     )
 
 
@@ -167,8 +173,7 @@ Each entry is E_cell/E_gel from exact forward solves (`confiner.identify.identif
 d lambda_d / d ln E at these lambda_d); in brackets the difference from neo-Hooke.
 The exact search stops at E_cell/E_gel = {limit:.3g}, the softest modulus it tries; a
 law that needs a softer cell for that lambda_d is marked so.
-{n_solves} forward solves in all. "not computed": the study was stopped before that
-identification (rerunning the script completes the table).
+{n_solves} forward solves in all.{missing}
 
 {table}
 
