@@ -70,3 +70,14 @@ def test_toml_and_assignments(tmp_path) -> None:
     bad.write_text("[cell\n")
     with pytest.raises(ConfigError, match="not valid TOML"):
         load_config(bad)
+
+
+def test_digest_is_stable_when_keys_are_added() -> None:
+    # The default configuration's digest of confiner 0.3 (in the shipped tables' ids,
+    # the curve checkpoints and the verification runs): keys added since then, at
+    # their defaults, leave it unchanged; set to another value, they change it.
+    assert Config().digest() == "96275f7f5926e7d2"
+    ogden = Config().with_updates({"cell.material": "ogden", "cell.ogden_alpha": [5.0]})
+    assert ogden.digest() != Config().digest()
+    assert Config.from_dict(ogden.to_dict()) == ogden
+    assert ogden.to_dict()["cell"]["ogden_alpha"] == [5.0]  # plain data: a list

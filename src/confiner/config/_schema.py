@@ -274,6 +274,15 @@ _SECTIONS: dict[str, type] = {
 }
 
 
+ADDED_KEYS: tuple[tuple[str, str], ...] = tuple(
+    (section, key)
+    for section in ("cell", "gel")
+    for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+)
+"""Configuration keys introduced after confiner 0.3 (the material laws): left out of
+:meth:`Config.digest` at their defaults. A key added later goes here too."""
+
+
 @dataclass(frozen=True)
 class Config:
     """Complete, validated simulation configuration.
@@ -343,8 +352,15 @@ class Config:
         return cls(**kwargs)
 
     def to_dict(self) -> dict[str, Any]:
-        """Nested plain-data form (round-trips through :meth:`from_dict`)."""
-        return dataclasses.asdict(self)
+        """Nested plain-data form, as JSON and TOML hold it (lists, not tuples;
+        round-trips through :meth:`from_dict`)."""
+        return {
+            section: {
+                key: list(value) if isinstance(value, tuple) else value
+                for key, value in values.items()
+            }
+            for section, values in dataclasses.asdict(self).items()
+        }
 
     def with_updates(self, updates: dict[str, Any]) -> Config:
         """A copy with dotted keys replaced, e.g. ``{"cell.modulus_ratio": 0.3}``."""
@@ -363,6 +379,20 @@ class Config:
         return Config.from_dict(data)
 
     def digest(self) -> str:
-        """Short hash of the configuration (provenance)."""
-        text = json.dumps(self.to_dict(), sort_keys=True)
+        """Short hash of the configuration (provenance, and the key of stored points).
+
+        Keys added after digests were first stored (:data:`ADDED_KEYS`) are left out
+        while they hold their default, so a configuration keeps the digest it had
+        before they existed: the shipped checkpoints, sweep stores and verification
+        runs stay valid.
+        """
+        data, defaults = self.to_dict(), _DEFAULTS
+        for section, key in ADDED_KEYS:
+            if data[section][key] == defaults[section][key]:
+                del data[section][key]
+        text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+_DEFAULTS: dict[str, Any] = Config().to_dict()
+"""The default configuration in :meth:`Config.to_dict` form (for :meth:`Config.digest`)."""
