@@ -1,14 +1,30 @@
-"""Finite-element core: quad9 element, kinematics, solid bodies and sparse assembly."""
+"""Finite-element core: elements, regions, DOF maps, kinematics, solid bodies, assembly."""
 
 from confiner.fem._assembly import ReducedAssembler
 from confiner.fem._body import SolidBody
-from confiner.fem._kinematics import Axisymmetric, Kinematics, PlaneStrain, kinematics_from_name
+from confiner.fem._dofs import DofMap
+from confiner.fem._element import ELEMENTS, QUAD9, Element, Quad9
+from confiner.fem._kinematics import (
+    KINEMATICS,
+    Axisymmetric,
+    Kinematics,
+    PlaneStrain,
+    kinematics_from_name,
+)
+from confiner.fem._region import Region
 
 __all__ = [
+    "ELEMENTS",
+    "KINEMATICS",
+    "QUAD9",
     "Axisymmetric",
+    "DofMap",
+    "Element",
     "Kinematics",
     "PlaneStrain",
+    "Quad9",
     "ReducedAssembler",
+    "Region",
     "SolidBody",
     "kinematics_from_name",
 ]

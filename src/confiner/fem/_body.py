@@ -1,44 +1,42 @@
-"""A solid body: mesh region + kinematics + material, with vectorised element integrals."""
+"""A solid body: a region + kinematics + material, with vectorised element integrals."""
 
 from __future__ import annotations
 
-import os
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from confiner.fem._compiled import CompiledBody
+from confiner.fem._dofs import DofMap
 from confiner.fem._kernels import compiled_body
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
 from confiner.fem._psd import project_psd
-from confiner.fem._quad9 import gauss_legendre_2d, sample_grid, shape_functions
-from confiner.materials import CompilableLaw, Hyperelastic, SplitHyperelastic
-from confiner.materials._tensor import det2, det3, inv2
+from confiner.fem._region import Region
+from confiner.materials import CompilableLaw, Hyperelastic, SplitHyperelastic, StatefulLaw
+from confiner.materials._tensor import det3, inv2
 
 Array = NDArray[np.float64]
 
-#: Environment switch: project whole element matrices (see ``element_stiffness``).
-ELEMENT_PSD_SWITCH = "CONFINER_ELEMENT_PSD"
+#: How a convexified tangent is made (see ``SolidBody.element_stiffness``).
+TANGENT_PROJECTIONS = ("pointwise", "element")
 
 
 class SolidBody:
-    """Hyperelastic body discretised by quad9 elements.
+    """Hyperelastic (or history-dependent) body on a region of quad9 elements.
 
     Parameters
     ----------
-    points : ndarray, shape (n_points, 2)
-        Reference coordinates of all nodes of the problem (global numbering).
-    cells : ndarray, shape (n_cells, 9)
-        Quad9 connectivity of this body in global node numbers, counter-clockwise.
-    material : Hyperelastic
-        Material law.
+    region : Region
+        Cells, element type and quadrature, with the reference geometry.
     kinematics : Kinematics
         Axisymmetric or plane strain.
-    quadrature_order : int
-        Gauss points per direction (3 integrates the quad9 mass matrix exactly).
-    name : str
-        Label used in messages.
+    material : Hyperelastic
+        Material law; a :class:`~confiner.materials.StatefulLaw` keeps a state per
+        Gauss point, committed between load steps (:meth:`begin_step`).
+    name : str, optional
+        Label used in messages (default: the region's name).
     formulation : {"displacement", "mixed"}
         ``"displacement"``: the whole energy at every Gauss point (fully
         integrated quad9). ``"mixed"``: the material's volumetric part U(J) on
@@ -50,70 +48,75 @@ class SolidBody:
         multiple of the shear modulus (default
         :data:`~confiner.fem._mixed.MIXED_STABILIZATION`, the lambda of nu = 0.49;
         0: the pure Q9/P1 element).
+    tangent_projection : {"pointwise", "element"}
+        How the convexified tangent of projected Newton is made: the material
+        tangent projected at every Gauss point (default), or every element
+        matrix projected whole (confiner <= 0.2; one 18x18 eigen-decomposition per
+        indefinite element; the mixed formulation always projects elements).
     """
 
     def __init__(
         self,
-        points: Array,
-        cells: NDArray[np.int64],
-        material: Hyperelastic,
+        region: Region,
         kinematics: Kinematics,
-        quadrature_order: int = 3,
-        name: str = "body",
+        material: Hyperelastic,
+        *,
+        name: str | None = None,
         formulation: str = "displacement",
         mixed_stabilization: float = MIXED_STABILIZATION,
+        tangent_projection: str = "pointwise",
     ) -> None:
         if formulation not in ("displacement", "mixed"):
             raise ValueError(f"formulation must be 'displacement' or 'mixed', got {formulation!r}")
         if mixed_stabilization < 0.0:
             raise ValueError(f"mixed_stabilization must be >= 0, got {mixed_stabilization}")
-        self.name = name
+        if tangent_projection not in TANGENT_PROJECTIONS:
+            raise ValueError(
+                f"tangent_projection must be one of {TANGENT_PROJECTIONS}, "
+                f"got {tangent_projection!r}"
+            )
+        if region.dim != kinematics.dim:
+            raise ValueError(
+                f"{region.name}: a {region.dim}D region cannot take {kinematics.name} kinematics"
+            )
+        self.region = region
+        self.name = region.name if name is None else name
         self.formulation = formulation
         self.mixed_stabilization = float(mixed_stabilization)
-        self.cells = np.asarray(cells, dtype=np.int64)
+        self.tangent_projection = tangent_projection
+        self.cells = region.cells
         self.kinematics = kinematics
-        self.reference = np.asarray(points, dtype=float)[self.cells]  # (E, 9, 2)
-        qp, qw = gauss_legendre_2d(quadrature_order)
-        N, dN = shape_functions(qp)
-        jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
-        inv_jac, det = inv2(jac)
-        if np.any(det <= 0.0):
-            bad = int(np.argmin(det.min(axis=1)))
-            raise ValueError(
-                f"{name}: element {bad} has a non-positive reference Jacobian; "
-                "the mesh is tangled or not counter-clockwise"
-            )
-        dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv_jac)
+        self.reference = region.reference  # (E, n, dim)
+        qw, N, dNdX = region.weights, region.N, region.dNdX
         radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
-        self.dV = det * qw[None, :] * kinematics.volume_factor(radius)
-        self.B = kinematics.operator(N, dNdX, radius)  # (E, Q, C, 18)
+        self.dV = region.det * qw[None, :] * kinematics.volume_factor(radius)
+        self.B = kinematics.operator(N, dNdX, radius)  # (E, Q, C, n dim)
         self._B_flat = self.B.reshape(len(self.cells), -1, self.B.shape[-1])
         self._Bt_flat = np.ascontiguousarray(np.swapaxes(self._B_flat, 1, 2))
-        self.dofs = (2 * self.cells[:, :, None] + np.arange(2)).reshape(len(self.cells), -1)
+        self.dofs = DofMap(0, kinematics.dim).element_dofs(self.cells)
         comps = kinematics.components
         self._ci = comps[:, 0]
         self._cj = comps[:, 1]
         self._delta = (self._ci == self._cj).astype(float)
-        samples = sample_grid(5)
-        _, self._dN_samples = shape_functions(samples)
-        self._N_samples, _ = shape_functions(samples)
+        self._N_samples = region.sample_N
+        self._dN_samples = region.sample_dN
         R_s = self.reference[:, :, 0] @ self._N_samples.T
         self._on_axis_samples = np.abs(R_s) < 1e-12
         self._R_samples = np.where(self._on_axis_samples, 1.0, R_s)
-        ref_jac = np.einsum("eaI,qaj->eqIj", self.reference, self._dN_samples)
-        self._ref_det_samples = det2(ref_jac)
+        self._ref_det_samples = region.sample_det
         # On the axis the hoop stretch r/R is 0/0; its limit is dr/dR = F_rR, taken from
         # the sample's in-plane gradient with dxi_j/dR, the first column of the inverse
         # reference Jacobian.
-        ref_jac_safe = np.where(np.abs(self._ref_det_samples)[..., None, None] > 0, ref_jac,
-                                np.eye(2))  # fmt: skip
-        self._dxi_dR_samples = np.ascontiguousarray(np.linalg.inv(ref_jac_safe)[..., :, 0])
-        self._qp = qp
+        self._dxi_dR_samples = np.ascontiguousarray(region.sample_inverse_jacobian[..., :, 0])
+        self._qp = region.points
         self._dNdX = dNdX
         # N_a / R at the Gauss points (the hoop row of B; unused in plane strain).
-        self._hoop = np.ascontiguousarray(self.B[:, :, -1, 0::2]) if len(comps) == 5 else None
+        self._hoop = np.ascontiguousarray(self.B[:, :, -1, 0::2]) if kinematics.hoop else None
         # The last (u, F): energy, forces and tangent are evaluated at the same u.
         self._F_cache: tuple[Array, Array] | None = None
+        # History: the committed state per Gauss point and the running step's duration.
+        self._state: Array | None = None
+        self._dt: float | None = None
         self.material = material  # sets the per-Gauss-point law and the volumetric part
 
     @property
@@ -126,6 +129,17 @@ class SolidBody:
         self._material = material
         self._law: Hyperelastic = material  # the part evaluated at every Gauss point
         self._volumetric: ProjectedVolumetric | None = None
+        if isinstance(material, StatefulLaw):
+            if self.formulation == "mixed":
+                raise TypeError(
+                    f"{self.name}: formulation 'mixed' does not take a history-dependent law"
+                )
+            self._state = material.initial_state(self.dV.shape)
+            self._dt = None
+            self._law = self._incremental_law()
+            self._compiled = None
+            return
+        self._state = None
         if self.formulation == "mixed":
             if not isinstance(material, SplitHyperelastic):
                 raise TypeError(
@@ -136,14 +150,64 @@ class SolidBody:
             P = projection_matrices(qp, self.dV)
             comps = self.kinematics.components
             self._volumetric = ProjectedVolumetric(volumetric, self.B, comps, P, self.dV)
-            from confiner.fem._quad9 import NODE_XI
-
-            def linear(xi: Array) -> Array:
-                return np.column_stack([np.ones(len(xi)), xi[:, 0], xi[:, 1]])
-
+            element = self.region.element
+            linear = element.linear_basis  # type: ignore[attr-defined]
             # A linear field's node values from its Gauss-point values (exact for P1).
-            self._linear_qp_to_nodes = linear(NODE_XI) @ np.linalg.pinv(linear(qp))
+            nodes_xi = element.node_coordinates
+            self._linear_qp_to_nodes = linear(nodes_xi) @ np.linalg.pinv(linear(qp))
         self._compiled = self._compile(self._law)
+
+    # -- history ---------------------------------------------------------------------
+
+    @property
+    def stateful(self) -> bool:
+        """Whether the material keeps a history (a state per Gauss point)."""
+        return self._state is not None
+
+    def _incremental_law(self) -> Hyperelastic:
+        law = self._material
+        assert isinstance(law, StatefulLaw) and self._state is not None
+        # Before the first step there is no duration: the elastic response of the
+        # committed state (an infinitely slow step) stands in, never used by a solve.
+        return law.incremental(self._state, np.inf if self._dt is None else self._dt)
+
+    def begin_step(self, u_start: Array, dt: float) -> None:
+        """Start a load step of duration ``dt`` from the accepted state ``u_start``.
+
+        Commits the state reached by the step that ended at ``u_start`` (if one was
+        solved) and freezes it in the incremental potential of the new step. A
+        stateless body ignores this.
+        """
+        if self._state is None:
+            return
+        law = self._material
+        assert isinstance(law, StatefulLaw)
+        if self._dt is not None:
+            self._state = law.updated_state(
+                self.deformation_gradient(u_start), self._state, self._dt
+            )
+        self._dt = float(dt)
+        self._law = self._incremental_law()
+        self._F_cache = None
+
+    def save_state(self) -> Any:
+        """The body's history (committed state and running step), for :meth:`restore_state`."""
+        if self._state is None:
+            return None
+        return (self._state.copy(), self._dt)
+
+    def restore_state(self, saved: Any) -> None:
+        """Go back to a history saved by :meth:`save_state`."""
+        if self._state is None or saved is None:
+            return
+        state, dt = saved
+        self._state, self._dt = state.copy(), dt
+        self._law = self._incremental_law()
+
+    @property
+    def state(self) -> Array | None:
+        """The committed state per Gauss point (None for a stateless law), read-only copy."""
+        return None if self._state is None else self._state.copy()
 
     def _compile(self, law: Hyperelastic) -> CompiledBody | None:
         """Compiled kernels for the Gauss-point law, where it names some through its
@@ -179,7 +243,7 @@ class SolidBody:
 
         Parameters
         ----------
-        u : ndarray, shape (n_points * 2,)
+        u : ndarray, shape (n_dofs,)
             Global displacement vector (node-major).
         """
         cached = self._F_cache
@@ -227,7 +291,7 @@ class SolidBody:
 
         Parameters
         ----------
-        u : ndarray, shape (n_points * 2,)
+        u : ndarray, shape (n_dofs,)
             Global displacement vector.
         convex : bool
             Return a positive semi-definite tangent instead (for projected
@@ -236,11 +300,9 @@ class SolidBody:
             (nearest PSD matrix, negative eigenvalues set to zero), so that
             K_e = sum_q w_q B_q^T A_q+ B_q is PSD. In the mixed formulation the
             element matrix itself is projected (its volumetric part couples the
-            Gauss points), as it is everywhere with ``CONFINER_ELEMENT_PSD=1`` (the
-            benchmark's baseline: confiner <= 0.2 projected every element matrix,
-            one 18x18 eigen-decomposition per indefinite element).
+            Gauss points), as it is everywhere with ``tangent_projection="element"``.
         """
-        if convex and (self._volumetric is not None or os.environ.get(ELEMENT_PSD_SWITCH) == "1"):
+        if convex and (self._volumetric is not None or self.tangent_projection == "element"):
             return project_psd(self.element_stiffness(u))
         if self._compiled is not None:
             K = self._compiled.element_stiffness(u, convex=convex)
@@ -280,7 +342,7 @@ class SolidBody:
         jac = np.tensordot(current, self._dN_samples, axes=([1], [1]))  # (E, I, q, j)
         det = jac[:, 0, :, 0] * jac[:, 1, :, 1] - jac[:, 0, :, 1] * jac[:, 1, :, 0]
         ratio = det / self._ref_det_samples
-        if self.kinematics.name == "axisymmetric":
+        if self.kinematics.hoop:
             r_s = current[:, :, 0] @ self._N_samples.T
             dr_dR = np.einsum("eqj,eqj->eq", jac[:, 0], self._dxi_dR_samples)
             ratio = ratio * np.where(self._on_axis_samples, dr_dR, r_s / self._R_samples)
@@ -311,10 +373,21 @@ class SolidBody:
         return float(np.sum(self.dV))
 
     def cauchy_stress_at_nodes(self, u: Array, n_points: int) -> Array:
-        """Nodal Cauchy stress (3x3), averaged over the elements sharing a node."""
-        from confiner.fem._quad9 import NODE_XI
+        """Nodal Cauchy stress (3x3), averaged over the elements sharing a node.
 
-        N, dN = shape_functions(NODE_XI)
+        A history-dependent law is evaluated where its state lives, at the Gauss
+        points (the step's incremental potential), and each element's mean is given
+        to its nodes.
+        """
+        if self._state is not None:
+            F = self.deformation_gradient(u)
+            P = self._law.stress(F)
+            sigma_q = np.einsum("...iJ,...kJ->...ik", P, F) / det3(F)[..., None, None]
+            weights = self.dV / self.dV.sum(axis=1, keepdims=True)
+            mean = np.einsum("eq,eqij->eij", weights, sigma_q)
+            nodal = np.repeat(mean[:, None], self.cells.shape[1], axis=1)
+            return self._average_at_nodes(nodal, n_points)
+        N, dN = self.region.element.shape_functions(self.region.element.node_coordinates)
         jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
         dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv2(jac)[0])
         radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
@@ -324,7 +397,7 @@ class SolidBody:
         Fc = np.einsum("eqcd,ed->eqc", B, ue) + self._delta
         F = np.broadcast_to(np.eye(3), (*Fc.shape[:2], 3, 3)).copy()
         F[:, :, self._ci, self._cj] = Fc
-        if len(self._ci) == 5:
+        if self.kinematics.hoop:
             # On the axis u_r/r -> du_r/dr (L'Hospital).
             F[:, :, 2, 2] = np.where(on_axis, F[:, :, 0, 0], F[:, :, 2, 2])
         law = self._law
@@ -339,6 +412,10 @@ class SolidBody:
             Jbar_nodes = Jbar_q @ self._linear_qp_to_nodes.T
             _, dU, _ = self._volumetric.volumetric.values(Jbar_nodes)
             sigma = sigma + dU[..., None, None] * np.eye(3)
+        return self._average_at_nodes(sigma, n_points)
+
+    def _average_at_nodes(self, sigma: Array, n_points: int) -> Array:
+        """Average per-element nodal values (E, n, 3, 3) over the elements of each node."""
         out = np.zeros((n_points, 3, 3))
         count = np.zeros(n_points)
         np.add.at(out, self.cells.ravel(), sigma.reshape(-1, 3, 3))

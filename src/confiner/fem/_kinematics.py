@@ -20,6 +20,12 @@ class PlaneStrain:
     """Plane strain in the (x, y) plane; F_33 = 1, volumes per unit depth."""
 
     name: str = "plane_strain"
+    #: Displacement components per node.
+    dim: int = 2
+    #: Whether the last active component is the hoop stretch u_r / r.
+    hoop: bool = False
+    #: Axis labels of the reference coordinates.
+    axis_labels: tuple[str, ...] = ("x", "y")
     components: NDArray[np.int64] = field(
         default_factory=lambda: np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
     )
@@ -52,6 +58,12 @@ class Axisymmetric:
     """
 
     name: str = "axisymmetric"
+    #: Displacement components per node.
+    dim: int = 2
+    #: Whether the last active component is the hoop stretch u_r / r.
+    hoop: bool = True
+    #: Axis labels of the reference coordinates.
+    axis_labels: tuple[str, ...] = ("r", "z")
     components: NDArray[np.int64] = field(
         default_factory=lambda: np.array([[0, 0], [0, 1], [1, 0], [1, 1], [2, 2]])
     )
@@ -81,10 +93,18 @@ def _in_plane_operator(dNdX: Array, components: NDArray[np.int64]) -> Array:
 Kinematics = PlaneStrain | Axisymmetric
 
 
+#: Kinematics types by configuration name.
+KINEMATICS: dict[str, type[PlaneStrain] | type[Axisymmetric]] = {
+    "axisymmetric": Axisymmetric,
+    "plane_strain": PlaneStrain,
+}
+
+
 def kinematics_from_name(name: str) -> Kinematics:
     """Return the kinematics object for ``'axisymmetric'`` or ``'plane_strain'``."""
-    if name == "axisymmetric":
-        return Axisymmetric()
-    if name == "plane_strain":
-        return PlaneStrain()
-    raise ValueError(f"unknown kinematics {name!r}; expected 'axisymmetric' or 'plane_strain'")
+    try:
+        return KINEMATICS[name]()
+    except KeyError:
+        raise ValueError(
+            f"unknown kinematics {name!r}; expected one of {', '.join(map(repr, KINEMATICS))}"
+        ) from None

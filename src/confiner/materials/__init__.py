@@ -6,6 +6,7 @@ from confiner.materials._base import (
     CompiledLaw,
     Hyperelastic,
     SplitHyperelastic,
+    StatefulLaw,
     Volumetric,
 )
 from confiner.materials._mooney_rivlin import MooneyRivlin, mooney_rivlin_lambda
@@ -25,6 +26,7 @@ __all__ = [
     "NeoHooke",
     "Ogden",
     "SplitHyperelastic",
+    "StatefulLaw",
     "Volumetric",
     "lame_parameters",
     "law_from_settings",

@@ -90,3 +90,31 @@ class CompilableLaw(Protocol):
     def compiled_law(self) -> CompiledLaw | None:
         """The kernel family and parameters of this law, or None (numpy path)."""
         ...
+
+
+@runtime_checkable
+class StatefulLaw(Protocol):
+    """A law whose stress depends on its history through internal variables.
+
+    The body keeps one state array per Gauss point (leading shape ``(E, Q)``) and
+    drives the law through an incremental variational update: within a load step
+    of duration ``dt`` the law is the hyperelastic *incremental potential*
+    ``incremental(state_n, dt)``, a function of F alone (the state committed at the
+    start of the step frozen), so that Newton keeps a symmetric tangent; once the
+    step is accepted, ``updated_state(F, state_n, dt)`` gives the state at its end.
+    The stepping saves and restores the committed state with the step (cut-backs)
+    through :meth:`confiner.model.Problem.snapshot`.
+    """
+
+    def initial_state(self, shape: tuple[int, ...]) -> Array:
+        """The state of the undeformed, relaxed material at points of ``shape``."""
+        ...
+
+    def incremental(self, state: Array, dt: float) -> Hyperelastic:
+        """The step's incremental potential, given the committed ``state`` and the
+        step duration ``dt`` (> 0)."""
+        ...
+
+    def updated_state(self, F: Array, state: Array, dt: float) -> Array:
+        """The state at the end of a step of duration ``dt`` that ended at ``F``."""
+        ...
