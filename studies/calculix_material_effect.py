@@ -13,8 +13,7 @@ import json
 import sys
 
 from confiner.materials import IsochoricNeoHooke
-from confiner.model import build_model
-from confiner.model._simulate import _settings
+from confiner.model import build_model, solver_settings
 from confiner.results import lateral_diameter
 from confiner.solver import make_linear_solver, ramp
 from tests.conftest import small_config
@@ -26,7 +25,7 @@ def solve(ratio: float, law: str) -> dict[str, float | str]:
     if law == "calculix":
         model.cell.material = IsochoricNeoHooke.from_youngs(ratio, config.cell.nu)
         model.gel.material = IsochoricNeoHooke.from_youngs(1.0, config.gel.nu)
-    newton, stepping = _settings(config)
+    newton, stepping = solver_settings(config)
     res = ramp(model.problem, config.load.displacement, make_linear_solver(), newton, stepping)
     u = model.problem.displacement(res.q, res.load)
     lam = lateral_diameter(model.problem.positions(u), model.mesh.cell_surface_edges)

@@ -14,7 +14,9 @@ from collections.abc import Callable
 
 import pytest
 
-from confiner import Config, simulate
+from confiner import Config
+from confiner.model import Model, build_model, solve
+from confiner.results import Result
 
 #: A small but complete model (coarse mesh, 10 x 10 D0 gel): ~10 s per solve.
 SMALL = {"mesh.preset": "coarse", "geometry.gel_radius": 10.0, "geometry.gel_height": 10.0}
@@ -25,10 +27,28 @@ def small_config(**updates: object) -> Config:
     return Config().with_updates({**SMALL, **updates})
 
 
+def solved(config: Config) -> tuple[Model, Result]:
+    """Build and solve ``config``: the model (in its final state) and the result."""
+    model = build_model(config)
+    return model, solve(model)
+
+
 @pytest.fixture(scope="session")
-def small_result():
+def small_solved() -> tuple[Model, Result]:
     """One converged solve of the small model at E_cell/E_gel = 1 (shared)."""
-    return simulate(small_config())
+    return solved(small_config())
+
+
+@pytest.fixture(scope="session")
+def small_result(small_solved: tuple[Model, Result]) -> Result:
+    """The result of the shared small solve."""
+    return small_solved[1]
+
+
+@pytest.fixture(scope="session")
+def small_model(small_solved: tuple[Model, Result]) -> Model:
+    """The model of the shared small solve, in its final state."""
+    return small_solved[0]
 
 
 _LOG = os.environ.get("CONFINER_VERIFY_LOG")

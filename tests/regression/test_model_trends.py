@@ -4,7 +4,7 @@ only with a reason in the commit message)."""
 import pytest
 
 from confiner import simulate
-from tests.conftest import small_config
+from tests.conftest import small_config, solved
 
 # Small model (coarse mesh, 10 x 10 D0 gel), E_cell/E_gel = 1, nu = 0.49, delta = 0.5.
 # Deterministic computation; Newton tolerance 1e-9 -> reproducible to ~1e-9 (rel 1e-6 here
@@ -50,23 +50,23 @@ def test_very_soft_cell_converges_to_a_valid_state() -> None:
 def test_golden_small_model_without_compiled_kernels(monkeypatch, small_result) -> None:
     """The numpy element and contact routines (no numba) give the same golden numbers."""
     monkeypatch.setenv("CONFINER_NO_NUMBA", "1")
-    plain = simulate(small_config())
+    model, plain = solved(small_config())
     assert plain.status == "converged", plain.reason
-    assert not any(b.compiled for b in plain.model.problem.bodies)
+    assert not any(b.compiled for b in model.problem.bodies)
     assert plain.lambda_d == pytest.approx(GOLDEN_LAMBDA_D, rel=1e-6)
     assert plain.height == pytest.approx(GOLDEN_HEIGHT, rel=1e-6)
     assert plain.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-8)
 
 
-def test_ramp_penalty_changes_the_path_not_the_answer(small_result) -> None:
+def test_ramp_penalty_changes_the_path_not_the_answer(small_result, small_model) -> None:
     """Full penalty on the ramp (1) and the default softer ramp reach the same KKT state."""
-    full = simulate(small_config(**{"contact.ramp_penalty": 1.0}))
+    full_model, full = solved(small_config(**{"contact.ramp_penalty": 1.0}))
     assert full.status == "converged", full.reason
     assert full.lambda_d == pytest.approx(small_result.lambda_d, rel=1e-6)
     assert full.energy == pytest.approx(small_result.energy, rel=1e-7)
     # The ramp leaves the model's penalties as they were built.
-    rebuilt = [c.penalty for c in small_result.model.problem.contacts]
-    reference = [c.penalty for c in full.model.problem.contacts]
+    rebuilt = [c.penalty for c in small_model.problem.contacts]
+    reference = [c.penalty for c in full_model.problem.contacts]
     for a, b in zip(rebuilt, reference, strict=True):
         assert a == pytest.approx(b, rel=1e-15)
 

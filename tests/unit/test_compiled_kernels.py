@@ -11,12 +11,12 @@ contraction is the same tangent.
 import numpy as np
 import pytest
 
-from confiner import Config, simulate
-from confiner.fem import ReducedAssembler, SolidBody, _compiled
+from confiner import Config
+from confiner.fem import ReducedAssembler, Region, SolidBody, _compiled
 from confiner.fem._compiled import compiled_kernels_available
 from confiner.fem._kinematics import Axisymmetric, PlaneStrain
 from confiner.materials import NeoHooke
-from confiner.model._build import build_model
+from confiner.model import build_model, solve
 from tests.unit.test_gauss_point_jacobian import FOLDED_BETWEEN_SAMPLES, _element
 
 pytestmark = pytest.mark.skipif(
@@ -63,7 +63,7 @@ def _distorted_body(kinematics, formulation: str = "displacement") -> tuple[Soli
                  node[a + 1, b + 1]]
             )  # fmt: skip
     material = NeoHooke.from_youngs(1.0, 0.45)
-    body = SolidBody(points, np.array(cells), material, kinematics, formulation=formulation)
+    body = SolidBody(Region(points, np.array(cells)), kinematics, material, formulation=formulation)
     rng = np.random.default_rng(7)
     u = np.zeros(2 * len(points))
     u[0::2] = 0.3 * points[:, 0] * points[:, 1]  # shear-like bulge, r stays >= 0
@@ -175,9 +175,10 @@ def test_contact_blocks_scattered_straight_into_the_pattern() -> None:
     """The contact stencils of a real contact state: scattered by CSR position (compiled
     path) or summed on the local index first (numpy path), the same matrix."""
     config = Config().with_updates({"mesh.preset": "coarse", "load.displacement": 0.3})
-    result = simulate(config)
-    assert result.converged and result.model is not None
-    problem = result.model.problem
+    model = build_model(config)
+    result = solve(model)
+    assert result.converged
+    problem = model.problem
     u = result.steps[-1].u
     for contact in problem.contacts:
         contact.multiplier = contact.pressure(problem.positions(u)) + 0.1

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from confiner.fem import SolidBody
+from confiner.fem import Region, SolidBody
 from confiner.fem._kinematics import Axisymmetric, PlaneStrain
 from confiner.fem._quad9 import NODE_XI
 from confiner.materials import NeoHooke
@@ -19,7 +19,9 @@ FOLDED_BETWEEN_SAMPLES = np.array(
 
 def _element() -> tuple[SolidBody, Problem]:
     points = NODE_XI.astype(float)
-    body = SolidBody(points, np.arange(9)[None], NeoHooke.from_youngs(1.0, 0.3), PlaneStrain())
+    body = SolidBody(
+        Region(points, np.arange(9)[None]), PlaneStrain(), NeoHooke.from_youngs(1.0, 0.3)
+    )
     prescribed = np.zeros(18, dtype=bool)
     prescribed[:2] = True
     problem = Problem(points, [body], [], prescribed, np.zeros(18), np.array([1]))
@@ -56,7 +58,7 @@ def test_axisymmetric_sample_jacobian_on_the_axis_is_the_volume_ratio() -> None:
     a, s = 1.4, 0.6
     u = np.column_stack([(a - 1.0) * points[:, 0], (s - 1.0) * points[:, 1]]).ravel()
     for compiled in (False, True):
-        body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, 0.45), Axisymmetric())
+        body = SolidBody(Region(points, cells), Axisymmetric(), NeoHooke.from_youngs(1.0, 0.45))
         if not compiled:
             body._compiled = None
         elif not body.compiled:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from confiner import Config
-from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem import Region, SolidBody, kinematics_from_name
 from confiner.materials import NeoHooke
 from confiner.mesh import MESH_PRESETS, build_confiner_mesh
 
@@ -19,8 +19,8 @@ VOLUME_RTOL = 1e-5
 @pytest.mark.parametrize("kinematics", ["axisymmetric", "plane_strain"])
 def test_cell_volume_is_exact(shape, kinematics, record):
     mesh = build_confiner_mesh(MESH_PRESETS["coarse"], cell_shape=shape)
-    body = SolidBody(mesh.points, mesh.cell_cells, NeoHooke.from_youngs(1.0, 0.49),
-                     kinematics_from_name(kinematics))  # fmt: skip
+    body = SolidBody(Region(mesh.points, mesh.cell_cells), kinematics_from_name(kinematics),
+                     NeoHooke.from_youngs(1.0, 0.49))  # fmt: skip
     R = 0.5
     exact = {
         ("attached_hemisphere", "axisymmetric"): 2 / 3 * np.pi * R**3,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem import Region, SolidBody, kinematics_from_name
 from confiner.fem._mixed import MIXED_STABILIZATION
 from confiner.materials import NeoHooke
 from tests.verification._lame import inner_force
@@ -17,8 +17,8 @@ def _body(
 ) -> tuple[SolidBody, np.ndarray]:
     points, cells = distorted_block(n=2, seed=4)
     points = points + np.array([0.3, 0.0])  # off the axis
-    body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu),
-                     kinematics_from_name(kinematics), formulation="mixed",
+    body = SolidBody(Region(points, cells), kinematics_from_name(kinematics),
+                     NeoHooke.from_youngs(1.0, nu), formulation="mixed",
                      mixed_stabilization=stabilization)  # fmt: skip
     rng = np.random.default_rng(7)
     u = 0.05 * rng.standard_normal(2 * len(points))  # a finite, non-homogeneous state
@@ -69,9 +69,9 @@ def test_homogeneous_state_equals_displacement_formulation(kinematics):
         u = np.column_stack([0.07 * points[:, 0], -0.04 * points[:, 1]])  # uniform stretches
     u = u.ravel()
     mat, kin = NeoHooke.from_youngs(1.0, 0.499), kinematics_from_name(kinematics)
-    plain = SolidBody(points, cells, mat, kin)
+    plain = SolidBody(Region(points, cells), kin, mat)
     for stabilization in (0.0, MIXED_STABILIZATION):
-        mixed = SolidBody(points, cells, mat, kin, formulation="mixed",
+        mixed = SolidBody(Region(points, cells), kin, mat, formulation="mixed",
                           mixed_stabilization=stabilization)  # fmt: skip
         assert mixed.energy(u) == pytest.approx(plain.energy(u), rel=1e-12)
         np.testing.assert_allclose(mixed.element_forces(u), plain.element_forces(u), atol=1e-12)

@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spl
 
-from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem import Region, SolidBody, kinematics_from_name
 from confiner.fem._mixed import MIXED_STABILIZATION
 from confiner.materials import NeoHooke
 from confiner.mesh import block_cells, merge_blocks, transfinite_block
@@ -54,8 +54,8 @@ def inner_force(
     )
     points, (ids,) = merge_blocks([block])
     cells = block_cells(ids)
-    body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, nu),
-                     kinematics_from_name(kinematics), formulation=formulation,
+    body = SolidBody(Region(points, cells), kinematics_from_name(kinematics),
+                     NeoHooke.from_youngs(1.0, nu), formulation=formulation,
                      mixed_stabilization=mixed_stabilization)  # fmt: skip
     n_dofs = 2 * len(points)
     inner, on_x, on_y = ids[0, :], ids[:, 0], ids[:, -1]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from confiner.fem import SolidBody
+from confiner.fem import Region, SolidBody
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import Hyperelastic, NeoHooke
 from confiner.mesh import block_cells, merge_blocks, transfinite_block
@@ -51,7 +51,7 @@ def solve_patch(
     The body is neo-Hookean with E = 1 and ``nu`` unless ``material`` is given.
     """
     law = NeoHooke.from_youngs(1.0, nu) if material is None else material
-    body = SolidBody(points, cells, law, kinematics)
+    body = SolidBody(Region(points, cells), kinematics, law)
     problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
     result = ramp(
         problem,

@@ -10,10 +10,10 @@ from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver
 from tests.conftest import small_config
 
 
-def test_result_is_a_valid_equilibrium(small_result, record) -> None:
+def test_result_is_a_valid_equilibrium(small_result, small_model, record) -> None:
     r = small_result
     assert r.status == "converged", r.reason
-    model = r.model
+    model = small_model
     x = model.problem.positions(r.steps[-1].u)
     record(
         "no penetration, non-negative contact pressure (small model, ratio 1)",
@@ -256,9 +256,11 @@ def test_pressure_mode_recovers_the_displacement_solution(record) -> None:
     assert pres.lambda_d == pytest.approx(disp.lambda_d, rel=1e-6)
 
 
-def test_contact_gradient_and_hessian_match_finite_differences(small_result, record) -> None:
+def test_contact_gradient_and_hessian_match_finite_differences(
+    small_result, small_model, record
+) -> None:
     """Weighted-gap contact at a real contact state: exact derivatives vs central FD."""
-    model = small_result.model
+    model = small_model
     problem = model.problem
     u = small_result.steps[-1].u
     contact = model.gel_cell

@@ -5,13 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner import simulate
-from tests.conftest import small_config
+from tests.conftest import small_config, solved
 
 
 @pytest.fixture(scope="module")
-def sphere():
-    return simulate(small_config(**{"geometry.cell_shape": "suspended_sphere"}))
+def sphere_solved():
+    return solved(small_config(**{"geometry.cell_shape": "suspended_sphere"}))
+
+
+@pytest.fixture(scope="module")
+def sphere(sphere_solved):
+    return sphere_solved[1]
 
 
 def test_sphere_reaches_a_valid_equilibrium(sphere):
@@ -22,11 +26,11 @@ def test_sphere_reaches_a_valid_equilibrium(sphere):
     assert 0.98 < sphere.volume_ratio < 1.0  # nu = 0.49: nearly incompressible
 
 
-def test_glass_carries_the_piston_force(sphere, record):
+def test_glass_carries_the_piston_force(sphere, sphere_solved, record):
     """At delta = 0.5 the gel does not reach the glass: all the piston force goes
     through the cell into the glass contact (global equilibrium, to the Newton
     tolerance)."""
-    model = sphere.model
+    model = sphere_solved[0]
     x = model.problem.positions(sphere.steps[-1].u)
     glass = model.cell_glass
     reaction = float(np.sum(glass.surface.weight * glass.pressure(x)))

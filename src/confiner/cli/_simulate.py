@@ -34,8 +34,7 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``confiner simulate``; returns the exit code."""
     from confiner import __version__
     from confiner._files import check_output
-    from confiner.model import simulate
-    from confiner.model._simulate import piston_area
+    from confiner.model import build_model, piston_area, solve
     from confiner.plots import plot_deformed
     from confiner.results import write_vtu
 
@@ -70,12 +69,13 @@ def run(args: argparse.Namespace) -> int:
             )
 
     try:
-        result = simulate(config, callback=progress)
+        model = build_model(config)
+        result = solve(model, callback=progress)
     finally:
         if bar is not None:
             bar.close()
     if args.vtu and result.steps:
-        write_vtu(result, args.vtu)
+        write_vtu(result, args.vtu, fields=model)
     if args.plot and result.steps:
         plot_deformed(result, args.plot)
     if args.json:

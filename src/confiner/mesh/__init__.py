@@ -2,23 +2,31 @@
 
 from confiner.mesh._block import Block, block_cells, merge_blocks, transfinite_block
 from confiner.mesh._confiner_mesh import (
+    BOUNDARIES,
     CELL_RADIUS,
     CELL_SHAPES,
     MESH_PRESETS,
+    CellMesh,
+    CellShapeBuilder,
     ConfinerMesh,
     MeshSpec,
     build_confiner_mesh,
+    register_cell_shape,
 )
 
 __all__ = [
+    "BOUNDARIES",
     "CELL_RADIUS",
     "CELL_SHAPES",
     "MESH_PRESETS",
     "Block",
+    "CellMesh",
+    "CellShapeBuilder",
     "ConfinerMesh",
     "MeshSpec",
     "block_cells",
     "build_confiner_mesh",
     "merge_blocks",
+    "register_cell_shape",
     "transfinite_block",
 ]

@@ -9,7 +9,8 @@ strain), with h the cell height.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +30,6 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 CELL_RADIUS = 0.5
-CELL_SHAPES = ("attached_hemisphere", "suspended_sphere")
 GEL_LAYOUTS = ("transition", "tensor")
 
 
@@ -110,23 +110,34 @@ MESH_PRESETS: dict[str, MeshSpec] = {
 }
 
 
+#: The boundaries every confiner mesh names (ordered node lists).
+BOUNDARIES = (
+    "cell_axis", "cell_base", "cell_surface", "gel_axis", "gel_top", "gel_bottom", "gel_outer",
+)  # fmt: skip
+
+
 @dataclass(frozen=True)
 class ConfinerMesh:
-    """Nodes, elements and named boundaries of the cell and gel meshes.
+    """Nodes, named regions (element sets) and named boundaries of a confiner model.
 
-    Ordered node lists run along the boundary with the body on the left.
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+        Node coordinates in D0.
+    regions : mapping of str to ndarray
+        Quad9 connectivity of each region: ``"cell"`` and ``"gel"``, or the parts of
+        a cell split by :meth:`split_region`.
+    boundaries : mapping of str to ndarray
+        Ordered node lists (:data:`BOUNDARIES`), each running along the boundary
+        with its body on the left (the cell's axis and base by height and radius).
+    cell_regions : tuple of str
+        The regions that together are the cell (bonded to each other).
     """
 
     points: Array
-    cell_cells: IntArray
-    gel_cells: IntArray
-    cell_axis: IntArray
-    cell_base: IntArray
-    cell_surface: IntArray
-    gel_axis: IntArray
-    gel_top: IntArray
-    gel_bottom: IntArray
-    gel_outer: IntArray
+    regions: Mapping[str, IntArray]
+    boundaries: Mapping[str, IntArray]
+    cell_regions: tuple[str, ...] = ("cell",)
 
     @property
     def n_points(self) -> int:
@@ -134,24 +145,134 @@ class ConfinerMesh:
         return len(self.points)
 
     @property
+    def cell_cells(self) -> IntArray:
+        """Connectivity of the whole cell (every cell region)."""
+        return np.concatenate([self.regions[name] for name in self.cell_regions])
+
+    @property
+    def gel_cells(self) -> IntArray:
+        """Connectivity of the gel."""
+        return self.regions["gel"]
+
+    @property
+    def cell_axis(self) -> IntArray:
+        """Cell nodes on the axis (r = 0), by height."""
+        return self.boundaries["cell_axis"]
+
+    @property
+    def cell_base(self) -> IntArray:
+        """Cell nodes on the glass (attached cell), by radius; none for the sphere."""
+        return self.boundaries["cell_base"]
+
+    @property
+    def cell_surface(self) -> IntArray:
+        """The cell's free surface, from the base (or lower pole) to the top."""
+        return self.boundaries["cell_surface"]
+
+    @property
+    def gel_axis(self) -> IntArray:
+        """Gel nodes on the axis, by height."""
+        return self.boundaries["gel_axis"]
+
+    @property
+    def gel_top(self) -> IntArray:
+        """Gel nodes under the piston, by radius."""
+        return self.boundaries["gel_top"]
+
+    @property
+    def gel_bottom(self) -> IntArray:
+        """The gel's bottom face, by radius."""
+        return self.boundaries["gel_bottom"]
+
+    @property
+    def gel_outer(self) -> IntArray:
+        """The gel's outer side, by height."""
+        return self.boundaries["gel_outer"]
+
+    @property
     def cell_surface_edges(self) -> IntArray:
-        """Quadratic edges (3 nodes) of the free cell surface, corner to top."""
+        """Quadratic edges (3 nodes each) of the cell surface, in order."""
         return _edges(self.cell_surface)
 
     @property
     def gel_bottom_edges(self) -> IntArray:
-        """Quadratic edges (3 nodes) of the gel bottom, axis outward."""
+        """Quadratic edges of the gel's bottom face, in order."""
         return _edges(self.gel_bottom)
 
     @property
     def cell_nodes(self) -> IntArray:
-        """Node ids of the cell."""
+        """Every node of the cell."""
         return np.unique(self.cell_cells)
 
     @property
     def gel_nodes(self) -> IntArray:
-        """Node ids of the gel."""
+        """Every node of the gel."""
         return np.unique(self.gel_cells)
+
+    def region_edges(self, name: str) -> IntArray:
+        """Ordered quadratic edges of a boundary (``"cell_surface"``, ``"gel_bottom"``, ...)."""
+        return _edges(self.boundaries[name])
+
+    def split_region(
+        self,
+        name: str,
+        parts: Mapping[str, Callable[[Array], NDArray[np.bool_]] | NDArray[np.bool_]],
+    ) -> ConfinerMesh:
+        """Split region ``name`` into bonded parts.
+
+        Parameters
+        ----------
+        name : str
+            The region to split (e.g. ``"cell"``).
+        parts : mapping of str to callable or boolean array
+            For each new region, which of the region's elements it takes: a mask
+            over them, or a test of their centroids (array (E, 2) in D0). Every
+            element must be taken exactly once.
+
+        Returns
+        -------
+        ConfinerMesh
+            The same nodes (the parts share the nodes on their interface: bonded),
+            with ``name`` replaced by the parts. Splitting a cell region keeps the
+            parts in ``cell_regions``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> mesh = build_confiner_mesh(MESH_PRESETS["coarse"])
+        >>> shell = mesh.split_region("cell", {
+        ...     "cortex": lambda c: np.hypot(c[:, 0], c[:, 1]) > 0.4,
+        ...     "interior": lambda c: np.hypot(c[:, 0], c[:, 1]) <= 0.4})
+        >>> sorted(shell.regions), shell.cell_regions
+        (['cortex', 'gel', 'interior'], ('cortex', 'interior'))
+        """
+        cells = self.regions[name]
+        centroids = self.points[cells].mean(axis=1)
+        picks = {
+            part: np.asarray(test(centroids) if callable(test) else test, dtype=bool)
+            for part, test in parts.items()
+        }
+        for part, pick in picks.items():
+            if pick.shape != (len(cells),):
+                raise ValueError(
+                    f"part {part!r} picks {pick.shape} elements; region {name!r} has {len(cells)}"
+                )
+        count = np.sum(list(picks.values()), axis=0)
+        if np.any(count != 1):
+            raise ValueError(
+                f"splitting {name!r}: {int(np.sum(count == 0))} elements in no part and "
+                f"{int(np.sum(count > 1))} in more than one"
+            )
+        clash = set(parts) & (set(self.regions) - {name})
+        if clash:
+            raise ValueError(f"region names {sorted(clash)} exist already")
+        regions = {k: v for k, v in self.regions.items() if k != name}
+        regions.update({part: cells[pick] for part, pick in picks.items()})
+        cell_regions = self.cell_regions
+        if name in cell_regions:
+            at = cell_regions.index(name)
+            cell_regions = (*cell_regions[:at], *parts, *cell_regions[at + 1 :])
+        return ConfinerMesh(self.points, regions, dict(self.boundaries), cell_regions)
 
 
 def _edges(ordered: IntArray) -> IntArray:
@@ -227,35 +348,90 @@ def _cell_blocks(spec: MeshSpec) -> list[Block]:
     return [core, upper, *lower]
 
 
-def _cell_mesh(spec: MeshSpec, shape: str) -> tuple[Array, IntArray, dict[str, IntArray]]:
-    """Cell nodes, elements and boundaries for either cell shape.
+@dataclass(frozen=True)
+class CellMesh:
+    """The mesh of a cell alone: what a cell-shape builder returns.
 
-    The sphere is the hemisphere's quarter disc and its mirror image about the
-    equator, lifted so that its lower pole touches the glass; its surface runs from
-    the lower pole to the upper pole, it has no base.
+    Attributes
+    ----------
+    points : ndarray, shape (n, 2)
+        Node coordinates in D0 (axis r = 0, glass z = 0).
+    cells : ndarray, shape (E, 9)
+        Counter-clockwise quad9 connectivity.
+    surface, base, axis : ndarray of int
+        Ordered node lists: the free surface (from the base or lower pole up), the
+        nodes on the glass (empty for a cell that only rests on it), the axis.
+    top : float
+        Height of the cell's top in D0 (where the gel starts).
     """
+
+    points: Array
+    cells: IntArray
+    surface: IntArray
+    base: IntArray
+    axis: IntArray
+    top: float = field(default=2 * CELL_RADIUS)
+
+
+CellShapeBuilder = Callable[[MeshSpec], CellMesh]
+
+#: Cell-shape builders by configuration name (``geometry.cell_shape``).
+CELL_SHAPES: dict[str, CellShapeBuilder] = {}
+
+
+def register_cell_shape(name: str) -> Callable[[CellShapeBuilder], CellShapeBuilder]:
+    """Register a cell-shape builder under ``name`` (a decorator).
+
+    A builder takes the mesh resolution (:class:`MeshSpec`) and returns a
+    :class:`CellMesh` whose axis is r = 0 and whose lowest point is on the glass.
+    """
+
+    def add(builder: CellShapeBuilder) -> CellShapeBuilder:
+        if name in CELL_SHAPES:
+            raise ValueError(f"a cell shape named {name!r} is registered already")
+        CELL_SHAPES[name] = builder
+        return builder
+
+    return add
+
+
+def _cell_from_blocks(blocks: list[Block], centre: float, top: float, has_base: bool) -> CellMesh:
     R = CELL_RADIUS
-    blocks = _cell_blocks(spec)
-    if shape == "suspended_sphere":
-        mirrored = [Block(b.grid * np.array([1.0, -1.0])) for b in blocks]
-        blocks = [Block(b.grid + np.array([0.0, R])) for b in [*blocks, *mirrored]]
-        centre = R
-    else:
-        centre = 0.0
     points, grids = merge_blocks(blocks)
     cells = np.concatenate([block_cells(g) for g in grids])
     cells = _counter_clockwise(points, cells)
     radius = np.hypot(points[:, 0], points[:, 1] - centre)
     on_arc = np.flatnonzero(np.abs(radius - R) < 1e-9)
     surface = on_arc[np.argsort(np.arctan2(points[on_arc, 1] - centre, points[on_arc, 0]))]
-    if shape == "suspended_sphere":
-        base = np.zeros(0, dtype=np.int64)
-    else:
+    if has_base:
         on_base = np.flatnonzero(np.abs(points[:, 1]) < 1e-12)
         base = on_base[np.argsort(points[on_base, 0])]
+    else:
+        base = np.zeros(0, dtype=np.int64)
     on_axis = np.flatnonzero(np.abs(points[:, 0]) < 1e-12)
     axis = on_axis[np.argsort(points[on_axis, 1])]
-    return points, cells, {"surface": surface, "base": base, "axis": axis}
+    return CellMesh(points, cells, surface, base, axis, top)
+
+
+@register_cell_shape("attached_hemisphere")
+def attached_hemisphere(spec: MeshSpec) -> CellMesh:
+    """A hemisphere of radius 0.5 on the glass, its base on z = 0."""
+    return _cell_from_blocks(_cell_blocks(spec), centre=0.0, top=CELL_RADIUS, has_base=True)
+
+
+@register_cell_shape("suspended_sphere")
+def suspended_sphere(spec: MeshSpec) -> CellMesh:
+    """A sphere of diameter 1 resting on the glass (centre at z = 0.5), no base.
+
+    The hemisphere's quarter disc and its mirror image about the equator, lifted
+    so that the lower pole touches the glass; the surface runs from the lower pole
+    to the upper pole.
+    """
+    R = CELL_RADIUS
+    blocks = _cell_blocks(spec)
+    mirrored = [Block(b.grid * np.array([1.0, -1.0])) for b in blocks]
+    lifted = [Block(b.grid + np.array([0.0, R])) for b in [*blocks, *mirrored]]
+    return _cell_from_blocks(lifted, centre=R, top=2 * R, has_base=False)
 
 
 _FLIP = np.array([0, 3, 2, 1, 7, 6, 5, 4, 8])
@@ -354,24 +530,23 @@ def build_confiner_mesh(
         Gel slab size in D0.
     initial_gap : float
         Gap between the cell top and the gel bottom in D0 (0: touching).
-    cell_shape : {"attached_hemisphere", "suspended_sphere"}
-        Hemisphere of radius 0.5 on the glass, or sphere of diameter 1 resting on it.
+    cell_shape : str
+        A registered cell shape (:data:`CELL_SHAPES`): ``"attached_hemisphere"``
+        (radius 0.5 on the glass) or ``"suspended_sphere"`` (diameter 1 resting on it).
     """
     if cell_shape not in CELL_SHAPES:
-        raise ValueError(f"cell_shape must be one of {CELL_SHAPES}, got {cell_shape!r}")
-    cell_pts, cell_cells, cell_sets = _cell_mesh(spec, cell_shape)
-    top = 2 * CELL_RADIUS if cell_shape == "suspended_sphere" else CELL_RADIUS
-    gel_pts, gel_cells, gel_sets = _gel_mesh(spec, top + initial_gap, gel_height, gel_radius)
-    offset = len(cell_pts)
+        raise ValueError(f"cell_shape must be one of {tuple(CELL_SHAPES)}, got {cell_shape!r}")
+    cell = CELL_SHAPES[cell_shape](spec)
+    gel_pts, gel_cells, gel_sets = _gel_mesh(spec, cell.top + initial_gap, gel_height, gel_radius)
+    offset = len(cell.points)
+    boundaries = {
+        "cell_axis": cell.axis,
+        "cell_base": cell.base,
+        "cell_surface": cell.surface,
+        **{f"gel_{side}": gel_sets[side] + offset for side in ("axis", "top", "bottom", "outer")},
+    }
     return ConfinerMesh(
-        points=np.concatenate([cell_pts, gel_pts]),
-        cell_cells=cell_cells,
-        gel_cells=gel_cells + offset,
-        cell_axis=cell_sets["axis"],
-        cell_base=cell_sets["base"],
-        cell_surface=cell_sets["surface"],
-        gel_axis=gel_sets["axis"] + offset,
-        gel_top=gel_sets["top"] + offset,
-        gel_bottom=gel_sets["bottom"] + offset,
-        gel_outer=gel_sets["outer"] + offset,
+        points=np.concatenate([cell.points, gel_pts]),
+        regions={"cell": cell.cells, "gel": gel_cells + offset},
+        boundaries=boundaries,
     )

@@ -1,7 +1,35 @@
-"""Assembling the confiner model from a configuration and running it."""
+"""Confiner models: named bodies and contact pairs, built from a configuration, and solved."""
 
-from confiner.model._build import Model, build_model
-from confiner.model._problem import EnergyParts, Problem
-from confiner.model._simulate import piston_area, simulate
+from confiner.model._build import (
+    Model,
+    Supports,
+    build_model,
+    config_mesh,
+    confiner_contacts,
+    confiner_supports,
+)
+from confiner.model._problem import EnergyParts, Problem, ProblemState
+from confiner.model._simulate import (
+    piston_area,
+    piston_program,
+    simulate,
+    solve,
+    solver_settings,
+)
 
-__all__ = ["EnergyParts", "Model", "Problem", "build_model", "piston_area", "simulate"]
+__all__ = [
+    "EnergyParts",
+    "Model",
+    "Problem",
+    "ProblemState",
+    "Supports",
+    "build_model",
+    "config_mesh",
+    "confiner_contacts",
+    "confiner_supports",
+    "piston_area",
+    "piston_program",
+    "simulate",
+    "solve",
+    "solver_settings",
+]

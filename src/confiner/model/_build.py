@@ -1,37 +1,256 @@
-"""Turn a validated Config into a Problem (mesh, bodies, contact, constraints)."""
+"""A confiner model: named bodies and contact pairs on a mesh, and how a Config builds one."""
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from confiner.config import Config
-from confiner.contact import MortarContact, PlaneContact, mortar_surface, surface_nodes
-from confiner.fem import SolidBody, kinematics_from_name
+from confiner.contact import (
+    ContactSet,
+    MortarContact,
+    PlaneContact,
+    mortar_surface,
+    surface_nodes,
+)
+from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class Supports:
+    """Dirichlet constraints and the piston of a model.
+
+    Attributes
+    ----------
+    prescribed : ndarray of bool, shape (n_dofs,)
+        DOFs whose displacement is prescribed.
+    pattern : ndarray, shape (n_dofs,)
+        Prescribed displacement per unit piston travel (zero where fixed).
+    loaded_dofs : ndarray of int
+        DOFs whose reaction is the piston force.
+    """
+
+    prescribed: NDArray[np.bool_]
+    pattern: Array
+    loaded_dofs: IntArray
+
+
+def confiner_supports(mesh: ConfinerMesh, cell_base: str = "bonded") -> Supports:
+    """The confiner's supports: symmetry on the axis, the cell on the glass, the piston.
+
+    Parameters
+    ----------
+    mesh : ConfinerMesh
+    cell_base : {"bonded", "sliding"}
+        The attached cell's base: fixed on the glass, or free to slide along it
+        (held vertically either way). A cell without a base (the resting sphere)
+        is held by frictionless contact alone.
+    """
+    dofs = DofMap(mesh.n_points, 2)
+    prescribed = np.zeros(dofs.n_dofs, dtype=bool)
+    pattern = np.zeros(dofs.n_dofs)
+    r, z = 0, 1
+    prescribed[dofs.node_dofs(mesh.cell_axis, r)] = True
+    prescribed[dofs.node_dofs(mesh.gel_axis, r)] = True
+    prescribed[dofs.node_dofs(mesh.cell_base, z)] = True
+    if cell_base == "bonded":
+        prescribed[dofs.node_dofs(mesh.cell_base, r)] = True
+    # The gel is bonded to the piston slide, which moves down by one unit per unit load.
+    prescribed[dofs.node_dofs(mesh.gel_top)] = True
+    pattern[dofs.node_dofs(mesh.gel_top, z)] = -1.0
+    return Supports(prescribed, pattern, dofs.node_dofs(mesh.gel_top, z))
+
+
+def confiner_contacts(
+    mesh: ConfinerMesh,
+    kinematics: Kinematics,
+    penalty: float,
+    stiffness: float = 1.0,
+    length_scale: float = 1.0,
+) -> dict[str, ContactSet]:
+    """The confiner's three frictionless contact pairs, by name.
+
+    ``"gel-cell"``: the gel bottom (weighted-gap slave) on the convex cell surface
+    (the C1 master); ``"cell-glass"`` and ``"gel-glass"``: each surface on the
+    rigid glass plane z = 0.
+
+    Parameters
+    ----------
+    mesh : ConfinerMesh
+    kinematics : Kinematics
+    penalty : float
+        ``contact.penalty``: augmented-Lagrangian penalty per unit stiffness.
+    stiffness : float
+        The stiffer modulus of the pair / E_gel: contact pressures are set by the
+        gel even on a soft cell (a soft-cell penalty let the bulge sink into the glass).
+    length_scale : float
+        The mesh's length unit in D0 (the gel-cell search radius follows it).
+    """
+    cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kinematics)
+    gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kinematics)
+    gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kinematics)
+    kappa = penalty * stiffness
+    return {
+        "gel-cell": MortarContact(
+            "gel-cell",
+            gel_mortar,
+            mesh.cell_surface_edges,
+            kappa / gel_mortar.size,
+            near=0.25 * length_scale,
+        ),
+        "cell-glass": PlaneContact("cell-glass", cell_pts, kappa / cell_pts.size),
+        "gel-glass": PlaneContact("gel-glass", gel_pts, kappa / gel_pts.size),
+    }
 
 
 @dataclass
 class Model:
-    """A built model: the problem plus the pieces results are read from."""
+    """A built model: named bodies and contact pairs on a mesh, and their problem.
+
+    Build one from a configuration with :func:`build_model`, or compose one with
+    :meth:`assemble` (``examples/two_region_cell.py``).
+
+    Attributes
+    ----------
+    config : Config
+        Load, solver and contact settings (and, for a built model, everything).
+    mesh : ConfinerMesh
+    kinematics : Kinematics
+    bodies : dict of str to SolidBody
+        One body per mesh region, by region name.
+    contacts : dict of str to ContactSet
+        The contact pairs by name.
+    problem : Problem
+        What the solver works on.
+    """
 
     config: Config
     mesh: ConfinerMesh
     kinematics: Kinematics
+    bodies: dict[str, SolidBody]
+    contacts: dict[str, ContactSet]
     problem: Problem
-    cell: SolidBody
-    gel: SolidBody
-    gel_cell: MortarContact
-    cell_glass: PlaneContact
-    gel_glass: PlaneContact
+
+    @classmethod
+    def assemble(
+        cls,
+        config: Config,
+        mesh: ConfinerMesh,
+        kinematics: Kinematics,
+        bodies: Mapping[str, SolidBody],
+        contacts: Mapping[str, ContactSet],
+        supports: Supports,
+    ) -> Model:
+        """Join bodies, contact pairs and supports into a model.
+
+        Every region of ``mesh`` needs a body of the same name.
+        """
+        missing = set(mesh.regions) - set(bodies)
+        if missing:
+            raise ValueError(f"regions without a body: {sorted(missing)}")
+        problem = Problem(
+            mesh.points,
+            list(bodies.values()),
+            list(contacts.values()),
+            supports.prescribed,
+            supports.pattern,
+            loaded_dofs=supports.loaded_dofs,
+        )
+        return cls(config, mesh, kinematics, dict(bodies), dict(contacts), problem)
+
+    @property
+    def cell_bodies(self) -> list[SolidBody]:
+        """The bodies that make the cell."""
+        return [self.bodies[name] for name in self.mesh.cell_regions]
+
+    @property
+    def cell(self) -> SolidBody:
+        """The cell's body (a cell of one region)."""
+        if self.mesh.cell_regions != ("cell",):
+            raise AttributeError(
+                f"the cell has the regions {self.mesh.cell_regions}: use cell_bodies"
+            )
+        return self.bodies["cell"]
+
+    @property
+    def gel(self) -> SolidBody:
+        """The gel's body."""
+        return self.bodies["gel"]
+
+    @property
+    def gel_cell(self) -> MortarContact:
+        """The gel-cell contact pair."""
+        pair = self.contacts["gel-cell"]
+        assert isinstance(pair, MortarContact)
+        return pair
+
+    @property
+    def cell_glass(self) -> PlaneContact:
+        """The cell-glass contact pair."""
+        pair = self.contacts["cell-glass"]
+        assert isinstance(pair, PlaneContact)
+        return pair
+
+    @property
+    def gel_glass(self) -> PlaneContact:
+        """The gel-glass contact pair."""
+        pair = self.contacts["gel-glass"]
+        assert isinstance(pair, PlaneContact)
+        return pair
+
+    def cell_volume_ratio(self, u: Array) -> float:
+        """Current over initial volume of the whole cell."""
+        bodies = self.cell_bodies
+        return sum(b.volume(u) for b in bodies) / sum(b.reference_volume() for b in bodies)
+
+    def node_fields(self, u: Array) -> dict[str, Array]:
+        """Nodal Cauchy stress (E_gel) and contact pressure at ``u``, for VTU output."""
+        n = self.mesh.n_points
+        sigma = np.zeros((n, 3, 3))
+        for body in self.bodies.values():
+            part = body.cauchy_stress_at_nodes(u, n)
+            nodes = np.unique(body.cells)
+            sigma[nodes] = part[nodes]
+        x = self.problem.positions(u)
+        pressure = np.zeros(n)
+        for pair in self.contacts.values():
+            nodes = pair.surface.nodes
+            pressure[nodes] = np.maximum(pressure[nodes], pair.pressure(x))
+        return {
+            "cauchy_stress_rr": sigma[:, 0, 0],
+            "cauchy_stress_zz": sigma[:, 1, 1],
+            "cauchy_stress_rz": sigma[:, 0, 1],
+            "cauchy_stress_thth": sigma[:, 2, 2],
+            "contact_pressure": pressure,
+        }
+
+
+def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
+    """The mesh that ``config`` describes (preset, refinement, layout, gel size, cell shape)."""
+    spec = MESH_PRESETS[config.mesh.preset]
+    if config.mesh.refinement != 1.0:
+        spec = spec.refined(config.mesh.refinement)
+    spec = dataclasses.replace(spec, gel_layout=config.mesh.gel_layout)
+    mesh = build_confiner_mesh(
+        spec,
+        gel_height=config.geometry.gel_height,
+        gel_radius=config.geometry.gel_radius,
+        cell_shape=config.geometry.cell_shape,
+    )
+    if length_scale != 1.0:
+        mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
+    return mesh
 
 
 def build_model(config: Config, length_scale: float = 1.0) -> Model:
@@ -46,74 +265,23 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         checking that the model has no intrinsic length scale: every result is
         the same in D0 units (``tests/verification/test_forward_model.py``).
     """
-    spec = MESH_PRESETS[config.mesh.preset]
-    if config.mesh.refinement != 1.0:
-        spec = spec.refined(config.mesh.refinement)
-    spec = dataclasses.replace(spec, gel_layout=config.mesh.gel_layout)
-    mesh = build_confiner_mesh(
-        spec,
-        gel_height=config.geometry.gel_height,
-        gel_radius=config.geometry.gel_radius,
-        cell_shape=config.geometry.cell_shape,
-    )
-    if length_scale != 1.0:
-        mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
+    mesh = config_mesh(config, length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
-    cell = SolidBody(
-        mesh.points,
-        mesh.cell_cells,
-        law_from_settings(e_cell, config.cell),
-        kin,
-        name="cell",
-        formulation=config.cell.formulation,
-    )
-    gel = SolidBody(
-        mesh.points,
-        mesh.gel_cells,
-        law_from_settings(1.0, config.gel),
-        kin,
-        name="gel",
-        formulation=config.gel.formulation,
-    )
-
-    n_dofs = 2 * mesh.n_points
-    prescribed = np.zeros(n_dofs, dtype=bool)
-    pattern = np.zeros(n_dofs)
-    prescribed[2 * mesh.cell_axis] = True
-    prescribed[2 * mesh.gel_axis] = True
-    # Attached cell: the base stays on the glass (bonded: fixed). The suspended sphere
-    # has no base; only frictionless contact holds it on the glass.
-    prescribed[2 * mesh.cell_base + 1] = True
-    if config.geometry.cell_base == "bonded":
-        prescribed[2 * mesh.cell_base] = True
-    prescribed[2 * mesh.gel_top] = True
-    prescribed[2 * mesh.gel_top + 1] = True
-    pattern[2 * mesh.gel_top + 1] = -1.0
-
-    cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kin)
-    gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kin)
-    # Penalties scale with the stiffer modulus: the contact pressures are set by the
-    # gel even on a soft cell (a soft-cell penalty let the bulge sink into the glass).
-    kappa = config.contact.penalty
-    e_pair = max(e_cell, 1.0)
-    # The gel bottom is the (weighted-gap) slave, the convex cell surface the C1 master.
-    gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kin)
-    gel_cell = MortarContact(
-        "gel-cell",
-        gel_mortar,
-        mesh.cell_surface_edges,
-        kappa * e_pair / gel_mortar.size,
-        near=0.25 * length_scale,
-    )
-    cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_pair / cell_pts.size)
-    gel_glass = PlaneContact("gel-glass", gel_pts, kappa * e_pair / gel_pts.size)
-    problem = Problem(
-        mesh.points,
-        [cell, gel],
-        [gel_cell, cell_glass, gel_glass],
-        prescribed,
-        pattern,
-        loaded_dofs=2 * mesh.gel_top + 1,
-    )
-    return Model(config, mesh, kin, problem, cell, gel, gel_cell, cell_glass, gel_glass)
+    bodies = {
+        "cell": SolidBody(
+            Region(mesh.points, mesh.regions["cell"], name="cell"),
+            kin,
+            law_from_settings(e_cell, config.cell),
+            formulation=config.cell.formulation,
+        ),
+        "gel": SolidBody(
+            Region(mesh.points, mesh.regions["gel"], name="gel"),
+            kin,
+            law_from_settings(1.0, config.gel),
+            formulation=config.gel.formulation,
+        ),
+    }
+    contacts = confiner_contacts(mesh, kin, config.contact.penalty, max(e_cell, 1.0), length_scale)
+    supports = confiner_supports(mesh, config.geometry.cell_base)
+    return Model.assemble(config, mesh, kin, bodies, contacts, supports)

@@ -19,6 +19,16 @@ IntArray = NDArray[np.int64]
 
 
 @dataclass(frozen=True)
+class ProblemState:
+    """Everything a load step changes besides the displacements: the contact
+    multipliers, the bodies' material histories and the time."""
+
+    multipliers: tuple[Array, ...]
+    materials: tuple[object, ...]
+    time: float
+
+
+@dataclass(frozen=True)
 class EnergyParts:
     """Total potential energy split by source."""
 
@@ -34,18 +44,20 @@ class EnergyParts:
 class Problem:
     """Bodies + contact + Dirichlet constraints with one scalar load parameter.
 
+    It is what the solver works on (:class:`confiner.solver.NonlinearProblem`).
+
     Displacements are ``u = u_load * load + scatter(q)`` where ``q`` are the free
     DOFs and ``u_load`` is the pattern of prescribed displacements per unit load.
 
     Parameters
     ----------
-    points : ndarray, shape (n, 2)
+    points : ndarray, shape (n, dim)
         Reference nodal coordinates.
     bodies : sequence of SolidBody
     contacts : sequence of ContactSet
-    prescribed : ndarray of bool, shape (2 n,)
+    prescribed : ndarray of bool, shape (dim n,)
         DOFs with prescribed displacement.
-    load_pattern : ndarray, shape (2 n,)
+    load_pattern : ndarray, shape (dim n,)
         Prescribed displacement per unit load (zero where fixed).
     loaded_dofs : ndarray of int
         DOFs whose reaction is the piston force (the gel top, z direction).
@@ -63,7 +75,10 @@ class Problem:
         self.points = np.asarray(points, dtype=float)
         self.bodies = list(bodies)
         self.contacts = list(contacts)
-        self.n_dofs = 2 * len(self.points)
+        self.dim = self.points.shape[1]
+        self.n_dofs = self.dim * len(self.points)
+        #: Time of the state being solved for (the end of the running step).
+        self.time = 0.0
         self.prescribed = np.asarray(prescribed, dtype=bool)
         self.load_pattern = np.where(self.prescribed, load_pattern, 0.0)
         self.loaded_dofs = np.asarray(loaded_dofs, dtype=np.int64)
@@ -97,8 +112,8 @@ class Problem:
         return u
 
     def positions(self, u: Array) -> Array:
-        """Current nodal positions, shape (n, 2)."""
-        return self.points + u.reshape(-1, 2)
+        """Current nodal positions, shape (n, dim)."""
+        return self.points + u.reshape(-1, self.dim)
 
     def energy(self, u: Array) -> EnergyParts:
         """Elastic and contact energy."""
@@ -206,6 +221,37 @@ class Problem:
     def piston_force(self, f_int: Array) -> float:
         """Compressive force the piston exerts on the gel (positive pushing down)."""
         return float(-f_int[self.loaded_dofs].sum())
+
+    @property
+    def stateful(self) -> bool:
+        """Whether some body's material keeps a history."""
+        return any(b.stateful for b in self.bodies)
+
+    def snapshot(self) -> ProblemState:
+        """The step state (multipliers, material histories, time), for :meth:`restore`."""
+        return ProblemState(
+            tuple(c.multiplier.copy() for c in self.contacts),
+            tuple(b.save_state() for b in self.bodies),
+            self.time,
+        )
+
+    def restore(self, state: ProblemState) -> None:
+        """Go back to a :meth:`snapshot` (a step cut back)."""
+        self.set_multipliers(state.multipliers)
+        for body, saved in zip(self.bodies, state.materials, strict=True):
+            body.restore_state(saved)
+        self.time = state.time
+
+    def begin_step(self, u_start: Array, time: float) -> None:
+        """Start the step from the accepted state ``u_start`` to ``time``.
+
+        Commits the material histories reached at ``u_start`` and gives every
+        body the step's duration (history-dependent laws; others ignore it).
+        """
+        dt = time - self.time
+        for body in self.bodies:
+            body.begin_step(u_start, dt)
+        self.time = time
 
     def multipliers(self) -> list[Array]:
         """Copies of the contact multipliers (for step cut-backs)."""

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -16,6 +16,7 @@ from confiner.results import (
     STATUS_FAILED,
     STATUS_INVALID,
     Result,
+    ResultMesh,
     cell_height,
     contact_radius,
     lateral_diameter,
@@ -27,7 +28,9 @@ from confiner.results._validity import (
     polyline_signed_distance,
 )
 from confiner.solver import (
+    LinearSolver,
     NewtonSettings,
+    PistonProgram,
     RampResult,
     SteppingSettings,
     StepRecord,
@@ -44,14 +47,17 @@ def piston_area(config: Config) -> float:
     return float(np.pi * radius**2) if config.model.kinematics == "axisymmetric" else radius
 
 
-def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
+def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
+    """The Newton and load-stepping settings that ``config`` describes.
+
+    Change them with :func:`dataclasses.replace` and pass them to :func:`solve`
+    (the benchmarks' baselines do: exact Newton steps, full re-solves).
+    """
     sc, cc = config.solver, config.contact
     newton = NewtonSettings(
         residual_rtol=sc.residual_rtol,
         increment_atol=sc.increment_atol,
         max_iterations=sc.max_iterations,
-        # The benchmark's baseline switch: exact (possibly indefinite) Newton steps.
-        convexify=os.environ.get("CONFINER_NO_CONVEXIFY") != "1",
     )
     stepping = SteppingSettings(
         initial_step=sc.initial_step,
@@ -59,11 +65,17 @@ def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         max_step=sc.max_step,
         gap_tolerance=cc.gap_tolerance,
         max_augmentations=cc.max_augmentations,
-        # The benchmark's baseline switch: every Uzawa re-solve with full Newton steps.
-        chord_resolves=os.environ.get("CONFINER_NO_CHORD") != "1",
         ramp_penalty=cc.ramp_penalty,
     )
     return newton, stepping
+
+
+def piston_program(config: Config) -> PistonProgram:
+    """The load path of ``config``: a ramp of the travel, or of the pressure, over unit time."""
+    load = config.load
+    if load.mode == "displacement":
+        return PistonProgram.ramp(load.displacement)
+    return PistonProgram.ramp(load.pressure_ratio, kind="pressure")
 
 
 def _penetration(model: Model, u: np.ndarray) -> float:
@@ -77,38 +89,44 @@ def _penetration(model: Model, u: np.ndarray) -> float:
     return max(worst, float(-reverse.min()))
 
 
-def _measure(model: Model, ramp_result: RampResult, result: Result) -> None:
+def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
+    """The measured quantities of the final state."""
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
     edges = model.mesh.cell_surface_edges
     _, f_int = problem.gradient(u)
-    result.lambda_d = lateral_diameter(x, edges)
-    result.height = cell_height(x, edges)
     gc = model.gel_cell
-    result.contact_radius = contact_radius(gc.positions(x), gc.pressure(x))
-    result.piston_force = problem.piston_force(f_int)
-    result.piston_pressure = result.piston_force / piston_area(model.config)
-    result.displacement = ramp_result.load
-    result.volume_ratio = model.cell.volume(u) / model.cell.reference_volume()
+    piston_force = problem.piston_force(f_int)
     # Physical potential energy: strain energy, minus the piston work in pressure mode
     # (the augmented-Lagrangian term is a numerical device, ~0 at closed gaps).
-    result.energy = problem.energy(u).elastic
+    energy = problem.energy(u).elastic
     if model.config.load.mode == "pressure":
-        result.energy -= result.piston_force * result.displacement
-    result.min_jacobian = problem.min_jacobian(u)
-    result.max_penetration = _penetration(model, u)
+        energy -= piston_force * ramp_result.load
     surface = sample_edges(x, model.mesh.cell_surface_edges, per_edge=8)
-    result.self_intersections = polyline_self_intersections(surface)
+    return {
+        "lambda_d": lateral_diameter(x, edges),
+        "height": cell_height(x, edges),
+        "contact_radius": contact_radius(gc.positions(x), gc.pressure(x)),
+        "piston_force": piston_force,
+        "piston_pressure": piston_force / piston_area(model.config),
+        "displacement": ramp_result.load,
+        "volume_ratio": model.cell_volume_ratio(u),
+        "energy": energy,
+        "min_jacobian": problem.min_jacobian(u),
+        "max_penetration": _penetration(model, u),
+        "self_intersections": polyline_self_intersections(surface),
+    }
 
 
-def _history(model: Model, steps: list[StepRecord]) -> list[dict[str, float]]:
+def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], ...]:
     edges = model.mesh.cell_surface_edges
     out = []
     for rec in steps:
         x = model.problem.positions(rec.u)
         out.append(
             {
+                "time": rec.time,
                 "displacement": rec.load,
                 "piston_force": rec.piston_force,
                 "energy": rec.energy,
@@ -117,7 +135,136 @@ def _history(model: Model, steps: list[StepRecord]) -> list[dict[str, float]]:
                 "height": cell_height(x, edges),
             }
         )
-    return out
+    return tuple(out)
+
+
+def _validity(measured: dict[str, Any]) -> tuple[str, str] | None:
+    """(status, reason) of an equilibrium that fails a validity check, else None."""
+    if not measured["min_jacobian"] > 0.0:
+        return STATUS_INVALID, f"an element is inverted (min J = {measured['min_jacobian']:.3g})"
+    if measured["max_penetration"] > MAX_PENETRATION:
+        return STATUS_INVALID, (
+            f"penetration {measured['max_penetration']:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
+        )
+    if measured["self_intersections"]:
+        return STATUS_INVALID, (
+            f"the cell surface crosses itself ({measured['self_intersections']} crossings): "
+            "self-contact would be needed"
+        )
+    return None
+
+
+def result_mesh(model: Model) -> ResultMesh:
+    """The geometry of ``model`` that a result keeps."""
+    mesh = model.mesh
+    return ResultMesh(
+        points=mesh.points,
+        regions=dict(mesh.regions),
+        cell_regions=mesh.cell_regions,
+        cell_surface=mesh.cell_surface,
+        kinematics=model.kinematics.name,
+    )
+
+
+def solve(
+    model: Model,
+    *,
+    program: PistonProgram | None = None,
+    newton: NewtonSettings | None = None,
+    stepping: SteppingSettings | None = None,
+    linear_solver: LinearSolver | None = None,
+    restrict_blas_threads: bool = True,
+    raise_on_failure: bool = False,
+    callback: Callable[[StepRecord], None] | None = None,
+) -> Result:
+    """Solve a built (or composed) model along its piston program.
+
+    Parameters
+    ----------
+    model : Model
+        From :func:`build_model` or :meth:`Model.assemble`.
+    program : PistonProgram, optional
+        The load path (default: the configuration's, :func:`piston_program`). A
+        pressure program is a ramp to its final pressure, found by a search over
+        static solves.
+    newton, stepping : optional
+        Solver settings (default: the configuration's, :func:`solver_settings`).
+    linear_solver : LinearSolver, optional
+        Default: ``solver.linear_solver`` of the configuration.
+    restrict_blas_threads : bool
+        Keep numpy's OpenBLAS at one thread during the solve (see
+        :mod:`confiner.solver._threads`).
+    raise_on_failure : bool
+        Raise :class:`~confiner.ConvergenceError` instead of returning a result
+        whose status is not ``"converged"``.
+    callback : callable, optional
+        Called with every converged load step (progress reporting).
+    """
+    start = time.perf_counter()
+    config = model.config
+    default_newton, default_stepping = solver_settings(config)
+    newton = newton or default_newton
+    stepping = stepping or default_stepping
+    program = program or piston_program(config)
+    solver = linear_solver or make_linear_solver(config.solver.linear_solver)
+    with blas_single_threaded(restrict_blas_threads):
+        if program.kind == "travel":
+            ramp_result = ramp(model.problem, program, solver, newton, stepping, callback)
+        else:
+            if len(program.times) != 2:
+                raise ValueError(
+                    "a pressure program is a single ramp to its target (a search over "
+                    "static solves); drive a program in time by the travel"
+                )
+            target = program.final_value * piston_area(config)
+            ramp_result = ramp_to_force(
+                model.problem,
+                target,
+                0.5 * config.geometry.gel_height,
+                solver,
+                newton,
+                stepping,
+                callback,
+            )
+    mesh = model.mesh
+    t = ramp_result.timings
+    timings = {
+        "assembly_s": t.assembly,
+        "linear_solve_s": t.solve,
+        "line_search_s": t.line_search,
+        # Parts of the above (contact in assembly and line search, projection in assembly).
+        "contact_s": model.problem.contact_time,
+        "projection_s": model.problem.projection_time,
+    }
+    measured = _measure(model, ramp_result)
+    status = STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED
+    reason = ramp_result.reason
+    if ramp_result.converged:
+        status, reason = _validity(measured) or (status, reason)
+    wall_time = time.perf_counter() - start
+    timings["total_s"] = wall_time
+    result = Result(
+        config=config,
+        status=status,
+        reason=reason,
+        **measured,
+        newton_iterations=ramp_result.newton_iterations,
+        chord_steps=ramp_result.chord_steps,
+        convexified_steps=ramp_result.convexified_steps,
+        load_steps=len(ramp_result.steps),
+        augmentations=ramp_result.augmentations,
+        wall_time_s=wall_time,
+        n_nodes=mesh.n_points,
+        n_elements=sum(len(cells) for cells in mesh.regions.values()),
+        n_dofs=model.problem.n_free,
+        timings=timings,
+        history=_history(model, ramp_result.steps),
+        mesh=result_mesh(model),
+        steps=tuple(ramp_result.steps),
+    )
+    if raise_on_failure and not result.converged:
+        raise ConvergenceError(f"simulation {result.status}: {result.reason}", result)
+    return result
 
 
 def simulate(
@@ -152,71 +299,9 @@ def simulate(
     >>> result.status, round(result.lambda_d, 2)
     ('converged', 1.09)
     """
-    config = config or Config()
     start = time.perf_counter()
-    model = build_model(config)
-    newton, stepping = _settings(config)
-    solver = make_linear_solver(config.solver.linear_solver)
-    with blas_single_threaded():
-        if config.load.mode == "displacement":
-            ramp_result = ramp(
-                model.problem, config.load.displacement, solver, newton, stepping, callback
-            )
-        else:
-            target = config.load.pressure_ratio * piston_area(config)
-            ramp_result = ramp_to_force(
-                model.problem,
-                target,
-                0.5 * config.geometry.gel_height,
-                solver,
-                newton,
-                stepping,
-                callback,
-            )
-    mesh = model.mesh
-    result = Result(
-        config=config,
-        status=STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED,
-        reason=ramp_result.reason,
-        newton_iterations=ramp_result.newton_iterations,
-        chord_steps=ramp_result.chord_steps,
-        convexified_steps=ramp_result.convexified_steps,
-        load_steps=len(ramp_result.steps),
-        augmentations=ramp_result.augmentations,
-        n_nodes=mesh.n_points,
-        n_elements=len(mesh.cell_cells) + len(mesh.gel_cells),
-        n_dofs=model.problem.n_free,
-        model=model,
-        steps=ramp_result.steps,
-    )
-    t = ramp_result.timings
-    result.timings = {
-        "assembly_s": t.assembly,
-        "linear_solve_s": t.solve,
-        "line_search_s": t.line_search,
-        # Parts of the above (contact in assembly and line search, projection in assembly).
-        "contact_s": model.problem.contact_time,
-        "projection_s": model.problem.projection_time,
-    }
-    _measure(model, ramp_result, result)
-    result.history = _history(model, ramp_result.steps)
-    if result.converged:
-        if not result.min_jacobian > 0.0:
-            result.status = STATUS_INVALID
-            result.reason = f"an element is inverted (min J = {result.min_jacobian:.3g})"
-        elif result.max_penetration > MAX_PENETRATION:
-            result.status = STATUS_INVALID
-            result.reason = (
-                f"penetration {result.max_penetration:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
-            )
-        elif result.self_intersections:
-            result.status = STATUS_INVALID
-            result.reason = (
-                f"the cell surface crosses itself ({result.self_intersections} crossings): "
-                "self-contact would be needed"
-            )
-    result.wall_time_s = time.perf_counter() - start
-    result.timings["total_s"] = result.wall_time_s
-    if raise_on_failure and not result.converged:
-        raise ConvergenceError(f"simulation {result.status}: {result.reason}", result)
-    return result
+    config = config or Config()
+    result = solve(build_model(config), raise_on_failure=raise_on_failure, callback=callback)
+    # The wall time includes building the model, as it always has.
+    wall_time = time.perf_counter() - start
+    return result.replace(wall_time_s=wall_time, timings={**result.timings, "total_s": wall_time})

@@ -35,28 +35,29 @@ def plot_deformed(result: Result, path: str | Path | None = None) -> Figure:
     import matplotlib.pyplot as plt
     from matplotlib.tri import Triangulation
 
-    model = result.model
-    if model is None or not result.steps:
+    mesh = result.mesh
+    if mesh is None or not result.steps:
         raise ValueError("the result holds no deformed state to plot")
     u = result.steps[-1].u
-    x = model.problem.positions(u)
+    x = mesh.positions(u)
     mag = np.linalg.norm(u.reshape(-1, 2), axis=1)
     fig, axes = plt.subplots(
         1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [1.6, 1]}, layout="constrained"
     )
     vmax = float(mag.max()) or 1.0
     for ax, zoom in zip(axes, (True, False), strict=True):
-        for cells in (model.mesh.gel_cells, model.mesh.cell_cells):
+        gel = [c for name, c in mesh.regions.items() if name not in mesh.cell_regions]
+        for cells in [*gel, *(mesh.regions[name] for name in mesh.cell_regions)]:
             tri = _triangles(cells)
             for sign in (1.0, -1.0):
                 t = Triangulation(sign * x[:, 0], x[:, 1], tri)
                 pc = ax.tripcolor(t, mag, shading="gouraud", cmap="viridis", vmin=0, vmax=vmax)
-        surf = x[model.mesh.cell_surface]
+        surf = x[mesh.cell_surface]
         for sign in (1.0, -1.0):
             ax.plot(sign * surf[:, 0], surf[:, 1], color="w", lw=1.0)
         ax.axhline(0.0, color="0.2", lw=2)
         ax.set_aspect("equal")
-        ax.set_xlabel("r / D0" if model.kinematics.name == "axisymmetric" else "x / D0")
+        ax.set_xlabel("r / D0" if mesh.kinematics == "axisymmetric" else "x / D0")
         ax.set_ylabel("z / D0")
         if zoom:
             half = max(1.0, 0.75 * result.lambda_d)
@@ -69,8 +70,7 @@ def plot_deformed(result: Result, path: str | Path | None = None) -> Figure:
             )
         else:
             ax.set_title(
-                f"whole model ({model.kinematics.name}), "
-                f"piston travel {result.displacement:.3g} D0",
+                f"whole model ({mesh.kinematics}), piston travel {result.displacement:.3g} D0",
                 fontsize=10,
             )
     fig.colorbar(pc, ax=axes, label="|u| / D0", shrink=0.9)

@@ -1,24 +1,69 @@
-"""The result of one forward simulation."""
+"""The result of one forward simulation: immutable, light, and self-contained."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from confiner.config import Config
 
 if TYPE_CHECKING:
-    from confiner.model._build import Model
     from confiner.solver import StepRecord
 
 STATUS_CONVERGED = "converged"
 STATUS_FAILED = "failed"
 STATUS_INVALID = "invalid"
 
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
-@dataclass
+
+@dataclass(frozen=True)
+class ResultMesh:
+    """The geometry a result is drawn and written on (no solver objects).
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 2)
+        Reference node coordinates / D0.
+    regions : mapping of str to ndarray
+        Quad9 connectivity of each named region.
+    cell_regions : tuple of str
+        The regions that make the cell.
+    cell_surface : ndarray of int
+        The cell's free surface nodes, in order.
+    kinematics : str
+        ``"axisymmetric"`` or ``"plane_strain"``.
+    element : str
+        The element type of every region (VTK name).
+    """
+
+    points: Array
+    regions: Mapping[str, IntArray]
+    cell_regions: tuple[str, ...]
+    cell_surface: IntArray
+    kinematics: str
+    element: str = "quad9"
+
+    @property
+    def n_points(self) -> int:
+        """Number of nodes."""
+        return len(self.points)
+
+    def positions(self, u: Array) -> Array:
+        """Current node positions for a displacement vector ``u``."""
+        return self.points + np.asarray(u).reshape(self.points.shape)
+
+
+@dataclass(frozen=True)
 class Result:
     """Outcome of :func:`confiner.simulate`; dimensionless (D0, E_gel).
+
+    Immutable: derive a changed copy with :meth:`replace`.
 
     Attributes
     ----------
@@ -61,6 +106,10 @@ class Result:
     convexified_steps : int
         Newton iterations whose tangent was indefinite and whose step came from
         its convexified (projected) form (included in ``newton_iterations``).
+    mesh : ResultMesh or None
+        The reference geometry (for plots and VTU files).
+    steps : tuple of StepRecord
+        Every converged load step, with its time and displacement vector.
     """
 
     config: Config
@@ -86,15 +135,24 @@ class Result:
     n_nodes: int = 0
     n_elements: int = 0
     n_dofs: int = 0
-    timings: dict[str, float] = field(default_factory=dict)
-    history: list[dict[str, float]] = field(default_factory=list)
-    model: Model | None = field(default=None, repr=False)
-    steps: list[StepRecord] = field(default_factory=list, repr=False)
+    timings: Mapping[str, float] = field(default_factory=dict)
+    history: tuple[Mapping[str, float], ...] = ()
+    mesh: ResultMesh | None = field(default=None, repr=False)
+    steps: tuple[StepRecord, ...] = field(default=(), repr=False)
 
     @property
     def converged(self) -> bool:
         """True when the result is a valid equilibrium."""
         return self.status == STATUS_CONVERGED
+
+    @property
+    def final_displacement(self) -> Array | None:
+        """The displacement vector of the final state (None without steps)."""
+        return self.steps[-1].u if self.steps else None
+
+    def replace(self, **changes: Any) -> Result:
+        """A copy with ``changes`` applied."""
+        return replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-data summary (JSON-ready): scalars, history and the configuration."""
@@ -109,7 +167,7 @@ class Result:
         out["converged"] = self.converged
         out["modulus_ratio"] = self.config.modulus_ratio
         out["timings"] = dict(self.timings)
-        out["history"] = list(self.history)
+        out["history"] = [dict(h) for h in self.history]
         out["config"] = self.config.to_dict()
         out["config_hash"] = self.config.digest()
         return out

@@ -4,72 +4,67 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
-    from confiner.results._result import Result
+    from confiner.results._result import Result, ResultMesh
 
 Array = NDArray[np.float64]
 
 
-def _point_fields(result: Result, u: Array) -> dict[str, Array]:
-    model = result.model
-    assert model is not None
-    n = model.mesh.n_points
+class FieldSource(Protocol):
+    """Something that evaluates nodal fields of a state (a built ``Model`` does)."""
+
+    def node_fields(self, u: Array) -> dict[str, Array]:
+        """Nodal fields (name -> array of one value per node) at displacement ``u``."""
+        ...
+
+
+def _point_fields(mesh: ResultMesh, u: Array, fields: FieldSource | None) -> dict[str, Array]:
+    n = mesh.n_points
     disp = u.reshape(-1, 2)
-    sigma = np.zeros((n, 3, 3))
-    for body in (model.cell, model.gel):
-        part = body.cauchy_stress_at_nodes(u, n)
-        nodes = np.unique(body.cells)
-        sigma[nodes] = part[nodes]
-    x = model.problem.positions(u)
-    pressure = np.zeros(n)
-    gc = model.gel_cell
-    pressure[gc.surface.nodes] = gc.pressure(x)
-    for plane in (model.cell_glass, model.gel_glass):
-        pressure[plane.surface.nodes] = np.maximum(pressure[plane.surface.nodes], plane.pressure(x))
     body_id = np.zeros(n)
-    body_id[np.unique(model.gel.cells)] = 1.0
-    return {
-        "displacement": np.column_stack([disp, np.zeros(n)]),
-        "cauchy_stress_rr": sigma[:, 0, 0],
-        "cauchy_stress_zz": sigma[:, 1, 1],
-        "cauchy_stress_rz": sigma[:, 0, 1],
-        "cauchy_stress_thth": sigma[:, 2, 2],
-        "contact_pressure": pressure,
-        "body": body_id,
-    }
+    for k, cells in enumerate(mesh.regions.values()):
+        body_id[np.unique(cells)] = float(k)
+    out = {"displacement": np.column_stack([disp, np.zeros(n)]), "body": body_id}
+    if fields is not None:
+        out.update(fields.node_fields(u))
+    return out
 
 
-def write_vtu(result: Result, path: str | Path) -> list[Path]:
+def write_vtu(result: Result, path: str | Path, fields: FieldSource | None = None) -> list[Path]:
     """Write the load history as ``<stem>_NNNN.vtu`` files plus ``<stem>.pvd``.
 
-    Coordinates are (r, z, 0) in D0 (plane strain: (x, y, 0)); stresses in E_gel.
+    Coordinates are (r, z, 0) in D0 (plane strain: (x, y, 0)). Every file has the
+    displacement and the region number (``body``: the mesh's regions in order, 0
+    the cell); with ``fields`` (the solved ``Model``) also the nodal Cauchy stress
+    (E_gel) and the contact pressure. The PVD's time steps are the steps' times.
     The final state is also written to ``<stem>.vtu``. Returns the written paths.
     """
     import meshio
 
-    if result.model is None or not result.steps:
+    mesh = result.mesh
+    if mesh is None or not result.steps:
         raise ValueError("the result holds no load steps to write")
     path = Path(path)
     stem = path.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
-    model = result.model
-    points = np.column_stack([model.mesh.points, np.zeros(model.mesh.n_points)])
-    cells = [("quad9", np.concatenate([model.mesh.cell_cells, model.mesh.gel_cells]))]
+    points = np.column_stack([mesh.points, np.zeros(mesh.n_points)])
+    cells = [(mesh.element, np.concatenate(list(mesh.regions.values())))]
     written = []
     collection = ET.Element("VTKFile", type="Collection", version="0.1")
     datasets = ET.SubElement(collection, "Collection")
     for k, rec in enumerate(result.steps):
         file = stem.parent / f"{stem.name}_{k:04d}.vtu"
-        meshio.Mesh(points, cells, point_data=_point_fields(result, rec.u)).write(file)
-        ET.SubElement(datasets, "DataSet", timestep=f"{rec.load:.9g}", part="0", file=file.name)
+        meshio.Mesh(points, cells, point_data=_point_fields(mesh, rec.u, fields)).write(file)
+        ET.SubElement(datasets, "DataSet", timestep=f"{rec.time:.9g}", part="0", file=file.name)
         written.append(file)
     final = stem.with_suffix(".vtu")
-    meshio.Mesh(points, cells, point_data=_point_fields(result, result.steps[-1].u)).write(final)
+    last = result.steps[-1].u
+    meshio.Mesh(points, cells, point_data=_point_fields(mesh, last, fields)).write(final)
     pvd = stem.with_suffix(".pvd")
     ET.ElementTree(collection).write(pvd, xml_declaration=True)
     return [*written, final, pvd]

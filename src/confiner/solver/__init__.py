@@ -2,6 +2,8 @@
 
 from confiner.solver._linear import LinearSolver, PardisoSolver, SuperLUSolver, make_linear_solver
 from confiner.solver._newton import NewtonResult, NewtonSettings, Timings, newton_solve
+from confiner.solver._program import PistonProgram
+from confiner.solver._protocol import NonlinearProblem
 from confiner.solver._stepping import (
     RampResult,
     SteppingSettings,
@@ -14,7 +16,9 @@ __all__ = [
     "LinearSolver",
     "NewtonResult",
     "NewtonSettings",
+    "NonlinearProblem",
     "PardisoSolver",
+    "PistonProgram",
     "RampResult",
     "StepRecord",
     "SteppingSettings",

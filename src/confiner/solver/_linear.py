@@ -105,18 +105,21 @@ PARDISO_IPARM = {0: 1, 1: 2, 7: 0, 9: 8, 20: 1}
 class PardisoSolver:
     """Intel MKL PARDISO (symmetric indefinite, upper triangle) via pypardiso.
 
-    ``CONFINER_PARDISO_MKL_DEFAULTS=1`` leaves ``iparm`` at MKL's defaults
-    instead of :data:`PARDISO_IPARM` (the benchmark's baseline).
+    Parameters
+    ----------
+    mkl_defaults : bool
+        Leave ``iparm`` at MKL's defaults instead of :data:`PARDISO_IPARM` (the
+        benchmark's baseline).
     """
 
     name = "pardiso"
 
-    def __init__(self) -> None:
+    def __init__(self, mkl_defaults: bool = False) -> None:
         _point_pypardiso_at_mkl()
         import pypardiso
 
         self._solver = pypardiso.PyPardisoSolver(mtype=-2)
-        if os.environ.get("CONFINER_PARDISO_MKL_DEFAULTS") != "1":
+        if not mkl_defaults:
             for index, value in PARDISO_IPARM.items():
                 self._solver.iparm[index] = value
         self._pattern: tuple[NDArray[np.int32], NDArray[np.int32]] | None = None

@@ -5,16 +5,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from confiner.solver._linear import LinearSolver
-
-if TYPE_CHECKING:
-    from confiner.model._problem import Problem
+from confiner.solver._protocol import NonlinearProblem
 
 Array = NDArray[np.float64]
 
@@ -47,7 +44,7 @@ class NewtonSettings:
     convexify : bool
         Where the tangent is indefinite, take the Newton step with its
         convexified form instead (every element and contact block projected onto
-        the PSD cone, see :meth:`Problem.tangent`).
+        the PSD cone, see :meth:`NonlinearProblem.tangent`).
     """
 
     residual_rtol: float = 1e-9
@@ -106,7 +103,7 @@ def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
 
 
 def newton_solve(
-    problem: Problem,
+    problem: NonlinearProblem,
     q0: Array,
     load: float,
     linear_solver: LinearSolver,

@@ -1,10 +1,9 @@
-"""Adaptive load stepping along the physical path (the piston ramp at fixed moduli)."""
+"""Adaptive load stepping along the physical path: the piston program in time."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -12,9 +11,8 @@ from numpy.typing import NDArray
 from confiner.solver._anderson import AndersonMixer
 from confiner.solver._linear import LinearSolver
 from confiner.solver._newton import NewtonSettings, Timings, newton_solve
-
-if TYPE_CHECKING:
-    from confiner.model._problem import Problem
+from confiner.solver._program import PistonProgram
+from confiner.solver._protocol import NonlinearProblem
 
 Array = NDArray[np.float64]
 
@@ -26,11 +24,12 @@ class SteppingSettings:
     Parameters
     ----------
     initial_step : float
-        First load increment as a fraction of the final load.
+        First increment as a fraction of the program segment (the whole ramp of a
+        one-segment program).
     min_step : float
-        Smallest increment (fraction of the final load) before the ramp fails.
+        Smallest increment (fraction of the segment) before the ramp fails.
     max_step : float
-        Largest increment (fraction of the final load).
+        Largest increment (fraction of the segment).
     grow : float
         Step growth after an easy step.
     easy_iterations : int
@@ -73,15 +72,32 @@ class SteppingSettings:
     ramp_penalty: float = 1.0
 
 
-@dataclass
+@dataclass(frozen=True)
 class StepRecord:
-    """One converged load step."""
+    """One converged load step.
+
+    Attributes
+    ----------
+    load : float
+        Piston travel / D0.
+    iterations : int
+        Newton iterations of the step.
+    piston_force : float
+        Force on the piston / (E_gel D0^2).
+    energy : float
+        Total potential energy.
+    u : ndarray
+        Full displacement vector.
+    time : float
+        Time at the end of the step (the program's time; a ramp runs from 0 to 1).
+    """
 
     load: float
     iterations: int
     piston_force: float
     energy: float
     u: Array
+    time: float = float("nan")
 
 
 @dataclass
@@ -114,7 +130,7 @@ def _flat(parts: list[Array]) -> Array:
 class _Solver:
     """Shared state of one ramp: the problem, settings and running totals."""
 
-    problem: Problem
+    problem: NonlinearProblem
     linear_solver: LinearSolver
     newton: NewtonSettings
     stepping: SteppingSettings
@@ -138,11 +154,13 @@ class _Solver:
         self.timings.add(result.timings)
         return result
 
-    def record(self, q: Array, load: float, iterations: int) -> StepRecord:
+    def record(self, q: Array, load: float, iterations: int, time: float) -> StepRecord:
         problem = self.problem
         u = problem.displacement(q, load)
         _, f_int = problem.gradient(u)
-        rec = StepRecord(load, iterations, problem.piston_force(f_int), problem.energy(u).total, u)
+        rec = StepRecord(
+            load, iterations, problem.piston_force(f_int), problem.energy(u).total, u, time
+        )
         self.steps.append(rec)
         if self.callback is not None:
             self.callback(rec)
@@ -165,19 +183,26 @@ class _Solver:
     def advance(
         self,
         q: Array,
-        load0: float,
-        load1: float,
+        time0: float,
+        time1: float,
+        program: PistonProgram,
         stop: Callable[[StepRecord], bool] | None = None,
     ) -> tuple[Array, float, str | None]:
-        """Step from ``load0`` to ``load1``; returns (q, load reached, failure reason or None)."""
+        """Step along ``program`` from ``time0`` to ``time1``.
+
+        Returns (q, time reached, failure reason or None). Each step saves the
+        problem's step state and restores it when the step is cut back.
+        """
         problem, st = self.problem, self.stepping
-        span = load1 - load0
+        span = time1 - time0
         q_prev: Array | None = None
         t, dt, dt_prev = 0.0, st.initial_step, st.initial_step
         while t < 1.0 - 1e-12:
             dt = min(dt, 1.0 - t)
-            load = load0 + (t + dt) * span
-            saved = problem.multipliers()
+            time = time0 + (t + dt) * span
+            load = program.value(time)
+            saved = problem.snapshot()
+            problem.begin_step(problem.displacement(q, program.value(time0 + t * span)), time)
             start = q
             if st.extrapolate and q_prev is not None:
                 guess = q + (dt / dt_prev) * (q - q_prev)
@@ -190,14 +215,15 @@ class _Solver:
             if not result.converged and start is not q:
                 result = self.solve(q, load)
             if not result.converged:
-                problem.set_multipliers(saved)
+                problem.restore(saved)
                 dt *= 0.5
                 if dt < st.min_step:
+                    reached = time0 + t * span
                     reason = (
                         f"load step fell below {st.min_step:g} of the load at load "
-                        f"{load0 + t * span:.6g}: {result.reason}"
+                        f"{program.value(reached):.6g}: {result.reason}"
                     )
-                    return q, load0 + t * span, reason
+                    return q, reached, reason
                 continue
             q_prev, q = q, result.q
             t += dt
@@ -205,12 +231,12 @@ class _Solver:
             if st.augment_each_step:
                 self.before_update = problem.multipliers()
                 problem.update_multipliers(problem.displacement(q, load))
-            rec = self.record(q, load, result.iterations)
+            rec = self.record(q, load, result.iterations, time)
             if stop is not None and stop(rec):
-                return q, load, None
+                return q, time, None
             if result.iterations <= st.easy_iterations:
                 dt = min(dt * st.grow, st.max_step)
-        return q, load1, None
+        return q, time1, None
 
     def resolve(self, q: Array, load: float, before: list[Array] | None, depth: int = 0):
         """Re-solve at fixed load after a multiplier update from ``before`` to the current ones.
@@ -287,29 +313,38 @@ class _Solver:
 
 
 def ramp(
-    problem: Problem,
-    final_load: float,
+    problem: NonlinearProblem,
+    program: PistonProgram | float,
     linear_solver: LinearSolver,
     newton: NewtonSettings,
     stepping: SteppingSettings,
     callback: StepCallback | None = None,
 ) -> RampResult:
-    """Ramp the piston travel from 0 to ``final_load`` with adaptive steps and cut-backs.
+    """Drive the piston travel along ``program`` with adaptive steps and cut-backs.
 
-    After every converged step the contact multipliers get one Uzawa update; at
-    the final load they are updated until the largest penetration is below
-    ``stepping.gap_tolerance``, re-equilibrating each time.
+    Each linear piece of the program is stepped in turn (a float is a ramp from 0
+    to that travel over unit time). After every converged step the contact
+    multipliers get one Uzawa update; at the end of the program they are updated
+    until the largest penetration is below ``stepping.gap_tolerance``,
+    re-equilibrating each time.
     """
+    if not isinstance(program, PistonProgram):
+        program = PistonProgram.ramp(float(program))
+    if program.kind != "travel":
+        raise ValueError("ramp drives a travel program; a pressure target goes to ramp_to_force")
     s = _Solver(problem, linear_solver, newton, stepping, callback)
     full = problem.penalties()
     if stepping.ramp_penalty != 1.0:
         problem.set_penalties([stepping.ramp_penalty * p for p in full])
+    q = np.zeros(problem.n_free)
     try:
-        q, load, failure = s.advance(np.zeros(problem.n_free), 0.0, final_load)
+        for time0, time1 in program.segments():
+            q, reached, failure = s.advance(q, time0, time1, program)
+            if failure is not None:
+                return s.result(q, program.value(reached), False, failure)
     finally:
         problem.set_penalties(full)
-    if failure is not None:
-        return s.result(q, load, False, failure)
+    final_load, end = program.final_value, program.end_time
     if stepping.ramp_penalty != 1.0:
         s.before_update = None  # the last ramp update belongs to other penalties
     q, failure = s.equilibrate(q, final_load)
@@ -317,12 +352,12 @@ def ramp(
         return s.result(q, final_load, False, failure)
     if s.steps:
         s.steps.pop()
-    s.record(q, final_load, 0)
+    s.record(q, final_load, 0, end)
     return s.result(q, final_load, True, "converged")
 
 
 def ramp_to_force(
-    problem: Problem,
+    problem: NonlinearProblem,
     target_force: float,
     max_load: float,
     linear_solver: LinearSolver,
@@ -340,12 +375,19 @@ def ramp_to_force(
     refined by the Illinois variant of regula falsi, each trial re-solved from the
     bracketing state below it and equilibrated, to ``stepping.force_rtol``.
     """
+    if problem.stateful:
+        raise ValueError(
+            "a pressure target is found by a search over static solves; a history-dependent "
+            "material needs a travel program"
+        )
     s = _Solver(problem, linear_solver, newton, stepping, callback)
+    # Pseudo-time is the travel itself (D0): steps carry time = load.
+    travel = PistonProgram((0.0, max_load), (0.0, max_load))
     q, load = np.zeros(problem.n_free), 0.0
     while load < max_load - 1e-12 and not (s.steps and s.steps[-1].piston_force >= target_force):
         chunk_end = min(load + chunk, max_load)
         q, load, failure = s.advance(
-            q, load, chunk_end, stop=lambda r: r.piston_force >= target_force
+            q, load, chunk_end, travel, stop=lambda r: r.piston_force >= target_force
         )
         if failure is not None:
             return s.result(q, load, False, failure)
@@ -359,7 +401,11 @@ def ramp_to_force(
             f"{target_force:.6g} up to the largest travel {max_load:g} D0",
         )
     hi = s.steps[-1]
-    lo = s.steps[-2] if len(s.steps) > 1 else StepRecord(0.0, 0, 0.0, 0.0, np.zeros(problem.n_dofs))
+    lo = (
+        s.steps[-2]
+        if len(s.steps) > 1
+        else StepRecord(0.0, 0, 0.0, 0.0, np.zeros(problem.n_dofs), 0.0)
+    )
     q_lo = lo.u[problem.free_dofs]
     mult_lo = problem.multipliers()  # multipliers near the upper state; good start for trials
     f_lo, f_hi = lo.piston_force - target_force, hi.piston_force - target_force
@@ -374,7 +420,7 @@ def ramp_to_force(
         q_t, failure = s.equilibrate(result.q, trial)
         if failure is not None:
             return s.result(q_t, trial, False, f"pressure search: {failure}")
-        rec = s.record(q_t, trial, result.iterations)
+        rec = s.record(q_t, trial, result.iterations, trial)
         f_t = rec.piston_force - target_force
         if abs(f_t) <= stepping.force_rtol * target_force:
             return s.result(q_t, trial, True, "converged")

@@ -8,21 +8,21 @@ took 15.8 s with both pools at 2 threads and 9.8 s with OpenBLAS at 1
 (``benchmarks/run.py``). :func:`blas_single_threaded` limits OpenBLAS (not MKL)
 to one thread for the duration of a solve, using threadpoolctl when it is
 installed (the ``fast`` extra, with pypardiso); otherwise it does nothing.
-Setting ``CONFINER_KEEP_BLAS_THREADS=1`` turns the limit off (the benchmark's
-baseline).
+``solve(model, restrict_blas_threads=False)`` leaves the threads alone (the
+benchmark's baseline).
 """
 
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Iterator
 
 
 @contextlib.contextmanager
-def blas_single_threaded() -> Iterator[None]:
-    """Limit OpenBLAS to one thread inside the block (no-op without threadpoolctl)."""
-    if os.environ.get("CONFINER_KEEP_BLAS_THREADS") == "1":
+def blas_single_threaded(active: bool = True) -> Iterator[None]:
+    """Limit OpenBLAS to one thread inside the block (no-op without threadpoolctl,
+    or when not ``active``)."""
+    if not active:
         yield
         return
     try:
