@@ -17,6 +17,7 @@ Results go to stdout and ``benchmarks/results/latest.json``.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -25,6 +26,9 @@ import sys
 from _results import save
 
 from confiner import Config, simulate
+from confiner.model import build_model, solve, solver_settings
+from confiner.results import Result
+from confiner.solver import PardisoSolver
 
 CASES = [
     ("default mesh, ratio 1", {"mesh.preset": "default"}),
@@ -45,10 +49,8 @@ BASELINE_ELEMENT_PSD = "default mesh, ratio 1, element-matrix PSD projection (co
 BASELINE_ELEMENT_PSD_SEED = "seed-sized mesh, ratio 1, element-matrix PSD projection"
 BASELINE_SERIAL = "default mesh, ratio 1, serial element kernels"
 BASELINE_SERIAL_SEED = "seed-sized mesh, ratio 1, serial element kernels"
-#: Baselines run in this process with an environment switch set for their duration.
+#: Baselines run in this process with an operational switch set for their duration.
 BASELINES_SWITCHED = [
-    (BASELINE_ELEMENT_PSD, {"mesh.preset": "default"}, "CONFINER_ELEMENT_PSD"),
-    (BASELINE_ELEMENT_PSD_SEED, {"mesh.preset": "seed"}, "CONFINER_ELEMENT_PSD"),
     (BASELINE_SERIAL, {"mesh.preset": "default"}, "CONFINER_KERNEL_THREADS"),
     (BASELINE_SERIAL_SEED, {"mesh.preset": "seed"}, "CONFINER_KERNEL_THREADS"),
 ]
@@ -62,8 +64,47 @@ BASELINE_EXACT = "default mesh, ratio 1, exact Newton on indefinite tangents (no
 BASELINE_EXACT_SOFT = "default mesh, ratio 0.3, exact Newton on indefinite tangents (no projection)"
 
 
+def _element_projection(config: Config) -> Result:
+    """Solve with every element matrix projected whole (confiner <= 0.2)."""
+    model = build_model(config)
+    for body in model.bodies.values():
+        body.tangent_projection = "element"
+    return solve(model)
+
+
+def _with_settings(
+    config: Config,
+    newton: dict[str, object] | None = None,
+    stepping: dict[str, object] | None = None,
+    **options: object,
+) -> Result:
+    """Solve with some Newton / stepping settings or solve options changed."""
+    default_newton, default_stepping = solver_settings(config)
+    return solve(
+        build_model(config),
+        newton=dataclasses.replace(default_newton, **(newton or {})),
+        stepping=dataclasses.replace(default_stepping, **(stepping or {})),
+        **options,  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+#: Baselines that are settings of the solve (no switch in confiner's modules).
+BASELINES_SETTINGS = [
+    (BASELINE_ELEMENT_PSD, lambda: _element_projection(Config())),
+    (BASELINE_ELEMENT_PSD_SEED,
+     lambda: _element_projection(Config().with_updates({"mesh.preset": "seed"}))),
+    (BASELINE_THREADS, lambda: _with_settings(Config(), restrict_blas_threads=False)),
+    (BASELINE_PARDISO,
+     lambda: _with_settings(Config(), linear_solver=PardisoSolver(mkl_defaults=True))),
+    (BASELINE_CHORD, lambda: _with_settings(Config(), stepping={"chord_resolves": False})),
+    (BASELINE_EXACT, lambda: _with_settings(Config(), newton={"convexify": False})),
+    (BASELINE_EXACT_SOFT, lambda: _with_settings(
+        Config().with_updates({"cell.modulus_ratio": 0.3}), newton={"convexify": False})),
+]  # fmt: skip
+
+
 def _in_fresh_process(case: str, env_switch: str, ratio: float = 1.0) -> dict[str, object]:
-    """The default solve in a fresh process with one of confiner's baseline switches on."""
+    """The default solve in a fresh process with one of confiner's operational switches on."""
     code = (
         "import json; from confiner import Config, simulate; "
         f"r = simulate(Config().with_updates({{'cell.modulus_ratio': {ratio}}})); "
@@ -110,7 +151,7 @@ def main() -> None:
     for name, updates in CASES + BASELINES_IN_PROCESS:
         r = simulate(Config().with_updates(updates))
         row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
-                   r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
+                   r.chord_steps, dict(r.timings), r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
     for name, updates, switch in BASELINES_SWITCHED:
@@ -120,19 +161,17 @@ def main() -> None:
         finally:
             os.environ.pop(switch)
         row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
-                   r.chord_steps, r.timings, r.lambda_d)  # fmt: skip
+                   r.chord_steps, dict(r.timings), r.lambda_d)  # fmt: skip
         rows.append(row)
         print(json.dumps(row), flush=True)
-    for case, switch in (
-        (BASELINE_THREADS, "CONFINER_KEEP_BLAS_THREADS"),
-        (BASELINE_PARDISO, "CONFINER_PARDISO_MKL_DEFAULTS"),
-        (BASELINE_CHORD, "CONFINER_NO_CHORD"),
-        (BASELINE_NUMBA, "CONFINER_NO_NUMBA"),
-        (BASELINE_EXACT, "CONFINER_NO_CONVEXIFY"),
-    ):
-        rows.append(_in_fresh_process(case, switch))
-        print(json.dumps(rows[-1]), flush=True)
-    rows.append(_in_fresh_process(BASELINE_EXACT_SOFT, "CONFINER_NO_CONVEXIFY", ratio=0.3))
+    for name, run in BASELINES_SETTINGS:
+        r = run()
+        row = _row(name, r.status, r.n_nodes, r.wall_time_s, r.newton_iterations,
+                   r.chord_steps, dict(r.timings), r.lambda_d)  # fmt: skip
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    # numba is chosen at import: the numpy routines need a fresh process.
+    rows.append(_in_fresh_process(BASELINE_NUMBA, "CONFINER_NO_NUMBA"))
     print(json.dumps(rows[-1]), flush=True)
     base = {r["case"]: r for r in rows}
     fast, slow = base["default mesh, ratio 1"], base["default mesh, ratio 1, superlu"]

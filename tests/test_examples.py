@@ -52,3 +52,15 @@ def test_measure_images() -> None:
         assert row["df_um"] == pytest.approx(cell.diameter_px * lam * ex.PIXEL_UM, rel=0.01)
     assert (ok["status"] == "ok").all()
     assert ex.results.loc[ex.results["cell_id"] == "5", "status"].item().startswith("invalid")
+
+
+def test_two_region_cell() -> None:
+    ex = _load("two_region_cell")
+    assert ex.result.status == "converged", ex.result.reason
+    assert set(ex.mesh.cell_regions) == {"cortex", "interior"}
+    assert len(ex.mesh.regions["cortex"]) > 0 and len(ex.mesh.regions["interior"]) > 0
+    # A 0.2 E_gel interior widens more than a homogeneous cell of E_gel (1.09 on this
+    # model) even inside a 5 E_gel cortex ring; and the cell keeps its volume (nu 0.49).
+    assert 1.1 < ex.result.lambda_d < 1.3
+    assert ex.result.volume_ratio > 0.95
+    assert ex.result.lambda_d == pytest.approx(float(ex.summary.split("= ")[1][:6]), abs=1e-4)
