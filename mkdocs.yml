@@ -97,3 +97,4 @@ nav:
       - confiner.curves: api/curves.md
       - confiner.charts: api/charts.md
       - confiner.config: api/config.md
+      - Composing a model: api/model.md
