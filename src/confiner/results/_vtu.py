@@ -24,12 +24,14 @@ class FieldSource(Protocol):
 
 
 def _point_fields(mesh: ResultMesh, u: Array, fields: FieldSource | None) -> dict[str, Array]:
-    n = mesh.n_points
-    disp = u.reshape(-1, 2)
+    n, dim = mesh.points.shape
+    disp = u.reshape(n, dim)
     body_id = np.zeros(n)
     for k, cells in enumerate(mesh.regions.values()):
         body_id[np.unique(cells)] = float(k)
-    out = {"displacement": np.column_stack([disp, np.zeros(n)]), "body": body_id}
+    padded = np.zeros((n, 3))
+    padded[:, :dim] = disp
+    out = {"displacement": padded, "body": body_id}
     if fields is not None:
         out.update(fields.node_fields(u))
     return out
@@ -52,7 +54,8 @@ def write_vtu(result: Result, path: str | Path, fields: FieldSource | None = Non
     path = Path(path)
     stem = path.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
-    points = np.column_stack([mesh.points, np.zeros(mesh.n_points)])
+    points = np.zeros((mesh.n_points, 3))
+    points[:, : mesh.points.shape[1]] = mesh.points
     cells = [(mesh.element, np.concatenate(list(mesh.regions.values())))]
     written = []
     collection = ET.Element("VTKFile", type="Collection", version="0.1")
