@@ -49,6 +49,9 @@ MATERIALS = ("neo_hooke", "mooney_rivlin", "ogden")
 MAX_C01_FRACTION = 0.9
 #: Largest accepted |alpha| of an Ogden term.
 MAX_OGDEN_ALPHA = 30.0
+#: Largest accepted volume penalty p (``cell.volume_penalty``): V/V0 - 1 falls like
+#: 1/p, to ~1e-6 here, while the tangent's condition number grows like p.
+MAX_VOLUME_PENALTY = 1e6
 
 
 def _number_list(key: str, value: Any) -> tuple[float, ...]:
@@ -134,9 +137,11 @@ class CellConfig:
     mooney_rivlin_c01_fraction: float = 0.0
     ogden_alpha: tuple[float, ...] = (2.0,)
     ogden_mu_fractions: tuple[float, ...] = (1.0,)
+    volume_penalty: float = 0.0
 
     def __post_init__(self) -> None:
         _check_choice("cell.formulation", self.formulation, FORMULATIONS)
+        _check_range("cell.volume_penalty", self.volume_penalty, 0.0, MAX_VOLUME_PENALTY)
         if self.modulus_ratio is not None:
             _check_range("cell.modulus_ratio", self.modulus_ratio, 0.0, 1e4, open_low=True)
         if self.E_pa is not None:
@@ -157,9 +162,11 @@ class GelConfig:
     mooney_rivlin_c01_fraction: float = 0.0
     ogden_alpha: tuple[float, ...] = (2.0,)
     ogden_mu_fractions: tuple[float, ...] = (1.0,)
+    volume_penalty: float = 0.0
 
     def __post_init__(self) -> None:
         _check_choice("gel.formulation", self.formulation, FORMULATIONS)
+        _check_range("gel.volume_penalty", self.volume_penalty, 0.0, MAX_VOLUME_PENALTY)
         if self.E_pa is not None:
             _check_range("gel.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("gel.nu", self.nu, 0.0, 0.5, open_high=True)
@@ -277,9 +284,16 @@ _SECTIONS: dict[str, type] = {
 ADDED_KEYS: tuple[tuple[str, str], ...] = tuple(
     (section, key)
     for section in ("cell", "gel")
-    for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+    for key in (
+        "material",
+        "mooney_rivlin_c01_fraction",
+        "ogden_alpha",
+        "ogden_mu_fractions",
+        "volume_penalty",
+    )
 )
-"""Configuration keys introduced after confiner 0.3 (the material laws): left out of
+"""Configuration keys introduced after confiner 0.3 (the material laws, the volume
+penalty): left out of
 :meth:`Config.digest` at their defaults. A key added later goes here too."""
 
 

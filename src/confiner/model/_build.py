@@ -14,6 +14,7 @@ from confiner.fem import SolidBody, kinematics_from_name
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
+from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
@@ -115,5 +116,6 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         prescribed,
         pattern,
         loaded_dofs=2 * mesh.gel_top + 1,
+        terms=volume_penalty_terms(config, mesh, kin),
     )
     return Model(config, mesh, kin, problem, cell, gel, gel_cell, cell_glass, gel_glass)

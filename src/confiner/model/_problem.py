@@ -13,6 +13,9 @@ from numpy.typing import NDArray
 from confiner.contact import ContactSet
 from confiner.contact._terms import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
+from confiner.fem._global_term import GlobalTerm
+from confiner.model._global_terms import add_term_gradients, term_tangent
+from confiner.solver._low_rank import LowRankTangent
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -24,11 +27,13 @@ class EnergyParts:
 
     elastic: float
     contact: float
+    #: Global terms (the volume penalties); 0 without any.
+    terms: float = 0.0
 
     @property
     def total(self) -> float:
         """Sum of the parts."""
-        return self.elastic + self.contact
+        return self.elastic + self.contact + self.terms
 
 
 class Problem:
@@ -49,6 +54,10 @@ class Problem:
         Prescribed displacement per unit load (zero where fixed).
     loaded_dofs : ndarray of int
         DOFs whose reaction is the piston force (the gel top, z direction).
+    terms : sequence of GlobalTerm, optional
+        Energy terms coupling many DOFs (volume penalties): added to the energy and
+        gradient; with any, :meth:`tangent` returns a
+        :class:`~confiner.solver._low_rank.LowRankTangent`.
     """
 
     def __init__(
@@ -59,6 +68,7 @@ class Problem:
         prescribed: NDArray[np.bool_],
         load_pattern: Array,
         loaded_dofs: IntArray,
+        terms: Sequence[GlobalTerm] = (),
     ) -> None:
         self.points = np.asarray(points, dtype=float)
         self.bodies = list(bodies)
@@ -78,7 +88,8 @@ class Problem:
         self.contact_time = 0.0
         self.projection_time = 0.0
         # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
-        zones = [c.coupled_dofs() for c in self.contacts]
+        self.terms = list(terms)
+        zones = [c.coupled_dofs() for c in self.contacts] + [t.dofs.ravel() for t in self.terms]
         self.assembler = ReducedAssembler(
             reduced,
             [b.dofs for b in self.bodies],
@@ -107,7 +118,7 @@ class Problem:
         t0 = time.perf_counter()
         contact = sum(c.energy(x) for c in self.contacts)
         self.contact_time += time.perf_counter() - t0
-        return EnergyParts(float(elastic), float(contact))
+        return EnergyParts(float(elastic), float(contact), sum(t.energy(u) for t in self.terms))
 
     def internal_force(self, u: Array) -> Array:
         """Global (all-DOF) elastic internal-force vector.
@@ -135,17 +146,21 @@ class Problem:
     def gradient(self, u: Array) -> tuple[Array, Array]:
         """Reduced gradient of the total energy and the full elastic force vector."""
         f_int = self.internal_force(u)
-        total = f_int + self.contact_force(u)
+        total = add_term_gradients(f_int + self.contact_force(u), self.terms, u)
         return total[self.free_dofs], f_int
 
-    def tangent(self, u: Array, geometric: bool = True, convex: bool = False) -> sp.csr_matrix:
+    def tangent(
+        self, u: Array, geometric: bool = True, convex: bool = False
+    ) -> sp.csr_matrix | LowRankTangent:
         """Reduced tangent matrix (Hessian of the total energy).
 
         With ``convex``, a positive semi-definite tangent whose Newton step
         descends even where the exact one is indefinite: the bodies' material
         tangents projected onto the PSD cone at every Gauss point
         (:meth:`~confiner.fem.SolidBody.element_stiffness`) and every contact
-        block projected (:func:`confiner.fem._psd.project_psd`).
+        block projected (:func:`confiner.fem._psd.project_psd`). With global terms,
+        their local blocks join the sparse matrix and their low-rank parts stay
+        apart (:func:`~confiner.model._global_terms.term_tangent`).
         """
         t0 = time.perf_counter()
         x = self.positions(u)
@@ -162,6 +177,10 @@ class Problem:
             self.projection_time += time.perf_counter() - t0
         else:
             matrices = [b.element_stiffness(u) for b in self.bodies]
+        if self.terms:
+            return term_tangent(
+                self.assembler, self.free_dofs, matrices, blocks, self.terms, u, convex
+            )
         return self.assembler.matrix(matrices, blocks=blocks)
 
     def min_jacobian(self, u: Array) -> float:

@@ -35,6 +35,7 @@ from confiner.solver import (
     ramp,
     ramp_to_force,
 )
+from confiner.solver._low_rank import LowRankSolver
 from confiner.solver._threads import blas_single_threaded
 
 
@@ -157,6 +158,8 @@ def simulate(
     model = build_model(config)
     newton, stepping = _settings(config)
     solver = make_linear_solver(config.solver.linear_solver)
+    if model.problem.terms:  # volume penalties: sparse + low-rank tangents
+        solver = LowRankSolver(solver)
     with blas_single_threaded():
         if config.load.mode == "displacement":
             ramp_result = ramp(

@@ -8,10 +8,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from confiner.solver._linear import LinearSolver
+from confiner.solver._low_rank import shift_diagonal
 
 if TYPE_CHECKING:
     from confiner.model._problem import Problem
@@ -189,9 +189,9 @@ def newton_solve(
                 if not np.isfinite(slope) or slope >= 0.0:
                     # Still no descent (or no convexification): shift the tangent by
                     # tau * diag(|K|) until the step descends (Levenberg-Marquardt).
-                    diag = sp.diags(np.abs(K.diagonal()) + 1e-300)
+                    diag = np.abs(K.diagonal()) + 1e-300
                     for tau in (1e-6, 1e-4, 1e-2, 1.0):
-                        dq = -linear_solver.solve((K + tau * diag).tocsr(), R)
+                        dq = -linear_solver.solve(shift_diagonal(K, tau * diag), R)
                         slope = float(R @ dq)
                         if np.isfinite(slope) and slope < 0.0:
                             break
