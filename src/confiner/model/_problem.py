@@ -118,7 +118,8 @@ class Problem:
         t0 = time.perf_counter()
         contact = sum(c.energy(x) for c in self.contacts)
         self.contact_time += time.perf_counter() - t0
-        return EnergyParts(float(elastic), float(contact), sum(t.energy(u) for t in self.terms))
+        terms = float(sum(t.energy(u) for t in self.terms))
+        return EnergyParts(float(elastic), float(contact), terms)
 
     def internal_force(self, u: Array) -> Array:
         """Global (all-DOF) elastic internal-force vector.
