@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,9 +18,11 @@ from confiner.contact import (
     surface_nodes,
 )
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
+from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
+from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
@@ -151,10 +153,12 @@ class Model:
         bodies: Mapping[str, SolidBody],
         contacts: Mapping[str, ContactSet],
         supports: Supports,
+        terms: Sequence[GlobalTerm] = (),
     ) -> Model:
-        """Join bodies, contact pairs and supports into a model.
+        """Join bodies, contact pairs, supports and global terms into a model.
 
-        Every region of ``mesh`` needs a body of the same name.
+        Every region of ``mesh`` needs a body of the same name. ``terms`` are
+        energies of many DOFs at once (the volume penalty of eq. 32-33).
         """
         missing = set(mesh.regions) - set(bodies)
         if missing:
@@ -166,6 +170,7 @@ class Model:
             supports.prescribed,
             supports.pattern,
             loaded_dofs=supports.loaded_dofs,
+            terms=terms,
         )
         return cls(config, mesh, kinematics, dict(bodies), dict(contacts), problem)
 
@@ -284,4 +289,5 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     }
     contacts = confiner_contacts(mesh, kin, config.contact.penalty, max(e_cell, 1.0), length_scale)
     supports = confiner_supports(mesh, config.geometry.cell_base)
-    return Model.assemble(config, mesh, kin, bodies, contacts, supports)
+    terms = volume_penalty_terms(config, mesh, kin)
+    return Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)

@@ -38,6 +38,7 @@ from confiner.solver import (
     ramp,
     ramp_to_force,
 )
+from confiner.solver._low_rank import LowRankSolver
 from confiner.solver._threads import blas_single_threaded
 
 
@@ -207,6 +208,8 @@ def solve(
     stepping = stepping or default_stepping
     program = program or piston_program(config)
     solver = linear_solver or make_linear_solver(config.solver.linear_solver)
+    if model.problem.terms:  # volume penalties: sparse + low-rank tangents
+        solver = LowRankSolver(solver)
     with blas_single_threaded(restrict_blas_threads):
         if program.kind == "travel":
             ramp_result = ramp(model.problem, program, solver, newton, stepping, callback)
