@@ -104,3 +104,14 @@ def test_superlu_inertia_matches_pardiso_on_tangents_of_a_soft_solve() -> None:
     reported = [(s, p) for s, p in seen if s is not None]
     assert any(p > 0 for _, p in reported) and any(p == 0 for _, p in reported)
     assert all(s == p for s, p in reported)
+
+
+def test_a_zero_pivot_with_a_coupling_is_indefinite() -> None:
+    """[[0, b], [b, 0]] has eigenvalues +-b: the compiled screen must flag it (it skipped
+    zero pivots and reported such blocks PSD, found with the volume penalty's blocks)."""
+    from confiner.fem._psd import indefinite_blocks
+
+    blocks = np.array(
+        [[[0.0, 1.0], [1.0, 0.0]], [[0.0, 0.0], [0.0, 2.0]], [[1e-20, 0.5], [0.5, 3.0]]]
+    )
+    assert indefinite_blocks(blocks).tolist() == [True, False, True]

@@ -44,7 +44,13 @@ def _has_negative_pivot(H, A, tolerance):  # pragma: no cover - compiled
         if d < -floor:
             return True
         if d <= floor:
-            continue  # a (numerically) zero pivot: skip its column
+            # A (numerically) zero pivot. In a PSD matrix its column is zero too
+            # (a_ik^2 <= a_ii a_kk <= floor * scale); a clearly larger entry makes the
+            # 2x2 minor [[0, b], [b, c]] negative: indefinite.
+            for i in range(k + 1, n):
+                if A[i, k] * A[i, k] > 4.0 * floor * max(scale, 1e-300):
+                    return True
+            continue
         for i in range(k + 1, n):
             column[i] = A[i, k]
         for i in range(k + 1, n):

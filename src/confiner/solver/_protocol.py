@@ -16,6 +16,8 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from confiner.solver._low_rank import LowRankTangent
+
 Array = NDArray[np.float64]
 
 
@@ -65,8 +67,11 @@ class NonlinearProblem(Protocol):
         """Reduced gradient of the energy and the full elastic force vector."""
         ...
 
-    def tangent(self, u: Array, geometric: bool = True, convex: bool = False) -> sp.csr_matrix:
-        """Reduced Hessian (``convex``: a positive semi-definite stand-in)."""
+    def tangent(
+        self, u: Array, geometric: bool = True, convex: bool = False
+    ) -> sp.csr_matrix | LowRankTangent:
+        """Reduced Hessian (``convex``: a positive semi-definite stand-in); a sparse
+        matrix plus a low-rank part where global terms couple many DOFs."""
         ...
 
     def min_jacobian(self, u: Array) -> float:
