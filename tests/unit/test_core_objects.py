@@ -33,7 +33,8 @@ def test_quad9_partition_of_unity_and_exact_derivatives() -> None:
     assert np.allclose(dN[:, :, 0] @ f, 2 * xi[:, 0] * xi[:, 1])
     # Central finite differences of the shape functions.
     h = 1e-6
-    fd = (QUAD9.shape_functions(xi + [h, 0])[0] - QUAD9.shape_functions(xi - [h, 0])[0]) / 2 / h
+    step = np.array([h, 0.0])
+    fd = (QUAD9.shape_functions(xi + step)[0] - QUAD9.shape_functions(xi - step)[0]) / 2 / h
     assert np.allclose(fd, dN[:, :, 0], atol=1e-8)
     assert QUAD9.facets.shape == (4, 3) and ELEMENTS["quad9"] is QUAD9
     assert len(QUAD9.sample_points(5)) == 25

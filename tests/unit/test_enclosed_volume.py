@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.fem import Axisymmetric, PlaneStrain, SolidBody
+from confiner.fem import Axisymmetric, PlaneStrain, Region, SolidBody
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
 from confiner.fem._volume_penalty import VolumePenalty
 from confiner.materials import NeoHooke
@@ -47,8 +47,8 @@ def test_boundary_volume_equals_gauss_volume_on_the_cell_mesh(kin, shape, record
     """The free-surface integral (axis and base left out) is the body's volume, before and
     after a large deformation that keeps the axis at r = 0 and the base horizontal."""
     mesh = _mesh(shape)
-    cell = SolidBody(mesh.points, mesh.cell_cells, NeoHooke.from_youngs(1.0, 0.3), kin)
-    gel = SolidBody(mesh.points, mesh.gel_cells, NeoHooke.from_youngs(1.0, 0.3), kin)
+    cell = SolidBody(Region(mesh.points, mesh.cell_cells), kin, NeoHooke.from_youngs(1.0, 0.3))
+    gel = SolidBody(Region(mesh.points, mesh.gel_cells), kin, NeoHooke.from_youngs(1.0, 0.3))
     cell_v = EnclosedVolume(mesh.points, mesh.cell_surface_edges, kin)
     gel_edges = np.concatenate([mesh.gel_bottom_edges, _ordered_edges(mesh.gel_outer)])
     gel_v = EnclosedVolume(mesh.points, gel_edges, kin)
@@ -74,7 +74,7 @@ def test_closed_boundary_needs_no_condition(kin) -> None:
     """With the whole closed boundary, any displacement (axis and base moved) gives the
     body's volume."""
     mesh = _mesh("attached_hemisphere")
-    body = SolidBody(mesh.points, mesh.cell_cells, NeoHooke.from_youngs(1.0, 0.3), kin)
+    body = SolidBody(Region(mesh.points, mesh.cell_cells), kin, NeoHooke.from_youngs(1.0, 0.3))
     enclosed = EnclosedVolume(mesh.points, closed_boundary_edges(mesh.cell_cells), kin)
     rng = np.random.default_rng(1)
     u = _deformed(mesh) + 0.01 * rng.standard_normal(2 * mesh.n_points)

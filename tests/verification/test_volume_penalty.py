@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from confiner.fem import Axisymmetric, PlaneStrain, SolidBody
+from confiner.fem import Axisymmetric, PlaneStrain, Region, SolidBody
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._volume_penalty import VolumePenalty
@@ -59,7 +59,7 @@ def _block_problem(kin: Kinematics, p: float):
     prescribed[1::2] = top | bottom
     values = np.zeros(2 * len(points))
     values[1::2] = np.where(top, STRETCH - 1.0, 0.0)
-    body = SolidBody(points, cells, NeoHooke.from_youngs(1.0, NU), kin)
+    body = SolidBody(Region(points, cells), kin, NeoHooke.from_youngs(1.0, NU))
     enclosed = EnclosedVolume(points, closed_boundary_edges(cells), kin)
     term = VolumePenalty(enclosed, p, 1.0, "block")
     problem = Problem(

@@ -12,7 +12,7 @@ from confiner import Config, simulate
 from confiner.fem._volume_penalty import VolumePenalty
 from confiner.model import build_model
 from confiner.solver._low_rank import LowRankTangent
-from tests.conftest import small_config
+from tests.conftest import small_config, solved
 
 
 def test_default_model_has_no_term_and_a_sparse_tangent() -> None:
@@ -33,9 +33,8 @@ def test_penalised_small_model_holds_the_cell_volume(small_result, record) -> No
     """nu = 0.49, p = 100 on the small model: valid, V/V0 within 0.5 % of 1 (the
     displacement cell loses 1.8 %), the boundary V equal to the Gauss-point V, and the
     cell spreads more than without the penalty."""
-    result = simulate(small_config(**{"cell.volume_penalty": 100.0}))
+    model, result = solved(small_config(**{"cell.volume_penalty": 100.0}))
     assert result.status == "converged", result.reason
-    model = result.model
     u = result.steps[-1].u  # the last converged load step
     (term,) = model.problem.terms
     record(
