@@ -1,4 +1,4 @@
-"""Charts for experimentalists: abacus, gel sweep, population, master curve."""
+"""Charts for experimentalists: abacus, gel sweep, population, master curve and surface."""
 
 from confiner.charts._charts import (
     DEFAULT_GELS_KPA,
@@ -9,6 +9,7 @@ from confiner.charts._charts import (
     plot_population,
 )
 from confiner.charts._comparison import plot_comparison
+from confiner.charts._surface import plot_surface_abacus, plot_surface_against_axis
 
 __all__ = [
     "DEFAULT_GELS_KPA",
@@ -18,4 +19,6 @@ __all__ = [
     "plot_curve",
     "plot_gel_sweep",
     "plot_population",
+    "plot_surface_abacus",
+    "plot_surface_against_axis",
 ]

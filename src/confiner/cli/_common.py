@@ -38,26 +38,52 @@ def add_curve_option(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--curve",
         metavar="FILE.tsv",
-        help="master curve (from `confiner curve build`); default: the shipped curve "
-        "matching --config/--set",
+        help="master curve (from `confiner curve build`; a master surface is recognised); "
+        "default: the shipped curve matching --config/--set",
     )
 
 
 def curve_from_args(args: argparse.Namespace) -> Any:
-    """The master curve named by ``--curve``, else the shipped one for the configuration."""
+    """The master curve (or surface) named by ``--curve`` or ``--surface``, else the
+    shipped curve for the configuration."""
+    from confiner._errors import UsageError
     from confiner.curves import default_curve
 
-    if getattr(args, "curve", None):
-        return load_curve(args.curve)
+    curve, surface = getattr(args, "curve", None), getattr(args, "surface", None)
+    if curve and surface:
+        raise UsageError("give --curve or --surface, not both")
+    if surface:
+        return load_surface(surface)
+    if curve:
+        return load_curve(curve)
     return default_curve(config_from_args(args))
 
 
-def load_curve(path: str) -> Any:
-    """A master-curve file, or a one-line error saying why it is not one."""
+def load_surface(path: str, option: str = "--surface") -> Any:
+    """A master-surface file, or a one-line error saying why it is not one."""
     from confiner._errors import UsageError
-    from confiner.curves import MasterCurve
+    from confiner.curves import MasterSurface
 
     try:
+        return MasterSurface.load(path)
+    except FileNotFoundError:
+        raise UsageError(f"{option} {path}: no such file") from None
+    except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        text = str(exc).removeprefix(f"{path}: ")
+        raise UsageError(
+            f"{option} {path}: not a master surface of `confiner surface build` ({text})"
+        ) from None
+
+
+def load_curve(path: str) -> Any:
+    """A master-curve file (a master surface too), or a one-line error saying why not."""
+    from confiner._errors import UsageError
+    from confiner.curves import MasterCurve
+    from confiner.curves._surface_table import is_surface_file
+
+    try:
+        if is_surface_file(path):
+            return load_surface(path, option="--curve")
         return MasterCurve.load(path)
     except FileNotFoundError:
         raise UsageError(f"--curve {path}: no such file") from None

@@ -74,6 +74,12 @@ def add_parser(subparsers: Any) -> None:
         help="diameter uncertainty (µm): one cell, or a table without that column (default 0)",
     )
     one.add_argument(
+        "--pressure-kpa",
+        type=positive_float,
+        help="pressure applied on the piston (kPa), for a master surface over P/E_gel: one "
+        "cell, or every row of a table without a pressure_kpa column",
+    )
+    one.add_argument(
         "--sigma-e-gel-rel",
         type=non_negative_float,
         help="relative gel-modulus uncertainty, e.g. 0.1 (default 0)",
@@ -138,6 +144,12 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     add_curve_option(p)
+    p.add_argument(
+        "--surface",
+        metavar="FILE.tsv",
+        help="master surface (from `confiner surface build`), e.g. over P/E_gel for a "
+        "pressure-driven experiment: uses each row's pressure_kpa (or --pressure-kpa)",
+    )
     add_config_options(p)
     p.set_defaults(run=run)
 
@@ -226,7 +238,7 @@ def check_combinations(args: argparse.Namespace) -> None:
     if args.exact:
         _refuse(
             args,
-            ["--sigma-d-um", "--sigma-e-gel-rel", "--samples", "--extrapolate"],
+            ["--sigma-d-um", "--sigma-e-gel-rel", "--samples", "--extrapolate", "--surface"],
             "apply to the look-up path, not to --exact",
         )
         if args.method != "delta":
@@ -264,8 +276,11 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
     sheet: str | int | None = args.sheet
     if isinstance(sheet, str) and sheet.isdigit():
         sheet = int(sheet)
+    curve = curve_from_args(args)
+    _check_pressure(args, curve)
     return {
-        "curve": curve_from_args(args),
+        "curve": curve,
+        "pressure_kpa": getattr(args, "pressure_kpa", None),
         "column_map": _column_map(args),
         "sheet": sheet,
         "fiji": _fiji(args),
@@ -275,6 +290,19 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
         "sigma_e_gel_rel": args.sigma_e_gel_rel,
         **_options(args),
     }
+
+
+def _check_pressure(args: argparse.Namespace, curve: Any) -> None:
+    """Refuse --pressure-kpa with a master curve: only a surface over P/E_gel uses it."""
+    if getattr(args, "pressure_kpa", None) is None:
+        return
+    axis = getattr(curve, "axis", None)
+    if axis != "load.pressure_ratio":
+        what = f"master surface over {axis}" if axis else "master curve"
+        raise UsageError(
+            f"--pressure-kpa needs a master surface over P/E_gel (--surface FILE); the "
+            f"{what} {curve.table_id!r} does not use a pressure"
+        )
 
 
 def _run_table(args: argparse.Namespace) -> int:
@@ -298,7 +326,8 @@ def _run_table(args: argparse.Namespace) -> int:
         print(json.dumps(clean_json(summary)))
     else:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(report.counts.items()))
-        print(f"{report.n_rows} rows: {counts} (master curve {curve.table_id})")
+        kind = "master surface" if getattr(curve, "axis", None) else "master curve"
+        print(f"{report.n_rows} rows: {counts} ({kind} {curve.table_id})")
         if report.output is None and not args.out:
             cols = ["cell_id", "lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status"]
             print(frame[cols].to_string(index=False, float_format=lambda v: f"{v:.5g}"))
@@ -345,6 +374,7 @@ def _run_single(args: argparse.Namespace) -> int:
     from confiner.identify import identify_cells
 
     curve = curve_from_args(args)
+    _check_pressure(args, curve)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         ident = identify_cells(
@@ -354,6 +384,7 @@ def _run_single(args: argparse.Namespace) -> int:
             sigma_d_um=args.sigma_d_um or 0.0,
             sigma_e_gel_rel=args.sigma_e_gel_rel or 0.0,
             curve=curve,
+            pressure_kpa=args.pressure_kpa,
             **_options(args),
         )
     data = _single_columns(ident, curve)
@@ -379,6 +410,7 @@ def _write_single(args: argparse.Namespace, data: dict[str, Any], curve: Any) ->
         "e_gel_kpa": args.e_gel_kpa,
         "sigma_d_um": args.sigma_d_um or 0.0,
         "sigma_e_gel_rel": args.sigma_e_gel_rel or 0.0,
+        **({"pressure_kpa": args.pressure_kpa} if args.pressure_kpa is not None else {}),
         **{
             k: data[k]
             for k in ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", "note")
@@ -391,6 +423,10 @@ def _write_single(args: argparse.Namespace, data: dict[str, Any], curve: Any) ->
         "method": args.method,
         "confidence": args.confidence,
     }
+    if getattr(curve, "axis", None):
+        from confiner.identify._batch import _surface_provenance
+
+        provenance.update(_surface_provenance(curve))
     out = write_results(pd.DataFrame([row]), Path(args.out), provenance)
     print(f"wrote {out}", file=sys.stderr)
 

@@ -37,6 +37,7 @@ from confiner.cli import (
     _serve,
     _simulate,
     _study,
+    _surface,
     _sweep,
 )
 
@@ -113,6 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
         _report,
         _chart,
         _curve,
+        _surface,
         _sweep,
         _study,
         _config,

@@ -1,4 +1,5 @@
-"""Master curves: lambda_d against E_cell/E_gel, computed once, looked up instantly.
+"""Master curves (lambda_d against E_cell/E_gel) and master surfaces (against a second
+axis too, e.g. P/E_gel), computed once, looked up instantly.
 
 Names are imported on first use, so that a look-up does not load the FE model.
 """
@@ -24,6 +25,12 @@ _LAZY = {
     "default_curve": "confiner.curves._shipped",
     "shipped_curves": "confiner.curves._shipped",
     "MasterCurve": "confiner.curves._table",
+    "MasterSurface": "confiner.curves._surface_table",
+    "SurfaceInterpolant": "confiner.curves._surface_interpolate",
+    "surface_leave_one_out": "confiner.curves._surface_interpolate",
+    "build_surface": "confiner.curves._surface_build",
+    "compute_surface_points": "confiner.curves._surface_build",
+    "surface_from_points": "confiner.curves._surface_build",
     "write_atomic": "confiner.curves._table",
 }
 """Public name -> the private module that defines it (imported on first use)."""
@@ -39,6 +46,13 @@ if TYPE_CHECKING:
     from confiner.curves._grid import log_ratio_grid
     from confiner.curves._interpolate import CurveInterpolant, leave_one_out_error
     from confiner.curves._shipped import default_curve, shipped_curves
+    from confiner.curves._surface_build import (
+        build_surface,
+        compute_surface_points,
+        surface_from_points,
+    )
+    from confiner.curves._surface_interpolate import SurfaceInterpolant, surface_leave_one_out
+    from confiner.curves._surface_table import MasterSurface
     from confiner.curves._table import MasterCurve, write_atomic
 
 
@@ -48,8 +62,12 @@ __getattr__ = lazy_getattr(__name__, _LAZY)
 __all__ = [
     "CurveInterpolant",
     "MasterCurve",
+    "MasterSurface",
+    "SurfaceInterpolant",
     "build_curve",
+    "build_surface",
     "compute_points",
+    "compute_surface_points",
     "curve_base_config",
     "curve_from_points",
     "curve_key",
@@ -60,5 +78,7 @@ __all__ = [
     "log_ratio_grid",
     "shipped_curves",
     "solve_point",
+    "surface_from_points",
+    "surface_leave_one_out",
     "write_atomic",
 ]

@@ -33,6 +33,8 @@ _LAZY = {
     "STATUSES": "confiner.identify._lookup",
     "Identification": "confiner.identify._lookup",
     "identify_cells": "confiner.identify._lookup",
+    "AXIS_INPUTS": "confiner.identify._surface_lookup",
+    "identify_on_surface": "confiner.identify._surface_lookup",
     "provenance_path": "confiner.identify._results_file",
     "read_results": "confiner.identify._results_file",
     "write_results": "confiner.identify._results_file",
@@ -63,12 +65,14 @@ if TYPE_CHECKING:
     from confiner.identify._fiji import fiji_measurements
     from confiner.identify._lookup import STATUSES, Identification, identify_cells
     from confiner.identify._results_file import provenance_path, read_results, write_results
+    from confiner.identify._surface_lookup import AXIS_INPUTS, identify_on_surface
 
 
 __getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 __all__ = [
+    "AXIS_INPUTS",
     "IMAGEJ_MAPPING",
     "STATUSES",
     "AdaptationReport",
@@ -88,6 +92,7 @@ __all__ = [
     "identify_cells",
     "identify_file",
     "identify_frame",
+    "identify_on_surface",
     "identify_one",
     "natural_order",
     "provenance_path",

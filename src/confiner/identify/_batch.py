@@ -22,16 +22,16 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pandas as pd
 
 from confiner._errors import MeasurementTableError, UsageError
 from confiner._version import __version__
-from confiner.curves import CurveInterpolant, MasterCurve
+from confiner.curves import CurveInterpolant, MasterCurve, MasterSurface, SurfaceInterpolant
 from confiner.identify._fiji import fiji_measurements, is_fiji_results
-from confiner.identify._lookup import identify_cells
+from confiner.identify._lookup import _is_surface, identify_cells
 from confiner.identify._read import empty_cells, numeric_column, read_table
 from confiner.identify._results_file import check_results_path, write_results
 
@@ -76,6 +76,24 @@ class BatchReport:
     def n_computed(self) -> int:
         """Rows with a modulus (``ok``, ``implausible`` or ``extrapolated``)."""
         return sum(v for k, v in self.counts.items() if k not in ("invalid_input", "out_of_range"))
+
+
+def _surface_provenance(surface: MasterSurface) -> dict[str, Any]:
+    """What the sidecar says of a master surface: its axes, region and interpolation error."""
+    from confiner.identify._surface_lookup import axis_input
+
+    spec = axis_input(surface)
+    error = dict(surface.metadata.get("interpolation_error") or {})
+    error.pop("per_point", None)
+    return {
+        "table_kind": "master surface",
+        "second_axis": surface.metadata.get("second_axis", {}),
+        spec.column: f"used: {spec.symbol} = {spec.column} / {spec.per}, the surface's second axis",
+        "valid_region": {
+            k: v for k, v in (surface.metadata.get("valid_region") or {}).items() if k != "left_out"
+        },
+        "interpolation_error_leave_one_out": error,
+    }
 
 
 def file_sha256(path: str | os.PathLike[str]) -> str:
@@ -180,13 +198,14 @@ def _fill(frame: pd.DataFrame, name: str, value: float | None, option: str) -> p
 
 def identify_frame(
     frame: pd.DataFrame,
-    curve: MasterCurve | CurveInterpolant | None = None,
+    curve: MasterCurve | CurveInterpolant | MasterSurface | SurfaceInterpolant | None = None,
     *,
     pixel_size_um: float | None = None,
     diameter_scale: float | None = None,
     e_gel_kpa: float | None = None,
     sigma_d_um: float | None = None,
     sigma_e_gel_rel: float | None = None,
+    pressure_kpa: float | None = None,
     **options: Any,
 ) -> pd.DataFrame:
     """Identify every row of a measurement frame (see :func:`identify_cells` for options).
@@ -195,13 +214,15 @@ def identify_frame(
     ----------
     frame : pandas.DataFrame
         Columns ``d0_um, df_um, e_gel_kpa`` (or the options below) and any others.
-    curve : MasterCurve or CurveInterpolant, optional
-        Default: the shipped curve of the default configuration.
+    curve : MasterCurve, CurveInterpolant, MasterSurface or SurfaceInterpolant, optional
+        Default: the shipped curve of the default configuration. A master surface
+        takes each row's second input from its column (``pressure_kpa`` for a surface
+        over P/E_gel, see :data:`confiner.identify.AXIS_INPUTS`).
     pixel_size_um : float, optional
         The diameter columns hold pixels of this size (µm). They are kept as
         ``d0_px``/``df_px`` and ``d0_um``/``df_um`` hold µm; ``sigma_d_um`` is in
         µm already and is not scaled. ``diameter_scale`` is the older name.
-    e_gel_kpa, sigma_d_um, sigma_e_gel_rel : float, optional
+    e_gel_kpa, sigma_d_um, sigma_e_gel_rel, pressure_kpa : float, optional
         One value for the whole table, where the table has no such column.
     **options
         ``method``, ``confidence``, ``n_samples``, ``extrapolate``, ...
@@ -230,21 +251,50 @@ def identify_frame(
             work = work.drop(columns=f"{name}_um")
             work.insert(position, f"{name}_px", px)
             work.insert(position + 1, f"{name}_um", _numeric(work, f"{name}_px", np.nan) * scale)
-    ident = identify_cells(
-        _numeric(work, "d0_um", np.nan),
-        _numeric(work, "df_um", np.nan),
-        _numeric(work, "e_gel_kpa", np.nan),
-        sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
-        sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
-        curve=curve,
-        **options,
-    )
+    work = _fill(work, "pressure_kpa", pressure_kpa, "--pressure-kpa")
+    if _is_surface(curve):
+        ident = _identify_on_surface(work, curve, **options)
+    else:
+        ident = identify_cells(
+            _numeric(work, "d0_um", np.nan),
+            _numeric(work, "df_um", np.nan),
+            _numeric(work, "e_gel_kpa", np.nan),
+            sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
+            sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
+            curve=curve,
+            **options,
+        )
     out = work.copy()
     for name, values in ident.columns().items():
         out[name] = values
     out.attrs["identification"] = ident.metadata
     out.attrs["renamed"] = renamed
     return out
+
+
+def _identify_on_surface(work: pd.DataFrame, surface: Any, **options: Any) -> Any:
+    """The rows identified on a master surface, its second input from its column."""
+    from confiner.identify._surface_lookup import axis_input, identify_on_surface
+
+    spec = axis_input(surface)
+    if spec.column not in work.columns:
+        option = "--" + spec.column.replace("_", "-")
+        raise MeasurementTableError(
+            f"master surface {surface.table_id!r} is over {spec.symbol}: the table needs a "
+            f"{spec.column} column, or give {option} for the whole file (the table has "
+            f"{', '.join(map(repr, work.columns))})"
+        )
+    values = numeric_column(work, spec.column)  # an empty cell is missing, not 0
+    return identify_on_surface(
+        _numeric(work, "d0_um", np.nan),
+        _numeric(work, "df_um", np.nan),
+        _numeric(work, "e_gel_kpa", np.nan),
+        values,
+        surface=surface,
+        sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
+        sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
+        **options,
+    )
 
 
 def status_counts(status: pd.Series) -> dict[str, int]:
@@ -257,7 +307,7 @@ def identify_file(
     path: str | os.PathLike[str],
     out: str | os.PathLike[str] | None = None,
     *,
-    curve: MasterCurve | None = None,
+    curve: MasterCurve | MasterSurface | None = None,
     column_map: Mapping[str, str] | None = None,
     sheet: str | int | None = None,
     fiji: Mapping[str, Any] | None = None,
@@ -320,6 +370,7 @@ def identify_file(
         "e_gel_kpa_option": options.get("e_gel_kpa"),
         "sigma_d_um_option": options.get("sigma_d_um"),
         "sigma_e_gel_rel_option": options.get("sigma_e_gel_rel"),
+        "pressure_kpa_option": options.get("pressure_kpa"),
         **result.attrs.get("identification", {}),
         "counts": counts,
         "statuses": {
@@ -337,7 +388,9 @@ def identify_file(
             "lambda_d": "Df/D0",
         },
     }
-    if (
+    if _is_surface(curve):
+        provenance.update(_surface_provenance(cast(MasterSurface, curve)))
+    elif (
         "pressure_kpa" in result.columns
         and curve.metadata.get("config", {}).get("load", {}).get("mode") == "displacement"
     ):

@@ -23,7 +23,7 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from statistics import NormalDist
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -31,6 +31,9 @@ from confiner import _progress
 from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
 from confiner.identify._plausible import implausible_reasons
+
+if TYPE_CHECKING:
+    from confiner.curves import MasterSurface, SurfaceInterpolant
 
 STATUS_OK = "ok"
 STATUS_OUT_OF_RANGE = "out_of_range"
@@ -111,12 +114,13 @@ def identify_cells(
     *,
     sigma_d_um: Any = 0.0,
     sigma_e_gel_rel: Any = 0.0,
-    curve: MasterCurve | CurveInterpolant | None = None,
+    curve: MasterCurve | CurveInterpolant | MasterSurface | SurfaceInterpolant | None = None,
     confidence: float = 0.95,
     method: str = "delta",
     n_samples: int = 2000,
     seed: int | None = 0,
     extrapolate: bool = False,
+    pressure_kpa: Any = None,
 ) -> Identification:
     """Identify cell moduli from measured diameters by master-curve look-up.
 
@@ -130,8 +134,10 @@ def identify_cells(
         Standard uncertainty of each diameter measurement (µm).
     sigma_e_gel_rel : array_like
         Relative standard uncertainty of the gel modulus (e.g. 0.1 for 10 %).
-    curve : MasterCurve or CurveInterpolant, optional
-        Default: the shipped curve of the default configuration.
+    curve : MasterCurve, CurveInterpolant, MasterSurface or SurfaceInterpolant, optional
+        Default: the shipped curve of the default configuration. A master surface
+        over P/E_gel uses ``pressure_kpa`` (see
+        :func:`confiner.identify.identify_on_surface`).
     confidence : float
         Level of the interval (default 0.95).
     method : {"delta", "monte_carlo"}
@@ -144,6 +150,9 @@ def identify_cells(
         Extrapolate beyond the table, at most :data:`MAX_EXTRAPOLATION_DECADES`,
         instead of returning NaN; such cells get status ``extrapolated`` and an
         :class:`~confiner.ExtrapolationWarning` is issued.
+    pressure_kpa : array_like, optional
+        Pressure applied on the piston (kPa): the second input of a master surface
+        over P/E_gel (P/E_gel = pressure_kpa / e_gel_kpa); a master curve ignores it.
 
     Returns
     -------
@@ -157,16 +166,23 @@ def identify_cells(
     >>> ident.status[0], round(float(ident.lambda_d[0]), 3)
     ('ok', 1.2)
     """
-    if method not in ("delta", "monte_carlo"):
-        raise UsageError(f"method must be 'delta' or 'monte_carlo', got {method!r}")
-    if not 0.0 < confidence < 1.0:
-        hint = f" (for {confidence:g} % give {confidence / 100:g})" if 1 < confidence < 100 else ""
-        raise UsageError(f"confidence must be a fraction in (0, 1), got {confidence!r}{hint}")
-    if method == "monte_carlo" and not (
-        isinstance(n_samples, int | np.integer) and n_samples >= 10
-    ):
-        raise UsageError(f"n_samples must be an integer >= 10, got {n_samples!r}")
-    interp = _as_interpolant(curve)
+    if _is_surface(curve):
+        return _on_surface(
+            d0_um,
+            df_um,
+            e_gel_kpa,
+            pressure_kpa,
+            curve,
+            sigma_d_um=sigma_d_um,
+            sigma_e_gel_rel=sigma_e_gel_rel,
+            confidence=confidence,
+            method=method,
+            n_samples=n_samples,
+            seed=seed,
+            extrapolate=extrapolate,
+        )
+    check_options(method, confidence, n_samples)
+    interp = _as_interpolant(cast("MasterCurve | CurveInterpolant | None", curve))
     d0, df, egel, sd, se = _broadcast(d0_um, df_um, e_gel_kpa, sigma_d_um, sigma_e_gel_rel)
     n = len(d0)
     reasons = _invalid_reasons(d0, df, egel, sd, se)
@@ -267,6 +283,44 @@ def identify_cells(
             "extrapolate": extrapolate,
         },
     )
+
+
+def check_options(method: str, confidence: float, n_samples: int) -> None:
+    """Refuse an unknown method, a confidence outside (0, 1) or too few samples."""
+    if method not in ("delta", "monte_carlo"):
+        raise UsageError(f"method must be 'delta' or 'monte_carlo', got {method!r}")
+    if not 0.0 < confidence < 1.0:
+        hint = f" (for {confidence:g} % give {confidence / 100:g})" if 1 < confidence < 100 else ""
+        raise UsageError(f"confidence must be a fraction in (0, 1), got {confidence!r}{hint}")
+    if method == "monte_carlo" and not (
+        isinstance(n_samples, int | np.integer) and n_samples >= 10
+    ):
+        raise UsageError(f"n_samples must be an integer >= 10, got {n_samples!r}")
+
+
+def _is_surface(curve: Any) -> bool:
+    """Whether ``curve`` is a master surface or its interpolant (without importing them)."""
+    return type(curve).__name__ in ("MasterSurface", "SurfaceInterpolant")
+
+
+def _on_surface(
+    d0_um: Any, df_um: Any, e_gel_kpa: Any, pressure_kpa: Any, surface: Any, **options: Any
+) -> Identification:
+    """:func:`identify_cells` on a master surface: the pressure is its second input."""
+    from confiner.identify._surface_lookup import axis_input, identify_on_surface
+
+    spec = axis_input(surface)
+    if spec.column != "pressure_kpa":
+        raise UsageError(
+            f"master surface {surface.table_id!r} needs {spec.column} (its second axis is "
+            f"{spec.axis}); call identify_on_surface(..., axis_values={spec.column})"
+        )
+    if pressure_kpa is None:
+        raise UsageError(
+            f"master surface {surface.table_id!r} is over P/E_gel: give pressure_kpa "
+            "(the pressure applied, kPa), or use a master curve"
+        )
+    return identify_on_surface(d0_um, df_um, e_gel_kpa, pressure_kpa, surface=surface, **options)
 
 
 def _append(note: np.ndarray, i: int | np.integer, text: str) -> None:

@@ -1,0 +1,568 @@
+"""Monotone interpolation of a master surface, forward and inverse, vectorised.
+
+Nodes: x_i = log10(E_cell/E_gel) (ascending) and y_j = the second axis, in log10
+when every value is positive (PCHIP in log10 of a positive axis), else as it is.
+At a query's second coordinate y, each ratio node's lambda_d is the PCHIP along y
+through its row, ``L_i(y)``; the curve at that y is then exactly a 1D master curve
+through ``(x_i, L_i(y))``, with the 1D path's two interpolants (PCHIP
+forward in x, PCHIP inverse in lambda_d). So:
+
+- at a node column ``y = y_j`` the surface *is* that column's 1D curve;
+- along x at fixed y and along y at a node ratio, monotone data give monotone
+  interpolants (no overshoot);
+- the inverse needs ``L_i(y)`` strictly decreasing in i for every y: checked per
+  column at the nodes and, between them, on 64 points per interval; a table that
+  fails either is refused.
+
+Outside the second axis' range the answer is NaN, never extrapolated; beyond the
+ratio range, extrapolation is the 1D path's (linear from the end slope, opt-in).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import numpy as np
+
+from confiner._errors import ExtrapolationWarning, OutOfTableRangeWarning
+from confiner.curves._pchip import pchip_slopes
+from confiner.curves._surface_table import MasterSurface
+
+CHUNK = 1 << 14
+"""Queries per vectorised block (keeps the (n, n_ratio) work arrays in cache)."""
+
+_DENSE = 64
+"""Points per interval of the second axis at which the row ordering is checked."""
+
+
+def _compiled() -> bool:
+    """Whether numba can run the compiled inverse (imports numba on first call)."""
+    from confiner._jit import compiled_kernels_available
+
+    return compiled_kernels_available()
+
+
+def _edge_slopes(h0: np.ndarray, h1: np.ndarray, m0: np.ndarray, m1: np.ndarray) -> np.ndarray:
+    """:func:`confiner.curves._pchip._edge_slope`, elementwise."""
+    d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    d = np.where(np.sign(d) != np.sign(m0), 0.0, d)
+    clip = (np.sign(m0) != np.sign(m1)) & (np.abs(d) > 3.0 * np.abs(m0))
+    return np.where(clip, 3.0 * m0, d)
+
+
+def slopes_rows(h: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """PCHIP node slopes of many curves at once (one per row): spacings ``h`` and
+    secants ``m`` of shape (n, N - 1) give slopes (n, N), as :func:`pchip_slopes`."""
+    n, k = m.shape
+    if k == 1:
+        return np.repeat(m, 2, axis=1)
+    d = np.empty((n, k + 1))
+    w1, w2 = 2.0 * h[:, 1:] + h[:, :-1], h[:, 1:] + 2.0 * h[:, :-1]
+    ma, mb = m[:, :-1], m[:, 1:]
+    flat = (np.sign(mb) != np.sign(ma)) | (mb == 0.0) | (ma == 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        harmonic = (w1 / ma + w2 / mb) / (w1 + w2)
+        d[:, 1:-1] = np.where(flat, 0.0, 1.0 / harmonic)
+    d[:, 0] = _edge_slopes(h[:, 0], h[:, 1], m[:, 0], m[:, 1])
+    d[:, -1] = _edge_slopes(h[:, -1], h[:, -2], m[:, -1], m[:, -2])
+    return d
+
+
+def _hermite(
+    t: np.ndarray, h: np.ndarray, y0: np.ndarray, y1: np.ndarray, d0: np.ndarray, d1: np.ndarray
+) -> np.ndarray:
+    t2, t3 = t * t, t * t * t
+    return (
+        (2 * t3 - 3 * t2 + 1) * y0
+        + (t3 - 2 * t2 + t) * h * d0
+        + (-2 * t3 + 3 * t2) * y1
+        + (t3 - t2) * h * d1
+    )
+
+
+def _hermite_slope(
+    t: np.ndarray, h: np.ndarray, y0: np.ndarray, y1: np.ndarray, d0: np.ndarray, d1: np.ndarray
+) -> np.ndarray:
+    t2 = t * t
+    return (
+        (6 * t2 - 6 * t) / h * y0
+        + (3 * t2 - 4 * t + 1) * d0
+        + (-6 * t2 + 6 * t) / h * y1
+        + (3 * t2 - 2 * t) * d1
+    )
+
+
+def _node_slope(
+    p: np.ndarray,
+    n: int,
+    la: np.ndarray,
+    lb: np.ndarray,
+    lc: np.ndarray,
+    ld: np.ndarray,
+    xa: np.ndarray,
+    xb: np.ndarray,
+    xc: np.ndarray,
+    xd: np.ndarray,
+    *,
+    left: bool,
+) -> np.ndarray:
+    """PCHIP slope d x / d lambda_d at node ``p`` of the inverse, from the nodes
+    k-1, k, k+1, k+2 (``a, b, c, d``); ``p`` is k (``left``) or k+1.
+
+    PCHIP's slopes do not depend on the direction the nodes are listed in, so the
+    nodes are taken in ratio order (lambda_d decreasing, negative spacings).
+    """
+    if left:  # neighbours of k: a (p-1), b (p), c (p+1), d (p+2)
+        lm, l0, l1, xm, x0, x1 = la, lb, lc, xa, xb, xc
+        l2, x2 = ld, xd
+    else:  # neighbours of k+1: b (p-1), c (p), d (p+1); a is p-2
+        lm, l0, l1, xm, x0, x1 = lb, lc, ld, xb, xc, xd
+        l2, x2 = la, xa
+    hl, hr = l0 - lm, l1 - l0
+    ml, mr = (x0 - xm) / hl, (x1 - x0) / hr
+    if n == 2:
+        return (xc - xb) / (lc - lb)
+    w1, w2 = 2.0 * hr + hl, hr + 2.0 * hl
+    flat = (np.sign(mr) != np.sign(ml)) | (mr == 0.0) | (ml == 0.0)
+    interior = np.where(flat, 0.0, (w1 + w2) / (w1 / ml + w2 / mr))
+    if left:  # node 0: the left edge, from nodes 0, 1, 2 = b, c, d
+        h2 = l2 - l1
+        edge = _edge_slopes(hr, h2, mr, (x2 - x1) / h2)
+        return np.where(p == 0, edge, interior)
+    h2 = lm - l2  # node n-1: the right edge, from nodes n-1, n-2, n-3 = c, b, a
+    edge = _edge_slopes(hl, h2, ml, (xm - x2) / h2)
+    return np.where(p == n - 1, edge, interior)
+
+
+class SurfaceCore:
+    """The interpolant on a full grid of nodes (no statuses, no metadata).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        log10(E_cell/E_gel), strictly increasing, at least two.
+    y : numpy.ndarray
+        The second axis in interpolation space (see ``log_axis``), strictly
+        increasing, at least two.
+    lam : numpy.ndarray
+        lambda_d, shape (len(x), len(y)), strictly decreasing along x.
+    log_axis : bool
+        ``y`` is log10 of the axis values.
+    name : str
+        For the messages (the table's identifier).
+
+    Attributes
+    ----------
+    compiled : bool
+        Run the inverse with the numba kernel (:mod:`confiner.curves._surface_kernel`)
+        when numba is available (the ``fast`` extra); False: the numpy form.
+    """
+
+    compiled = True
+
+    def __init__(
+        self, x: np.ndarray, y: np.ndarray, lam: np.ndarray, log_axis: bool, name: str = ""
+    ) -> None:
+        self.x, self.y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        self.lam = np.asarray(lam, dtype=float)
+        self.log_axis, self.name = log_axis, name
+        if len(self.x) < 2 or len(self.y) < 2 or self.lam.shape != (len(self.x), len(self.y)):
+            raise ValueError(f"master surface {name!r}: needs a grid of at least 2 x 2 points")
+        self.dy = np.array([pchip_slopes(self.y, row) for row in self.lam])
+        h = np.diff(self.y)[None, :]
+        y0, y1 = self.lam[:, :-1], self.lam[:, 1:]
+        s0, s1 = h * self.dy[:, :-1], h * self.dy[:, 1:]
+        # The cubic of each (ratio node, axis interval) in t = (y - y_j) / h_j.
+        coef = np.stack([y0, s0, -3 * y0 - 2 * s0 + 3 * y1 - s1, 2 * y0 + s0 - 2 * y1 + s1])
+        self._coef = np.ascontiguousarray(coef.transpose(2, 0, 1))  # (interval, power, node)
+        self._check_order()
+
+    def axis_value(self, y: np.ndarray | float) -> np.ndarray:
+        """Second-axis values of interpolation coordinates ``y``."""
+        y = np.asarray(y, dtype=float)
+        return 10.0**y if self.log_axis else y
+
+    def to_y(self, value: np.ndarray | float) -> np.ndarray:
+        """Interpolation coordinates of second-axis values (NaN where log10 is undefined)."""
+        value = np.asarray(value, dtype=float)
+        if not self.log_axis:
+            return value
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(value > 0, np.log10(np.where(value > 0, value, 1.0)), np.nan)
+
+    def _check_order(self) -> None:
+        """Refuse a grid whose lambda_d is not strictly decreasing in the ratio."""
+        for j, value in enumerate(self.axis_value(self.y)):
+            steps = np.diff(self.lam[:, j])
+            if not np.all(steps < 0):
+                i = int(np.flatnonzero(~(steps < 0))[0])
+                raise ValueError(
+                    f"master surface {self.name!r}: lambda_d is not strictly decreasing in "
+                    f"E_cell/E_gel at second axis = {value:g} (ratio {10 ** self.x[i]:g} -> "
+                    f"{10 ** self.x[i + 1]:g}: lambda_d {self.lam[i, j]:.6g} -> "
+                    f"{self.lam[i + 1, j]:.6g}); a point on another equilibrium branch? "
+                    "Recompute or leave that point out"
+                )
+        t = np.linspace(0.0, 1.0, _DENSE + 1)[1:-1]
+        yq = (self.y[:-1, None] + np.diff(self.y)[:, None] * t[None, :]).ravel()
+        rows = self.rows(yq)
+        bad = ~np.all(np.diff(rows, axis=1) < 0, axis=1)
+        if bad.any():
+            raise ValueError(
+                f"master surface {self.name!r}: interpolated along the second axis, lambda_d "
+                f"is not decreasing in E_cell/E_gel at second axis = "
+                f"{float(self.axis_value(yq[bad][0])):g}; the columns cross between grid "
+                "values: add a column between them"
+            )
+
+    def rows(self, yq: np.ndarray) -> np.ndarray:
+        """lambda_d at every ratio node for each query ``yq``: shape (n, n_ratio); rows
+        outside the second axis' range are NaN."""
+        yq = np.asarray(yq, dtype=float)
+        j = np.clip(np.searchsorted(self.y, yq, side="right") - 1, 0, len(self.y) - 2)
+        h = self.y[j + 1] - self.y[j]
+        t = ((yq - self.y[j]) / h)[:, None]
+        hh = h[:, None]
+        out = _hermite(
+            t, hh, self.lam[:, j].T, self.lam[:, j + 1].T, self.dy[:, j].T, self.dy[:, j + 1].T
+        )
+        outside = ~((yq >= self.y[0]) & (yq <= self.y[-1]))
+        out[outside] = np.nan
+        return out
+
+    def inverse(
+        self, lam: np.ndarray, yq: np.ndarray, *, extrapolate: bool = False
+    ) -> dict[str, np.ndarray]:
+        """log10 ratio at (lambda_d, y); vectorised over equal-length 1D arrays.
+
+        Returns
+        -------
+        dict
+            ``x`` (NaN outside unless extrapolated along the ratio), ``slope``
+            (d x / d lambda_d; the end slope beyond the ends), ``inside`` (lambda_d
+            within the column at y), ``y_inside`` (y within the axis range),
+            ``lam_lo``, ``lam_hi`` (the lambda_d range at y).
+        """
+        lam = np.ascontiguousarray(lam, dtype=float).ravel()
+        yq = np.ascontiguousarray(yq, dtype=float).ravel()
+        n = len(lam)
+        out = {k: np.empty(n) for k in ("x", "slope", "lam_lo", "lam_hi")}
+        out["inside"] = np.empty(n, dtype=bool)
+        out["y_inside"] = np.empty(n, dtype=bool)
+        if self.compiled and _compiled():
+            from confiner.curves._surface_kernel import inverse_kernel
+
+            inverse_kernel(
+                lam, yq, self.x, self.y, self._coef, extrapolate, out["x"], out["slope"],
+                out["inside"], out["y_inside"], out["lam_lo"], out["lam_hi"],
+            )  # fmt: skip
+            return out
+        for start in range(0, n, CHUNK):
+            s = slice(start, start + CHUNK)
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                block = self._inverse_block(lam[s], yq[s], extrapolate)
+            for key, value in block.items():
+                out[key][s] = value
+        return out
+
+    def _rows_by_interval(self, j: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """L_i(y) at every ratio node, (n, n_ratio): one small matrix product per
+        interval of the second axis (the queries grouped by interval)."""
+        n_x = len(self.x)
+        rows = np.empty((len(t), n_x))
+        powers = np.stack([np.ones_like(t), t, t * t, t * t * t], axis=1)
+        for jj in range(len(self.y) - 1):
+            sel = np.flatnonzero(j == jj)
+            if len(sel) == len(t):
+                return powers @ self._coef[jj]
+            if len(sel):
+                rows[sel] = powers[sel] @ self._coef[jj]
+        return rows
+
+    def _inverse_block(
+        self, lam: np.ndarray, yq: np.ndarray, extrapolate: bool
+    ) -> dict[str, np.ndarray]:
+        """The inverse on one block: the rows at each query's y, the interval of lambda_d
+        among them, then the 1D inverse PCHIP's Hermite piece from 4 nodes."""
+        n_x = len(self.x)
+        j = np.clip(np.searchsorted(self.y, yq, side="right") - 1, 0, len(self.y) - 2)
+        t = (yq - self.y[j]) / (self.y[j + 1] - self.y[j])
+        y_in = (yq >= self.y[0]) & (yq <= self.y[-1])
+        rows = self._rows_by_interval(j, t)
+        # lambda_d decreases with the node index: L_k >= lam > L_(k+1).
+        k = np.clip(np.count_nonzero(rows >= lam[:, None], axis=1) - 1, 0, n_x - 2)
+        offsets = np.clip(k[:, None] + np.arange(-1, 3)[None, :], 0, n_x - 1)
+        near = np.take_along_axis(rows, offsets, axis=1)
+        lv = [near[:, c] for c in range(4)]
+        xv = [self.x[offsets[:, c]] for c in range(4)]
+        d0 = _node_slope(k, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=True)
+        d1 = _node_slope(
+            k + 1, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=False
+        )
+        l0, l1, x0, x1 = lv[1], lv[2], xv[1], xv[2]
+        h = l1 - l0
+        tt = (lam - l0) / h
+        x = _hermite(tt, h, x0, x1, d0, d1)
+        slope = _hermite_slope(tt, h, x0, x1, d0, d1)
+        lam_hi, lam_lo = rows[:, 0], rows[:, -1]  # the soft end x[0], the stiff end
+        inside = y_in & (lam >= lam_lo) & (lam <= lam_hi)
+        soft, stiff = y_in & (lam > lam_hi), y_in & (lam < lam_lo)
+        # Beyond an end, k is the end interval, so d0 (soft end) or d1 (stiff end) is
+        # the end node's slope.
+        slope = np.where(soft, d0, np.where(stiff, d1, slope))
+        slope = np.where(y_in & np.isfinite(lam), slope, np.nan)
+        if extrapolate:
+            x = np.where(soft, self.x[0] + d0 * (lam - lam_hi), x)
+            x = np.where(stiff, self.x[-1] + d1 * (lam - lam_lo), x)
+            x = np.where(inside | soft | stiff, x, np.nan)
+        else:
+            x = np.where(inside, x, np.nan)
+        nan = np.where(y_in, 0.0, np.nan)
+        return {
+            "x": x,
+            "slope": slope,
+            "inside": inside,
+            "y_inside": y_in,
+            "lam_lo": lam_lo + nan,
+            "lam_hi": lam_hi + nan,
+        }
+
+    def forward(self, xq: np.ndarray, yq: np.ndarray) -> np.ndarray:
+        """lambda_d at (log10 ratio, y); NaN outside the grid."""
+        xq = np.asarray(xq, dtype=float).ravel()
+        yq = np.asarray(yq, dtype=float).ravel()
+        out = np.full(len(xq), math.nan)
+        hx = np.diff(self.x)
+        for start in range(0, len(xq), CHUNK):
+            s = slice(start, start + CHUNK)
+            rows = self.rows(yq[s])
+            h = np.broadcast_to(hx, (rows.shape[0], len(hx)))
+            d = slopes_rows(h, np.diff(rows, axis=1) / h)
+            q = xq[s]
+            k = np.clip(np.searchsorted(self.x, q, side="right") - 1, 0, len(self.x) - 2)
+            r = np.arange(len(q))
+            t = (q - self.x[k]) / hx[k]
+            value = _hermite(t, hx[k], rows[r, k], rows[r, k + 1], d[r, k], d[r, k + 1])
+            inside = (q >= self.x[0]) & (q <= self.x[-1])
+            out[s] = np.where(inside, value, np.nan)
+        return out
+
+
+def valid_block(ok: np.ndarray) -> tuple[slice, slice]:
+    """The largest contiguous block of grid points that are all valid.
+
+    Interpolating across a failed point would bridge an unknown part of the
+    surface, so the valid region is one rectangle of rows (ratios) and columns
+    (second axis): the one with most points, then most ratios.
+    """
+    n_r = ok.shape[0]
+    best, best_score = (slice(0, 0), slice(0, 0)), (0, 0)
+    for i0 in range(n_r):
+        for i1 in range(i0 + 1, n_r + 1):
+            cols = [bool(ok[i0:i1, j].all()) for j in range(ok.shape[1])]
+            j0 = None
+            for j, flag in enumerate([*cols, False]):
+                if flag and j0 is None:
+                    j0 = j
+                elif not flag and j0 is not None:
+                    score = ((i1 - i0) * (j - j0), i1 - i0)
+                    if score > best_score:
+                        best, best_score = (slice(i0, i1), slice(j0, j)), score
+                    j0 = None
+    return best
+
+
+class SurfaceInterpolant:
+    """lambda_d(ratio, second axis) and ratio(lambda_d, second axis) from a surface.
+
+    Parameters
+    ----------
+    surface : MasterSurface
+        The valid block (:func:`valid_block`) must hold at least 2 x 2 converged
+        points, lambda_d strictly decreasing in the ratio in every column.
+
+    Raises
+    ------
+    ValueError
+        Too few valid points, or lambda_d not monotone (see :class:`SurfaceCore`).
+
+    Examples
+    --------
+    >>> s = MasterSurface.from_grid("load.pressure_ratio", [1.0, 0.1], [0.01, 0.1],
+    ...                             [[1.1, 1.2], [1.3, 1.4]])
+    >>> f = SurfaceInterpolant(s)
+    >>> x, inside = f.log10_ratio([1.3], [0.01])
+    >>> float(x[0]), bool(inside[0])
+    (-1.0, True)
+    """
+
+    def __init__(self, surface: MasterSurface) -> None:
+        ratios, values, lam, status = surface.grid()
+        ok = (status == "converged") & np.isfinite(lam)
+        rows, cols = valid_block(ok)
+        name = surface.table_id
+        if rows.stop - rows.start < 2 or cols.stop - cols.start < 2:
+            raise ValueError(
+                f"master surface {name!r} has no block of 2 x 2 converged points to interpolate"
+            )
+        self.surface, self.axis = surface, surface.axis
+        self.rows_used, self.cols_used = rows, cols
+        r, v = ratios[rows][::-1], values[cols]
+        log_axis = bool(np.all(values > 0))
+        y = np.log10(v) if log_axis else v
+        self.core = SurfaceCore(np.log10(r), y, lam[rows, cols][::-1], log_axis, name)
+        self.log_ratio_range = (float(np.log10(r[0])), float(np.log10(r[-1])))
+        self.axis_range = (float(v[0]), float(v[-1]))
+        block = lam[rows, cols]
+        self.lambda_range = (float(block.min()), float(block.max()))
+
+    @property
+    def table_id(self) -> str:
+        """The surface's identifier."""
+        return self.surface.table_id
+
+    def lambda_d(self, ratio: Any, value: Any) -> np.ndarray:
+        """lambda_d at E_cell/E_gel ``ratio`` and second-axis ``value``; NaN outside (warns)."""
+        ratio_arr, value_arr = np.broadcast_arrays(
+            np.asarray(ratio, dtype=float), np.asarray(value, dtype=float)
+        )
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = self.core.forward(np.log10(ratio_arr), self.core.to_y(value_arr))
+        _warn(np.isnan(out) & np.isfinite(ratio_arr.ravel()), self.table_id, "(ratio, axis)")
+        return out.reshape(ratio_arr.shape)
+
+    def invert(self, lambda_d: Any, value: Any, *, extrapolate: bool = False) -> dict[str, Any]:
+        """The full inverse (see :meth:`SurfaceCore.inverse`), arrays in the input shape."""
+        lam, val = np.broadcast_arrays(
+            np.asarray(lambda_d, dtype=float), np.asarray(value, dtype=float)
+        )
+        out = self.core.inverse(lam.ravel(), self.core.to_y(val.ravel()), extrapolate=extrapolate)
+        return {k: a.reshape(lam.shape) for k, a in out.items()}
+
+    def log10_ratio(
+        self, lambda_d: Any, value: Any, *, extrapolate: bool = False, warn: bool = True
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """log10(E_cell/E_gel) for measured lambda_d at second-axis ``value``, and the
+        mask of in-range points (as :meth:`CurveInterpolant.log10_ratio`).
+
+        Points outside the second axis' range are NaN, extrapolation or not.
+        """
+        out = self.invert(lambda_d, value, extrapolate=extrapolate)
+        x, inside = out["x"], out["inside"]
+        if warn:
+            outside = ~inside & np.isfinite(np.asarray(lambda_d, dtype=float))
+            if extrapolate and np.any(outside & np.isfinite(x)):
+                warnings.warn(
+                    f"{int(np.sum(outside & np.isfinite(x)))} value(s) extrapolated beyond "
+                    f"master surface {self.table_id!r} along E_cell/E_gel",
+                    ExtrapolationWarning,
+                    stacklevel=2,
+                )
+            _warn(outside & ~np.isfinite(x), self.table_id, "(lambda_d, axis)")
+        return x, inside
+
+    def slope(self, lambda_d: Any, value: Any) -> np.ndarray:
+        """d log10(ratio) / d lambda_d at fixed second-axis value."""
+        return np.asarray(self.invert(lambda_d, value)["slope"])
+
+    def dlog10_ratio_dln_value(self, lambda_d: Any, value: Any) -> np.ndarray:
+        """d log10(ratio) / d ln(value) at fixed lambda_d (central differences along
+        the second axis, one-sided at its ends); NaN outside."""
+        lam, val = np.broadcast_arrays(
+            np.asarray(lambda_d, dtype=float), np.asarray(value, dtype=float)
+        )
+        lam, val = lam.ravel(), val.ravel()
+        y = self.core.to_y(val)
+        y0, y1 = self.core.y[0], self.core.y[-1]
+        step = 1e-5 * (y1 - y0)
+        lo, hi = np.clip(y - step, y0, y1), np.clip(y + step, y0, y1)
+        a = self.core.inverse(lam, lo, extrapolate=True)["x"]
+        b = self.core.inverse(lam, hi, extrapolate=True)["x"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dx_dy = (b - a) / (hi - lo)
+            dy_dln = np.full(len(y), 1.0 / math.log(10.0)) if self.core.log_axis else val
+            return np.asarray(dx_dy * dy_dln).reshape(np.shape(np.asarray(lambda_d)))
+
+    def curve_lambda(self, value: float, ratios: np.ndarray) -> np.ndarray:
+        """lambda_d along ``ratios`` at one second-axis value (for charts)."""
+        ratios = np.asarray(ratios, dtype=float)
+        return self.lambda_d(ratios, np.full(ratios.shape, float(value)))
+
+
+def _warn(mask: np.ndarray, table_id: str, what: str) -> None:
+    n = int(np.count_nonzero(mask))
+    if n:
+        warnings.warn(
+            f"{n} {what} value(s) outside the valid region of master surface {table_id!r}; "
+            "the answer is NaN",
+            OutOfTableRangeWarning,
+            stacklevel=3,
+        )
+
+
+def surface_leave_one_out(interp: SurfaceInterpolant) -> dict[str, Any]:
+    """Interpolation-error estimate of a surface: drop each interior row (a ratio)
+    and each interior column (a second-axis value) in turn and predict its points.
+
+    Dropping a node doubles the local spacing along that axis, so the figures are
+    an upper estimate, as for the 1D tables. The error in log10 ratio is that of
+    identifying the dropped point's lambda_d at its second-axis value.
+
+    Returns
+    -------
+    dict
+        ``log10_ratio_max``, ``ratio_rel_max`` (as a relative E_cell error),
+        ``lambda_d_max``, the same per axis under ``ratio_axis`` and
+        ``second_axis``, ``ratio_rel_max_lambda_ge_1_05`` (where lambda_d >= 1.05:
+        below, the curve is flat), ``n_points`` and ``per_point``.
+    """
+    core = interp.core
+    per_point: list[dict[str, Any]] = []
+    for along, n_nodes in (("ratio", len(core.x)), ("second", len(core.y))):
+        for i in range(1, n_nodes - 1):
+            if along == "ratio":
+                reduced = SurfaceCore(
+                    np.delete(core.x, i), core.y, np.delete(core.lam, i, 0), core.log_axis
+                )
+                xs, ys, lams = np.full(len(core.y), core.x[i]), core.y, core.lam[i, :]
+            else:
+                reduced = SurfaceCore(
+                    core.x, np.delete(core.y, i), np.delete(core.lam, i, 1), core.log_axis
+                )
+                xs, ys, lams = core.x, np.full(len(core.x), core.y[i]), core.lam[:, i]
+            x_pred = reduced.inverse(lams, ys, extrapolate=True)["x"]
+            lam_pred = reduced.forward(xs, ys)
+            for x, y, lam, xp, lp in zip(xs, ys, lams, x_pred, lam_pred, strict=True):
+                per_point.append(
+                    {
+                        "ratio": float(10.0**x),
+                        "axis_value": float(core.axis_value(y)),
+                        "dropped": along,
+                        "lambda_d_value": float(lam),
+                        "log10_ratio": abs(float(xp) - float(x)),
+                        "lambda_d": abs(float(lp) - float(lam)),
+                    }
+                )
+
+    def worst(points: list[dict[str, Any]], key: str) -> float:
+        return max((p[key] for p in points), default=0.0)
+
+    summary: dict[str, Any] = {
+        "log10_ratio_max": worst(per_point, "log10_ratio"),
+        "lambda_d_max": worst(per_point, "lambda_d"),
+        "n_points": int(core.lam.size),
+    }
+    summary["ratio_rel_max"] = float(10.0 ** summary["log10_ratio_max"] - 1.0)
+    useful = [p for p in per_point if p["lambda_d_value"] >= 1.05]
+    summary["ratio_rel_max_lambda_ge_1_05"] = float(10.0 ** worst(useful, "log10_ratio") - 1.0)
+    for along in ("ratio", "second"):
+        part = [p for p in per_point if p["dropped"] == along]
+        summary[f"{along}_axis"] = {
+            "ratio_rel_max": float(10.0 ** worst(part, "log10_ratio") - 1.0),
+            "lambda_d_max": worst(part, "lambda_d"),
+            "n_dropped_points": len(part),
+        }
+    summary["per_point"] = per_point
+    return summary

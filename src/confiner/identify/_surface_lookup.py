@@ -1,0 +1,349 @@
+"""Identification on a master surface: diameters, gel modulus and a second input -> E_cell.
+
+A surface (:class:`~confiner.curves.MasterSurface`) has a second axis besides
+E_cell/E_gel, e.g. P/E_gel for a pressure-driven experiment. Each cell's second
+coordinate comes from an input column (:data:`AXIS_INPUTS`): ``pressure_kpa /
+e_gel_kpa`` for ``load.pressure_ratio``. Units at the edge as in
+:mod:`confiner.identify._lookup`; statuses, notes and intervals are the 1D path's.
+
+Uncertainty
+-----------
+With ``c`` the second coordinate and ``x = log10(ratio)``, ``ln E_cell = ln E_gel +
+ln 10 * x(lambda_d, c)``. The delta method takes both partial derivatives (the
+surface's slope in lambda_d and, by central differences, along c) and propagates
+``sigma_d_um`` on both diameters and ``sigma_e_gel_rel`` on the gel, which for a
+pressure enters twice, directly and through P/E_gel::
+
+    sigma_lnE^2 = (ln10 x_lambda sigma_d / D0)^2 (1 + lambda_d^2)
+                  + (1 - ln10 dx/dln c)^2 sigma_e_gel_rel^2        (c = P/E_gel)
+
+``method="monte_carlo"`` samples D0, Df and E_gel and inverts each sample at its own
+coordinate.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from statistics import NormalDist
+from typing import Any
+
+import numpy as np
+
+from confiner import _progress
+from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
+from confiner.curves._surface_interpolate import SurfaceInterpolant
+from confiner.curves._surface_table import MasterSurface
+from confiner.identify._lookup import (
+    MAX_EXTRAPOLATION_DECADES,
+    STATUS_EXTRAPOLATED,
+    STATUS_IMPLAUSIBLE,
+    STATUS_OK,
+    STATUS_OUT_OF_RANGE,
+    WIDE_INTERVAL_FACTOR,
+    Identification,
+    _append,
+    _broadcast,
+    _invalid_reasons,
+    _wide_note,
+    check_options,
+)
+from confiner.identify._plausible import implausible_reasons
+
+
+@dataclass(frozen=True)
+class AxisInput:
+    """The measured input behind a surface's second axis.
+
+    Attributes
+    ----------
+    axis : str
+        The surface's second axis (a configuration key).
+    column : str
+        The input column (units in its name), e.g. ``pressure_kpa``.
+    per : str
+        The input it is divided by to give the dimensionless coordinate:
+        ``e_gel_kpa`` (P/E_gel) or ``d0_um`` (h0/D0).
+    symbol : str
+        The coordinate in words, for notes.
+    allow_zero : bool
+        Whether 0 is a valid input.
+    """
+
+    axis: str
+    column: str
+    per: str
+    symbol: str
+    allow_zero: bool
+
+
+AXIS_INPUTS: dict[str, AxisInput] = {
+    "load.pressure_ratio": AxisInput(
+        "load.pressure_ratio", "pressure_kpa", "e_gel_kpa", "P/E_gel", allow_zero=False
+    ),
+    "geometry.cell_height": AxisInput(
+        "geometry.cell_height", "h0_um", "d0_um", "h0/D0", allow_zero=False
+    ),
+}
+"""Second axis -> the input column that gives each cell's coordinate on it."""
+
+
+def axis_input(surface: MasterSurface | SurfaceInterpolant) -> AxisInput:
+    """The input a surface's second axis needs (:class:`UsageError` for an unknown axis)."""
+    axis = surface.axis
+    try:
+        return AXIS_INPUTS[axis]
+    except KeyError:
+        known = ", ".join(f"{a} ({i.column})" for a, i in AXIS_INPUTS.items())
+        raise UsageError(
+            f"master surface {surface_id(surface)!r}: no measured input is known for its "
+            f"second axis {axis!r}; identification supports {known}"
+        ) from None
+
+
+def surface_id(surface: MasterSurface | SurfaceInterpolant) -> str:
+    """The table identifier of a surface or its interpolant."""
+    return surface.table_id
+
+
+def as_surface_interpolant(surface: MasterSurface | SurfaceInterpolant) -> SurfaceInterpolant:
+    """The interpolant of a surface (a :class:`UsageError` when it cannot be used)."""
+    if isinstance(surface, SurfaceInterpolant):
+        return surface
+    try:
+        return SurfaceInterpolant(surface)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def identify_on_surface(
+    d0_um: Any,
+    df_um: Any,
+    e_gel_kpa: Any,
+    axis_values: Any,
+    *,
+    surface: MasterSurface | SurfaceInterpolant,
+    sigma_d_um: Any = 0.0,
+    sigma_e_gel_rel: Any = 0.0,
+    confidence: float = 0.95,
+    method: str = "delta",
+    n_samples: int = 2000,
+    seed: int | None = 0,
+    extrapolate: bool = False,
+) -> Identification:
+    """Identify cell moduli by look-up on a master surface.
+
+    Parameters
+    ----------
+    d0_um, df_um : array_like
+        Initial and confined diameters (µm).
+    e_gel_kpa : array_like
+        Gel Young's modulus (kPa).
+    axis_values : array_like
+        The surface's second input (:func:`axis_input`): the pressure (kPa) for a
+        P/E_gel surface, the initial height h0 (µm) for an h0/D0 surface.
+    surface : MasterSurface or SurfaceInterpolant
+        The table.
+    sigma_d_um, sigma_e_gel_rel, confidence, method, n_samples, seed, extrapolate
+        As :func:`confiner.identify.identify_cells`. Extrapolation is along
+        E_cell/E_gel only: a second coordinate outside the surface is
+        ``out_of_range``.
+
+    Returns
+    -------
+    Identification
+        Per-cell statuses as the 1D path's; ``metadata`` also names the second axis.
+
+    Examples
+    --------
+    >>> s = MasterSurface.from_grid("load.pressure_ratio", [1.0, 0.1], [0.01, 0.1],
+    ...                             [[1.1, 1.2], [1.3, 1.4]], metadata={"table_id": "t"})
+    >>> ident = identify_on_surface([15.0], [19.5], [5.0], [0.05], surface=s)
+    >>> ident.status[0], round(float(ident.e_cell_pa[0]))
+    ('ok', 500)
+    """
+    check_options(method, confidence, n_samples)
+    interp = as_surface_interpolant(surface)
+    spec = axis_input(interp)
+    d0, df, egel, av, sd, se = _broadcast(
+        d0_um, df_um, e_gel_kpa, axis_values, sigma_d_um, sigma_e_gel_rel
+    )
+    n = len(d0)
+    reasons = _axis_reasons(_invalid_reasons(d0, df, egel, sd, se), av, spec)
+    bad = reasons != ""
+    per = egel if spec.per == "e_gel_kpa" else d0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+        coord = np.where(bad, np.nan, av / per)
+        inv = interp.invert(lam, coord, extrapolate=extrapolate)
+        x, inside, y_in = inv["x"], inv["inside"], inv["y_inside"]
+        lo_x, hi_x = interp.log_ratio_range
+        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
+        ok = ~bad & y_in & (inside | (extrapolate & near))
+        ratio = np.where(ok, 10.0**x, np.nan)
+        e_cell = ratio * 1e3 * egel
+        z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
+        slope = math.log(10.0) * inv["slope"]
+        if method == "delta":
+            x_c = math.log(10.0) * interp.dlog10_ratio_dln_value(lam, coord)
+            a_e, a_d = (-1.0, 0.0) if spec.per == "e_gel_kpa" else (0.0, -1.0)
+            d_d0 = slope * (-lam / d0) + x_c * a_d / d0
+            d_df = slope / d0
+            d_e = 1.0 + x_c * a_e
+            sigma_ln = np.sqrt((d_d0 * sd) ** 2 + (d_df * sd) ** 2 + (d_e * se) ** 2)
+            low, high = e_cell * np.exp(-z * sigma_ln), e_cell * np.exp(z * sigma_ln)
+            mc_outside = np.zeros(n)
+        else:
+            low, high, mc_outside = _monte_carlo(
+                interp, spec, d0, df, egel, av, sd, se, ok, confidence, n_samples, seed, extrapolate
+            )
+    low, high = np.where(ok, low, np.nan), np.where(ok, high, np.nan)
+
+    status = np.full(n, STATUS_OK, dtype=object)
+    note = np.full(n, "", dtype=object)
+    extrapolated = ok & ~inside
+    implausible = implausible_reasons(d0, df, egel, sd, se)
+    suspect = ok & (implausible != "")
+    note[suspect] = implausible[suspect]
+    status[extrapolated] = STATUS_EXTRAPOLATED
+    status[suspect] = STATUS_IMPLAUSIBLE
+    out = ~bad & ~ok
+    status[out] = STATUS_OUT_OF_RANGE
+    ax_lo, ax_hi = interp.axis_range
+    r_lo, r_hi = 10.0 ** interp.log_ratio_range[0], 10.0 ** interp.log_ratio_range[1]
+    for i in np.flatnonzero(out):
+        if not y_in[i]:
+            text = (
+                f"{spec.symbol} = {coord[i]:.4g} ({spec.column} / {spec.per}) outside the "
+                f"surface's {ax_lo:g}..{ax_hi:g}"
+            )
+        elif lam[i] < inv["lam_lo"][i]:
+            text = (
+                f"lambda_d below {inv['lam_lo'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
+                f"stiffer than E_cell/E_gel = {r_hi:g}, or shrank"
+            )
+        else:
+            text = (
+                f"lambda_d above {inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
+                f"softer than E_cell/E_gel = {r_lo:g}"
+            )
+        if extrapolate and y_in[i]:
+            text += (
+                f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: "
+                "not extrapolated"
+            )
+        _append(note, i, text)
+        if implausible[i]:
+            _append(note, i, implausible[i])
+    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
+    for i in np.flatnonzero(extrapolated):
+        _append(
+            note,
+            i,
+            f"extrapolated beyond the table (lambda_d {inv['lam_lo'][i]:.5g}.."
+            f"{inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g})",
+        )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
+        amplification = np.abs(slope) * np.sqrt(1.0 + lam**2)
+    for i in np.flatnonzero(wide):
+        _append(
+            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
+        )
+    if method == "monte_carlo":
+        for i in np.flatnonzero(ok & (mc_outside > 0)):
+            _append(note, i, f"{mc_outside[i]:.0%} of samples outside the table")
+    if extrapolated.any():
+        warnings.warn(
+            f"{int(extrapolated.sum())} cell(s) extrapolated beyond master surface "
+            f"{interp.table_id!r} along E_cell/E_gel; their status is 'extrapolated'",
+            ExtrapolationWarning,
+            stacklevel=2,
+        )
+    if suspect.any():
+        warnings.warn(
+            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
+            f"{implausible[np.flatnonzero(suspect)[0]]}",
+            ImplausibleInputWarning,
+            stacklevel=2,
+        )
+    return Identification(
+        lambda_d=lam,
+        modulus_ratio=ratio,
+        e_cell_pa=e_cell,
+        e_cell_low_pa=low,
+        e_cell_high_pa=high,
+        status=status,
+        note=note,
+        metadata={
+            "table_id": interp.table_id,
+            "table_kind": "master surface",
+            "second_axis": spec.axis,
+            "second_axis_input": f"{spec.column} / {spec.per}",
+            "method": method,
+            "confidence": confidence,
+            "n_samples": n_samples if method == "monte_carlo" else 0,
+            "extrapolate": extrapolate,
+        },
+    )
+
+
+def _axis_reasons(reasons: np.ndarray, values: np.ndarray, spec: AxisInput) -> np.ndarray:
+    """Add the second input's own reasons (missing, negative or zero) to ``reasons``."""
+    missing = ~np.isfinite(values)
+    with np.errstate(invalid="ignore"):
+        wrong = ~missing & ((values < 0) if spec.allow_zero else (values <= 0))
+    rule = ">= 0" if spec.allow_zero else "> 0"
+    for mask, text in (
+        (missing, f"{spec.column} missing or not a number"),
+        (wrong, f"{spec.column} must be {rule}"),
+    ):
+        if mask.any():
+            sep = np.where(reasons[mask] == "", "", "; ")
+            reasons[mask] = reasons[mask] + sep + text
+    return reasons
+
+
+def _monte_carlo(
+    interp: SurfaceInterpolant,
+    spec: AxisInput,
+    d0: np.ndarray,
+    df: np.ndarray,
+    egel: np.ndarray,
+    av: np.ndarray,
+    sd: np.ndarray,
+    se: np.ndarray,
+    ok: np.ndarray,
+    confidence: float,
+    n_samples: int,
+    seed: int | None,
+    extrapolate: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Percentile interval of E_cell from sampled inputs, each inverted at its own
+    second coordinate (chunked to bound memory)."""
+    rng = np.random.default_rng(seed)
+    n = len(d0)
+    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
+    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
+    rows = np.flatnonzero(ok)
+    chunk = max(1, 2_000_000 // max(n_samples, 1))
+    show = len(rows) > chunk
+    with _progress.bar(len(rows) if show else 0, desc="Monte Carlo", unit="cell") as bar:
+        for start in range(0, len(rows), chunk):
+            idx = rows[start : start + chunk]
+            shape = (len(idx), n_samples)
+            d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+            df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+            egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
+            per_s = egel_s if spec.per == "e_gel_kpa" else d0_s
+            out = interp.invert(df_s / d0_s, av[idx, None] / per_s, extrapolate=extrapolate)
+            e_s = 10.0 ** out["x"] * 1e3 * egel_s
+            outside[idx] = 1.0 - out["inside"].mean(axis=1)
+            has = np.isfinite(e_s).any(axis=1)
+            if has.any():
+                pct = np.nanpercentile(e_s[has], q, axis=1)
+                low[idx[has]], high[idx[has]] = pct[0], pct[1]
+            if show:
+                bar.update(len(idx))
+    return low, high, outside
