@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test test-all bench bench-curve lint verify tables study docs clean browser screenshots
+.PHONY: demo test test-all bench bench-curve lint verify tables surfaces study docs clean browser screenshots
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -66,6 +66,13 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~7 min on 2 cores; resum
 		--checkpoint data/curves/plane_strain.jsonl --out $(CURVES)/plane_strain-bonded-hemisphere-d0.5.tsv
 	-$(BIN)/confiner curve build $(TABLE_GRID) --set geometry.cell_shape=suspended_sphere \
 		--checkpoint data/curves/axisymmetric-sphere.jsonl --out $(CURVES)/axisymmetric-sphere-d0.5.tsv
+
+SURFACES := src/confiner/data/surfaces
+
+surfaces: $(STAMP)  ## build the master surfaces over P/E_gel from data/surfaces/*.toml (189 solves each: hours on 2 cores; resumes from data/surfaces/*.jsonl)
+	-for spec in data/surfaces/*.toml; do name=$$(basename $$spec .toml); \
+		$(BIN)/confiner surface build $$spec --workers 2 --checkpoint data/surfaces/$$name.jsonl \
+			--out $(SURFACES)/$$name.tsv --force; done
 
 verify: $(STAMP)  ## tests + studies -> docs/verification.md (~15 min on 2 cores; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \

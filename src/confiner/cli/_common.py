@@ -45,7 +45,8 @@ def add_curve_option(p: argparse.ArgumentParser) -> None:
 
 def curve_from_args(args: argparse.Namespace) -> Any:
     """The master curve (or surface) named by ``--curve`` or ``--surface``, else the
-    shipped curve for the configuration."""
+    shipped curve for the configuration (the shipped surface over P/E_gel when its
+    load is a pressure)."""
     from confiner._errors import UsageError
     from confiner.curves import default_curve
 
@@ -56,7 +57,12 @@ def curve_from_args(args: argparse.Namespace) -> Any:
         return load_surface(surface)
     if curve:
         return load_curve(curve)
-    return default_curve(config_from_args(args))
+    config = config_from_args(args)
+    if config.load.mode == "pressure":  # pressure-driven: the shipped surface over P/E_gel
+        from confiner.curves import default_surface
+
+        return default_surface(config)
+    return default_curve(config)
 
 
 def load_surface(path: str, option: str = "--surface") -> Any:

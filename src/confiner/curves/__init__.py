@@ -29,6 +29,8 @@ _LAZY = {
     "SurfaceInterpolant": "confiner.curves._surface_interpolate",
     "surface_leave_one_out": "confiner.curves._surface_interpolate",
     "build_surface": "confiner.curves._surface_build",
+    "default_surface": "confiner.curves._surface_shipped",
+    "shipped_surfaces": "confiner.curves._surface_shipped",
     "compute_surface_points": "confiner.curves._surface_build",
     "surface_from_points": "confiner.curves._surface_build",
     "write_atomic": "confiner.curves._table",
@@ -52,6 +54,7 @@ if TYPE_CHECKING:
         surface_from_points,
     )
     from confiner.curves._surface_interpolate import SurfaceInterpolant, surface_leave_one_out
+    from confiner.curves._surface_shipped import default_surface, shipped_surfaces
     from confiner.curves._surface_table import MasterSurface
     from confiner.curves._table import MasterCurve, write_atomic
 
@@ -74,9 +77,11 @@ __all__ = [
     "curve_label",
     "curves_from_store",
     "default_curve",
+    "default_surface",
     "leave_one_out_error",
     "log_ratio_grid",
     "shipped_curves",
+    "shipped_surfaces",
     "solve_point",
     "surface_from_points",
     "surface_leave_one_out",

@@ -109,7 +109,8 @@ class MasterSurface:
         """A surface from its grid: ``lambda_d[i, j]`` at ``ratios[i]``, ``values[j]``.
 
         ``status`` (same shape) defaults to ``converged`` where lambda_d is finite.
-        Columns other than lambda_d are NaN (a synthetic or hand-made table).
+        Columns other than lambda_d are NaN (a synthetic or hand-made table); the
+        metadata gets the format and the second axis unless ``metadata`` sets them.
         """
         r, v = np.asarray(ratios, dtype=float), np.asarray(values, dtype=float)
         lam = np.asarray(lambda_d, dtype=float).reshape(len(r), len(v))
@@ -134,7 +135,18 @@ class MasterSurface:
                 points[name] = np.zeros(n, dtype=int)
             else:
                 points[name] = np.full(n, math.nan)
-        return cls(axis, _sorted(points, axis), dict(metadata or {}))
+        meta: dict[str, Any] = {
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "second_axis": {
+                "key": axis,
+                "description": AXIS_DESCRIPTIONS.get(axis, f"the configuration value {axis}"),
+                "values": [float(x) for x in sorted(v)],
+                "interpolation": "log10" if bool(np.all(v > 0)) else "linear",
+            },
+            **(metadata or {}),
+        }
+        return cls(axis, _sorted(points, axis), meta)
 
     @property
     def table_id(self) -> str:

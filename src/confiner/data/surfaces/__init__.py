@@ -1,0 +1,1 @@
+"""Master surfaces shipped with confiner (built by ``make surfaces``; none yet)."""
