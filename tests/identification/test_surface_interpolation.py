@@ -210,3 +210,23 @@ def test_an_axis_with_zero_is_interpolated_linearly():
     assert not interp.core.log_axis
     # lambda_d linear in the value: the PCHIP along it is the straight line.
     np.testing.assert_allclose(interp.lambda_d([0.3], [0.25]), [1.225], rtol=1e-13)
+
+
+def test_two_ratios_are_a_straight_inverse(kernel):
+    """With two ratio nodes both PCHIPs are the straight line (scipy's two-point case)."""
+    surface = MasterSurface.from_grid(AXIS, [1.0, 0.1], [0.01, 0.1], [[1.1, 1.2], [1.3, 1.4]])
+    x, inside = SurfaceInterpolant(surface).log10_ratio([1.15, 1.2], [0.01, 0.01])
+    assert inside.all()
+    np.testing.assert_allclose(x, [-0.25, -0.5], rtol=0, atol=1e-14)
+
+
+def test_charts_refuse_values_outside_the_surface(tmp_path):
+    from confiner import UsageError
+    from confiner.charts import plot_surface_abacus, plot_surface_against_axis
+
+    surface = analytic_surface()
+    with pytest.raises(UsageError, match=r"P/E_gel 0\.5 is outside .* 0\.005\.\.0\.1"):
+        plot_surface_abacus(surface, tmp_path / "a.png", values=[0.02, 0.5])
+    with pytest.raises(UsageError, match="E_cell/E_gel 1000 is outside"):
+        plot_surface_against_axis(surface, tmp_path / "p.png", ratios=[1000.0])
+    assert not list(tmp_path.iterdir())
