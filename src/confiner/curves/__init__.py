@@ -27,7 +27,7 @@ _LAZY = {
     "MasterCurve": "confiner.curves._table",
     "MasterSurface": "confiner.curves._surface_table",
     "SurfaceInterpolant": "confiner.curves._surface_interpolate",
-    "surface_leave_one_out": "confiner.curves._surface_interpolate",
+    "surface_leave_one_out": "confiner.curves._surface_error",
     "build_surface": "confiner.curves._surface_build",
     "default_surface": "confiner.curves._surface_shipped",
     "shipped_surfaces": "confiner.curves._surface_shipped",
@@ -53,7 +53,8 @@ if TYPE_CHECKING:
         compute_surface_points,
         surface_from_points,
     )
-    from confiner.curves._surface_interpolate import SurfaceInterpolant, surface_leave_one_out
+    from confiner.curves._surface_error import surface_leave_one_out
+    from confiner.curves._surface_interpolate import SurfaceInterpolant
     from confiner.curves._surface_shipped import default_surface, shipped_surfaces
     from confiner.curves._surface_table import MasterSurface
     from confiner.curves._table import MasterCurve, write_atomic

@@ -27,10 +27,8 @@ from confiner.config import Config
 from confiner.curves._build import _adopt_legacy, curve_base_config, curve_tasks
 from confiner.curves._curve import curve_label
 from confiner.curves._grid import log_ratio_grid
-from confiner.curves._surface_interpolate import (
-    SurfaceInterpolant,
-    surface_leave_one_out,
-)
+from confiner.curves._surface_error import surface_leave_one_out
+from confiner.curves._surface_interpolate import SurfaceInterpolant
 from confiner.curves._surface_table import (
     AXIS_DESCRIPTIONS,
     FORMAT,

@@ -28,6 +28,7 @@ import numpy as np
 
 from confiner._errors import ExtrapolationWarning, OutOfTableRangeWarning
 from confiner.curves._pchip import pchip_slopes
+from confiner.curves._surface_pieces import hermite, hermite_slope, node_slope, slopes_rows
 from confiner.curves._surface_table import MasterSurface
 
 CHUNK = 1 << 14
@@ -42,98 +43,6 @@ def _compiled() -> bool:
     from confiner._jit import compiled_kernels_available
 
     return compiled_kernels_available()
-
-
-def _edge_slopes(h0: np.ndarray, h1: np.ndarray, m0: np.ndarray, m1: np.ndarray) -> np.ndarray:
-    """:func:`confiner.curves._pchip._edge_slope`, elementwise."""
-    d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
-    d = np.where(np.sign(d) != np.sign(m0), 0.0, d)
-    clip = (np.sign(m0) != np.sign(m1)) & (np.abs(d) > 3.0 * np.abs(m0))
-    return np.where(clip, 3.0 * m0, d)
-
-
-def slopes_rows(h: np.ndarray, m: np.ndarray) -> np.ndarray:
-    """PCHIP node slopes of many curves at once (one per row): spacings ``h`` and
-    secants ``m`` of shape (n, N - 1) give slopes (n, N), as :func:`pchip_slopes`."""
-    n, k = m.shape
-    if k == 1:
-        return np.repeat(m, 2, axis=1)
-    d = np.empty((n, k + 1))
-    w1, w2 = 2.0 * h[:, 1:] + h[:, :-1], h[:, 1:] + 2.0 * h[:, :-1]
-    ma, mb = m[:, :-1], m[:, 1:]
-    flat = (np.sign(mb) != np.sign(ma)) | (mb == 0.0) | (ma == 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        harmonic = (w1 / ma + w2 / mb) / (w1 + w2)
-        d[:, 1:-1] = np.where(flat, 0.0, 1.0 / harmonic)
-    d[:, 0] = _edge_slopes(h[:, 0], h[:, 1], m[:, 0], m[:, 1])
-    d[:, -1] = _edge_slopes(h[:, -1], h[:, -2], m[:, -1], m[:, -2])
-    return d
-
-
-def _hermite(
-    t: np.ndarray, h: np.ndarray, y0: np.ndarray, y1: np.ndarray, d0: np.ndarray, d1: np.ndarray
-) -> np.ndarray:
-    t2, t3 = t * t, t * t * t
-    return (
-        (2 * t3 - 3 * t2 + 1) * y0
-        + (t3 - 2 * t2 + t) * h * d0
-        + (-2 * t3 + 3 * t2) * y1
-        + (t3 - t2) * h * d1
-    )
-
-
-def _hermite_slope(
-    t: np.ndarray, h: np.ndarray, y0: np.ndarray, y1: np.ndarray, d0: np.ndarray, d1: np.ndarray
-) -> np.ndarray:
-    t2 = t * t
-    return (
-        (6 * t2 - 6 * t) / h * y0
-        + (3 * t2 - 4 * t + 1) * d0
-        + (-6 * t2 + 6 * t) / h * y1
-        + (3 * t2 - 2 * t) * d1
-    )
-
-
-def _node_slope(
-    p: np.ndarray,
-    n: int,
-    la: np.ndarray,
-    lb: np.ndarray,
-    lc: np.ndarray,
-    ld: np.ndarray,
-    xa: np.ndarray,
-    xb: np.ndarray,
-    xc: np.ndarray,
-    xd: np.ndarray,
-    *,
-    left: bool,
-) -> np.ndarray:
-    """PCHIP slope d x / d lambda_d at node ``p`` of the inverse, from the nodes
-    k-1, k, k+1, k+2 (``a, b, c, d``); ``p`` is k (``left``) or k+1.
-
-    PCHIP's slopes do not depend on the direction the nodes are listed in, so the
-    nodes are taken in ratio order (lambda_d decreasing, negative spacings).
-    """
-    if left:  # neighbours of k: a (p-1), b (p), c (p+1), d (p+2)
-        lm, l0, l1, xm, x0, x1 = la, lb, lc, xa, xb, xc
-        l2, x2 = ld, xd
-    else:  # neighbours of k+1: b (p-1), c (p), d (p+1); a is p-2
-        lm, l0, l1, xm, x0, x1 = lb, lc, ld, xb, xc, xd
-        l2, x2 = la, xa
-    hl, hr = l0 - lm, l1 - l0
-    ml, mr = (x0 - xm) / hl, (x1 - x0) / hr
-    if n == 2:
-        return (xc - xb) / (lc - lb)
-    w1, w2 = 2.0 * hr + hl, hr + 2.0 * hl
-    flat = (np.sign(mr) != np.sign(ml)) | (mr == 0.0) | (ml == 0.0)
-    interior = np.where(flat, 0.0, (w1 + w2) / (w1 / ml + w2 / mr))
-    if left:  # node 0: the left edge, from nodes 0, 1, 2 = b, c, d
-        h2 = l2 - l1
-        edge = _edge_slopes(hr, h2, mr, (x2 - x1) / h2)
-        return np.where(p == 0, edge, interior)
-    h2 = lm - l2  # node n-1: the right edge, from nodes n-1, n-2, n-3 = c, b, a
-    edge = _edge_slopes(hl, h2, ml, (xm - x2) / h2)
-    return np.where(p == n - 1, edge, interior)
 
 
 class SurfaceCore:
@@ -225,7 +134,7 @@ class SurfaceCore:
         h = self.y[j + 1] - self.y[j]
         t = ((yq - self.y[j]) / h)[:, None]
         hh = h[:, None]
-        out = _hermite(
+        out = hermite(
             t, hh, self.lam[:, j].T, self.lam[:, j + 1].T, self.dy[:, j].T, self.dy[:, j + 1].T
         )
         outside = ~((yq >= self.y[0]) & (yq <= self.y[-1]))
@@ -297,15 +206,15 @@ class SurfaceCore:
         near = np.take_along_axis(rows, offsets, axis=1)
         lv = [near[:, c] for c in range(4)]
         xv = [self.x[offsets[:, c]] for c in range(4)]
-        d0 = _node_slope(k, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=True)
-        d1 = _node_slope(
+        d0 = node_slope(k, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=True)
+        d1 = node_slope(
             k + 1, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=False
         )
         l0, l1, x0, x1 = lv[1], lv[2], xv[1], xv[2]
         h = l1 - l0
         tt = (lam - l0) / h
-        x = _hermite(tt, h, x0, x1, d0, d1)
-        slope = _hermite_slope(tt, h, x0, x1, d0, d1)
+        x = hermite(tt, h, x0, x1, d0, d1)
+        slope = hermite_slope(tt, h, x0, x1, d0, d1)
         lam_hi, lam_lo = rows[:, 0], rows[:, -1]  # the soft end x[0], the stiff end
         inside = y_in & (lam >= lam_lo) & (lam <= lam_hi)
         soft, stiff = y_in & (lam > lam_hi), y_in & (lam < lam_lo)
@@ -344,7 +253,7 @@ class SurfaceCore:
             k = np.clip(np.searchsorted(self.x, q, side="right") - 1, 0, len(self.x) - 2)
             r = np.arange(len(q))
             t = (q - self.x[k]) / hx[k]
-            value = _hermite(t, hx[k], rows[r, k], rows[r, k + 1], d[r, k], d[r, k + 1])
+            value = hermite(t, hx[k], rows[r, k], rows[r, k + 1], d[r, k], d[r, k + 1])
             inside = (q >= self.x[0]) & (q <= self.x[-1])
             out[s] = np.where(inside, value, np.nan)
         return out
@@ -500,69 +409,3 @@ def _warn(mask: np.ndarray, table_id: str, what: str) -> None:
             OutOfTableRangeWarning,
             stacklevel=3,
         )
-
-
-def surface_leave_one_out(interp: SurfaceInterpolant) -> dict[str, Any]:
-    """Interpolation-error estimate of a surface: drop each interior row (a ratio)
-    and each interior column (a second-axis value) in turn and predict its points.
-
-    Dropping a node doubles the local spacing along that axis, so the figures are
-    an upper estimate, as for the 1D tables. The error in log10 ratio is that of
-    identifying the dropped point's lambda_d at its second-axis value.
-
-    Returns
-    -------
-    dict
-        ``log10_ratio_max``, ``ratio_rel_max`` (as a relative E_cell error),
-        ``lambda_d_max``, the same per axis under ``ratio_axis`` and
-        ``second_axis``, ``ratio_rel_max_lambda_ge_1_05`` (where lambda_d >= 1.05:
-        below, the curve is flat), ``n_points`` and ``per_point``.
-    """
-    core = interp.core
-    per_point: list[dict[str, Any]] = []
-    for along, n_nodes in (("ratio", len(core.x)), ("second", len(core.y))):
-        for i in range(1, n_nodes - 1):
-            if along == "ratio":
-                reduced = SurfaceCore(
-                    np.delete(core.x, i), core.y, np.delete(core.lam, i, 0), core.log_axis
-                )
-                xs, ys, lams = np.full(len(core.y), core.x[i]), core.y, core.lam[i, :]
-            else:
-                reduced = SurfaceCore(
-                    core.x, np.delete(core.y, i), np.delete(core.lam, i, 1), core.log_axis
-                )
-                xs, ys, lams = core.x, np.full(len(core.x), core.y[i]), core.lam[:, i]
-            x_pred = reduced.inverse(lams, ys, extrapolate=True)["x"]
-            lam_pred = reduced.forward(xs, ys)
-            for x, y, lam, xp, lp in zip(xs, ys, lams, x_pred, lam_pred, strict=True):
-                per_point.append(
-                    {
-                        "ratio": float(10.0**x),
-                        "axis_value": float(core.axis_value(y)),
-                        "dropped": along,
-                        "lambda_d_value": float(lam),
-                        "log10_ratio": abs(float(xp) - float(x)),
-                        "lambda_d": abs(float(lp) - float(lam)),
-                    }
-                )
-
-    def worst(points: list[dict[str, Any]], key: str) -> float:
-        return max((p[key] for p in points), default=0.0)
-
-    summary: dict[str, Any] = {
-        "log10_ratio_max": worst(per_point, "log10_ratio"),
-        "lambda_d_max": worst(per_point, "lambda_d"),
-        "n_points": int(core.lam.size),
-    }
-    summary["ratio_rel_max"] = float(10.0 ** summary["log10_ratio_max"] - 1.0)
-    useful = [p for p in per_point if p["lambda_d_value"] >= 1.05]
-    summary["ratio_rel_max_lambda_ge_1_05"] = float(10.0 ** worst(useful, "log10_ratio") - 1.0)
-    for along in ("ratio", "second"):
-        part = [p for p in per_point if p["dropped"] == along]
-        summary[f"{along}_axis"] = {
-            "ratio_rel_max": float(10.0 ** worst(part, "log10_ratio") - 1.0),
-            "lambda_d_max": worst(part, "lambda_d"),
-            "n_dropped_points": len(part),
-        }
-    summary["per_point"] = per_point
-    return summary
