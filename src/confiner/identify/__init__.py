@@ -30,8 +30,8 @@ _LAZY = {
     "bisection_solve_count": "confiner.identify._exact",
     "identify_one": "confiner.identify._exact",
     "fiji_measurements": "confiner.identify._fiji",
-    "STATUSES": "confiner.identify._lookup",
-    "Identification": "confiner.identify._lookup",
+    "STATUSES": "confiner.identify._lookup_common",
+    "Identification": "confiner.identify._lookup_common",
     "identify_cells": "confiner.identify._lookup",
     "AXIS_INPUTS": "confiner.identify._surface_lookup",
     "identify_on_surface": "confiner.identify._surface_lookup",
@@ -63,7 +63,8 @@ if TYPE_CHECKING:
     )
     from confiner.identify._exact import ExactIdentification, bisection_solve_count, identify_one
     from confiner.identify._fiji import fiji_measurements
-    from confiner.identify._lookup import STATUSES, Identification, identify_cells
+    from confiner.identify._lookup import identify_cells
+    from confiner.identify._lookup_common import STATUSES, Identification
     from confiner.identify._results_file import provenance_path, read_results, write_results
     from confiner.identify._surface_lookup import AXIS_INPUTS, identify_on_surface
 

@@ -35,7 +35,7 @@ from confiner import _progress
 from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
 from confiner.curves._surface_interpolate import SurfaceInterpolant
 from confiner.curves._surface_table import MasterSurface
-from confiner.identify._lookup import (
+from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
     STATUS_EXTRAPOLATED,
     STATUS_IMPLAUSIBLE,
