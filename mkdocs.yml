@@ -85,6 +85,7 @@ nav:
       - The model in detail: model.md
       - Configuration: configuration.md
       - Material laws: materials.md
+      - A culture under the confiner: culture.md
       - Sweeps on Dask: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:

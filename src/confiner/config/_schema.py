@@ -101,14 +101,35 @@ def _check_material(section: Any, name: str) -> None:
             )
 
 
+#: Outer side of the gel: traction-free, or a roller (symmetry) boundary u_r = 0.
+LATERAL_BOUNDARIES = ("free", "roller")
+#: Smallest cell spacing / D0: the cells' initial footprints (diameter 1) must not overlap.
+MIN_CELL_SPACING = 1.0
+#: Largest cell spacing / D0 (beyond it, use ``lateral = "roller"`` with ``gel_radius``).
+MAX_CELL_SPACING = 2000.0
+_DEFAULT_GEL_RADIUS = 50.0
+
+
 @dataclass(frozen=True)
 class GeometryConfig:
-    """Cell shape and gel size (lengths in initial cell diameters D0)."""
+    """Cell shape and gel size (lengths in initial cell diameters D0).
+
+    ``lateral`` is the gel's outer side r = gel_radius: ``"free"`` (traction-free, an
+    isolated gel disc) or ``"roller"`` (u_r = 0, u_z free: a symmetry plane, or the
+    laterally infinite gel when the radius is large). ``cell_spacing`` (centre
+    distance of the cells of a culture on a square array, in D0) makes the model the
+    unit cell of the culture: the area per cell is spacing^2, the gel radius that of
+    the axisymmetric cylinder of equal area (spacing / sqrt(pi); plane strain: a row
+    of cells, half-width spacing / 2) and the outer side a roller whatever
+    ``lateral`` says (:func:`confiner.model.outer_radius`).
+    """
 
     cell_shape: str = "attached_hemisphere"
     cell_base: str = "bonded"
     gel_height: float = 39.0
-    gel_radius: float = 50.0
+    gel_radius: float = _DEFAULT_GEL_RADIUS
+    lateral: str = "free"
+    cell_spacing: float | None = None
 
     def __post_init__(self) -> None:
         _check_choice(
@@ -117,6 +138,25 @@ class GeometryConfig:
         _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
         _check_range("geometry.gel_height", self.gel_height, 0.1, 1000.0)
         _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
+        _check_choice("geometry.lateral", self.lateral, LATERAL_BOUNDARIES)
+        spacing = self.cell_spacing
+        if spacing is None:
+            return
+        if isinstance(spacing, bool) or not isinstance(spacing, int | float):
+            raise ConfigError(f"geometry.cell_spacing must be a number, got {spacing!r}")
+        if not MIN_CELL_SPACING < spacing <= MAX_CELL_SPACING:
+            raise ConfigError(
+                f"geometry.cell_spacing = {spacing!r} is outside the allowed range "
+                f"({MIN_CELL_SPACING:g}, {MAX_CELL_SPACING:g}]: the centre distance of "
+                "neighbouring cells in D0 must exceed one diameter (cells that do not "
+                "overlap); for an isolated cell leave it unset"
+            )
+        if self.gel_radius != _DEFAULT_GEL_RADIUS:
+            raise ConfigError(
+                f"geometry.gel_radius = {self.gel_radius!r} contradicts geometry.cell_spacing "
+                f"= {spacing!r} (the unit cell's radius follows from the spacing); give one "
+                "or the other"
+            )
 
 
 @dataclass(frozen=True)
@@ -274,12 +314,16 @@ _SECTIONS: dict[str, type] = {
 }
 
 
-ADDED_KEYS: tuple[tuple[str, str], ...] = tuple(
-    (section, key)
-    for section in ("cell", "gel")
-    for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+ADDED_KEYS: tuple[tuple[str, str], ...] = (
+    *(
+        (section, key)
+        for section in ("cell", "gel")
+        for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+    ),
+    ("geometry", "lateral"),
+    ("geometry", "cell_spacing"),
 )
-"""Configuration keys introduced after confiner 0.3 (the material laws): left out of
+"""Configuration keys introduced after confiner 0.3 (the material laws, the unit cell): left out of
 :meth:`Config.digest` at their defaults. A key added later goes here too."""
 
 

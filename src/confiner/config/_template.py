@@ -30,6 +30,11 @@ KEY_NOTES: dict[str, str] = {
     "geometry.cell_base": "bonded | sliding (attached cell: glued to the glass or frictionless)",
     "geometry.gel_height": "gel slab height / D0, 0.1-1000 (seed: 39)",
     "geometry.gel_radius": "gel radius (plane strain: half-width) / D0, 2-1000",
+    "geometry.lateral": "free | roller (gel's outer side traction-free, or u_r = 0: a symmetry "
+    "plane; with a large gel_radius the laterally infinite gel)",
+    "geometry.cell_spacing": "centre distance of the cells of a culture (square array) / D0, "
+    "(1, 2000]; set: the unit cell, radius spacing/sqrt(pi) (plane strain spacing/2), "
+    "the outer side is then a roller",
     "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",

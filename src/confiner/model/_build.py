@@ -15,6 +15,7 @@ from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
 from confiner.model._problem import Problem
+from confiner.model._unit_cell import lateral_boundary, outer_radius
 
 Array = NDArray[np.float64]
 
@@ -53,7 +54,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     mesh = build_confiner_mesh(
         spec,
         gel_height=config.geometry.gel_height,
-        gel_radius=config.geometry.gel_radius,
+        gel_radius=outer_radius(config),
         cell_shape=config.geometry.cell_shape,
     )
     if length_scale != 1.0:
@@ -90,6 +91,8 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     prescribed[2 * mesh.gel_top] = True
     prescribed[2 * mesh.gel_top + 1] = True
     pattern[2 * mesh.gel_top + 1] = -1.0
+    if lateral_boundary(config) == "roller":  # symmetry plane (unit cell) or infinite gel
+        prescribed[2 * mesh.gel_outer] = True
 
     cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kin)
     gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kin)

@@ -11,6 +11,8 @@ import numpy as np
 from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.model._build import Model, build_model
+from confiner.model._piston import PistonForceProblem
+from confiner.model._unit_cell import area_per_cell
 from confiner.results import (
     STATUS_CONVERGED,
     STATUS_FAILED,
@@ -39,9 +41,10 @@ from confiner.solver._threads import blas_single_threaded
 
 
 def piston_area(config: Config) -> float:
-    """Piston area / D0^2: pi R^2 (axisymmetric) or R per unit depth (plane strain half model)."""
-    radius = config.geometry.gel_radius
-    return float(np.pi * radius**2) if config.model.kinematics == "axisymmetric" else radius
+    """Piston area / D0^2: pi R^2 (axisymmetric) or R per unit depth (plane strain half
+    model), R the modelled gel's radius; a unit cell's is the area per cell
+    (:func:`confiner.model._unit_cell.area_per_cell`)."""
+    return area_per_cell(config)
 
 
 def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
@@ -165,7 +168,7 @@ def simulate(
         else:
             target = config.load.pressure_ratio * piston_area(config)
             ramp_result = ramp_to_force(
-                model.problem,
+                PistonForceProblem(model.problem),
                 target,
                 0.5 * config.geometry.gel_height,
                 solver,

@@ -71,6 +71,9 @@ class SteppingSettings:
     anderson_depth: int = 5
     chord_resolves: bool = True
     ramp_penalty: float = 1.0
+    stiffening: float = 10.0
+    stall_ratio: float = 0.9
+    penalty_growth: float = 4.0
 
 
 @dataclass
@@ -255,6 +258,7 @@ class _Solver:
             mixer.mix(_flat(before), _flat(problem.multipliers()))
         best = np.inf
         plain: Array | None = None  # the unaccelerated update, while an accelerated one is tried
+        history: list[float] = []  # KKT residuals since the penalties last changed
         for _ in range(st.max_augmentations):
             self.augmentations += 1
             result = self.resolve(q, load, before)
@@ -274,6 +278,17 @@ class _Solver:
                 return q, None
             if kkt > 2.0 * best:
                 mixer.reset()  # the accelerated sequence went astray: restart plainly
+            history.append(kkt)
+            if len(history) > 2 and kkt > st.stall_ratio * history[-3]:
+                # No progress over two updates: the multipliers cycle. The contact holds
+                # a state of negative stiffness k (a soft cell squeezed between gel and
+                # glass), and an Uzawa update multiplies an error by k / (k + p), which
+                # is below -1 when -k > p / 2. Stiffer penalties make it a contraction
+                # (the method of multipliers' penalty increase; the KKT state, and so
+                # the answer, does not depend on the penalty).
+                problem.set_penalties([st.penalty_growth * p for p in problem.penalties()])
+                mixer = AndersonMixer(st.anderson_depth, 1.0 / _flat(problem.penalties()))
+                history.clear()
             best = min(best, kkt)
             update = _flat(problem.uzawa_multipliers(u))
             mixed = np.maximum(mixer.mix(_flat(current), update), 0.0)
@@ -329,64 +344,91 @@ def ramp_to_force(
     newton: NewtonSettings,
     stepping: SteppingSettings,
     callback: StepCallback | None = None,
-    max_secant: int = 30,
-    chunk: float = 0.5,
 ) -> RampResult:
-    """Find the piston travel at which the piston force equals ``target_force``.
+    """Ramp a dead piston force from 0 to ``target_force`` (the pressure mode).
 
-    The piston is driven in displacement control (stable even before the gel
-    touches anything), in chunks of ``chunk`` D0, until the force passes the
-    target; the travel is then
-    refined by the Illinois variant of regula falsi, each trial re-solved from the
-    bracketing state below it and equilibrated, to ``stepping.force_rtol``.
+    ``problem`` is force-controlled (:class:`confiner.model._piston.PistonForceProblem`):
+    its load is the piston force and its last unknown the piston's displacement, so
+    each Newton solve finds the travel with the rest of the state (the ramp and the
+    final Uzawa loop of :func:`ramp`). The result, the step records and the callback
+    speak the base problem's language: its free DOFs and the travel as the load.
+    A travel beyond ``max_load`` (D0) fails.
     """
+
+    def as_travel(rec: StepRecord) -> StepRecord:
+        # The gel top moves by -delta: the load of a step is its travel.
+        travel = float(-rec.u[problem.loaded_dofs[0]])
+        return StepRecord(travel, rec.iterations, rec.piston_force, rec.energy, rec.u)
+
+    def report(rec: StepRecord) -> None:
+        if callback is not None:
+            callback(as_travel(rec))
+
+    result = _force_ramp(problem, target_force, max_load, linear_solver, newton, stepping, report)
+    result.steps = [as_travel(rec) for rec in result.steps]
+    travel = problem.travel(result.q)  # type: ignore[attr-defined]
+    result.q = problem.base_unknowns(result.q)  # type: ignore[attr-defined]
+    result.load = travel
+    if result.converged and travel > max_load:
+        result.converged = False
+        result.reason = (
+            f"the piston travel {travel:.4g} D0 exceeds the largest allowed {max_load:g} D0"
+        )
+    return result
+
+
+def _force_ramp(
+    problem: Problem,
+    target_force: float,
+    max_travel: float,
+    linear_solver: LinearSolver,
+    newton: NewtonSettings,
+    stepping: SteppingSettings,
+    callback: StepCallback,
+) -> RampResult:
+    """Displacement control while the piston is soft, then the force ramp.
+
+    The travel is ramped (stable before the gel bears on anything but the cell)
+    until the piston force reaches the target or the piston stiffens
+    ``stepping.stiffening``-fold over its first step (the gel reaching the glass:
+    from here a step in travel is a large step in force, and the force is the
+    better-conditioned load); then the force is ramped from that state.
+    """
+    base = problem.base  # type: ignore[attr-defined]
+    engage = _Solver(base, linear_solver, newton, stepping, callback)
+    first: list[float] = []
+
+    def soft_enough(rec: StepRecord) -> bool:
+        if rec.piston_force >= target_force:
+            return True
+        previous = engage.steps[-2] if len(engage.steps) > 1 else None
+        if previous is None:
+            first.append(rec.piston_force / rec.load)
+            return False
+        stiffness = (rec.piston_force - previous.piston_force) / (rec.load - previous.load)
+        return stiffness > stepping.stiffening * max(first[0], 1e-300)
+
+    q, travel = np.zeros(base.n_free), 0.0
+    failure = None
+    while travel < max_travel and not (engage.steps and soft_enough(engage.steps[-1])):
+        q, travel, failure = engage.advance(q, travel, travel + 0.5, stop=soft_enough)
+        if failure is not None:
+            break
     s = _Solver(problem, linear_solver, newton, stepping, callback)
-    q, load = np.zeros(problem.n_free), 0.0
-    while load < max_load - 1e-12 and not (s.steps and s.steps[-1].piston_force >= target_force):
-        chunk_end = min(load + chunk, max_load)
-        q, load, failure = s.advance(
-            q, load, chunk_end, stop=lambda r: r.piston_force >= target_force
-        )
-        if failure is not None:
-            return s.result(q, load, False, failure)
-    if not s.steps or s.steps[-1].piston_force < target_force:
-        return s.result(
-            q,
-            load,
-            False,
-            f"piston force {s.steps[-1].piston_force if s.steps else 0.0:.6g} stays below "
-            "the target "
-            f"{target_force:.6g} up to the largest travel {max_load:g} D0",
-        )
-    hi = s.steps[-1]
-    lo = s.steps[-2] if len(s.steps) > 1 else StepRecord(0.0, 0, 0.0, 0.0, np.zeros(problem.n_dofs))
-    q_lo = lo.u[problem.free_dofs]
-    mult_lo = problem.multipliers()  # multipliers near the upper state; good start for trials
-    f_lo, f_hi = lo.piston_force - target_force, hi.piston_force - target_force
-    side = 0
-    for _ in range(max_secant):
-        trial = lo.load + f_lo * (lo.load - hi.load) / (f_hi - f_lo)
-        problem.set_multipliers(mult_lo)
-        s.before_update = None  # no Uzawa update leads to these multipliers
-        result = s.solve(q_lo, trial)
-        if not result.converged:
-            return s.result(q_lo, lo.load, False, f"pressure search: {result.reason}")
-        q_t, failure = s.equilibrate(result.q, trial)
-        if failure is not None:
-            return s.result(q_t, trial, False, f"pressure search: {failure}")
-        rec = s.record(q_t, trial, result.iterations)
-        f_t = rec.piston_force - target_force
-        if abs(f_t) <= stepping.force_rtol * target_force:
-            return s.result(q_t, trial, True, "converged")
-        if f_t < 0:
-            lo, q_lo, f_lo = rec, q_t, f_t
-            mult_lo = problem.multipliers()
-            if side == -1:
-                f_hi *= 0.5
-            side = -1
-        else:
-            hi, f_hi = rec, f_t
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
-    return s.result(q_lo, lo.load, False, "pressure search did not converge")
+    s.iterations, s.timings = engage.iterations, engage.timings
+    s.convexified_steps, s.chord_steps = engage.convexified_steps, engage.chord_steps
+    s.steps = list(engage.steps)
+    if failure is not None:
+        return s.result(problem.unknowns(q, travel), 0.0, False, failure)  # type: ignore[attr-defined]
+    q_f = problem.unknowns(q, travel)  # type: ignore[attr-defined]
+    force = engage.steps[-1].piston_force
+    q_f, _, failure = s.advance(q_f, force, target_force)
+    if failure is not None:
+        return s.result(q_f, target_force, False, failure)
+    q_f, failure = s.equilibrate(q_f, target_force)
+    if failure is not None:
+        return s.result(q_f, target_force, False, failure)
+    if s.steps:
+        s.steps.pop()
+    s.record(q_f, target_force, 0)
+    return s.result(q_f, target_force, True, "converged")
