@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 SPACINGS = (1.2, 1.5, 2.0, 3.0, 5.0, 10.0)
+MAIN_SPACINGS = (1.2, 2.0, 5.0, 10.0)
 PRESSURES = (0.01, 0.05)
 RATIOS = (0.1, 1.0, 10.0)
 #: Laterally infinite gel: a roller at this radius, and at twice it for the check.
@@ -31,10 +32,15 @@ CHART = ROOT / "docs" / "img" / "culture.png"
 
 
 def cases(mesh: str) -> list[dict[str, Any]]:
-    """Every solve of the study as a dict of dotted configuration keys (and a label)."""
-    out = []
-    for p in PRESSURES:
-        for ratio in RATIOS:
+    """Every solve of the study as a dict of dotted configuration keys (and a label).
+
+    In the order they are run: the main spacings, the infinite and the free gel for
+    every modulus ratio and pressure, then the intermediate spacings, then the check
+    of the infinite gel's radius, so that a partial run is the most useful one.
+    """
+    main, middle, check = [], [], []
+    for ratio in RATIOS:
+        for p in PRESSURES:
             common = {
                 "mesh.preset": mesh,
                 "cell.modulus_ratio": ratio,
@@ -42,18 +48,26 @@ def cases(mesh: str) -> list[dict[str, Any]]:
                 "load.pressure_ratio": p,
             }
             for s in SPACINGS:
-                out.append({"geometry": f"spacing {s:g}", **common, "geometry.cell_spacing": s})
-            for radius in (INFINITE_RADIUS, 2 * INFINITE_RADIUS):
-                out.append(
-                    {
-                        "geometry": f"roller {radius:g}",
-                        **common,
-                        "geometry.lateral": "roller",
-                        "geometry.gel_radius": radius,
-                    }
-                )
-            out.append({"geometry": "free 50", **common})
-    return out
+                case = {"geometry": f"spacing {s:g}", **common, "geometry.cell_spacing": s}
+                (main if s in MAIN_SPACINGS else middle).append(case)
+            main.append(
+                {
+                    "geometry": f"roller {INFINITE_RADIUS:g}",
+                    **common,
+                    "geometry.lateral": "roller",
+                    "geometry.gel_radius": INFINITE_RADIUS,
+                }
+            )
+            main.append({"geometry": "free 50", **common})
+            check.append(
+                {
+                    "geometry": f"roller {2 * INFINITE_RADIUS:g}",
+                    **common,
+                    "geometry.lateral": "roller",
+                    "geometry.gel_radius": 2 * INFINITE_RADIUS,
+                }
+            )
+    return main + middle + check
 
 
 def key(case: dict[str, Any]) -> str:

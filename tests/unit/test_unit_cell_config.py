@@ -75,3 +75,14 @@ def test_roller_holds_the_gel_side_and_the_unit_cell_mesh_fits() -> None:
         assert not problem.prescribed[2 * mesh.gel_outer[1:-1] + 1].any()  # u_z free
     free = build_model(Config().with_updates({"mesh.preset": "coarse"}))
     assert not free.problem.prescribed[2 * free.mesh.gel_outer[:-1]].any()
+
+
+def test_simulate_cli_turns_a_cell_density_into_the_spacing(capsys) -> None:
+    from confiner.cli import main
+
+    # Half of the pair: a clear one-line usage error, exit code 2.
+    assert main(["simulate", "--cells-per-mm2", "1000"]) == 2
+    assert "--cells-per-mm2 and --d0-um go together" in capsys.readouterr().err
+    # Too dense for the diameter: the density, the largest one that fits, exit 2.
+    assert main(["simulate", "--cells-per-mm2", "9000", "--d0-um", "15"]) == 2
+    assert "at most 4444 cells per mm^2" in capsys.readouterr().err

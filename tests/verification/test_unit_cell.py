@@ -8,8 +8,8 @@ import pytest
 from confiner import Config, simulate
 from tests.conftest import small_config
 
-#: A small unit cell: coarse mesh, 4 D0 gel, cells 2 D0 apart (area per cell 4 D0^2).
-UNIT = {"mesh.preset": "coarse", "geometry.gel_height": 4.0, "geometry.cell_spacing": 2.0}
+#: A small unit cell: coarse mesh, 2 D0 gel, cells 2 D0 apart (area per cell 4 D0^2).
+UNIT = {"mesh.preset": "coarse", "geometry.gel_height": 2.0, "geometry.cell_spacing": 2.0}
 
 
 def test_pressure_mode_equals_displacement_mode_at_the_same_travel(record) -> None:

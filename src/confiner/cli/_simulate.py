@@ -27,6 +27,19 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--plot", metavar="PATH", help="plot the deformed configuration (png/svg/pdf)")
     p.add_argument("--force", action="store_true", help="replace existing --plot/--vtu files")
+    p.add_argument(
+        "--cells-per-mm2",
+        type=float,
+        metavar="N",
+        help="a culture of N cells per mm^2: the unit cell (sets geometry.cell_spacing "
+        "from N and --d0-um; square array, roller side, force per cell P x area per cell)",
+    )
+    p.add_argument(
+        "--d0-um",
+        type=float,
+        metavar="UM",
+        help="initial cell diameter in µm (with --cells-per-mm2)",
+    )
     p.set_defaults(run=run)
 
 
@@ -40,6 +53,8 @@ def run(args: argparse.Namespace) -> int:
     from confiner.results import write_vtu
 
     config = config_from_args(args)
+    if args.cells_per_mm2 is not None or args.d0_um is not None:
+        config = _culture(config, args.cells_per_mm2, args.d0_um)
     if args.plot:
         check_output(args.plot, force=args.force, suffixes=(".png", ".svg", ".pdf"), what="plot")
     if args.vtu:
@@ -112,3 +127,17 @@ def run(args: argparse.Namespace) -> int:
             f"{result.n_nodes} nodes"
         )
     return 0 if result.converged else 1
+
+
+def _culture(config: Any, cells_per_mm2: float | None, d0_um: float | None) -> Any:
+    """The configuration with the cell spacing of a culture density (µm and mm^2 here)."""
+    from confiner._errors import UsageError
+    from confiner.model._unit_cell import spacing_from_density
+
+    if cells_per_mm2 is None or d0_um is None:
+        raise UsageError(
+            "--cells-per-mm2 and --d0-um go together: the density and the cells' initial "
+            "diameter give the spacing in D0 (e.g. --cells-per-mm2 1000 --d0-um 15)"
+        )
+    spacing = spacing_from_density(cells_per_mm2, d0_um)
+    return config.with_updates({"geometry.cell_spacing": spacing})
