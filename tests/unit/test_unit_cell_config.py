@@ -11,6 +11,7 @@ from confiner import Config, ConfigError
 from confiner.model import build_model, piston_area
 from confiner.model._unit_cell import (
     area_per_cell,
+    beyond_the_side,
     confined_modulus,
     lateral_boundary,
     outer_radius,
@@ -86,3 +87,10 @@ def test_simulate_cli_turns_a_cell_density_into_the_spacing(capsys) -> None:
     # Too dense for the diameter: the density, the largest one that fits, exit 2.
     assert main(["simulate", "--cells-per-mm2", "9000", "--d0-um", "15"]) == 2
     assert "at most 4444 cells per mm^2" in capsys.readouterr().err
+
+
+def test_a_cell_wider_than_its_unit_cell_is_reported() -> None:
+    config = Config().with_updates({"geometry.cell_spacing": 1.2})  # 1.354 D0 across
+    assert beyond_the_side(config, 1.35) is None
+    assert "wider than its unit cell (1.354 D0 across)" in str(beyond_the_side(config, 1.36))
+    assert beyond_the_side(Config(), 5.0) is None  # an isolated cell has no neighbours

@@ -12,7 +12,7 @@ from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.model._build import Model, build_model
 from confiner.model._piston import PistonForceProblem
-from confiner.model._unit_cell import area_per_cell
+from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
     STATUS_CONVERGED,
     STATUS_FAILED,
@@ -212,6 +212,8 @@ def simulate(
             result.reason = (
                 f"penetration {result.max_penetration:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
             )
+        elif (crossing := beyond_the_side(config, result.lambda_d)) is not None:
+            result.status, result.reason = STATUS_INVALID, crossing
         elif result.self_intersections:
             result.status = STATUS_INVALID
             result.reason = (

@@ -105,6 +105,20 @@ def spacing_from_density(cells_per_mm2: float, d0_um: float) -> float:
     return spacing
 
 
+def beyond_the_side(config: Config, lambda_d: float) -> str | None:
+    """Why a result is invalid because the cell crosses the unit cell's side, or None.
+
+    The side of a unit cell is a symmetry plane: a cell wider than it would overlap
+    its neighbours (the model has no cell-cell contact).
+    """
+    if config.geometry.cell_spacing is None or not lambda_d / 2.0 > outer_radius(config):
+        return None
+    return (
+        f"the cell (lambda_d = {lambda_d:.4g}) is wider than its unit cell "
+        f"({2.0 * outer_radius(config):.4g} D0 across): it would overlap its neighbours"
+    )
+
+
 def confined_modulus(nu: float) -> float:
     """Confined (P-wave) modulus M / E = (1 - nu) / ((1 + nu)(1 - 2 nu)).
 
