@@ -34,13 +34,13 @@ CHART = ROOT / "docs" / "img" / "culture.png"
 def cases(mesh: str) -> list[dict[str, Any]]:
     """Every solve of the study as a dict of dotted configuration keys (and a label).
 
-    In the order they are run: the main spacings, the infinite and the free gel for
-    every modulus ratio and pressure, then the intermediate spacings, then the check
-    of the infinite gel's radius, so that a partial run is the most useful one.
+    In the order they are run, so that a partial run is the most useful one: per
+    pressure and modulus ratio the culture at 2 D0, the infinite and the free gel;
+    then the other spacings; then the check of the infinite gel's radius.
     """
-    main, middle, check = [], [], []
-    for ratio in RATIOS:
-        for p in PRESSURES:
+    tiers: list[list[dict[str, Any]]] = [[] for _ in range(4)]
+    for p in PRESSURES:
+        for ratio in RATIOS:
             common = {
                 "mesh.preset": mesh,
                 "cell.modulus_ratio": ratio,
@@ -49,8 +49,8 @@ def cases(mesh: str) -> list[dict[str, Any]]:
             }
             for s in SPACINGS:
                 case = {"geometry": f"spacing {s:g}", **common, "geometry.cell_spacing": s}
-                (main if s in MAIN_SPACINGS else middle).append(case)
-            main.append(
+                tiers[0 if s == 2.0 else 1 if s in MAIN_SPACINGS else 2].append(case)
+            tiers[0].append(
                 {
                     "geometry": f"roller {INFINITE_RADIUS:g}",
                     **common,
@@ -58,8 +58,8 @@ def cases(mesh: str) -> list[dict[str, Any]]:
                     "geometry.gel_radius": INFINITE_RADIUS,
                 }
             )
-            main.append({"geometry": "free 50", **common})
-            check.append(
+            tiers[0].append({"geometry": "free 50", **common})
+            tiers[3].append(
                 {
                     "geometry": f"roller {2 * INFINITE_RADIUS:g}",
                     **common,
@@ -67,7 +67,7 @@ def cases(mesh: str) -> list[dict[str, Any]]:
                     "geometry.gel_radius": 2 * INFINITE_RADIUS,
                 }
             )
-    return main + middle + check
+    return [case for tier in tiers for case in tier]
 
 
 def key(case: dict[str, Any]) -> str:
@@ -172,6 +172,7 @@ def page(records: list[dict[str, Any]], mesh: str) -> str:
             row = [_cell(by.get((c, ratio, p))) for c in columns]
             lines.append(f"| {p:g} | {ratio:g} | " + " | ".join(row) + " |")
     lines += ["", "![lambda_d against spacing](img/culture.png)", ""]
+    lines += conclusions(by)
     lines += [
         "## Is the infinite gel wide enough?",
         "",
@@ -205,6 +206,60 @@ def page(records: list[dict[str, Any]], mesh: str) -> str:
             f" | {r['newton_iterations']} | {r['wall_s']:.0f} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _widening(rec: dict[str, Any] | None) -> float | None:
+    ok = rec is not None and rec["status"] == "converged"
+    return rec["lambda_d"] - 1.0 if ok else None  # type: ignore[index]
+
+
+def conclusions(by: dict[tuple[str, float, float], dict[str, Any]]) -> list[str]:
+    """The page's answer, in words, from the numbers of the table."""
+    out = ["## What this means for an experiment", ""]
+    rows = []
+    for p in PRESSURES:
+        for ratio in RATIOS:
+            iso = _widening(by.get((f"roller {INFINITE_RADIUS:g}", ratio, p)))
+            free = _widening(by.get(("free 50", ratio, p)))
+            dense = _widening(by.get(("spacing 2", ratio, p)))
+            if iso is None or not iso > 0:
+                continue
+            near = [
+                s
+                for s in SPACINGS
+                if (w := _widening(by.get((f"spacing {s:g}", ratio, p)))) is not None
+                and abs(w / iso - 1) < 0.05
+            ]
+            rows.append(
+                f"| {p:g} | {ratio:g} | "
+                + (f"{dense / iso:.0%}" if dense is not None else "not run")
+                + " | "
+                + (f"{free / iso - 1:+.1%}" if free is not None else "not run")
+                + " | "
+                + (f"{min(near):g}" if near else "beyond the spacings run")
+                + " |"
+            )
+    out += [
+        "| P/E_gel | E_cell/E_gel | widening at 2 D0 spacing, of the isolated cell's | "
+        "free 50 D0 disc against the infinite gel (widening) | smallest spacing within 5 % |",
+        "|---|---|---|---|---|",
+        *rows,
+        "",
+        "In words. The piston's pressure is shared by every cell under the gel: each carries",
+        "the pressure times its share of the dish. In a dense culture that share is small,",
+        "and a cell widens much less under the same pressure than an isolated one (the",
+        "second column). Today's model, an isolated cell under a free-sided gel disc, is a",
+        "fair approximation (within a few percent of the widening) for an isolated cell,",
+        "since the free disc and the laterally infinite gel agree (the third column), and",
+        "for sparse cultures: cells further apart than the spacing in the last column",
+        "(in cell diameters; for 15 µm cells, 5 diameters apart is 180 cells per mm^2, 2",
+        "diameters 1100). For denser cultures at a given pressure it overestimates the",
+        "widening, and so underestimates the stiffness that a measured widening means: use",
+        "the unit cell (`geometry.cell_spacing`, or `confiner simulate --cells-per-mm2 N",
+        "--d0-um D`), with the pressure load.",
+        "",
+    ]
+    return out
 
 
 def chart(records: list[dict[str, Any]]) -> None:

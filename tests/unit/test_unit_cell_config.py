@@ -74,6 +74,9 @@ def test_roller_holds_the_gel_side_and_the_unit_cell_mesh_fits() -> None:
         assert mesh.points[mesh.gel_outer, 0] == pytest.approx(outer_radius(model.config))
         assert problem.prescribed[2 * mesh.gel_outer].all()  # u_r = 0
         assert not problem.prescribed[2 * mesh.gel_outer[1:-1] + 1].any()  # u_z free
+    row = build_model(Config().with_updates({"geometry.cell_spacing": 2.0,
+                                             "model.kinematics": "plane_strain"}))  # fmt: skip
+    assert row.mesh.points[row.mesh.gel_outer, 0] == pytest.approx(1.0)  # half-width s / 2
     free = build_model(Config().with_updates({"mesh.preset": "coarse"}))
     assert not free.problem.prescribed[2 * free.mesh.gel_outer[:-1]].any()
 
