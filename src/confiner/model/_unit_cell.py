@@ -127,6 +127,6 @@ def confined_modulus(nu: float) -> float:
     Examples
     --------
     >>> round(confined_modulus(0.49), 2)
-    17.1
+    17.11
     """
     return (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
