@@ -8,7 +8,7 @@ nominal stress is dPsi/ds = mu (s - 1/s) + lambda ln(s) / s = -P, so the strain
 1 - s is P / M to first order (M = lambda + 2 mu, ~17 E at nu = 0.49) and exact
 with the logarithm. The displacement field is linear in z: a quad9 mesh holds it
 exactly, so the travel matches to round-off and the solver's tolerances, not only
-to the mesh's accuracy. The same slab with a free side is in uniaxial stress (a
+to the mesh's accuracy (measured: 1.8e-13). The same slab with a free side is in uniaxial stress (a
 smaller modulus, E): the roller is what makes the difference.
 """
 
@@ -88,18 +88,19 @@ def test_roller_slab_under_pressure_is_in_confined_compression(kinematics, recor
         f"confined compression under P = 0.5 E ({kinematics}): strain / closed form - 1",
         f"{strain / exact - 1:.1e}",
         f"1 - s, s from mu (s - 1/s) + lambda ln(s)/s = -P (P/M = {pressure / 17.1:.4f})",
-        "1e-7",
-        "a linear field, held exactly by quad9; Newton's increment tolerance 1e-6 D0",
+        "1e-10",
+        "a linear field, held exactly by quad9, so round-off (measured 1.8e-13)",
     )
-    assert strain == pytest.approx(exact, rel=1e-7)
+    assert strain == pytest.approx(exact, rel=1e-10)
     # First order: P / M (the finite-strain correction at 3 % strain is ~3 %).
     assert strain == pytest.approx(pressure / confined_modulus(NU), rel=0.05)
 
 
 def test_free_sided_slab_is_softer_than_the_confined_one() -> None:
     # A free side lets the slab bulge (uniaxial stress, modulus ~E instead of M ~ 17 E),
-    # apart from the bonded piston's corner: the travel is many times larger.
+    # apart from the bonded piston's corner, which stiffens it: measured 15.3 times the
+    # travel, below M / E = 17.1.
     force = 0.02 * np.pi * RADIUS**2
     confined = _travel(_slab_problem("axisymmetric", roller=True), force)
     free = _travel(_slab_problem("axisymmetric", roller=False), force)
-    assert free > 5.0 * confined
+    assert 12.0 * confined < free < confined_modulus(NU) * confined
