@@ -42,8 +42,6 @@ class SteppingSettings:
         Augmented-Lagrangian (Uzawa) updates at the final load.
     extrapolate : bool
         Start each step from the linear extrapolation of the last two states.
-    force_rtol : float
-        Relative tolerance on the piston force in pressure mode.
     augment_each_step : bool
         One Uzawa update of the contact multipliers after every converged step
         (otherwise only at the final load).
@@ -56,6 +54,15 @@ class SteppingSettings:
     ramp_penalty : float
         Factor on the contact penalties during the load ramp; the final Uzawa
         loop runs at the full penalties.
+    stiffening : float
+        Pressure mode: the travel is ramped in displacement control until the
+        piston's stiffness (force per travel over the last step) exceeds this
+        multiple of its first step's, then the force is ramped.
+    stall_ratio : float
+        Final Uzawa loop: a KKT residual above this fraction of the one two
+        updates earlier is a stall (the multipliers cycle) ...
+    penalty_growth : float
+        ... and multiplies every contact penalty by this factor.
     """
 
     initial_step: float = 0.1
@@ -66,7 +73,6 @@ class SteppingSettings:
     gap_tolerance: float = 1e-7
     max_augmentations: int = 30
     extrapolate: bool = True
-    force_rtol: float = 1e-5
     augment_each_step: bool = True
     anderson_depth: int = 5
     chord_resolves: bool = True
