@@ -291,6 +291,8 @@ def chart(records: list[dict[str, Any]]) -> None:
             if inf is not None and inf["status"] == "converged":
                 ax.axhline(inf["lambda_d"], color=colour, ls=style, lw=0.6, alpha=0.6)
     ax.set_xscale("log")
+    ax.set_xticks(SPACINGS, [f"{v:g}" for v in SPACINGS])
+    ax.minorticks_off()
     ax.set_xlabel("cell spacing / D0 (thin lines: isolated cell, infinite gel)")
     ax.set_ylabel("lambda_d = D_final / D0")
     ax.legend(fontsize=7)
