@@ -12,6 +12,7 @@ from tests.conftest import small_config
 UNIT = {"mesh.preset": "coarse", "geometry.gel_height": 2.0, "geometry.cell_spacing": 2.0}
 
 
+@pytest.mark.slow  # two solves, 191 s on a 2-core machine loaded 12-fold (~40 s idle)
 def test_pressure_mode_equals_displacement_mode_at_the_same_travel(record) -> None:
     pres = simulate(Config().with_updates({**UNIT, "load.mode": "pressure",
                                            "load.pressure_ratio": 0.05}))  # fmt: skip
