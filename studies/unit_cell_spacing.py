@@ -191,6 +191,7 @@ def page(records: list[dict[str, Any]], mesh: str) -> str:
             ok = a["status"] == b["status"] == "converged"
             change = f"{b['lambda_d'] / a['lambda_d'] - 1:.1e}" if ok else "n/a"
             lines.append(f"| {p:g} | {ratio:g} | {change} |")
+    lines += range_section()
     lines += [
         "",
         "## Cost",
@@ -206,6 +207,27 @@ def page(records: list[dict[str, Any]], mesh: str) -> str:
             f" | {r['newton_iterations']} | {r['wall_s']:.0f} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def range_section() -> list[str]:
+    """The pressure mode's range scan (``studies/pressure_range.py``), if it has run."""
+    runs = ROOT / "docs" / "data" / "pressure_range.jsonl"
+    if not runs.exists():
+        return []
+    from studies.pressure_range import page as range_table
+
+    return [
+        "",
+        "## The pressure mode over its range",
+        "",
+        "`studies/pressure_range.py` (coarse mesh): from the just-touching state,",
+        "P/E_gel = 1e-5, to the largest meaningful pressure, 0.2 (above); E_cell/E_gel 100",
+        "to 0.01; the unit cell at 2 D0 and the free 50 D0 disc. `invalid` is a converged",
+        "state that fails a validity check (on the coarse mesh: a penetration above 1e-3 D0,",
+        "a mesh limit, not the solver's).",
+        "",
+        range_table(),
+    ]
 
 
 def _widening(rec: dict[str, Any] | None) -> float | None:
