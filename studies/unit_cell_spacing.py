@@ -36,7 +36,8 @@ def cases(mesh: str) -> list[dict[str, Any]]:
 
     In the order they are run, so that a partial run is the most useful one: per
     pressure and modulus ratio the culture at 2 D0, the infinite and the free gel;
-    then the other spacings; then the check of the infinite gel's radius.
+    then the spacings 1.2, 5 and 10; the check of the infinite gel's radius; then the
+    spacings 1.5 and 3.
     """
     tiers: list[list[dict[str, Any]]] = [[] for _ in range(4)]
     for p in PRESSURES:
@@ -67,7 +68,8 @@ def cases(mesh: str) -> list[dict[str, Any]]:
                     "geometry.gel_radius": 2 * INFINITE_RADIUS,
                 }
             )
-    return [case for tier in tiers for case in tier]
+    tiers[3].sort(key=lambda case: -case["cell.modulus_ratio"])  # the quick ones first
+    return [case for i in (0, 1, 3, 2) for case in tiers[i]]
 
 
 def key(case: dict[str, Any]) -> str:
@@ -163,6 +165,8 @@ def page(records: list[dict[str, Any]], mesh: str) -> str:
         "cells, takes the load and the vacuum of a real confiner is exhausted).",
         "",
         "## lambda_d = D_final / D0",
+        "",
+        "Columns: the cell spacing s / D0 of the culture, then the isolated cell.",
         "",
         "| P/E_gel | E_cell/E_gel | " + " | ".join(heads) + " |",
         "|---" * (2 + len(heads)) + "|",
@@ -274,8 +278,9 @@ def conclusions(by: dict[tuple[str, float, float], dict[str, Any]]) -> list[str]
         "fair approximation (within a few percent of the widening) for an isolated cell,",
         "since the free disc and the laterally infinite gel agree (the third column), and",
         "for sparse cultures: cells further apart than the spacing in the last column",
-        "(in cell diameters; for 15 µm cells, 5 diameters apart is 180 cells per mm^2, 2",
-        "diameters 1100). For denser cultures at a given pressure it overestimates the",
+        "(5 to 10 cell diameters: for 15 µm cells fewer than 180 to 44 cells per mm^2;",
+        "2 diameters apart is 1100 per mm^2). For denser cultures at a given pressure it",
+        "overestimates the",
         "widening, and so underestimates the stiffness that a measured widening means: use",
         "the unit cell (`geometry.cell_spacing`, or `confiner simulate --cells-per-mm2 N",
         "--d0-um D`), with the pressure load.",
