@@ -24,6 +24,7 @@ from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
 from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
+from confiner.model._unit_cell import lateral_boundary, outer_radius
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -48,7 +49,9 @@ class Supports:
     loaded_dofs: IntArray
 
 
-def confiner_supports(mesh: ConfinerMesh, cell_base: str = "bonded") -> Supports:
+def confiner_supports(
+    mesh: ConfinerMesh, cell_base: str = "bonded", lateral: str = "free"
+) -> Supports:
     """The confiner's supports: symmetry on the axis, the cell on the glass, the piston.
 
     Parameters
@@ -58,6 +61,9 @@ def confiner_supports(mesh: ConfinerMesh, cell_base: str = "bonded") -> Supports
         The attached cell's base: fixed on the glass, or free to slide along it
         (held vertically either way). A cell without a base (the resting sphere)
         is held by frictionless contact alone.
+    lateral : {"free", "roller"}
+        The gel's outer side: free, or a symmetry plane (u_r = 0: the unit cell of
+        a culture, or a laterally infinite gel).
     """
     dofs = DofMap(mesh.n_points, 2)
     prescribed = np.zeros(dofs.n_dofs, dtype=bool)
@@ -71,6 +77,8 @@ def confiner_supports(mesh: ConfinerMesh, cell_base: str = "bonded") -> Supports
     # The gel is bonded to the piston slide, which moves down by one unit per unit load.
     prescribed[dofs.node_dofs(mesh.gel_top)] = True
     pattern[dofs.node_dofs(mesh.gel_top, z)] = -1.0
+    if lateral == "roller":  # symmetry plane (unit cell) or infinite gel
+        prescribed[dofs.node_dofs(mesh.gel_outer, r)] = True
     return Supports(prescribed, pattern, dofs.node_dofs(mesh.gel_top, z))
 
 
@@ -250,7 +258,7 @@ def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
     mesh = build_confiner_mesh(
         spec,
         gel_height=config.geometry.gel_height,
-        gel_radius=config.geometry.gel_radius,
+        gel_radius=outer_radius(config),
         cell_shape=config.geometry.cell_shape,
     )
     if length_scale != 1.0:
@@ -288,6 +296,6 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         ),
     }
     contacts = confiner_contacts(mesh, kin, config.contact.penalty, max(e_cell, 1.0), length_scale)
-    supports = confiner_supports(mesh, config.geometry.cell_base)
+    supports = confiner_supports(mesh, config.geometry.cell_base, lateral_boundary(config))
     terms = volume_penalty_terms(config, mesh, kin)
     return Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)

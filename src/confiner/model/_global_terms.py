@@ -3,7 +3,7 @@ their share of the gradient and tangent (see :class:`~confiner.model.Problem`)."
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,7 +30,7 @@ def add_term_gradients(total: Array, terms: Sequence[GlobalTerm], u: Array) -> A
 
 def term_tangent(
     assembler: ReducedAssembler,
-    free_dofs: IntArray,
+    reduce: Callable[[Array], Array],
     matrices: Sequence[Array],
     blocks: Sequence[tuple[IntArray, Array]],
     terms: Sequence[GlobalTerm],
@@ -38,11 +38,11 @@ def term_tangent(
     convex: bool,
 ) -> LowRankTangent:
     """The reduced tangent with the terms: their local blocks assembled with the
-    element matrices and contact ``blocks``, their low-rank factors (restricted to
-    the free DOFs) kept apart."""
+    element matrices and contact ``blocks``, their low-rank factors (reduced to the
+    unknowns by ``reduce``) kept apart."""
     hessians = [t.hessian(u, convex=convex) for t in terms]
     sparse = assembler.matrix(matrices, blocks=[*blocks, *((h.dofs, h.blocks) for h in hessians)])
-    factors = np.concatenate([h.factors[free_dofs] for h in hessians], axis=1)
+    factors = np.concatenate([reduce(h.factors) for h in hessians], axis=1)
     weights = np.concatenate([h.weights for h in hessians])
     return LowRankTangent(sparse, factors, weights)
 

@@ -195,9 +195,13 @@ class Problem:
             matrices = [b.element_stiffness(u) for b in self.bodies]
         if self.terms:
             return term_tangent(
-                self.assembler, self.free_dofs, matrices, blocks, self.terms, u, convex
+                self.assembler, self.reduce_columns, matrices, blocks, self.terms, u, convex
             )
         return self.assembler.matrix(matrices, blocks=blocks)
+
+    def reduce_columns(self, full: Array) -> Array:
+        """Rows of the free DOFs of a (n_dofs, k) array (a low-rank factor)."""
+        return full[self.free_dofs]
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio J over nodes, a 5x5 grid and the Gauss points of every element."""

@@ -11,6 +11,8 @@ import numpy as np
 from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.model._build import Model, build_model
+from confiner.model._piston import PistonForceProblem
+from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
     STATUS_CONVERGED,
     STATUS_FAILED,
@@ -43,9 +45,10 @@ from confiner.solver._threads import blas_single_threaded
 
 
 def piston_area(config: Config) -> float:
-    """Piston area / D0^2: pi R^2 (axisymmetric) or R per unit depth (plane strain half model)."""
-    radius = config.geometry.gel_radius
-    return float(np.pi * radius**2) if config.model.kinematics == "axisymmetric" else radius
+    """Piston area / D0^2: pi R^2 (axisymmetric) or R per unit depth (plane strain half
+    model), R the modelled gel's radius; a unit cell's is the area per cell
+    (:func:`confiner.model._unit_cell.area_per_cell`)."""
+    return area_per_cell(config)
 
 
 def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
@@ -139,7 +142,7 @@ def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], .
     return tuple(out)
 
 
-def _validity(measured: dict[str, Any]) -> tuple[str, str] | None:
+def _validity(config: Config, measured: dict[str, Any]) -> tuple[str, str] | None:
     """(status, reason) of an equilibrium that fails a validity check, else None."""
     if not measured["min_jacobian"] > 0.0:
         return STATUS_INVALID, f"an element is inverted (min J = {measured['min_jacobian']:.3g})"
@@ -147,6 +150,9 @@ def _validity(measured: dict[str, Any]) -> tuple[str, str] | None:
         return STATUS_INVALID, (
             f"penetration {measured['max_penetration']:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
         )
+    crossing = beyond_the_side(config, measured["lambda_d"])
+    if crossing is not None:
+        return STATUS_INVALID, crossing
     if measured["self_intersections"]:
         return STATUS_INVALID, (
             f"the cell surface crosses itself ({measured['self_intersections']} crossings): "
@@ -221,7 +227,7 @@ def solve(
                 )
             target = program.final_value * piston_area(config)
             ramp_result = ramp_to_force(
-                model.problem,
+                PistonForceProblem(model.problem),
                 target,
                 0.5 * config.geometry.gel_height,
                 solver,
@@ -243,7 +249,7 @@ def solve(
     status = STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED
     reason = ramp_result.reason
     if ramp_result.converged:
-        status, reason = _validity(measured) or (status, reason)
+        status, reason = _validity(config, measured) or (status, reason)
     wall_time = time.perf_counter() - start
     timings["total_s"] = wall_time
     result = Result(
