@@ -8,6 +8,8 @@ Usage:
   (issue 2's range: E_cell/E_gel 100 to 0.01, nu 0.3 to 0.499, both kinematics, both
   cell shapes, both bases);
 - ``--model default`` runs those cases on the default model instead;
+- ``--select TEXT`` runs only the cases whose overrides contain TEXT (e.g.
+  ``--select cell_height``: the spherical caps);
 - ``--workers N`` solves N cases at a time (processes);
 - ``--table FILE.jsonl`` prints the markdown table of docs/data/range.md from the rows
   of an earlier scan instead of solving.
@@ -46,6 +48,14 @@ DEFAULT_CASES = [
     f"{SMALL},{MIXED},{PLANE},cell.modulus_ratio=0.01",
     f"{SMALL},{MIXED},{SPHERE},cell.modulus_ratio=0.01",
     f"{SMALL},{MIXED},geometry.cell_base=sliding,cell.modulus_ratio=0.01",
+    # Spherical caps (issue 20): h0/D0 x ratio x kinematics x base, at the default travel.
+    *(
+        f"{SMALL},geometry.cell_height={h},{kin}geometry.cell_base={base},cell.modulus_ratio={r}"
+        for h in (0.2, 0.3, 0.4, 0.5)
+        for kin in ("", f"{PLANE},")
+        for base in ("bonded", "sliding")
+        for r in (100, 10, 1, 0.1, 0.01)
+    ),
 ]
 
 
@@ -98,12 +108,15 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--model", choices=sorted(MODELS), default="small")
     ap.add_argument("--table", help="print the markdown table of these rows (JSON lines)")
+    ap.add_argument("--select", help="run only the cases whose overrides contain this text")
     args = ap.parse_args(argv)
     if args.table:
         with open(args.table) as f:
             print(table([json.loads(line) for line in f if line.strip()]))
         return
     cases = args.cases or [c.replace(SMALL, MODELS[args.model]) for c in DEFAULT_CASES]
+    if args.select:
+        cases = [c for c in cases if args.select in c]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         for row in pool.map(solve, cases):
             print(json.dumps(row), flush=True)

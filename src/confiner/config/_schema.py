@@ -42,6 +42,9 @@ def _check_choice(key: str, value: str, choices: tuple[str, ...]) -> None:
 
 FORMULATIONS = ("displacement", "mixed")
 
+#: The flattest attached cell (``geometry.cell_height``, h0 / D0) the mesh is made for.
+MIN_CELL_HEIGHT = 0.2
+
 #: The material laws a configuration may name (``cell.material``, ``gel.material``);
 #: each is a factory in :data:`confiner.materials.LAWS`.
 MATERIALS = ("neo_hooke", "mooney_rivlin", "ogden")
@@ -103,17 +106,31 @@ def _check_material(section: Any, name: str) -> None:
 
 @dataclass(frozen=True)
 class GeometryConfig:
-    """Cell shape and gel size (lengths in initial cell diameters D0)."""
+    """Cell shape and gel size (lengths in initial cell diameters D0).
+
+    ``cell_height`` is the attached cell's height h0 / D0 (D0: the footprint's
+    diameter, what a microscope sees from above): 0.5 is the hemisphere, below it a
+    spherical cap (contact angle 2 atan(2 h0); ``mesh/_cap.py``).
+    """
 
     cell_shape: str = "attached_hemisphere"
     cell_base: str = "bonded"
     gel_height: float = 39.0
     gel_radius: float = 50.0
+    cell_height: float = 0.5
 
     def __post_init__(self) -> None:
         _check_choice(
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
         )
+        _check_range("geometry.cell_height", self.cell_height, MIN_CELL_HEIGHT, 0.5)
+        if self.cell_shape != "attached_hemisphere" and self.cell_height != 0.5:
+            raise ConfigError(
+                f"geometry.cell_height = {self.cell_height!r} applies to the attached cell "
+                f"only, not to geometry.cell_shape = {self.cell_shape!r} (a sphere's height "
+                "is its diameter); leave geometry.cell_height at 0.5 or set "
+                "geometry.cell_shape = 'attached_hemisphere'"
+            )
         _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
         _check_range("geometry.gel_height", self.gel_height, 0.1, 1000.0)
         _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
@@ -274,12 +291,15 @@ _SECTIONS: dict[str, type] = {
 }
 
 
-ADDED_KEYS: tuple[tuple[str, str], ...] = tuple(
-    (section, key)
-    for section in ("cell", "gel")
-    for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+ADDED_KEYS: tuple[tuple[str, str], ...] = (
+    *(
+        (section, key)
+        for section in ("cell", "gel")
+        for key in ("material", "mooney_rivlin_c01_fraction", "ogden_alpha", "ogden_mu_fractions")
+    ),
+    ("geometry", "cell_height"),
 )
-"""Configuration keys introduced after confiner 0.3 (the material laws): left out of
+"""Configuration keys introduced after confiner 0.3 (the material laws, the cell height): left out of
 :meth:`Config.digest` at their defaults. A key added later goes here too."""
 
 

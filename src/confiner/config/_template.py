@@ -30,6 +30,10 @@ KEY_NOTES: dict[str, str] = {
     "geometry.cell_base": "bonded | sliding (attached cell: glued to the glass or frictionless)",
     "geometry.gel_height": "gel slab height / D0, 0.1-1000 (seed: 39)",
     "geometry.gel_radius": "gel radius (plane strain: half-width) / D0, 2-1000",
+    "geometry.cell_height": (
+        "attached cell's height at its centre / footprint diameter D0, 0.2-0.5 "
+        "(0.5: hemisphere; below: spherical cap)"
+    ),
     "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",

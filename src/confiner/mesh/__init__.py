@@ -13,6 +13,13 @@ from confiner.mesh._confiner_mesh import (
     build_confiner_mesh,
     register_cell_shape,
 )
+from confiner.mesh._cap import (  # registers "spherical_cap"
+    cap_radius,
+    cap_volume,
+    cell_shape_for,
+    contact_angle,
+    spherical_cap,
+)
 
 __all__ = [
     "BOUNDARIES",
@@ -26,7 +33,12 @@ __all__ = [
     "MeshSpec",
     "block_cells",
     "build_confiner_mesh",
+    "cap_radius",
+    "cap_volume",
+    "cell_shape_for",
+    "contact_angle",
     "merge_blocks",
     "register_cell_shape",
+    "spherical_cap",
     "transfinite_block",
 ]

@@ -373,7 +373,9 @@ class CellMesh:
     top: float = field(default=2 * CELL_RADIUS)
 
 
-CellShapeBuilder = Callable[[MeshSpec], CellMesh]
+CellShapeBuilder = Callable[..., CellMesh]
+"""``builder(spec, **parameters)``: a :class:`MeshSpec` and the shape's own parameters
+(``spherical_cap``: ``height``), if it has any."""
 
 #: Cell-shape builders by configuration name (``geometry.cell_shape``).
 CELL_SHAPES: dict[str, CellShapeBuilder] = {}
@@ -519,6 +521,7 @@ def build_confiner_mesh(
     gel_radius: float = 50.0,
     initial_gap: float = 0.0,
     cell_shape: str = "attached_hemisphere",
+    cell_parameters: Mapping[str, float] | None = None,
 ) -> ConfinerMesh:
     """Mesh the cell and the gel slab.
 
@@ -532,11 +535,14 @@ def build_confiner_mesh(
         Gap between the cell top and the gel bottom in D0 (0: touching).
     cell_shape : str
         A registered cell shape (:data:`CELL_SHAPES`): ``"attached_hemisphere"``
-        (radius 0.5 on the glass) or ``"suspended_sphere"`` (diameter 1 resting on it).
+        (radius 0.5 on the glass) or ``"suspended_sphere"`` (diameter 1 resting on it),
+        ``"spherical_cap"`` (``mesh/_cap.py``).
+    cell_parameters : mapping, optional
+        The builder's shape parameters (``{"height": 0.3}`` for ``"spherical_cap"``).
     """
     if cell_shape not in CELL_SHAPES:
         raise ValueError(f"cell_shape must be one of {tuple(CELL_SHAPES)}, got {cell_shape!r}")
-    cell = CELL_SHAPES[cell_shape](spec)
+    cell = CELL_SHAPES[cell_shape](spec, **(cell_parameters or {}))
     gel_pts, gel_cells, gel_sets = _gel_mesh(spec, cell.top + initial_gap, gel_height, gel_radius)
     offset = len(cell.points)
     boundaries = {

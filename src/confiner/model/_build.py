@@ -20,7 +20,7 @@ from confiner.contact import (
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
-from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
+from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh, cell_shape_for
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
@@ -242,11 +242,13 @@ def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
     spec = dataclasses.replace(spec, gel_layout=config.mesh.gel_layout)
+    shape, shape_parameters = cell_shape_for(config.geometry.cell_shape, config.geometry.cell_height)
     mesh = build_confiner_mesh(
         spec,
         gel_height=config.geometry.gel_height,
         gel_radius=config.geometry.gel_radius,
-        cell_shape=config.geometry.cell_shape,
+        cell_shape=shape,
+        cell_parameters=shape_parameters,
     )
     if length_scale != 1.0:
         mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
