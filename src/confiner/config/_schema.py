@@ -299,8 +299,9 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ),
     ("geometry", "cell_height"),
 )
-"""Configuration keys introduced after confiner 0.3 (the material laws, the cell height): left out of
-:meth:`Config.digest` at their defaults. A key added later goes here too."""
+"""Configuration keys introduced after confiner 0.3 (the material laws, the cell
+height): left out of :meth:`Config.digest` at their defaults. A key added later goes
+here too."""
 
 
 @dataclass(frozen=True)

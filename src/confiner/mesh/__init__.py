@@ -1,6 +1,13 @@
 """Structured quad9 meshes of the cell and the gel."""
 
 from confiner.mesh._block import Block, block_cells, merge_blocks, transfinite_block
+from confiner.mesh._cap import (  # registers "spherical_cap"
+    cap_radius,
+    cap_volume,
+    cell_shape_for,
+    contact_angle,
+    spherical_cap,
+)
 from confiner.mesh._confiner_mesh import (
     BOUNDARIES,
     CELL_RADIUS,
@@ -12,13 +19,6 @@ from confiner.mesh._confiner_mesh import (
     MeshSpec,
     build_confiner_mesh,
     register_cell_shape,
-)
-from confiner.mesh._cap import (  # registers "spherical_cap"
-    cap_radius,
-    cap_volume,
-    cell_shape_for,
-    contact_angle,
-    spherical_cap,
 )
 
 __all__ = [

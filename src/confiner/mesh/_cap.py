@@ -57,8 +57,8 @@ def contact_angle(height: float) -> float:
 
     Examples
     --------
-    >>> round(float(np.degrees(contact_angle(0.5))), 6), round(float(np.degrees(contact_angle(0.2))), 2)
-    (90.0, 43.6)
+    >>> [round(float(np.degrees(contact_angle(h))), 2) for h in (0.5, 0.3, 0.2)]
+    [90.0, 61.93, 43.6]
     """
     return float(2.0 * np.arctan(height / CELL_RADIUS))
 

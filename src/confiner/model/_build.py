@@ -242,7 +242,8 @@ def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
     spec = dataclasses.replace(spec, gel_layout=config.mesh.gel_layout)
-    shape, shape_parameters = cell_shape_for(config.geometry.cell_shape, config.geometry.cell_height)
+    geometry = config.geometry
+    shape, shape_parameters = cell_shape_for(geometry.cell_shape, geometry.cell_height)
     mesh = build_confiner_mesh(
         spec,
         gel_height=config.geometry.gel_height,

@@ -1,0 +1,85 @@
+"""Forward solves of the spherical-cap cell (geometry.cell_height, issue 20 part 3)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from confiner import Config, simulate
+from confiner.mesh import CELL_SHAPES, spherical_cap
+from confiner.verify._convergence import richardson
+
+# The range scan's small model (studies/range_scan.py): coarse cell, 10 x 10 D0 gel.
+SMALL = {"mesh.preset": "coarse", "geometry.gel_radius": 10.0, "geometry.gel_height": 10.0}
+
+
+def _identity_check(monkeypatch, base: dict[str, object]) -> tuple[float, float]:
+    hemisphere = simulate(Config().with_updates(base))
+    monkeypatch.setitem(
+        CELL_SHAPES, "attached_hemisphere", lambda spec: spherical_cap(spec, height=0.5)
+    )
+    cap = simulate(Config().with_updates(base))
+    assert hemisphere.status == cap.status == "converged"
+    return hemisphere.lambda_d, cap.lambda_d
+
+
+def test_cap_of_half_height_gives_the_hemisphere_answer(monkeypatch, record):
+    hemi, cap = _identity_check(monkeypatch, SMALL)
+    record("cap builder at h0 = 0.5 vs hemisphere: lambda_d (small model)",
+           f"{abs(cap - hemi):.1e}", "the hemisphere's lambda_d", "1e-12",
+           "the same mesh to 2e-16 D0")  # fmt: skip
+    assert abs(cap - hemi) <= 1e-12
+
+
+@pytest.mark.slow
+def test_cap_of_half_height_gives_the_default_answer(monkeypatch, record):
+    hemi, cap = _identity_check(monkeypatch, {})
+    record("cap builder at h0 = 0.5 vs hemisphere: lambda_d (default model)",
+           f"{abs(cap - hemi):.1e}", "the hemisphere's lambda_d", "1e-12",
+           "the same mesh to 2e-16 D0")  # fmt: skip
+    assert abs(cap - hemi) <= 1e-12
+
+
+def test_flat_cap_converges_valid(record):
+    """A cap of h0 = 0.25 on both bases: valid, and what a microscope sees from above.
+
+    Bonded, the footprint cannot grow and a cap of contact angle 53 degrees bulges
+    but hardly overhangs it at E_cell/E_gel = 1: the widest outline stays within
+    0.1 % of the footprint. Sliding, the footprint spreads: lambda_d > 1.01.
+    """
+    base = Config().with_updates({**SMALL, "geometry.cell_height": 0.25})
+    bonded = simulate(base)
+    sliding = simulate(base.with_updates({"geometry.cell_base": "sliding"}))
+    for r in (bonded, sliding):
+        assert r.status == "converged", r.reason
+        assert r.min_jacobian > 0.5 and r.max_penetration < 1e-3
+        assert r.height < 0.25
+    record("cap h0 = 0.25, ratio 1, small model: lambda_d bonded, sliding",
+           f"{bonded.lambda_d:.6f}, {sliding.lambda_d:.4f}", "1 (pinned footprint); > 1",
+           "< 1.001; > 1.01", "a bonded cap under 90 degrees hardly overhangs its base")  # fmt: skip
+    assert 1.0 <= bonded.lambda_d < 1.001
+    assert sliding.lambda_d > 1.01
+
+
+@pytest.mark.slow
+def test_cap_mesh_convergence(record):
+    """lambda_d at h0 = 0.3, E_cell/E_gel = 1, sliding base, under refinement 1, 1.5, 2.
+
+    Sliding: a bonded cap's lambda_d is 1 on every mesh (its footprint is pinned).
+    """
+    values = []
+    for factor in (1.0, 1.5, 2.0):
+        r = simulate(Config().with_updates({
+            **SMALL, "geometry.cell_height": 0.3, "geometry.cell_base": "sliding",
+            "mesh.refinement": factor}))  # fmt: skip
+        assert r.status == "converged", r.reason
+        values.append(r.lambda_d)
+    order, extrapolated = richardson([1.0, 1 / 1.5, 0.5], values)
+    error = abs(values[0] - extrapolated) / (extrapolated - 1.0)
+    record("cap h0 = 0.3, small model, sliding, ratio 1: lambda_d at refinement 1, 1.5, 2; "
+           "order; error of refinement 1 in lambda_d - 1",
+           f"{values[0]:.6f}, {values[1]:.6f}, {values[2]:.6f}; {order:.2f}; {error:.1e}",
+           "Richardson extrapolation", "order > 1, error < 2 %",
+           "quad9 with contact: order 1.5-3 observed on the hemisphere")  # fmt: skip
+    assert np.isfinite(order) and order > 1.0
+    assert error < 0.02
