@@ -83,6 +83,7 @@ nav:
   - Model:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md
+      - The measured cell shape (spherical caps): cell_shape.md
       - Configuration: configuration.md
       - Material laws: materials.md
       - Sweeps on Dask: sweeps.md
