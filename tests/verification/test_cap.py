@@ -63,23 +63,32 @@ def test_flat_cap_converges_valid(record):
 
 @pytest.mark.slow
 def test_cap_mesh_convergence(record):
-    """lambda_d at h0 = 0.3, E_cell/E_gel = 1, sliding base, under refinement 1, 1.5, 2.
+    """h0 = 0.3, E_cell/E_gel = 1, sliding base, small model, refinement 1, 1.5, 2.
 
-    Sliding: a bonded cap's lambda_d is 1 on every mesh (its footprint is pinned).
+    Sliding: a bonded cap's lambda_d - 1 is ~7e-5 on every mesh (its footprint is
+    pinned). Measured (2026-12-16): lambda_d 1.122168, 1.122255, 1.122355, not
+    monotone in the element size (no Richardson order: the steps grow, 8.7e-5 then
+    1.0e-4), so the check is their spread, 1.9e-4 (0.15 % of lambda_d - 1); the
+    height converges at order 2.3 (0.225363, 0.225274, 0.225246, extrapolated
+    0.225216).
     """
-    values = []
+    lam, height = [], []
     for factor in (1.0, 1.5, 2.0):
         r = simulate(Config().with_updates({
             **SMALL, "geometry.cell_height": 0.3, "geometry.cell_base": "sliding",
             "mesh.refinement": factor}))  # fmt: skip
         assert r.status == "converged", r.reason
-        values.append(r.lambda_d)
-    order, extrapolated = richardson([1.0, 1 / 1.5, 0.5], values)
-    error = abs(values[0] - extrapolated) / (extrapolated - 1.0)
+        lam.append(r.lambda_d)
+        height.append(r.height)
+    spread = max(lam) - min(lam)
+    order, extrapolated = richardson([1.0, 1 / 1.5, 0.5], height)
+    height_error = abs(height[0] / extrapolated - 1.0)
     record("cap h0 = 0.3, small model, sliding, ratio 1: lambda_d at refinement 1, 1.5, 2; "
-           "order; error of refinement 1 in lambda_d - 1",
-           f"{values[0]:.6f}, {values[1]:.6f}, {values[2]:.6f}; {order:.2f}; {error:.1e}",
-           "Richardson extrapolation", "order > 1, error < 2 %",
-           "quad9 with contact: order 1.5-3 observed on the hemisphere")  # fmt: skip
-    assert np.isfinite(order) and order > 1.0
-    assert error < 0.02
+           "spread; height order; height error at refinement 1",
+           f"{lam[0]:.6f}, {lam[1]:.6f}, {lam[2]:.6f}; {spread:.1e}; {order:.2f}; "
+           f"{height_error:.1e}", "the three meshes; Richardson extrapolation of the height",
+           "spread < 5e-4; order > 1.5; error < 1e-3",
+           "lambda_d not monotone at the 1e-4 level (measured spread 1.9e-4)")  # fmt: skip
+    assert spread < 5e-4, lam
+    assert np.isfinite(order) and order > 1.5, height
+    assert height_error < 1e-3, height
