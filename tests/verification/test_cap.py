@@ -56,7 +56,7 @@ def test_flat_cap_converges_valid(record):
         assert r.height < 0.25
     record("cap h0 = 0.25, ratio 1, small model: lambda_d bonded, sliding",
            f"{bonded.lambda_d:.6f}, {sliding.lambda_d:.4f}", "1 (pinned footprint); > 1",
-           "< 1.001; > 1.01", "a bonded cap under 90 degrees hardly overhangs its base")  # fmt: skip
+           "< 1.001; > 1.01", "a bonded cap under 90 deg hardly overhangs its base")  # fmt: skip
     assert 1.0 <= bonded.lambda_d < 1.001
     assert sliding.lambda_d > 1.01
 
