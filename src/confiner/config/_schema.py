@@ -42,6 +42,9 @@ def _check_choice(key: str, value: str, choices: tuple[str, ...]) -> None:
 
 FORMULATIONS = ("displacement", "mixed")
 
+#: The flattest attached cell (``geometry.cell_height``, h0 / D0) the mesh is made for.
+MIN_CELL_HEIGHT = 0.2
+
 #: The material laws a configuration may name (``cell.material``, ``gel.material``);
 #: each is a factory in :data:`confiner.materials.LAWS`.
 MATERIALS = ("neo_hooke", "mooney_rivlin", "ogden")
@@ -125,6 +128,9 @@ class GeometryConfig:
     the axisymmetric cylinder of equal area (spacing / sqrt(pi); plane strain: a row
     of cells, half-width spacing / 2) and the outer side a roller whatever
     ``lateral`` says (:func:`confiner.model.outer_radius`).
+    ``cell_height`` is the attached cell's height h0 / D0 (D0: the footprint's
+    diameter, what a microscope sees from above): 0.5 is the hemisphere, below it a
+    spherical cap (contact angle 2 atan(2 h0); ``mesh/_cap.py``).
     """
 
     cell_shape: str = "attached_hemisphere"
@@ -133,11 +139,20 @@ class GeometryConfig:
     gel_radius: float = _DEFAULT_GEL_RADIUS
     lateral: str = "free"
     cell_spacing: float | None = None
+    cell_height: float = 0.5
 
     def __post_init__(self) -> None:
         _check_choice(
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
         )
+        _check_range("geometry.cell_height", self.cell_height, MIN_CELL_HEIGHT, 0.5)
+        if self.cell_shape != "attached_hemisphere" and self.cell_height != 0.5:
+            raise ConfigError(
+                f"geometry.cell_height = {self.cell_height!r} applies to the attached cell "
+                f"only, not to geometry.cell_shape = {self.cell_shape!r} (a sphere's height "
+                "is its diameter); leave geometry.cell_height at 0.5 or set "
+                "geometry.cell_shape = 'attached_hemisphere'"
+            )
         _check_choice("geometry.cell_base", self.cell_base, ("bonded", "sliding"))
         _check_range("geometry.gel_height", self.gel_height, 0.1, 1000.0)
         _check_range("geometry.gel_radius", self.gel_radius, 2.0, 1000.0)
@@ -335,9 +350,10 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ),
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
+    ("geometry", "cell_height"),
 )
 """Configuration keys introduced after confiner 0.3 (the material laws, the volume
-penalty, the unit cell): left out of
+penalty, the unit cell, the cell height): left out of
 :meth:`Config.digest` at their defaults. A key added later goes here too."""
 
 

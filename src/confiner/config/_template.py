@@ -35,6 +35,10 @@ KEY_NOTES: dict[str, str] = {
     "geometry.cell_spacing": "centre distance of the cells of a culture (square array) / D0, "
     "(1, 2000]; set: the unit cell, radius spacing/sqrt(pi) (plane strain spacing/2), "
     "the outer side is then a roller",
+    "geometry.cell_height": (
+        "attached cell's height at its centre / footprint diameter D0, 0.2-0.5 "
+        "(0.5: hemisphere; below: spherical cap)"
+    ),
     "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",

@@ -1,6 +1,13 @@
 """Structured quad9 meshes of the cell and the gel."""
 
 from confiner.mesh._block import Block, block_cells, merge_blocks, transfinite_block
+from confiner.mesh._cap import (  # registers "spherical_cap"
+    cap_radius,
+    cap_volume,
+    cell_shape_for,
+    contact_angle,
+    spherical_cap,
+)
 from confiner.mesh._confiner_mesh import (
     BOUNDARIES,
     CELL_RADIUS,
@@ -26,7 +33,12 @@ __all__ = [
     "MeshSpec",
     "block_cells",
     "build_confiner_mesh",
+    "cap_radius",
+    "cap_volume",
+    "cell_shape_for",
+    "contact_angle",
     "merge_blocks",
     "register_cell_shape",
+    "spherical_cap",
     "transfinite_block",
 ]
