@@ -19,7 +19,7 @@ import pytest
 from scipy.optimize import brentq
 
 from confiner import Config
-from confiner.fem import SolidBody, kinematics_from_name
+from confiner.fem import Region, SolidBody, kinematics_from_name
 from confiner.materials import law_from_settings
 from confiner.mesh._block import block_cells, line, merge_blocks, transfinite_block
 from confiner.mesh._grading import geometric
@@ -44,7 +44,9 @@ def _slab_problem(kinematics: str, roller: bool) -> Problem:
     )
     points, (grid,) = merge_blocks([block])
     law = law_from_settings(1.0, Config().gel)
-    body = SolidBody(points, block_cells(grid), law, kinematics_from_name(kinematics), name="gel")
+    body = SolidBody(
+        Region(points, block_cells(grid), name="gel"), kinematics_from_name(kinematics), law
+    )
     n = 2 * len(points)
     prescribed, pattern = np.zeros(n, dtype=bool), np.zeros(n)
     axis, outer, bottom, top = grid[0, :], grid[-1, :], grid[:, 0], grid[:, -1]
