@@ -422,3 +422,15 @@ def test_a_file_that_is_not_a_curve_is_one_line(tmp_path, capsys):
     assert "not a master curve of `confiner curve build`" in _err(capsys)
     assert main([*argv, str(tmp_path / "none.tsv")]) == 2
     assert "no such file" in _err(capsys)
+
+
+def test_a_pressure_column_on_a_travel_curve_is_said_to_be_unused(tmp_path, capsys) -> None:
+    """A pressure_kpa column is kept but does not enter a fixed-travel master curve's
+    look-up: the run says so (the provenance too), never silently."""
+    table = tmp_path / "p.csv"
+    table.write_text("cell_id,d0_um,df_um,e_gel_kpa,pressure_kpa\nc1,15,18,5,0.5\n")
+    out = tmp_path / "out.csv"
+    assert main(["identify", str(table), "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "pressure_kpa column is carried through, not used" in err and "--surface" in err
+    assert "pressure_kpa" in pd.read_csv(out).columns

@@ -328,6 +328,13 @@ def _run_table(args: argparse.Namespace) -> int:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(report.counts.items()))
         kind = "master surface" if getattr(curve, "axis", None) else "master curve"
         print(f"{report.n_rows} rows: {counts} ({kind} {curve.table_id})")
+        if "pressure_kpa" in report.provenance and not args.quiet:
+            print(
+                "  note: the pressure_kpa column is carried through, not used: this master "
+                "curve is for a fixed piston travel; give --surface FILE (a master surface "
+                "over P/E_gel) to identify by the pressure",
+                file=sys.stderr,
+            )
         if report.output is None and not args.out:
             cols = ["cell_id", "lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status"]
             print(frame[cols].to_string(index=False, float_format=lambda v: f"{v:.5g}"))
