@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from confiner import _progress
-from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
+from confiner._errors import ExtrapolationWarning, UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
 from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
@@ -42,6 +42,7 @@ from confiner.identify._lookup_common import (
     _invalid_reasons,
     _wide_note,
     check_options,
+    warn_implausible,
 )
 from confiner.identify._plausible import implausible_reasons
 
@@ -214,13 +215,7 @@ def identify_cells(
             ExtrapolationWarning,
             stacklevel=2,
         )
-    if suspect.any():
-        warnings.warn(
-            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
-            f"{implausible[np.flatnonzero(suspect)[0]]}",
-            ImplausibleInputWarning,
-            stacklevel=2,
-        )
+    warn_implausible(suspect, implausible)
     return Identification(
         lambda_d=lam,
         modulus_ratio=ratio,

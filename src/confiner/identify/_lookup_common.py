@@ -3,12 +3,13 @@ the result type, input checks and the notes on wide intervals."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from confiner._errors import UsageError
+from confiner._errors import ImplausibleInputWarning, UsageError
 
 STATUS_OK = "ok"
 
@@ -142,3 +143,15 @@ def _invalid_reasons(
                 sep = np.where(reasons[mask] == "", "", "; ")
                 reasons[mask] = reasons[mask] + sep + text
     return reasons
+
+
+def warn_implausible(suspect: np.ndarray, implausible: np.ndarray) -> None:
+    """One ImplausibleInputWarning for the rows ``suspect``, quoting the first one's reason
+    (attributed to the caller of the identification function)."""
+    if suspect.any():
+        warnings.warn(
+            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
+            f"{implausible[np.flatnonzero(suspect)[0]]}",
+            ImplausibleInputWarning,
+            stacklevel=3,
+        )

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from confiner import _progress
-from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
+from confiner._errors import ExtrapolationWarning, UsageError
 from confiner.curves._surface_interpolate import SurfaceInterpolant
 from confiner.curves._surface_table import MasterSurface
 from confiner.identify._lookup_common import (
@@ -48,6 +48,7 @@ from confiner.identify._lookup_common import (
     _invalid_reasons,
     _wide_note,
     check_options,
+    warn_implausible,
 )
 from confiner.identify._plausible import implausible_reasons
 
@@ -261,13 +262,7 @@ def identify_on_surface(
             ExtrapolationWarning,
             stacklevel=2,
         )
-    if suspect.any():
-        warnings.warn(
-            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
-            f"{implausible[np.flatnonzero(suspect)[0]]}",
-            ImplausibleInputWarning,
-            stacklevel=2,
-        )
+    warn_implausible(suspect, implausible)
     return Identification(
         lambda_d=lam,
         modulus_ratio=ratio,
