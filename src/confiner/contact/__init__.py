@@ -8,6 +8,7 @@ from confiner.contact._curve import (
 )
 from confiner.contact._mortar import MortarContact, MortarSurface, mortar_surface
 from confiner.contact._pairs import ContactSet, PlaneContact
+from confiner.contact._plane_edges import EdgePlaneContact, EdgeSamples, edge_samples
 from confiner.contact._surface import SurfacePoints, surface_nodes
 from confiner.contact._terms import ContactContribution
 
@@ -15,11 +16,14 @@ __all__ = [
     "ContactContribution",
     "ContactSet",
     "CurveGap",
+    "EdgePlaneContact",
+    "EdgeSamples",
     "MortarContact",
     "MortarSurface",
     "PlaneContact",
     "SmoothMasterCurve",
     "SurfacePoints",
+    "edge_samples",
     "mortar_surface",
     "point_curve_gap",
     "smooth_master_curve",

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.contact._mortar import MortarContact
+from confiner.contact._plane_edges import EdgePlaneContact
 from confiner.contact._surface import SurfacePoints
 from confiner.contact._terms import ContactContribution, al_terms, stencil_dofs
 
@@ -92,9 +93,13 @@ class PlaneContact:
         """Contact pressure <lambda - p g>_+ at every point."""
         return np.maximum(self.multiplier - self.penalty * self.gaps(x), 0.0)
 
+    def nodal_pressure(self, x: Array) -> tuple[IntArray, Array]:
+        """Pressure at the contact nodes: (node ids, pressure)."""
+        return self.surface.nodes, self.pressure(x)
+
     def update_multipliers(self, x: Array) -> None:
         """Uzawa update of the multipliers."""
         self.multiplier = self.pressure(x)
 
 
-ContactSet = PlaneContact | MortarContact
+ContactSet = PlaneContact | MortarContact | EdgePlaneContact

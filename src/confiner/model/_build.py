@@ -9,11 +9,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.config import Config
-from confiner.contact import MortarContact, PlaneContact, mortar_surface, surface_nodes
+from confiner.contact import EdgePlaneContact, MortarContact, PlaneContact, mortar_surface
 from confiner.fem import SolidBody, kinematics_from_name
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh
+from confiner.model._glass import glass_contacts
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
@@ -30,8 +31,8 @@ class Model:
     cell: SolidBody
     gel: SolidBody
     gel_cell: MortarContact
-    cell_glass: PlaneContact
-    gel_glass: PlaneContact
+    cell_glass: EdgePlaneContact | PlaneContact
+    gel_glass: EdgePlaneContact | PlaneContact
 
 
 def build_model(config: Config, length_scale: float = 1.0) -> Model:
@@ -91,8 +92,6 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     prescribed[2 * mesh.gel_top + 1] = True
     pattern[2 * mesh.gel_top + 1] = -1.0
 
-    cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kin)
-    gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kin)
     # Penalties scale with the stiffer modulus: the contact pressures are set by the
     # gel even on a soft cell (a soft-cell penalty let the bulge sink into the glass).
     kappa = config.contact.penalty
@@ -106,8 +105,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         kappa * e_pair / gel_mortar.size,
         near=0.25 * length_scale,
     )
-    cell_glass = PlaneContact("cell-glass", cell_pts, kappa * e_pair / cell_pts.size)
-    gel_glass = PlaneContact("gel-glass", gel_pts, kappa * e_pair / gel_pts.size)
+    cell_glass, gel_glass = glass_contacts(mesh, kin, kappa * e_pair)
     problem = Problem(
         mesh.points,
         [cell, gel],

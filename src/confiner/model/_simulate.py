@@ -23,8 +23,9 @@ from confiner.results import (
 )
 from confiner.results._validity import (
     MAX_PENETRATION,
+    Penetration,
+    deepest_penetration,
     polyline_self_intersections,
-    polyline_signed_distance,
 )
 from confiner.solver import (
     NewtonSettings,
@@ -66,18 +67,7 @@ def _settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
     return newton, stepping
 
 
-def _penetration(model: Model, u: np.ndarray) -> float:
-    """Largest penetration over the constrained pairs and the reverse cell-into-gel check."""
-    problem = model.problem
-    x = problem.positions(u)
-    worst = max(problem.max_penetration(u), problem.max_point_penetration(u))
-    # Cell nodes against the gel's quadratic bottom edges, finely sampled.
-    gel_surface = sample_edges(x, model.mesh.gel_bottom_edges, per_edge=8)
-    reverse = polyline_signed_distance(x[model.mesh.cell_surface], gel_surface)
-    return max(worst, float(-reverse.min()))
-
-
-def _measure(model: Model, ramp_result: RampResult, result: Result) -> None:
+def _measure(model: Model, ramp_result: RampResult, result: Result) -> Penetration:
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
@@ -97,9 +87,12 @@ def _measure(model: Model, ramp_result: RampResult, result: Result) -> None:
     if model.config.load.mode == "pressure":
         result.energy -= result.piston_force * result.displacement
     result.min_jacobian = problem.min_jacobian(u)
-    result.max_penetration = _penetration(model, u)
+    penetration = deepest_penetration(x, problem.contacts, edges, model.mesh.gel_bottom_edges)
+    result.max_penetration = penetration.depth
     surface = sample_edges(x, model.mesh.cell_surface_edges, per_edge=8)
+    result.lowest_point = float(surface[:, 1].min())
     result.self_intersections = polyline_self_intersections(surface)
+    return penetration
 
 
 def _history(model: Model, steps: list[StepRecord]) -> list[dict[str, float]]:
@@ -198,7 +191,7 @@ def simulate(
         "contact_s": model.problem.contact_time,
         "projection_s": model.problem.projection_time,
     }
-    _measure(model, ramp_result, result)
+    penetration = _measure(model, ramp_result, result)
     result.history = _history(model, ramp_result.steps)
     if result.converged:
         if not result.min_jacobian > 0.0:
@@ -206,9 +199,7 @@ def simulate(
             result.reason = f"an element is inverted (min J = {result.min_jacobian:.3g})"
         elif result.max_penetration > MAX_PENETRATION:
             result.status = STATUS_INVALID
-            result.reason = (
-                f"penetration {result.max_penetration:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
-            )
+            result.reason = penetration.reason()
         elif result.self_intersections:
             result.status = STATUS_INVALID
             result.reason = (

@@ -28,9 +28,13 @@ def lateral_diameter(x: Array, surface_edges: IntArray) -> float:
 
 
 def cell_height(x: Array, surface_edges: IntArray) -> float:
-    """Height of the cell / D0: its top minus its lowest point (on the glass)."""
-    z = sample_edges(x, surface_edges)[:, 1]
-    return float(z.max() - z.min())
+    """Height of the cell / D0: its highest point above the glass (z = 0).
+
+    What a microscope measures from the glass; the lowest point is not
+    subtracted (a quadratic edge dipping below the glass between its nodes would
+    add its dip, see :func:`confiner.results._validity.sampled_penetrations`).
+    """
+    return float(sample_edges(x, surface_edges)[:, 1].max())
 
 
 def contact_radius(positions: Array, pressure: Array) -> float:

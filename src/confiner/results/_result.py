@@ -30,7 +30,11 @@ class Result:
     lambda_d : float
         Largest lateral cell diameter / D0 (what the microscope measures).
     height : float
-        Cell height / D0.
+        Cell height / D0: the highest point of the sampled cell surface above the
+        glass (z = 0), as a microscope measures it.
+    lowest_point : float
+        z of the lowest sampled point of the cell surface / D0 (0 on the glass;
+        below -1e-3 the result is invalid).
     contact_radius : float
         Radius of the gel-cell contact zone / D0.
     piston_force : float
@@ -68,6 +72,7 @@ class Result:
     reason: str
     lambda_d: float = float("nan")
     height: float = float("nan")
+    lowest_point: float = float("nan")
     contact_radius: float = float("nan")
     piston_force: float = float("nan")
     piston_pressure: float = float("nan")
@@ -99,11 +104,11 @@ class Result:
     def to_dict(self) -> dict[str, Any]:
         """Plain-data summary (JSON-ready): scalars, history and the configuration."""
         keys = [
-            "status", "reason", "lambda_d", "height", "contact_radius", "piston_force",
-            "piston_pressure", "displacement", "volume_ratio", "energy", "min_jacobian",
-            "max_penetration", "self_intersections", "newton_iterations", "chord_steps",
-            "convexified_steps", "load_steps", "augmentations", "wall_time_s", "n_nodes",
-            "n_elements", "n_dofs",
+            "status", "reason", "lambda_d", "height", "lowest_point", "contact_radius",
+            "piston_force", "piston_pressure", "displacement", "volume_ratio", "energy",
+            "min_jacobian", "max_penetration", "self_intersections", "newton_iterations",
+            "chord_steps", "convexified_steps", "load_steps", "augmentations", "wall_time_s",
+            "n_nodes", "n_elements", "n_dofs",
         ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["converged"] = self.converged

@@ -30,7 +30,8 @@ def _point_fields(result: Result, u: Array) -> dict[str, Array]:
     gc = model.gel_cell
     pressure[gc.surface.nodes] = gc.pressure(x)
     for plane in (model.cell_glass, model.gel_glass):
-        pressure[plane.surface.nodes] = np.maximum(pressure[plane.surface.nodes], plane.pressure(x))
+        nodes, values = plane.nodal_pressure(x)
+        pressure[nodes] = np.maximum(pressure[nodes], values)
     body_id = np.zeros(n)
     body_id[np.unique(model.gel.cells)] = 1.0
     return {

@@ -1,0 +1,224 @@
+"""Contact of a chain of quadratic edges with a rigid plane (the glass) along the edges.
+
+Node-to-plane constraints hold the nodes of a quadratic edge on the plane but not
+the edge between them: where a soft cell's bulge rolls onto the glass, the edge
+through a node on the glass and a node above it dips below the plane between
+them (an eighth of the rise: 3.5e-3 D0 at E_cell/E_gel = 0.01). Here every edge
+is sampled at ``per_edge + 1`` equally spaced points (its 3 nodes among them; 4
+intervals per edge by default, every other point the validity check samples,
+:func:`confiner.results._validity.sampled_penetrations`), and each point q gets
+its own constraint g_q = x_axis(q) - level >= 0, with the augmented-Lagrangian
+energy
+
+    Phi_q = w_q / (2 p_q) * <lambda_q - p_q g_q>_+^2,
+
+w_q the integral of the point's hat along the sampled chain (axisymmetric: times
+2 pi r) and p_q the penalty over the hat's length. Against a plane the gap is
+linear in the nodal coordinates, g_q = sum_k N_k(s_q) x_k,axis - level over the
+edge's 3 nodes: its Hessian is zero and the blocks d2Phi N N^T are positive
+semi-definite. A flat contact zone satisfies every point constraint at once (the
+rigid plane cannot lock); only the split of the contact force between the points
+of an edge is not unique, which the Uzawa updates leave as it comes. Twice as
+many points (8 per edge) left the Uzawa loop short of the KKT tolerance on the
+coarse suspended sphere (residual stalled at 8e-6 D0 after 30 updates): the more
+redundant the constraints, the worse the accelerated updates do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.contact._terms import ContactContribution, al_terms
+from confiner.fem._kinematics import Kinematics
+from confiner.fem._quad9 import edge_shape_functions, gauss_legendre_1d
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Intervals per edge between the constrained points (the points s = -1, -1/2, 0, 1/2, 1).
+GLASS_POINTS_PER_EDGE = 4
+
+
+@dataclass(frozen=True)
+class EdgeSamples:
+    """Equally spaced points along a chain of quadratic edges, with their hat weights.
+
+    Attributes
+    ----------
+    point_nodes : ndarray of int, shape (q, 3)
+        The edge nodes of each point, in order along the chain (shared edge ends
+        appear once).
+    point_shape : ndarray, shape (q, 3)
+        The edge shape functions at each point.
+    weight : ndarray, shape (q,)
+        Reference area of each point's hat along the sampled chain
+        (axisymmetric: integral of 2 pi r ds; plane strain: per unit depth).
+    size : ndarray, shape (q,)
+        Reference length of each point's hat (penalty scaling).
+    node_point : ndarray of int, shape (q,)
+        The mesh node at the point where the point is a node, else -1.
+    """
+
+    point_nodes: IntArray
+    point_shape: Array
+    weight: Array
+    size: Array
+    node_point: IntArray
+
+    def positions(self, x: Array) -> Array:
+        """Current positions of the points from nodal positions ``x`` (q, 2)."""
+        return np.einsum("qk,qki->qi", self.point_shape, x[self.point_nodes])
+
+    def __len__(self) -> int:
+        return len(self.weight)
+
+
+def edge_samples(
+    points: Array, edges: IntArray, kinematics: Kinematics, per_edge: int = GLASS_POINTS_PER_EDGE
+) -> EdgeSamples:
+    """Sample a chain of 3-node edges at ``per_edge + 1`` points each (ends shared).
+
+    Each point's weight integrates its piecewise-linear hat over the two
+    sub-segments it touches (3 Gauss points each, along the quadratic edge,
+    axisymmetric measure 2 pi r ds), so the weights sum to the surface's area.
+    Points of zero weight (none on these chains) are dropped.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from confiner.fem import PlaneStrain
+    >>> pts = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]])
+    >>> s = edge_samples(pts, np.array([[0, 1, 2]]), PlaneStrain(), per_edge=4)
+    >>> s.weight.round(3).tolist(), s.node_point.tolist()
+    ([0.125, 0.25, 0.25, 0.25, 0.125], [0, -1, 1, -1, 2])
+    """
+    m = len(edges)
+    s_pts = np.linspace(-1.0, 1.0, per_edge + 1)
+    n_chain = m * per_edge + 1
+    # Point i of edge e is chain point e * per_edge + i.
+    chain_edge = np.minimum(np.arange(n_chain) // per_edge, m - 1)
+    chain_s = np.where(np.arange(n_chain) == n_chain - 1, 1.0, s_pts[np.arange(n_chain) % per_edge])
+    point_shape, _ = edge_shape_functions(chain_s)
+    point_nodes = edges[chain_edge]
+    node_point = np.full(n_chain, -1, dtype=np.int64)
+    at_node = np.isclose(chain_s, -1.0) | np.isclose(chain_s, 0.0) | np.isclose(chain_s, 1.0)
+    local = np.rint(chain_s[at_node] + 1.0).astype(np.int64)
+    node_point[at_node] = point_nodes[at_node, local]
+    # Hat integrals: 3 Gauss points in each sub-segment [s_i, s_i+1] of each edge.
+    g, gw = gauss_legendre_1d(3)
+    half = 0.5 * (s_pts[1] - s_pts[0])
+    sub_lo = s_pts[:-1]
+    s_q = sub_lo[:, None] + half * (g[None, :] + 1.0)  # (per_edge, 3)
+    N, dN = edge_shape_functions(s_q.ravel())
+    X = points[edges]  # (m, 3, 2)
+    pos = np.einsum("gk,mki->mgi", N, X)
+    jac = np.linalg.norm(np.einsum("gk,mki->mgi", dN, X), axis=-1)
+    dS = (jac * np.tile(gw, per_edge)[None, :] * half).reshape(m, per_edge, 3)
+    dA = dS * kinematics.volume_factor(pos[..., 0]).reshape(m, per_edge, 3)
+    frac = 0.5 * (g + 1.0)  # position of the Gauss points within the sub-segment
+    left = np.arange(m)[:, None] * per_edge + np.arange(per_edge)[None, :]
+    weight = np.zeros(n_chain)
+    size = np.zeros(n_chain)
+    for hat, offset in ((1.0 - frac, 0), (frac, 1)):
+        np.add.at(weight, left + offset, dA @ hat)
+        np.add.at(size, left + offset, dS @ hat)
+    keep = weight > 1e-14 * weight.max()
+    return EdgeSamples(
+        point_nodes=point_nodes[keep],
+        point_shape=point_shape[keep],
+        weight=weight[keep],
+        size=size[keep],
+        node_point=node_point[keep],
+    )
+
+
+@dataclass
+class EdgePlaneContact:
+    """Contact of sampled edge points with the rigid plane ``x[axis] >= level``.
+
+    Parameters
+    ----------
+    name : str
+    surface : EdgeSamples
+        Slave points along the edges.
+    penalty : ndarray, shape (q,)
+        Augmented-Lagrangian penalty per point (pressure per length).
+    axis : int
+        The plane's normal direction (1: z, the glass).
+    level : float
+        The plane's position along ``axis`` (D0).
+    """
+
+    name: str
+    surface: EdgeSamples
+    penalty: Array
+    axis: int = 1
+    level: float = 0.0
+    multiplier: Array = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.multiplier = np.zeros(len(self.surface))
+
+    def coupled_dofs(self) -> IntArray:
+        """Every DOF this contact can couple (the normal DOFs of its edge nodes)."""
+        return 2 * np.unique(self.surface.point_nodes) + self.axis
+
+    def gaps(self, x: Array) -> Array:
+        """Gap of every point (the constrained quantity, D0)."""
+        return self.surface.positions(x)[:, self.axis] - self.level
+
+    def point_gaps(self, x: Array) -> Array:
+        """Gaps at the points (for penetration checks, D0)."""
+        return self.gaps(x)
+
+    def _dofs(self, rows: NDArray[np.bool_]) -> IntArray:
+        return 2 * self.surface.point_nodes[rows] + self.axis
+
+    def contribution(
+        self, x: Array, geometric: bool = True, convex: bool = False
+    ) -> ContactContribution:
+        """Energy and derivatives at nodal positions ``x``.
+
+        The blocks d2Phi N N^T are PSD already and there is no geometric term
+        (``geometric`` and ``convex`` are accepted for the common interface).
+        """
+        surf = self.surface
+        energy, d_gap, d2_gap, active = al_terms(
+            self.gaps(x), surf.weight, self.penalty, self.multiplier
+        )
+        n = surf.point_shape[active]
+        grad = d_gap[active, None] * n
+        hess = d2_gap[active, None, None] * n[:, :, None] * n[:, None, :]
+        return ContactContribution(float(energy.sum()), [(self._dofs(active), grad, hess)])
+
+    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
+        """Energy gradient only, as (dofs (k, 3), grad (k, 3)) blocks (the residual path)."""
+        surf = self.surface
+        _, d_gap, _, _ = al_terms(self.gaps(x), surf.weight, self.penalty, self.multiplier)
+        loaded = d_gap != 0.0
+        return [(self._dofs(loaded), d_gap[loaded, None] * surf.point_shape[loaded])]
+
+    def energy(self, x: Array) -> float:
+        """Augmented-Lagrangian energy only (no derivatives; line-search path)."""
+        e, _, _, _ = al_terms(self.gaps(x), self.surface.weight, self.penalty, self.multiplier)
+        return float(e.sum())
+
+    def positions(self, x: Array) -> Array:
+        """Current positions of the points."""
+        return self.surface.positions(x)
+
+    def pressure(self, x: Array) -> Array:
+        """Contact pressure <lambda - p g>_+ at every point (E_gel)."""
+        return np.maximum(self.multiplier - self.penalty * self.gaps(x), 0.0)
+
+    def nodal_pressure(self, x: Array) -> tuple[IntArray, Array]:
+        """Pressure at the points that are mesh nodes: (node ids, pressure)."""
+        at = self.surface.node_point >= 0
+        return self.surface.node_point[at], self.pressure(x)[at]
+
+    def update_multipliers(self, x: Array) -> None:
+        """Uzawa update of the multipliers."""
+        self.multiplier = self.pressure(x)

@@ -1,0 +1,129 @@
+"""The glass contact along the edges and the sampled-surface validity check.
+
+Node-to-plane contact holds a quadratic edge's nodes on the glass but not the edge
+between them: an edge through two nodes on the glass and a third node risen by h
+dips h / 8 below it (the soft cell's bulge rolling onto the glass, issue 20).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from confiner.contact import EdgePlaneContact, PlaneContact, edge_samples, surface_nodes
+from confiner.fem import Axisymmetric, PlaneStrain
+from confiner.results import sample_edges
+from confiner.results._validity import MAX_PENETRATION, sampled_penetrations
+
+# A chain of 4 quadratic edges along z = 0 from r = 0.2 to 1.0 (nodes 0..8).
+_R = np.linspace(0.2, 1.0, 9)
+
+
+def _chain(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    points = np.column_stack([_R, z])
+    edges = np.array([[2 * e, 2 * e + 1, 2 * e + 2] for e in range(4)])
+    return points, edges
+
+
+def _dipping_chain(rise: float) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes 0..5 on the glass, node 6 (the last edge's mid node) risen by ``rise``...
+
+    ... edge 3 (nodes 6, 7, 8) then runs through z = rise, 2 rise, 4 rise; edge 2
+    (nodes 4, 5, 6) through 0, 0, rise: z(s) = rise s (s + 1) / 2, whose minimum is
+    -rise / 8 at s = -1/2, between the nodes.
+    """
+    z = np.zeros(9)
+    z[6:] = rise * np.array([1.0, 2.0, 4.0])
+    return _chain(z)
+
+
+@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
+def test_sample_weights_integrate_the_surface(kin) -> None:
+    points, edges = _chain(np.zeros(9))
+    samples = edge_samples(points, edges, kin, per_edge=8)
+    # Straight chain along r from 0.2 to 1: area pi (1 - 0.04) (axisymmetric), length 0.8.
+    exact = np.pi * (1.0 - 0.2**2) if isinstance(kin, Axisymmetric) else 0.8
+    assert samples.weight.sum() == pytest.approx(exact, rel=1e-12)  # 3-point Gauss, exact
+    assert samples.size.sum() == pytest.approx(0.8, rel=1e-12)
+    assert len(samples) == 4 * 8 + 1
+    # Sampled where sample_edges samples (the validity check's points).
+    assert np.allclose(samples.positions(points), sample_edges(points, edges, per_edge=8))
+
+
+def test_nodal_contact_misses_the_dip_that_the_edge_contact_sees() -> None:
+    rise = 0.02
+    points, edges = _dipping_chain(rise)
+    kin = Axisymmetric()
+    nodal = PlaneContact("glass", surface_nodes(points, edges, kin), np.ones(9))
+    samples = edge_samples(points, edges, kin)
+    along = EdgePlaneContact("glass", samples, np.ones(len(samples)))
+    assert nodal.gaps(points).min() == 0.0  # every node on or above the glass
+    assert along.gaps(points).min() == pytest.approx(-rise / 8, rel=1e-12)  # s = -1/2 sampled
+
+
+def test_validity_flags_an_edge_dipping_below_the_glass_between_nodes() -> None:
+    """An edge 1.5e-3 D0 below the glass between nodes that all stand on or above it."""
+    rise = 8 * 1.5e-3
+    points, edges = _dipping_chain(rise)
+    cell = sample_edges(points, edges, per_edge=8)
+    gel = np.array([[0.0, 0.5], [2.0, 0.5]])
+    depths = sampled_penetrations(cell, gel)
+    assert np.all(points[:, 1] >= 0.0)
+    assert depths["the cell surface below the glass"] == pytest.approx(rise / 8, rel=1e-12)
+    assert depths["the cell surface below the glass"] > MAX_PENETRATION
+    assert depths["the gel bottom inside the cell"] == 0.0
+    assert depths["the cell surface inside the gel"] == 0.0
+
+
+def test_validity_measures_each_body_inside_the_other() -> None:
+    """A quarter-disc cell (radius 0.5 on the glass) and a flat gel bottom at z = 0.45."""
+    t = np.linspace(0.0, 0.5 * np.pi, 200)
+    cell = 0.5 * np.column_stack([np.cos(t), np.sin(t)])  # from the base to the top
+    gel = np.column_stack([np.linspace(0.0, 3.0, 301), np.full(301, 0.45)])
+    depths = sampled_penetrations(cell, gel)
+    # The cell's top is 0.05 above the gel bottom; the gel's axis point 0.05 inside the cell.
+    assert depths["the cell surface inside the gel"] == pytest.approx(0.05, abs=1e-4)
+    assert depths["the gel bottom inside the cell"] == pytest.approx(0.05, abs=1e-4)
+    assert depths["the cell surface below the glass"] == 0.0
+    # Lifted clear of each other: nothing inside.
+    clear = sampled_penetrations(cell, gel + np.array([0.0, 0.1]))
+    assert clear["the cell surface inside the gel"] == 0.0
+    assert clear["the gel bottom inside the cell"] == 0.0
+
+
+@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
+def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
+    """Gradient and Hessian blocks against central differences of the energy and gradient."""
+    rng = np.random.default_rng(3)
+    points, edges = _dipping_chain(0.02)
+    samples = edge_samples(points, edges, kin)
+    contact = EdgePlaneContact("glass", samples, 10.0 / samples.size)
+    contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
+    # Move the nodes about, keeping every point clear of its kink (zeta = 0) by > 1e-6.
+    x = points + rng.normal(scale=2e-3, size=points.shape)
+    n_dofs = 2 * len(points)
+
+    def grad(xx: np.ndarray, direction: np.ndarray | None = None) -> np.ndarray:
+        out = np.zeros(n_dofs)
+        for dofs, g, h in contact.contribution(xx).blocks:
+            values = g if direction is None else np.einsum("kab,kb->ka", h, direction[dofs])
+            out += np.bincount(dofs.ravel(), weights=values.ravel(), minlength=n_dofs)
+        return out
+
+    zeta = contact.multiplier - contact.penalty * contact.gaps(x)
+    assert np.abs(zeta).min() > 1e-6 and 0 < np.count_nonzero(zeta > 0) < len(zeta)
+    d = rng.normal(size=n_dofs)
+    h = 1e-7  # the energy is quadratic where the active set holds: FD exact to round-off
+    e_plus = contact.energy(x + h * d.reshape(-1, 2))
+    e_minus = contact.energy(x - h * d.reshape(-1, 2))
+    assert (e_plus - e_minus) / (2 * h) == pytest.approx(grad(x) @ d, rel=1e-7)
+    fd = (grad(x + h * d.reshape(-1, 2)) - grad(x - h * d.reshape(-1, 2))) / (2 * h)
+    exact = grad(x, d)
+    assert np.abs(fd - exact).max() < 1e-6 * np.abs(exact).max()
+    # The residual path's gradient is the same.
+    fast = np.zeros(n_dofs)
+    for dofs, g in contact.force_blocks(x):
+        fast += np.bincount(dofs.ravel(), weights=g.ravel(), minlength=n_dofs)
+    assert np.array_equal(fast, grad(x))
+    # Each point's reaction is its pressure times its weight, along the normal.
+    assert grad(x)[1::2].sum() == pytest.approx(-np.sum(samples.weight * contact.pressure(x)))

@@ -1,0 +1,49 @@
+"""The height a microscope sees, on a soft cell whose bulge rolls onto the glass (issue 20).
+
+With node-to-plane glass contact the default model at E_cell/E_gel = 0.01 left its
+quadratic cell edges 3.5e-3 D0 below the glass between nodes, unreported, and its
+height (max - min z) 0.08433 against a highest point of 0.08082 D0. The glass
+contact now holds 5 points per edge (nodes and quarter points) and the height is
+the highest point above the glass. Measured (default model, 0.01): lowest of the
+8 sampled points per edge -6.2e-4 D0, height 0.080941, lambda_d 2.168176
+(node-to-plane: 2.166912, the shipped table's value).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from confiner import Config, simulate
+from confiner.results import sample_edges
+from confiner.results._validity import MAX_PENETRATION
+
+
+@pytest.fixture(scope="module")
+def soft():
+    return simulate(Config().with_updates({"cell.modulus_ratio": 0.01}))
+
+
+def test_soft_cell_stays_on_the_glass_along_its_edges(soft, record) -> None:
+    assert soft.status == "converged", soft.reason
+    x = soft.model.problem.positions(soft.steps[-1].u)
+    surface = sample_edges(x, soft.model.mesh.cell_surface_edges, per_edge=8)
+    record(
+        "soft cell (ratio 0.01): lowest sampled cell-surface point",
+        f"{soft.lowest_point:.1e} D0",
+        "the glass, z = 0",
+        "-1e-3 D0",
+        "validity bound; between the constrained quarter points an edge can still dip",
+    )
+    assert soft.lowest_point == pytest.approx(surface[:, 1].min(), abs=1e-15)
+    assert soft.lowest_point >= -MAX_PENETRATION
+    assert soft.max_penetration <= MAX_PENETRATION
+
+
+def test_height_is_the_highest_point_above_the_glass(soft) -> None:
+    x = soft.model.problem.positions(soft.steps[-1].u)
+    top = sample_edges(x, soft.model.mesh.cell_surface_edges)[:, 1].max()
+    assert soft.height == top
+    assert soft.history[-1]["height"] == pytest.approx(soft.height, abs=1e-9)
+    # The old measure (max - min z) added the 3.5e-3 D0 dip: 0.08433 (issue 20's table).
+    assert soft.height == pytest.approx(0.080941, abs=2e-5)  # the bulge's shape, not the dip
+    assert soft.lambda_d == pytest.approx(2.168176, abs=2e-5)  # reruns agree to ~1e-6
