@@ -98,7 +98,8 @@ def run(args: argparse.Namespace) -> int:
                 f"lambda_d        none: not converged (the last converged step had "
                 f"{result.lambda_d:.6f}; not an answer)"
             )
-        print(f"height / D0     {result.height:.6f}")
+        print(f"height / D0     {result.height:.6f} (highest point above the glass)")
+        print(f"lowest point    {result.lowest_point:.3g} D0 (the glass: z = 0)")
         print(f"contact radius  {result.contact_radius:.6f} D0")
         print(f"piston travel   {result.displacement:.6f} D0")
         print(f"piston pressure {result.piston_pressure:.6g} E_gel")
