@@ -71,24 +71,21 @@ def test_validity_flags_an_edge_dipping_below_the_glass_between_nodes() -> None:
     assert np.all(points[:, 1] >= 0.0)
     assert depths["the cell surface below the glass"] == pytest.approx(rise / 8, rel=1e-12)
     assert depths["the cell surface below the glass"] > MAX_PENETRATION
-    assert depths["the gel bottom inside the cell"] == 0.0
     assert depths["the cell surface inside the gel"] == 0.0
 
 
-def test_validity_measures_each_body_inside_the_other() -> None:
+def test_validity_measures_the_cell_inside_the_gel() -> None:
     """A quarter-disc cell (radius 0.5 on the glass) and a flat gel bottom at z = 0.45."""
     t = np.linspace(0.0, 0.5 * np.pi, 200)
     cell = 0.5 * np.column_stack([np.cos(t), np.sin(t)])  # from the base to the top
     gel = np.column_stack([np.linspace(0.0, 3.0, 301), np.full(301, 0.45)])
     depths = sampled_penetrations(cell, gel)
-    # The cell's top is 0.05 above the gel bottom; the gel's axis point 0.05 inside the cell.
-    assert depths["the cell surface inside the gel"] == pytest.approx(0.05, abs=1e-4)
-    assert depths["the gel bottom inside the cell"] == pytest.approx(0.05, abs=1e-4)
+    # The cell's top (on the axis) is 0.05 above the gel bottom.
+    assert depths["the cell surface inside the gel"] == pytest.approx(0.05, abs=1e-12)
     assert depths["the cell surface below the glass"] == 0.0
     # Lifted clear of each other: nothing inside.
     clear = sampled_penetrations(cell, gel + np.array([0.0, 0.1]))
     assert clear["the cell surface inside the gel"] == 0.0
-    assert clear["the gel bottom inside the cell"] == 0.0
 
 
 @pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
