@@ -3,10 +3,10 @@
 With node-to-plane glass contact the default model at E_cell/E_gel = 0.01 left its
 quadratic cell edges 3.5e-3 D0 below the glass between nodes, unreported, and its
 height (max - min z) 0.08433 against a highest point of 0.08082 D0. The glass
-contact now holds 5 points per edge (nodes and quarter points) and the height is
-the highest point above the glass. Measured (default model, 0.01): lowest of the
-8 sampled points per edge -6.2e-4 D0, height 0.080941, lambda_d 2.168176
-(node-to-plane: 2.166912, the shipped table's value).
+contact now holds the attached cell's surface at the 8 points per edge the validity
+check samples, and the height is the highest point above the glass. Measured
+(default model, 0.01): lowest sampled point -6.5e-10 D0, height 0.080974, lambda_d
+2.168988 (node-to-plane: 2.166912, the shipped table's value).
 """
 
 from __future__ import annotations
@@ -32,10 +32,12 @@ def test_soft_cell_stays_on_the_glass_along_its_edges(soft, record) -> None:
         f"{soft.lowest_point:.1e} D0",
         "the glass, z = 0",
         "-1e-3 D0",
-        "validity bound; between the constrained quarter points an edge can still dip",
+        "validity bound; the glass contact holds these points to the KKT tolerance 1e-7",
     )
     assert soft.lowest_point == pytest.approx(surface[:, 1].min(), abs=1e-15)
     assert soft.lowest_point >= -MAX_PENETRATION
+    # Held to the contact's KKT tolerance (contact.gap_tolerance 1e-7 D0) at every point.
+    assert soft.lowest_point >= -1e-7
     assert soft.max_penetration <= MAX_PENETRATION
 
 
@@ -45,5 +47,5 @@ def test_height_is_the_highest_point_above_the_glass(soft) -> None:
     assert soft.height == top
     assert soft.history[-1]["height"] == pytest.approx(soft.height, abs=1e-9)
     # The old measure (max - min z) added the 3.5e-3 D0 dip: 0.08433 (issue 20's table).
-    assert soft.height == pytest.approx(0.080941, abs=2e-5)  # the bulge's shape, not the dip
-    assert soft.lambda_d == pytest.approx(2.168176, abs=2e-5)  # reruns agree to ~1e-6
+    assert soft.height == pytest.approx(0.080974, abs=2e-5)  # the bulge's shape, not the dip
+    assert soft.lambda_d == pytest.approx(2.168988, abs=2e-5)  # reruns agree to ~1e-6

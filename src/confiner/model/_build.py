@@ -105,7 +105,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         kappa * e_pair / gel_mortar.size,
         near=0.25 * length_scale,
     )
-    cell_glass, gel_glass = glass_contacts(mesh, kin, kappa * e_pair)
+    cell_glass, gel_glass = glass_contacts(mesh, kin, kappa * e_pair, config.geometry.cell_shape)
     problem = Problem(
         mesh.points,
         [cell, gel],

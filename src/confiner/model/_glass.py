@@ -13,8 +13,15 @@ from confiner.mesh import ConfinerMesh
 NODAL_GLASS_ENV = "CONFINER_NODAL_GLASS"
 
 
+#: Intervals per edge between the constrained points: the attached cell's surface at the
+#: validity check's 8 (held to the KKT tolerance there: lowest point -6.5e-10 D0 at
+#: E_cell/E_gel = 0.01, converged at 0.005 where 4 failed), the suspended sphere's and the
+#: gel's at 4 (with 8 the Uzawa loop stalled at 8e-6 D0 on the coarse sphere's pole).
+PER_EDGE = {"attached": 8, "suspended_sphere": 4, "gel": 4}
+
+
 def glass_contacts(
-    mesh: ConfinerMesh, kinematics: Kinematics, stiffness: float
+    mesh: ConfinerMesh, kinematics: Kinematics, stiffness: float, cell_shape: str
 ) -> tuple[EdgePlaneContact | PlaneContact, EdgePlaneContact | PlaneContact]:
     """Cell-glass and gel-glass contact sets against the rigid plane z = 0.
 
@@ -27,11 +34,13 @@ def glass_contacts(
     stiffness : float
         Penalty scale (E_gel): each point's penalty is ``stiffness`` over its
         tributary length (D0).
+    cell_shape : str
+        ``geometry.cell_shape`` (sets the cell's points per edge, :data:`PER_EDGE`).
 
     Returns
     -------
     tuple
-        ``(cell_glass, gel_glass)``: 5 points per edge (ends shared)
+        ``(cell_glass, gel_glass)``: points along the edges (:data:`PER_EDGE`)
         (:class:`~confiner.contact.EdgePlaneContact`), or the nodes only
         (:class:`~confiner.contact.PlaneContact`) when the environment variable
         ``CONFINER_NODAL_GLASS`` is ``"1"``.
@@ -41,6 +50,8 @@ def glass_contacts(
         nodal = {k: surface_nodes(mesh.points, e, kinematics) for k, e in edges.items()}
         cell, gel = (PlaneContact(k, s, stiffness / s.size) for k, s in nodal.items())
         return cell, gel
-    samples = {k: edge_samples(mesh.points, e, kinematics) for k, e in edges.items()}
+    cell_per = PER_EDGE["suspended_sphere" if cell_shape == "suspended_sphere" else "attached"]
+    per = {"cell-glass": cell_per, "gel-glass": PER_EDGE["gel"]}
+    samples = {k: edge_samples(mesh.points, e, kinematics, per[k]) for k, e in edges.items()}
     cell_pts, gel_pts = (EdgePlaneContact(k, s, stiffness / s.size) for k, s in samples.items())
     return cell_pts, gel_pts
