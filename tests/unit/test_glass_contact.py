@@ -13,7 +13,7 @@ import pytest
 from confiner.contact import EdgePlaneContact, PlaneContact, edge_samples, surface_nodes
 from confiner.fem import Axisymmetric, PlaneStrain
 from confiner.results import sample_edges
-from confiner.results._validity import MAX_PENETRATION, sampled_penetrations
+from confiner.results._validity import MAX_PENETRATION, deepest_penetration, sampled_penetrations
 
 # A chain of 4 quadratic edges along z = 0 from r = 0.2 to 1.0 (nodes 0..8).
 _R = np.linspace(0.2, 1.0, 9)
@@ -124,3 +124,17 @@ def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
     assert np.array_equal(fast, grad(x))
     # Each point's reaction is its pressure times its weight, along the normal.
     assert grad(x)[1::2].sum() == pytest.approx(-np.sum(samples.weight * contact.pressure(x)))
+
+
+def test_reason_names_the_surface_and_the_depth() -> None:
+    """Through the check simulate() runs: the nodal glass contact sees no penetration."""
+    rise = 8 * 1.5e-3
+    points, edges = _dipping_chain(rise)
+    gel_pts = np.array([[0.0, 0.5], [1.0, 0.5], [2.0, 0.5]])
+    x = np.vstack([points, gel_pts])
+    gel_edges = np.array([[9, 10, 11]])
+    nodal = PlaneContact("cell-glass", surface_nodes(points, edges, Axisymmetric()), np.ones(9))
+    worst = deepest_penetration(x, [nodal], edges, gel_edges)
+    assert worst.site == "the cell surface below the glass"
+    assert worst.depth == pytest.approx(1.5e-3, rel=1e-12)
+    assert "0.0015 D0 exceeds 0.001 D0: the cell surface below the glass" in worst.reason()
