@@ -19,7 +19,9 @@ def test_golden_small_model(small_result) -> None:
 
 
 def test_softer_cell_spreads_more(small_result) -> None:
-    soft = simulate(small_config(**{"cell.modulus_ratio": 0.5}))
+    # Refined 1.25x: on the plain coarse mesh the soft cell's nodes reach 1.005e-3 D0 into
+    # the gel, beyond the validity bound (7.9e-4 refined; the trends are 100x the mesh error).
+    soft = simulate(small_config(**{"cell.modulus_ratio": 0.5, "mesh.refinement": 1.25}))
     assert soft.status == "converged", soft.reason
     assert soft.lambda_d > small_result.lambda_d + 0.05
     assert soft.height < small_result.height

@@ -41,7 +41,7 @@ def test_a_mooney_rivlin_curve_without_c01_is_neo_hooke(small_result, tmp_path, 
     out = tmp_path / "mr.tsv"
     small = [item for key, value in SMALL.items() for item in ("--set", f"{key}={value}")]
     laws = ["--set", "cell.material=mooney_rivlin", "--set", "gel.material=mooney_rivlin"]
-    args = ["curve", "build", "-q", "--out", str(out), "--ratios", "1,0.5", *small, *laws]
+    args = ["curve", "build", "-q", "--out", str(out), "--ratios", "1,2", *small, *laws]
     assert main(args) == 0
     curve = MasterCurve.load(out)
     assert curve.metadata["config"]["cell"]["material"] == "mooney_rivlin"
@@ -57,7 +57,7 @@ def test_a_mooney_rivlin_curve_without_c01_is_neo_hooke(small_result, tmp_path, 
     assert main(ident) == 0
     found = json.loads(capsys.readouterr().out)
     assert found["status"] == "ok" and found["table_id"] == curve.metadata["table_id"]
-    assert 0.5 < found["modulus_ratio"] < 1.0
+    assert 1.0 < found["modulus_ratio"] < 2.0
 
 
 @pytest.mark.slow

@@ -288,18 +288,25 @@ class ContactConfig:
     way takes fewer Newton iterations (a 40-point master curve: 10820 -> 8063,
     every point on the same branch, energies equal to 3e-8); 1 keeps the full
     penalty throughout.
+    ``glass`` chooses where the glass holds the cell surface and the gel bottom:
+    ``"edges"`` at points along each quadratic edge (the attached cell 8
+    intervals, the sphere and the gel 4), ``"nodes"`` at the nodes only (confiner
+    <= 0.3: a soft cell's edges dipped up to 3.5e-3 D0 into the glass between
+    them; docs/model.md, Contact).
     """
 
     penalty: float = 10.0
     gap_tolerance: float = 1e-7
     max_augmentations: int = 30
     ramp_penalty: float = 0.3
+    glass: str = "edges"
 
     def __post_init__(self) -> None:
         _check_range("contact.penalty", self.penalty, 0.0, 1e6, open_low=True)
         _check_range("contact.ramp_penalty", self.ramp_penalty, 0.0, 1.0, open_low=True)
         _check_range("contact.gap_tolerance", self.gap_tolerance, 0.0, 1e-2, open_low=True)
         _check_range("contact.max_augmentations", self.max_augmentations, 1, 1000)
+        _check_choice("contact.glass", self.glass, ("edges", "nodes"))
 
 
 @dataclass(frozen=True)
@@ -351,6 +358,7 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
+    ("contact", "glass"),
 )
 """Configuration keys introduced after confiner 0.3 (the material laws, the volume
 penalty, the unit cell, the cell height): left out of

@@ -67,6 +67,10 @@ KEY_NOTES: dict[str, str] = {
     "contact.gap_tolerance": "largest contact residual at the result / D0, (0, 0.01]",
     "contact.max_augmentations": "multiplier updates at the final load, 1-1000",
     "contact.ramp_penalty": "factor on the penalty during the load ramp, (0, 1]",
+    "contact.glass": (
+        "edges | nodes (the glass holds points along the quadratic edges, or the nodes "
+        "only as in confiner <= 0.3)"
+    ),
     "solver.linear_solver": "auto | superlu | pardiso (auto: PARDISO if installed)",
     "solver.residual_rtol": "Newton: residual / internal-force norm, (0, 1e-3]",
     "solver.increment_atol": "Newton: last increment / D0, (0, 1e-2]",

@@ -334,6 +334,10 @@ class MortarContact:
         """Nodal contact pressure <lambda - p g>_+."""
         return np.maximum(self.multiplier - self.penalty * self.weighted_gaps(x), 0.0)
 
+    def nodal_pressure(self, x: Array) -> tuple[IntArray, Array]:
+        """Pressure at the slave nodes: (node ids, pressure)."""
+        return self.surface.nodes, self.pressure(x)
+
     def positions(self, x: Array) -> Array:
         """Current positions of the slave nodes."""
         return x[self.surface.nodes]

@@ -12,16 +12,17 @@ from numpy.typing import NDArray
 from confiner.config import Config
 from confiner.contact import (
     ContactSet,
+    EdgePlaneContact,
     MortarContact,
     PlaneContact,
     mortar_surface,
-    surface_nodes,
 )
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh, cell_shape_for
+from confiner.model._glass import glass_contacts
 from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
 from confiner.model._unit_cell import lateral_boundary, outer_radius
@@ -88,6 +89,8 @@ def confiner_contacts(
     penalty: float,
     stiffness: float = 1.0,
     length_scale: float = 1.0,
+    glass: str = "edges",
+    suspended: bool = False,
 ) -> dict[str, ContactSet]:
     """The confiner's three frictionless contact pairs, by name.
 
@@ -106,9 +109,15 @@ def confiner_contacts(
         gel even on a soft cell (a soft-cell penalty let the bulge sink into the glass).
     length_scale : float
         The mesh's length unit in D0 (the gel-cell search radius follows it).
+    glass : {"edges", "nodes"}
+        ``contact.glass``: the glass holds points along the edges (default), or
+        the surface nodes only (confiner <= 0.3, where quadratic edges could dip
+        into the glass between their nodes).
+    suspended : bool
+        The cell is the resting sphere (fewer glass points per edge, see
+        :data:`confiner.model._glass.PER_EDGE`).
     """
-    cell_pts = surface_nodes(mesh.points, mesh.cell_surface_edges, kinematics)
-    gel_pts = surface_nodes(mesh.points, mesh.gel_bottom_edges, kinematics)
+    cell_glass, gel_glass = glass_contacts(mesh, kinematics, penalty * stiffness, glass, suspended)
     gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kinematics)
     kappa = penalty * stiffness
     return {
@@ -119,8 +128,8 @@ def confiner_contacts(
             kappa / gel_mortar.size,
             near=0.25 * length_scale,
         ),
-        "cell-glass": PlaneContact("cell-glass", cell_pts, kappa / cell_pts.size),
-        "gel-glass": PlaneContact("gel-glass", gel_pts, kappa / gel_pts.size),
+        "cell-glass": cell_glass,
+        "gel-glass": gel_glass,
     }
 
 
@@ -209,17 +218,17 @@ class Model:
         return pair
 
     @property
-    def cell_glass(self) -> PlaneContact:
+    def cell_glass(self) -> EdgePlaneContact | PlaneContact:
         """The cell-glass contact pair."""
         pair = self.contacts["cell-glass"]
-        assert isinstance(pair, PlaneContact)
+        assert isinstance(pair, EdgePlaneContact | PlaneContact)
         return pair
 
     @property
-    def gel_glass(self) -> PlaneContact:
+    def gel_glass(self) -> EdgePlaneContact | PlaneContact:
         """The gel-glass contact pair."""
         pair = self.contacts["gel-glass"]
-        assert isinstance(pair, PlaneContact)
+        assert isinstance(pair, EdgePlaneContact | PlaneContact)
         return pair
 
     def cell_volume_ratio(self, u: Array) -> float:
@@ -238,8 +247,8 @@ class Model:
         x = self.problem.positions(u)
         pressure = np.zeros(n)
         for pair in self.contacts.values():
-            nodes = pair.surface.nodes
-            pressure[nodes] = np.maximum(pressure[nodes], pair.pressure(x))
+            nodes, values = pair.nodal_pressure(x)
+            pressure[nodes] = np.maximum(pressure[nodes], values)
         return {
             "cauchy_stress_rr": sigma[:, 0, 0],
             "cauchy_stress_zz": sigma[:, 1, 1],
@@ -298,7 +307,15 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
             formulation=config.gel.formulation,
         ),
     }
-    contacts = confiner_contacts(mesh, kin, config.contact.penalty, max(e_cell, 1.0), length_scale)
+    contacts = confiner_contacts(
+        mesh,
+        kin,
+        config.contact.penalty,
+        max(e_cell, 1.0),
+        length_scale,
+        glass=config.contact.glass,
+        suspended=config.geometry.cell_shape == "suspended_sphere",
+    )
     supports = confiner_supports(mesh, config.geometry.cell_base, lateral_boundary(config))
     terms = volume_penalty_terms(config, mesh, kin)
     return Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)

@@ -6,8 +6,6 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
 from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.model._build import Model, build_model
@@ -26,8 +24,9 @@ from confiner.results import (
 )
 from confiner.results._validity import (
     MAX_PENETRATION,
+    Penetration,
+    deepest_penetration,
     polyline_self_intersections,
-    polyline_signed_distance,
 )
 from confiner.solver import (
     LinearSolver,
@@ -82,19 +81,8 @@ def piston_program(config: Config) -> PistonProgram:
     return PistonProgram.ramp(load.pressure_ratio, kind="pressure")
 
 
-def _penetration(model: Model, u: np.ndarray) -> float:
-    """Largest penetration over the constrained pairs and the reverse cell-into-gel check."""
-    problem = model.problem
-    x = problem.positions(u)
-    worst = max(problem.max_penetration(u), problem.max_point_penetration(u))
-    # Cell nodes against the gel's quadratic bottom edges, finely sampled.
-    gel_surface = sample_edges(x, model.mesh.gel_bottom_edges, per_edge=8)
-    reverse = polyline_signed_distance(x[model.mesh.cell_surface], gel_surface)
-    return max(worst, float(-reverse.min()))
-
-
-def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
-    """The measured quantities of the final state."""
+def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
+    """The measured quantities of the final state, and its deepest penetration."""
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
@@ -108,6 +96,7 @@ def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
     if model.config.load.mode == "pressure":
         energy -= piston_force * ramp_result.load
     surface = sample_edges(x, model.mesh.cell_surface_edges, per_edge=8)
+    penetration = deepest_penetration(x, problem.contacts, edges, model.mesh.gel_bottom_edges)
     return {
         "lambda_d": lateral_diameter(x, edges),
         "height": cell_height(x, edges),
@@ -118,9 +107,10 @@ def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
         "volume_ratio": model.cell_volume_ratio(u),
         "energy": energy,
         "min_jacobian": problem.min_jacobian(u),
-        "max_penetration": _penetration(model, u),
+        "max_penetration": penetration.depth,
+        "lowest_point": float(surface[:, 1].min()),
         "self_intersections": polyline_self_intersections(surface),
-    }
+    }, penetration
 
 
 def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], ...]:
@@ -142,14 +132,14 @@ def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], .
     return tuple(out)
 
 
-def _validity(config: Config, measured: dict[str, Any]) -> tuple[str, str] | None:
+def _validity(
+    config: Config, measured: dict[str, Any], penetration: Penetration
+) -> tuple[str, str] | None:
     """(status, reason) of an equilibrium that fails a validity check, else None."""
     if not measured["min_jacobian"] > 0.0:
         return STATUS_INVALID, f"an element is inverted (min J = {measured['min_jacobian']:.3g})"
     if measured["max_penetration"] > MAX_PENETRATION:
-        return STATUS_INVALID, (
-            f"penetration {measured['max_penetration']:.3g} D0 exceeds {MAX_PENETRATION:g} D0"
-        )
+        return STATUS_INVALID, penetration.reason()
     crossing = beyond_the_side(config, measured["lambda_d"])
     if crossing is not None:
         return STATUS_INVALID, crossing
@@ -245,11 +235,11 @@ def solve(
         "contact_s": model.problem.contact_time,
         "projection_s": model.problem.projection_time,
     }
-    measured = _measure(model, ramp_result)
+    measured, penetration = _measure(model, ramp_result)
     status = STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED
     reason = ramp_result.reason
     if ramp_result.converged:
-        status, reason = _validity(config, measured) or (status, reason)
+        status, reason = _validity(config, measured, penetration) or (status, reason)
     wall_time = time.perf_counter() - start
     timings["total_s"] = wall_time
     result = Result(

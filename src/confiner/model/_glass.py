@@ -1,0 +1,60 @@
+"""The glass under both bodies: the cell surface and the gel bottom along their edges."""
+
+from __future__ import annotations
+
+from confiner.contact import EdgePlaneContact, PlaneContact, edge_samples, surface_nodes
+from confiner.fem._kinematics import Kinematics
+from confiner.mesh import ConfinerMesh
+
+#: ``contact.glass``: points along the edges (default), or the nodes only (confiner
+#: <= 0.3; the baseline of the comparison in docs/model.md, Contact).
+GLASS_POINTS = ("edges", "nodes")
+
+#: Intervals per edge between the constrained points: the attached cell's surface at the
+#: validity check's 8 (held to the KKT tolerance there: lowest point -6.5e-10 D0 at
+#: E_cell/E_gel = 0.01, converged at 0.005 where 4 failed), the suspended sphere's and the
+#: gel's at 4 (with 8 the Uzawa loop stalled at 8e-6 D0 on the coarse sphere's pole).
+PER_EDGE = {"attached": 8, "suspended_sphere": 4, "gel": 4}
+
+
+def glass_contacts(
+    mesh: ConfinerMesh,
+    kinematics: Kinematics,
+    stiffness: float,
+    glass: str = "edges",
+    suspended: bool = False,
+) -> tuple[EdgePlaneContact | PlaneContact, EdgePlaneContact | PlaneContact]:
+    """Cell-glass and gel-glass contact sets against the rigid plane z = 0.
+
+    Parameters
+    ----------
+    mesh : ConfinerMesh
+        The model's mesh (its cell surface and gel bottom edges are the slaves).
+    kinematics : Kinematics
+        Axisymmetric or plane strain (the weights' measure).
+    stiffness : float
+        Penalty scale (E_gel): each point's penalty is ``stiffness`` over its
+        tributary length (D0).
+    glass : {"edges", "nodes"}
+        Points along the edges (:data:`PER_EDGE`), or the surface nodes only.
+    suspended : bool
+        The cell is the resting sphere (its points per edge, :data:`PER_EDGE`).
+
+    Returns
+    -------
+    tuple
+        ``(cell_glass, gel_glass)``: :class:`~confiner.contact.EdgePlaneContact`
+        sets, or :class:`~confiner.contact.PlaneContact` sets of the nodes.
+    """
+    if glass not in GLASS_POINTS:
+        raise ValueError(f"glass must be one of {GLASS_POINTS}, got {glass!r}")
+    edges = {"cell-glass": mesh.cell_surface_edges, "gel-glass": mesh.gel_bottom_edges}
+    if glass == "nodes":
+        nodal = {k: surface_nodes(mesh.points, e, kinematics) for k, e in edges.items()}
+        cell, gel = (PlaneContact(k, s, stiffness / s.size) for k, s in nodal.items())
+        return cell, gel
+    cell_per = PER_EDGE["suspended_sphere" if suspended else "attached"]
+    per = {"cell-glass": cell_per, "gel-glass": PER_EDGE["gel"]}
+    samples = {k: edge_samples(mesh.points, e, kinematics, per[k]) for k, e in edges.items()}
+    cell_pts, gel_pts = (EdgePlaneContact(k, s, stiffness / s.size) for k, s in samples.items())
+    return cell_pts, gel_pts
