@@ -96,3 +96,29 @@ def test_shipped_surface_reproduces_fresh_solves_between_points(key):
     assert out["status"] == "converged"
     table = float(interp.lambda_d(ratio, value))
     assert abs(table - out["lambda_d"]) <= surface.metadata["interpolation_error"]["lambda_d_max"]
+
+
+def test_round_trip_of_a_pressure_driven_culture_cell(record):
+    """Issue 20's acceptance: a forward pressure-driven solve of the laterally infinite
+    gel (the roller at 50 D0) off the grid, E_cell/E_gel = 0.3, P/E_gel = 0.1, fed back
+    as a measurement (d0 15 um, df 15 lambda_d um, E_gel 5 kPa, 0.5 kPa) through the
+    shipped surface as `confiner identify` picks it for a pressure: 1500 Pa within 2 %,
+    with an interval."""
+    from confiner.cli._common import pressure_surface
+    from confiner.identify import identify_cells
+
+    config = Config().with_updates({"load.mode": "pressure", "geometry.lateral": "roller"})
+    surface = pressure_surface(Config())  # what identify uses for a pressure, by default
+    assert Config.from_dict(surface.metadata["config"]).geometry.lateral == "roller"
+    out = solve_point(config.with_updates({"load.pressure_ratio": 0.1}).to_dict(), 0.3)
+    assert out["status"] == "converged", out["reason"]
+    ident = identify_cells(
+        [15.0], [15.0 * out["lambda_d"]], [5.0], pressure_kpa=[0.5], curve=surface, sigma_d_um=0.2
+    )
+    error = ident.e_cell_pa[0] / 1500.0 - 1.0
+    record("pressure round trip (ratio 0.3, P/E_gel 0.1), E_cell error", f"{error:+.2%}",
+           "1500 Pa", "2 %", "issue 20's acceptance")  # fmt: skip
+    assert ident.status[0] == "ok", ident.note[0]
+    assert abs(error) <= 0.02
+    low, high = ident.e_cell_low_pa[0], ident.e_cell_high_pa[0]
+    assert low < ident.e_cell_pa[0] < high

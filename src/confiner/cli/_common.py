@@ -43,10 +43,10 @@ def add_curve_option(p: argparse.ArgumentParser) -> None:
     )
 
 
-def curve_from_args(args: argparse.Namespace) -> Any:
+def curve_from_args(args: argparse.Namespace, pressure_driven: bool = False) -> Any:
     """The master curve (or surface) named by ``--curve`` or ``--surface``, else the
     shipped curve for the configuration (the shipped surface over P/E_gel when its
-    load is a pressure)."""
+    load is a pressure, or when ``pressure_driven``: a pressure was given)."""
     from confiner._errors import UsageError
     from confiner.curves import default_curve
 
@@ -58,11 +58,27 @@ def curve_from_args(args: argparse.Namespace) -> Any:
     if curve:
         return load_curve(curve)
     config = config_from_args(args)
-    if config.load.mode == "pressure":  # pressure-driven: the shipped surface over P/E_gel
-        from confiner.curves import default_surface
-
-        return default_surface(config)
+    if config.load.mode == "pressure" or pressure_driven:
+        return pressure_surface(config)
     return default_curve(config)
+
+
+def pressure_surface(config: Any) -> Any:
+    """The shipped master surface over P/E_gel for a pressure-driven ``config``.
+
+    The shipped surfaces model the device's gel, laterally infinite (a roller on the
+    gel's side, ``geometry.lateral = "roller"``): with the default free-sided slab,
+    which under a pressure would be in uniaxial stress, that one is used.
+    """
+    from confiner.curves import default_surface
+
+    config = config.with_updates({"load.mode": "pressure"})
+    try:
+        return default_surface(config)
+    except LookupError:
+        if config.geometry.lateral != "free" or config.geometry.cell_spacing is not None:
+            raise
+        return default_surface(config.with_updates({"geometry.lateral": "roller"}))
 
 
 def load_surface(path: str, option: str = "--surface") -> Any:

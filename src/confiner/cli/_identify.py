@@ -276,7 +276,14 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
     sheet: str | int | None = args.sheet
     if isinstance(sheet, str) and sheet.isdigit():
         sheet = int(sheet)
-    curve = curve_from_args(args)
+    try:
+        curve = curve_from_args(args, pressure_driven=_pressure_given(args, sheet))
+    except LookupError:
+        if getattr(args, "pressure_kpa", None) is not None:
+            raise
+        # A pressure_kpa column and no shipped surface for this model: the master
+        # curve, with the column carried through (the run says so).
+        curve = curve_from_args(args)
     _check_pressure(args, curve)
     return {
         "curve": curve,
@@ -290,6 +297,24 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
         "sigma_e_gel_rel": args.sigma_e_gel_rel,
         **_options(args),
     }
+
+
+def _pressure_given(args: argparse.Namespace, sheet: str | int | None) -> bool:
+    """Whether a pressure comes with the cells: ``--pressure-kpa`` or a ``pressure_kpa``
+    column (then, without --curve/--surface, the shipped surface over P/E_gel is used)."""
+    if getattr(args, "pressure_kpa", None) is not None:
+        return True
+    if args.curve or getattr(args, "surface", None):
+        return False
+    from confiner.identify import read_measurements
+
+    try:
+        frame = read_measurements(
+            args.table, column_map=_column_map(args), sheet=sheet, fiji=_fiji(args)
+        )
+    except (OSError, ValueError, KeyError):
+        return False  # identify_file reports why the table cannot be read
+    return "pressure_kpa" in frame.columns
 
 
 def _check_pressure(args: argparse.Namespace, curve: Any) -> None:
@@ -380,7 +405,7 @@ def _single_columns(ident: Any, curve: Any) -> dict[str, Any]:
 def _run_single(args: argparse.Namespace) -> int:
     from confiner.identify import identify_cells
 
-    curve = curve_from_args(args)
+    curve = curve_from_args(args, pressure_driven=args.pressure_kpa is not None)
     _check_pressure(args, curve)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
