@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from confiner._errors import ConfigError
+from confiner.config._load_program import check_load_program
 
 
 def _check_range(
@@ -240,16 +241,31 @@ class ModelConfig:
 
 @dataclass(frozen=True)
 class LoadConfig:
-    """Piston load: travel delta/D0, or pressure P/E_gel on the piston."""
+    """Piston load: travel delta/D0, or pressure P/E_gel on the piston, in time.
+
+    Default: a ramp to ``displacement`` (or ``pressure_ratio``) over unit time.
+    ``program`` is a table of (time, value) pairs (time in units of
+    ``time_scale_s`` seconds; the value the travel / D0 or P / E_gel), linear
+    between them; the shorthand ``speed`` (value per unit time), ``hold`` (time at
+    the peak), ``release`` (back to 0 at the same speed) and ``rest`` (time at 0
+    after the release) builds one (:mod:`confiner.config._load_program`).
+    """
 
     mode: str = "displacement"
     displacement: float = 0.5
     pressure_ratio: float = 0.05
+    program: tuple[tuple[float, float], ...] = ()
+    speed: float | None = None
+    hold: float = 0.0
+    release: bool = False
+    rest: float = 0.0
+    time_scale_s: float = 1.0
 
     def __post_init__(self) -> None:
         _check_choice("load.mode", self.mode, ("displacement", "pressure"))
         _check_range("load.displacement", self.displacement, 0.0, 2.0, open_low=True)
         _check_range("load.pressure_ratio", self.pressure_ratio, 0.0, 10.0, open_low=True)
+        check_load_program(self)
 
 
 @dataclass(frozen=True)
@@ -313,8 +329,11 @@ class SolverConfig:
     initial_step: float = 0.1
     min_step: float = 1e-4
     max_step: float = 0.25
+    max_time_step: float | None = None
 
     def __post_init__(self) -> None:
+        if self.max_time_step is not None:
+            _check_range("solver.max_time_step", self.max_time_step, 0.0, 1e9, open_low=True)
         _check_choice("solver.linear_solver", self.linear_solver, ("auto", "superlu", "pardiso"))
         _check_range("solver.residual_rtol", self.residual_rtol, 0.0, 1e-3, open_low=True)
         _check_range("solver.increment_atol", self.increment_atol, 0.0, 1e-2, open_low=True)
@@ -351,10 +370,17 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
+    *(("load", key) for key in ("program", "speed", "hold", "release", "rest", "time_scale_s")),
+    ("solver", "max_time_step"),
 )
 """Configuration keys introduced after confiner 0.3 (the material laws, the volume
 penalty, the unit cell, the cell height): left out of
 :meth:`Config.digest` at their defaults. A key added later goes here too."""
+
+
+def _plain(value: Any) -> Any:
+    """Tuples (nested too: ``load.program``) as lists, the form JSON and TOML hold."""
+    return [_plain(v) for v in value] if isinstance(value, tuple) else value
 
 
 @dataclass(frozen=True)
@@ -429,10 +455,7 @@ class Config:
         """Nested plain-data form, as JSON and TOML hold it (lists, not tuples;
         round-trips through :meth:`from_dict`)."""
         return {
-            section: {
-                key: list(value) if isinstance(value, tuple) else value
-                for key, value in values.items()
-            }
+            section: {key: _plain(value) for key, value in values.items()}
             for section, values in dataclasses.asdict(self).items()
         }
 

@@ -60,6 +60,16 @@ KEY_NOTES: dict[str, str] = {
     "load.mode": "displacement (piston travel) | pressure",
     "load.displacement": "piston travel / D0, (0, 2]",
     "load.pressure_ratio": "piston pressure / E_gel, (0, 10] (pressure mode)",
+    "load.program": "the load in time: [[time, value], ...] pairs, times increasing (units of "
+    "time_scale_s), values the travel / D0 (or P / E_gel), linear between; [0, 0] may be left "
+    "out; []: a ramp over unit time",
+    "load.speed": "ramp speed, value (travel / D0 or P / E_gel) per unit time, > 0; "
+    "unset: the ramp takes unit time",
+    "load.hold": "time held at the peak after the ramp, >= 0",
+    "load.release": "true: back to 0 at the ramp's speed after the hold (displacement mode)",
+    "load.rest": "time at zero load after the release, >= 0",
+    "load.time_scale_s": "seconds per unit of time (program, speed, hold, rest, "
+    "solver.max_time_step; viscosities are given as eta / (E_gel t_s)), > 0",
     "mesh.preset": "coarse | default | fine | seed (~1.8k, 3.2k, 10.9k, 16.4k nodes)",
     "mesh.refinement": "extra factor on element counts, 0.25-4",
     "mesh.gel_layout": "transition (coarsening 3:1 away from the cell) | tensor",
@@ -71,9 +81,12 @@ KEY_NOTES: dict[str, str] = {
     "solver.residual_rtol": "Newton: residual / internal-force norm, (0, 1e-3]",
     "solver.increment_atol": "Newton: last increment / D0, (0, 1e-2]",
     "solver.max_iterations": "Newton iterations per load-step attempt, 1-500",
-    "solver.initial_step": "first load increment as a fraction of the load, (0, 1]",
-    "solver.min_step": "smallest load increment, (0, 0.5]",
-    "solver.max_step": "largest load increment, (0, 1]",
+    "solver.initial_step": "first increment as a fraction of a program segment (the load "
+    "of a ramp), (0, 1]",
+    "solver.min_step": "smallest increment, fraction of a segment, (0, 0.5]",
+    "solver.max_step": "largest increment, fraction of a segment, (0, 1]",
+    "solver.max_time_step": "largest step in time (units of load.time_scale_s), > 0; unset: "
+    "steps are fractions of each program segment only",
 }
 
 
