@@ -10,7 +10,9 @@ import numpy as np
 
 from confiner._errors import ConvergenceError
 from confiner.config import Config
+from confiner.config._load_program import program_breakpoints
 from confiner.model._build import Model, build_model
+from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._piston import PistonForceProblem
 from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
@@ -42,6 +44,7 @@ from confiner.solver import (
 )
 from confiner.solver._low_rank import LowRankSolver
 from confiner.solver._threads import blas_single_threaded
+from confiner.solver._time_steps import program_stepping
 
 
 def piston_area(config: Config) -> float:
@@ -70,16 +73,17 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         gap_tolerance=cc.gap_tolerance,
         max_augmentations=cc.max_augmentations,
         ramp_penalty=cc.ramp_penalty,
+        max_time_step=float("inf") if sc.max_time_step is None else sc.max_time_step,
     )
     return newton, stepping
 
 
 def piston_program(config: Config) -> PistonProgram:
-    """The load path of ``config``: a ramp of the travel, or of the pressure, over unit time."""
-    load = config.load
-    if load.mode == "displacement":
-        return PistonProgram.ramp(load.displacement)
-    return PistonProgram.ramp(load.pressure_ratio, kind="pressure")
+    """The load path of ``config``: its ``load.program`` or shorthand, by default a ramp of
+    the travel (or of the pressure) over unit time."""
+    times, values = program_breakpoints(config.load)
+    kind = "travel" if config.load.mode == "displacement" else "pressure"
+    return PistonProgram(times, values, kind)
 
 
 def _penetration(model: Model, u: np.ndarray) -> float:
@@ -121,25 +125,6 @@ def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
         "max_penetration": _penetration(model, u),
         "self_intersections": polyline_self_intersections(surface),
     }
-
-
-def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], ...]:
-    edges = model.mesh.cell_surface_edges
-    out = []
-    for rec in steps:
-        x = model.problem.positions(rec.u)
-        out.append(
-            {
-                "time": rec.time,
-                "displacement": rec.load,
-                "piston_force": rec.piston_force,
-                "energy": rec.energy,
-                "newton_iterations": rec.iterations,
-                "lambda_d": lateral_diameter(x, edges),
-                "height": cell_height(x, edges),
-            }
-        )
-    return tuple(out)
 
 
 def _validity(config: Config, measured: dict[str, Any]) -> tuple[str, str] | None:
@@ -213,7 +198,10 @@ def solve(
     newton = newton or default_newton
     stepping = stepping or default_stepping
     program = program or piston_program(config)
+    stepping = program_stepping(stepping, program, model.problem.stateful)
     solver = linear_solver or make_linear_solver(config.solver.linear_solver)
+    columns = StepColumns(model)
+    callback = with_columns(columns, callback)
     if model.problem.terms:  # volume penalties: sparse + low-rank tangents
         solver = LowRankSolver(solver)
     with blas_single_threaded(restrict_blas_threads):
@@ -267,7 +255,7 @@ def solve(
         n_elements=sum(len(cells) for cells in mesh.regions.values()),
         n_dofs=model.problem.n_free,
         timings=timings,
-        history=_history(model, ramp_result.steps),
+        history=history_rows(model, ramp_result.steps, columns),
         mesh=result_mesh(model),
         steps=tuple(ramp_result.steps),
     )

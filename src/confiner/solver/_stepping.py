@@ -13,6 +13,7 @@ from confiner.solver._linear import LinearSolver
 from confiner.solver._newton import NewtonSettings, Timings, newton_solve
 from confiner.solver._program import PistonProgram
 from confiner.solver._protocol import NonlinearProblem
+from confiner.solver._time_steps import equilibrated_step, step_bounds
 
 Array = NDArray[np.float64]
 
@@ -62,6 +63,15 @@ class SteppingSettings:
         updates earlier is a stall (the multipliers cycle) ...
     penalty_growth : float
         ... and multiplies every contact penalty by this factor.
+    max_time_step : float
+        Largest step in time (the program's units); with it a long segment (a hold)
+        is stepped finely enough for a history-dependent law (see :func:`step_bounds`).
+    equilibrate_each_step : bool
+        Run the contact's Uzawa loop to ``gap_tolerance`` after every step (at the
+        full penalties), so that every recorded step is an equilibrium and a
+        history-dependent law commits its state from one: the outputs over time
+        (:func:`confiner.solver._time_steps.program_stepping` sets it for a program
+        in time). Otherwise only the final state is.
     """
 
     initial_step: float = 0.1
@@ -79,6 +89,8 @@ class SteppingSettings:
     stiffening: float = 10.0
     stall_ratio: float = 0.9
     penalty_growth: float = 4.0
+    max_time_step: float = float("inf")
+    equilibrate_each_step: bool = False
 
 
 @dataclass(frozen=True)
@@ -204,8 +216,11 @@ class _Solver:
         """
         problem, st = self.problem, self.stepping
         span = time1 - time0
+        still = not problem.stateful and program.value(time0) == program.value(time1)
+        largest, smallest = step_bounds(st, span, still)
         q_prev: Array | None = None
-        t, dt, dt_prev = 0.0, st.initial_step, st.initial_step
+        t = 0.0
+        dt = dt_prev = largest if still else min(st.initial_step, largest)
         while t < 1.0 - 1e-12:
             dt = min(dt, 1.0 - t)
             time = time0 + (t + dt) * span
@@ -223,28 +238,32 @@ class _Solver:
             result = self.solve(start, load)
             if not result.converged and start is not q:
                 result = self.solve(q, load)
-            if not result.converged:
+            failure = None if result.converged else result.reason
+            q_new = result.q
+            if failure is None and st.equilibrate_each_step:
+                q_new, failure = equilibrated_step(self, q_new, load)
+            if failure is not None:
                 problem.restore(saved)
                 dt *= 0.5
-                if dt < st.min_step:
+                if dt < smallest:
                     reached = time0 + t * span
                     reason = (
-                        f"load step fell below {st.min_step:g} of the load at load "
-                        f"{program.value(reached):.6g}: {result.reason}"
+                        f"load step fell below {smallest:g} of the segment at load "
+                        f"{program.value(reached):.6g}: {failure}"
                     )
                     return q, reached, reason
                 continue
-            q_prev, q = q, result.q
+            q_prev, q = q, q_new
             t += dt
             dt_prev = dt
-            if st.augment_each_step:
+            if st.augment_each_step and not st.equilibrate_each_step:
                 self.before_update = problem.multipliers()
                 problem.update_multipliers(problem.displacement(q, load))
             rec = self.record(q, load, result.iterations, time)
             if stop is not None and stop(rec):
                 return q, time, None
             if result.iterations <= st.easy_iterations:
-                dt = min(dt * st.grow, st.max_step)
+                dt = min(dt * st.grow, largest)
         return q, time1, None
 
     def resolve(self, q: Array, load: float, before: list[Array] | None, depth: int = 0):
@@ -355,7 +374,7 @@ def ramp(
         raise ValueError("ramp drives a travel program; a pressure target goes to ramp_to_force")
     s = _Solver(problem, linear_solver, newton, stepping, callback)
     full = problem.penalties()
-    if stepping.ramp_penalty != 1.0:
+    if stepping.ramp_penalty != 1.0 and not stepping.equilibrate_each_step:
         problem.set_penalties([stepping.ramp_penalty * p for p in full])
     q = np.zeros(problem.n_free)
     try:
@@ -366,7 +385,7 @@ def ramp(
     finally:
         problem.set_penalties(full)
     final_load, end = program.final_value, program.end_time
-    if stepping.ramp_penalty != 1.0:
+    if stepping.ramp_penalty != 1.0 or stepping.equilibrate_each_step:
         s.before_update = None  # the last ramp update belongs to other penalties
     q, failure = s.equilibrate(q, final_load)
     if failure is not None:
