@@ -26,7 +26,20 @@ def add_parser(subparsers: Any) -> None:
         "--vtu", metavar="PATH", help="write ParaView files (PATH.pvd + one VTU per step)"
     )
     p.add_argument("--plot", metavar="PATH", help="plot the deformed configuration (png/svg/pdf)")
-    p.add_argument("--force", action="store_true", help="replace existing --plot/--vtu files")
+    p.add_argument(
+        "--history",
+        metavar="FILE.csv",
+        help="write the outputs over time, one row per step (time, time_s, travel, lambda_d, "
+        "height, piston force, ...; .csv or .tsv) + FILE.csv.provenance.json",
+    )
+    p.add_argument(
+        "--chart",
+        metavar="PATH",
+        help="chart lambda_d, height and piston force against time in s (png/svg/pdf)",
+    )
+    p.add_argument(
+        "--force", action="store_true", help="replace existing --plot/--vtu/--history/--chart files"
+    )
     p.add_argument(
         "--cells-per-mm2",
         type=float,
@@ -47,9 +60,9 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``confiner simulate``; returns the exit code."""
     from confiner import __version__
     from confiner._files import check_output
-    from confiner.model import build_model, piston_area, solve
+    from confiner.model import build_model, piston_area, piston_program, solve
     from confiner.plots import plot_deformed
-    from confiner.results import write_vtu
+    from confiner.results import check_history_output, write_history, write_vtu
 
     config = config_from_args(args)
     if args.cells_per_mm2 is not None or args.d0_um is not None:
@@ -59,6 +72,10 @@ def run(args: argparse.Namespace) -> int:
     if args.vtu:
         pvd = args.vtu if args.vtu.lower().endswith(".pvd") else f"{args.vtu}.pvd"
         check_output(pvd, force=args.force, what="ParaView file")
+    if args.history:
+        check_history_output(args.history, force=args.force)
+    if args.chart:
+        check_output(args.chart, force=args.force, suffixes=(".png", ".svg", ".pdf"), what="chart")
 
     from confiner import _progress
 
@@ -67,10 +84,12 @@ def run(args: argparse.Namespace) -> int:
     bar = _progress.bar(100, desc="load", unit="%") if _progress.enabled() else None
     shown = [0]
 
+    end_time = piston_program(config).end_time
+
     def progress(step: Any) -> None:
         if bar is not None:
             if config.load.mode == "displacement":
-                done = step.load / config.load.displacement
+                done = step.time / end_time
             else:
                 done = step.piston_force / (config.load.pressure_ratio * piston_area(config))
             percent = int(min(max(done, 0.0), 1.0) * 100)
@@ -78,8 +97,8 @@ def run(args: argparse.Namespace) -> int:
             shown[0] = percent
         elif not (args.quiet or args.json):
             print(
-                f"  travel {step.load:.4f} D0: {step.iterations} Newton iterations, "
-                f"piston force {step.piston_force:.5g}",
+                f"  time {step.time:.4g}, travel {step.load:.4f} D0: {step.iterations} "
+                f"Newton iterations, piston force {step.piston_force:.5g}",
                 file=sys.stderr,
             )
 
@@ -93,6 +112,12 @@ def run(args: argparse.Namespace) -> int:
         write_vtu(result, args.vtu, fields=model)
     if args.plot and result.steps:
         plot_deformed(result, args.plot)
+    if args.history and result.history:
+        write_history(result, args.history)
+    if args.chart and result.history:
+        from confiner.plots import plot_history
+
+        plot_history(result.history, args.chart, title=_chart_title(config, result))
     if args.json:
         data = result.to_dict()
         data["confiner_version"] = __version__
@@ -141,3 +166,11 @@ def _culture(config: Any, cells_per_mm2: float | None, d0_um: float | None) -> A
         )
     spacing = spacing_from_density(cells_per_mm2, d0_um)
     return config.with_updates({"geometry.cell_spacing": spacing})
+
+
+def _chart_title(config: Any, result: Any) -> str:
+    """The history chart's title: the cell, the time scale and the outcome."""
+    return (
+        f"E_cell/E_gel = {config.modulus_ratio:g}, t_s = {config.load.time_scale_s:g} s: "
+        f"{result.status}, final lambda_d = {result.lambda_d:.4f}"
+    )

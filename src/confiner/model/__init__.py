@@ -8,6 +8,7 @@ from confiner.model._build import (
     confiner_contacts,
     confiner_supports,
 )
+from confiner.model._history import StepColumns, history_rows
 from confiner.model._problem import EnergyParts, Problem, ProblemState
 from confiner.model._simulate import (
     piston_area,
@@ -22,11 +23,13 @@ __all__ = [
     "Model",
     "Problem",
     "ProblemState",
+    "StepColumns",
     "Supports",
     "build_model",
     "config_mesh",
     "confiner_contacts",
     "confiner_supports",
+    "history_rows",
     "piston_area",
     "piston_program",
     "simulate",

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+from confiner._files import write_atomic
 
 if TYPE_CHECKING:
     from confiner.results._result import Result, ResultMesh
@@ -43,8 +46,10 @@ def write_vtu(result: Result, path: str | Path, fields: FieldSource | None = Non
     Coordinates are (r, z, 0) in D0 (plane strain: (x, y, 0)). Every file has the
     displacement and the region number (``body``: the mesh's regions in order, 0
     the cell); with ``fields`` (the solved ``Model``) also the nodal Cauchy stress
-    (E_gel) and the contact pressure. The PVD's time steps are the steps' times.
-    The final state is also written to ``<stem>.vtu``. Returns the written paths.
+    (E_gel) and the contact pressure. The PVD's time steps are the steps' times in
+    seconds (time / t_s x ``load.time_scale_s``), which ParaView animates; a comment
+    in the PVD says so. Every file is written to a temporary name and renamed into
+    place. The final state is also written to ``<stem>.vtu``. Returns the written paths.
     """
     import meshio
 
@@ -58,16 +63,28 @@ def write_vtu(result: Result, path: str | Path, fields: FieldSource | None = Non
     points[:, : mesh.points.shape[1]] = mesh.points
     cells = [(mesh.element, np.concatenate(list(mesh.regions.values())))]
     written = []
+    scale = result.config.load.time_scale_s
     collection = ET.Element("VTKFile", type="Collection", version="0.1")
+    collection.append(ET.Comment(f" timestep: time in seconds (time / t_s x {scale:g} s) "))
     datasets = ET.SubElement(collection, "Collection")
+
+    def write(file: Path, u: Array) -> None:
+        tmp = file.with_name(f".{file.stem}.partial.vtu")
+        try:
+            meshio.Mesh(points, cells, point_data=_point_fields(mesh, u, fields)).write(tmp)
+            os.replace(tmp, file)
+        finally:
+            tmp.unlink(missing_ok=True)
+
     for k, rec in enumerate(result.steps):
         file = stem.parent / f"{stem.name}_{k:04d}.vtu"
-        meshio.Mesh(points, cells, point_data=_point_fields(mesh, rec.u, fields)).write(file)
-        ET.SubElement(datasets, "DataSet", timestep=f"{rec.time:.9g}", part="0", file=file.name)
+        write(file, rec.u)
+        seconds = f"{rec.time * scale:.9g}"
+        ET.SubElement(datasets, "DataSet", timestep=seconds, part="0", file=file.name)
         written.append(file)
     final = stem.with_suffix(".vtu")
-    last = result.steps[-1].u
-    meshio.Mesh(points, cells, point_data=_point_fields(mesh, last, fields)).write(final)
+    write(final, result.steps[-1].u)
     pvd = stem.with_suffix(".pvd")
-    ET.ElementTree(collection).write(pvd, xml_declaration=True)
+    text = ET.tostring(collection, encoding="unicode", xml_declaration=True)
+    write_atomic(pvd, text)
     return [*written, final, pvd]
