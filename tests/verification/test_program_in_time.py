@@ -165,3 +165,27 @@ def test_a_viscous_cell_creeps_during_the_hold_and_recovers_after_the_release(
     assert back[0] > 1.0 + 0.5 * (elastic - 1.0)
     assert back[1] < back[0] and np.all(np.diff(back) <= 0.0)
     assert back[-1] == pytest.approx(1.0, abs=1e-9)
+
+
+def test_an_elastic_pressure_program_ends_where_its_final_pressure_does(record) -> None:
+    """Up to P/E_gel = 0.0012 in 1, hold 1, down to 0.0006 in 1: the end state is the
+    pressure ramp's to 0.0006, and every step is at the program's time."""
+    pressure = {"load.mode": "pressure", "load.displacement": 0.5}
+    program = solve(
+        build_model(_tiny(**pressure, **{"load.program": [[1, 0.0012], [2, 0.0012], [3, 0.0006]]}))
+    )
+    plain = solve(build_model(_tiny(**pressure, **{"load.pressure_ratio": 0.0006})))
+    assert program.converged and plain.converged, (program.reason, plain.reason)
+    error = abs(program.lambda_d - plain.lambda_d)
+    record("program in time: elastic pressure up-hold-down vs ramp, lambda_d", error, "0",
+           f"{CONTACT_TOLERANCE:g}", "contact KKT residual 1e-7 D0 at every step")  # fmt: skip
+    assert error < CONTACT_TOLERANCE
+    assert program.piston_pressure == pytest.approx(0.0006, rel=1e-9)
+    times = [h["time"] for h in program.history]
+    assert np.all(np.diff(times) > 0.0) and {1.0, 2.0, 3.0} <= set(times)
+    # On the first segment a step's time is where the program reaches its pressure.
+    for h in program.history:
+        if h["time"] <= 1.0:
+            assert h["piston_pressure"] == pytest.approx(0.0012 * h["time"], rel=1e-9)
+    held = [h for h in program.history if 1.0 <= h["time"] <= 2.0]
+    assert held[0]["lambda_d"] == pytest.approx(held[-1]["lambda_d"], abs=1e-12)

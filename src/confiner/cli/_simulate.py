@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``confiner simulate``; returns the exit code."""
     from confiner import __version__
     from confiner._files import check_output
-    from confiner.model import build_model, piston_area, piston_program, solve
+    from confiner.model import build_model, piston_program, solve
     from confiner.plots import plot_deformed
     from confiner.results import check_history_output, write_history, write_vtu
 
@@ -79,8 +79,8 @@ def run(args: argparse.Namespace) -> int:
 
     from confiner import _progress
 
-    # A bar over the load (percent of the travel, or of the piston force in pressure
-    # mode) on a terminal; one line per converged step otherwise (logs of batch jobs).
+    # A bar over the program's time on a terminal; one line per converged step
+    # otherwise (logs of batch jobs).
     bar = _progress.bar(100, desc="load", unit="%") if _progress.enabled() else None
     shown = [0]
 
@@ -88,10 +88,7 @@ def run(args: argparse.Namespace) -> int:
 
     def progress(step: Any) -> None:
         if bar is not None:
-            if config.load.mode == "displacement":
-                done = step.time / end_time
-            else:
-                done = step.piston_force / (config.load.pressure_ratio * piston_area(config))
+            done = step.time / end_time  # the program's time (pressure mode too)
             percent = int(min(max(done, 0.0), 1.0) * 100)
             bar.update(percent - shown[0])
             shown[0] = percent

@@ -40,8 +40,8 @@ from confiner.solver import (
     StepRecord,
     make_linear_solver,
     ramp,
-    ramp_to_force,
 )
+from confiner.solver._force_program import force_program, scaled_program
 from confiner.solver._low_rank import LowRankSolver
 from confiner.solver._threads import blas_single_threaded
 from confiner.solver._time_steps import program_stepping
@@ -177,8 +177,9 @@ def solve(
         From :func:`build_model` or :meth:`Model.assemble`.
     program : PistonProgram, optional
         The load path (default: the configuration's, :func:`piston_program`). A
-        pressure program is a ramp to its final pressure, found by a search over
-        static solves.
+        pressure program reaches its first value by a search over static solves
+        (a model without history), then follows the program in time
+        (:func:`confiner.solver._force_program.force_program`).
     newton, stepping : optional
         Solver settings (default: the configuration's, :func:`solver_settings`).
     linear_solver : LinearSolver, optional
@@ -208,15 +209,9 @@ def solve(
         if program.kind == "travel":
             ramp_result = ramp(model.problem, program, solver, newton, stepping, callback)
         else:
-            if len(program.times) != 2:
-                raise ValueError(
-                    "a pressure program is a single ramp to its target (a search over "
-                    "static solves); drive a program in time by the travel"
-                )
-            target = program.final_value * piston_area(config)
-            ramp_result = ramp_to_force(
+            ramp_result = force_program(
                 PistonForceProblem(model.problem),
-                target,
+                scaled_program(program, piston_area(config)),
                 0.5 * config.geometry.gel_height,
                 solver,
                 newton,

@@ -33,8 +33,8 @@ def step_bounds(
     >>> from confiner.solver import SteppingSettings
     >>> step_bounds(SteppingSettings(), 3.0)
     (0.25, 0.0001)
-    >>> step_bounds(SteppingSettings(max_time_step=0.01), 100.0)
-    (0.0001, 1e-06)
+    >>> step_bounds(SteppingSettings(max_time_step=0.5), 10.0)
+    (0.05, 0.0001)
     >>> step_bounds(SteppingSettings(max_time_step=0.01), 100.0, still=True)
     (1.0, 0.0001)
     """
