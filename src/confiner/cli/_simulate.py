@@ -115,6 +115,8 @@ def run(args: argparse.Namespace) -> int:
         from confiner.plots import plot_history
 
         plot_history(result.history, args.chart, title=_chart_title(config, result))
+    if (args.history or args.chart) and not result.history:
+        print("no converged step: --history and --chart not written", file=sys.stderr)
     if args.json:
         data = result.to_dict()
         data["confiner_version"] = __version__
@@ -138,6 +140,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"height / D0     {result.height:.6f}")
         print(f"contact radius  {result.contact_radius:.6f} D0")
         print(f"piston travel   {result.displacement:.6f} D0")
+        if end_time != 1.0 or len(piston_program(config).times) > 2:
+            seconds = end_time * config.load.time_scale_s
+            print(
+                f"program         {result.load_steps} steps to time {end_time:g} t_s = "
+                f"{seconds:g} s (outputs over time: --history, --chart)"
+            )
         print(f"piston pressure {result.piston_pressure:.6g} E_gel")
         print(f"cell V/V0       {result.volume_ratio:.6f}")
         print(f"energy          {result.energy:.9g} E_gel D0^3")

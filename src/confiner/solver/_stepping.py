@@ -13,7 +13,7 @@ from confiner.solver._linear import LinearSolver
 from confiner.solver._newton import NewtonSettings, Timings, newton_solve
 from confiner.solver._program import PistonProgram
 from confiner.solver._protocol import NonlinearProblem
-from confiner.solver._time_steps import equilibrated_step, step_bounds
+from confiner.solver._time_steps import step_bounds
 
 Array = NDArray[np.float64]
 
@@ -241,7 +241,8 @@ class _Solver:
             failure = None if result.converged else result.reason
             q_new = result.q
             if failure is None and st.equilibrate_each_step:
-                q_new, failure = equilibrated_step(self, q_new, load)
+                self.before_update = None  # a fresh multiplier history at each step
+                q_new, failure = self.equilibrate(q_new, load)
             if failure is not None:
                 problem.restore(saved)
                 dt *= 0.5

@@ -10,7 +10,7 @@ its state from every step, so there each step is brought to the contact toleranc
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from confiner.solver._program import PistonProgram
 
@@ -56,13 +56,3 @@ def program_stepping(
     if not is_in_time(program, stateful) or stepping.equilibrate_each_step:
         return stepping
     return dataclasses.replace(stepping, equilibrate_each_step=True)
-
-
-def equilibrated_step(solver: Any, q: Any, load: float) -> tuple[Any, str | None]:
-    """The contact's Uzawa loop at the step's load, from a fresh multiplier history.
-
-    ``solver`` is the stepping's running solver (``_Solver``); returns (q, failure
-    reason or None).
-    """
-    solver.before_update = None
-    return solver.equilibrate(q, load)
