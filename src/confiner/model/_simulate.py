@@ -8,7 +8,9 @@ from typing import Any
 
 from confiner._errors import ConvergenceError
 from confiner.config import Config
+from confiner.config._load_program import program_breakpoints
 from confiner.model._build import Model, build_model
+from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._piston import PistonForceProblem
 from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
@@ -37,10 +39,11 @@ from confiner.solver import (
     StepRecord,
     make_linear_solver,
     ramp,
-    ramp_to_force,
 )
+from confiner.solver._force_program import force_program, scaled_program
 from confiner.solver._low_rank import LowRankSolver
 from confiner.solver._threads import blas_single_threaded
+from confiner.solver._time_steps import program_stepping
 
 
 def piston_area(config: Config) -> float:
@@ -69,16 +72,17 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         gap_tolerance=cc.gap_tolerance,
         max_augmentations=cc.max_augmentations,
         ramp_penalty=cc.ramp_penalty,
+        max_time_step=float("inf") if sc.max_time_step is None else sc.max_time_step,
     )
     return newton, stepping
 
 
 def piston_program(config: Config) -> PistonProgram:
-    """The load path of ``config``: a ramp of the travel, or of the pressure, over unit time."""
-    load = config.load
-    if load.mode == "displacement":
-        return PistonProgram.ramp(load.displacement)
-    return PistonProgram.ramp(load.pressure_ratio, kind="pressure")
+    """The load path of ``config``: its ``load.program`` or shorthand, by default a ramp of
+    the travel (or of the pressure) over unit time."""
+    times, values = program_breakpoints(config.load)
+    kind = "travel" if config.load.mode == "displacement" else "pressure"
+    return PistonProgram(times, values, kind)
 
 
 def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
@@ -111,25 +115,6 @@ def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Pen
         "lowest_point": float(surface[:, 1].min()),
         "self_intersections": polyline_self_intersections(surface),
     }, penetration
-
-
-def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], ...]:
-    edges = model.mesh.cell_surface_edges
-    out = []
-    for rec in steps:
-        x = model.problem.positions(rec.u)
-        out.append(
-            {
-                "time": rec.time,
-                "displacement": rec.load,
-                "piston_force": rec.piston_force,
-                "energy": rec.energy,
-                "newton_iterations": rec.iterations,
-                "lambda_d": lateral_diameter(x, edges),
-                "height": cell_height(x, edges),
-            }
-        )
-    return tuple(out)
 
 
 def _validity(
@@ -182,8 +167,9 @@ def solve(
         From :func:`build_model` or :meth:`Model.assemble`.
     program : PistonProgram, optional
         The load path (default: the configuration's, :func:`piston_program`). A
-        pressure program is a ramp to its final pressure, found by a search over
-        static solves.
+        pressure program reaches its first value by a search over static solves
+        (a model without history), then follows the program in time
+        (:func:`confiner.solver._force_program.force_program`).
     newton, stepping : optional
         Solver settings (default: the configuration's, :func:`solver_settings`).
     linear_solver : LinearSolver, optional
@@ -203,22 +189,19 @@ def solve(
     newton = newton or default_newton
     stepping = stepping or default_stepping
     program = program or piston_program(config)
+    stepping = program_stepping(stepping, program, model.problem.stateful)
     solver = linear_solver or make_linear_solver(config.solver.linear_solver)
+    columns = StepColumns(model)
+    callback = with_columns(columns, callback)
     if model.problem.terms:  # volume penalties: sparse + low-rank tangents
         solver = LowRankSolver(solver)
     with blas_single_threaded(restrict_blas_threads):
         if program.kind == "travel":
             ramp_result = ramp(model.problem, program, solver, newton, stepping, callback)
         else:
-            if len(program.times) != 2:
-                raise ValueError(
-                    "a pressure program is a single ramp to its target (a search over "
-                    "static solves); drive a program in time by the travel"
-                )
-            target = program.final_value * piston_area(config)
-            ramp_result = ramp_to_force(
+            ramp_result = force_program(
                 PistonForceProblem(model.problem),
-                target,
+                scaled_program(program, piston_area(config)),
                 0.5 * config.geometry.gel_height,
                 solver,
                 newton,
@@ -257,7 +240,7 @@ def solve(
         n_elements=sum(len(cells) for cells in mesh.regions.values()),
         n_dofs=model.problem.n_free,
         timings=timings,
-        history=_history(model, ramp_result.steps),
+        history=history_rows(model, ramp_result.steps, columns),
         mesh=result_mesh(model),
         steps=tuple(ramp_result.steps),
     )
