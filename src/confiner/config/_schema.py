@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from confiner._errors import ConfigError
+from confiner.config._prony import check_prony, check_prony_load
 
 
 def _check_range(
@@ -193,6 +194,8 @@ class CellConfig:
     ogden_alpha: tuple[float, ...] = (2.0,)
     ogden_mu_fractions: tuple[float, ...] = (1.0,)
     volume_penalty: float = 0.0
+    prony_fractions: tuple[float, ...] = ()
+    prony_times: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         _check_choice("cell.formulation", self.formulation, FORMULATIONS)
@@ -203,6 +206,7 @@ class CellConfig:
             _check_range("cell.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("cell.nu", self.nu, 0.0, 0.5, open_high=True)
         _check_material(self, "cell")
+        check_prony(self, "cell")
 
 
 @dataclass(frozen=True)
@@ -218,6 +222,8 @@ class GelConfig:
     ogden_alpha: tuple[float, ...] = (2.0,)
     ogden_mu_fractions: tuple[float, ...] = (1.0,)
     volume_penalty: float = 0.0
+    prony_fractions: tuple[float, ...] = ()
+    prony_times: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         _check_choice("gel.formulation", self.formulation, FORMULATIONS)
@@ -226,6 +232,7 @@ class GelConfig:
             _check_range("gel.E_pa", self.E_pa, 0.0, 1e9, open_low=True)
         _check_range("gel.nu", self.nu, 0.0, 0.5, open_high=True)
         _check_material(self, "gel")
+        check_prony(self, "gel")
 
 
 @dataclass(frozen=True)
@@ -346,6 +353,8 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
             "ogden_alpha",
             "ogden_mu_fractions",
             "volume_penalty",
+            "prony_fractions",
+            "prony_times",
         )
     ),
     ("geometry", "lateral"),
@@ -390,6 +399,7 @@ class Config:
                 f"cell.modulus_ratio = {ratio!r} contradicts cell.E_pa / gel.E_pa = "
                 f"{e_cell / e_gel!r}; give one or the other"
             )
+        check_prony_load(self)
 
     @property
     def modulus_ratio(self) -> float:

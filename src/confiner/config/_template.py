@@ -48,6 +48,10 @@ KEY_NOTES: dict[str, str] = {
     "cell.ogden_alpha": "Ogden exponents alpha_p, a list of non-zero numbers in [-30, 30]",
     "cell.ogden_mu_fractions": "each Ogden term's share of the shear modulus, sums to 1",
     "cell.volume_penalty": "p of (p/2) E V0 (V/V0 - 1)^2 on the cell volume, [0, 1e6], 0: off",
+    "cell.prony_fractions": "viscoelastic cell: Prony fractions g_i of the instantaneous "
+    "isochoric modulus, each in (0, 1), sum < 1; [] (default): elastic",
+    "cell.prony_times": "relaxation times tau_i / t_s (t_s: the load program's time unit; the "
+    "default ramp lasts 1 t_s), each in (0, 1e12], one per fraction",
     "gel.nu": "Poisson's ratio, [0, 0.5)",
     "gel.E_pa": "physical gel modulus in Pa, > 0",
     "gel.formulation": "displacement | mixed",
@@ -56,6 +60,8 @@ KEY_NOTES: dict[str, str] = {
     "gel.ogden_alpha": "Ogden exponents (list)",
     "gel.ogden_mu_fractions": "Ogden shares of the shear modulus (list, sums to 1)",
     "gel.volume_penalty": "the same on the gel slab's volume, [0, 1e6], 0: off",
+    "gel.prony_fractions": "viscoelastic gel: Prony fractions (list, sum < 1); []: elastic",
+    "gel.prony_times": "relaxation times tau_i / t_s (list, one per fraction)",
     "model.kinematics": "axisymmetric | plane_strain",
     "load.mode": "displacement (piston travel) | pressure",
     "load.displacement": "piston travel / D0, (0, 2]",

@@ -13,6 +13,7 @@ from confiner.materials._mooney_rivlin import MooneyRivlin, mooney_rivlin_lambda
 from confiner.materials._neo_hooke import LogVolumetric, NeoHooke, lame_parameters
 from confiner.materials._ogden import Ogden, ogden_moduli
 from confiner.materials._registry import LAWS, MaterialSettings, law_from_settings, register_law
+from confiner.materials._viscoelastic import Viscoelastic, ViscoelasticStep
 
 __all__ = [
     "LAWS",
@@ -27,6 +28,8 @@ __all__ = [
     "Ogden",
     "SplitHyperelastic",
     "StatefulLaw",
+    "Viscoelastic",
+    "ViscoelasticStep",
     "Volumetric",
     "lame_parameters",
     "law_from_settings",

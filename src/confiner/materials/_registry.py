@@ -9,6 +9,7 @@ from confiner.materials._base import Hyperelastic
 from confiner.materials._mooney_rivlin import MooneyRivlin
 from confiner.materials._neo_hooke import NeoHooke
 from confiner.materials._ogden import Ogden
+from confiner.materials._viscoelastic import Viscoelastic
 
 
 class MaterialSettings(Protocol):
@@ -89,7 +90,9 @@ def law_from_settings(youngs_modulus: float, settings: MaterialSettings) -> Hype
         Small-strain Young's modulus (in units of the gel's; the cell:
         ``config.modulus_ratio``, the gel: 1).
     settings : MaterialSettings
-        The ``cell`` or ``gel`` section of a :class:`~confiner.config.Config`.
+        The ``cell`` or ``gel`` section of a :class:`~confiner.config.Config`. Where it
+        has non-empty ``prony_fractions`` (and ``prony_times``), the law is wrapped in a
+        :class:`~confiner.materials.Viscoelastic` whose instantaneous law it is.
 
     Examples
     --------
@@ -104,4 +107,10 @@ def law_from_settings(youngs_modulus: float, settings: MaterialSettings) -> Hype
         raise ValueError(
             f"unknown material {settings.material!r}; registered: {', '.join(LAWS)}"
         ) from None
-    return factory(youngs_modulus, settings)
+    law = factory(youngs_modulus, settings)
+    # A Prony series (cell.prony_fractions, cell.prony_times) makes it viscoelastic:
+    # the law above is then the instantaneous response.
+    fractions = tuple(getattr(settings, "prony_fractions", ()))
+    if fractions:
+        return Viscoelastic(law, fractions, tuple(getattr(settings, "prony_times", ())))
+    return law
