@@ -247,3 +247,26 @@ def test_a_step_from_the_api_is_a_hyperelastic_law() -> None:
     step = ViscoelasticStep(BASES["neo_hooke"], -0.2, 0.01 * np.eye(3))
     F = _gradients(0.1)
     assert _relative(step.stress(F), _fd_stress(step, F)) < 1e-6
+
+
+@pytest.mark.parametrize("name", list(BASES))
+def test_the_tangent_on_the_active_components_is_the_full_tangent(name) -> None:
+    """What a 2D body asks for (axisymmetric: rr, rz, zr, zz, hoop; plane strain
+    without the hoop) equals the full tangent there; a 3D F falls back to it."""
+    from confiner.fem import Axisymmetric, PlaneStrain
+
+    law = Viscoelastic(BASES[name], (0.3, 0.5), (0.5, 4.0))
+    step = law.incremental(_history(law), 0.4)
+    for kinematics in (Axisymmetric(), PlaneStrain()):
+        rows, cols = kinematics.components[:, 0], kinematics.components[:, 1]
+        rng = np.random.default_rng(11)
+        F = np.zeros((6, 3, 3))  # an in-plane block and the out-of-plane stretch
+        for n, angle in enumerate(rng.uniform(0.0, 2.0 * np.pi, size=6)):
+            c, s = np.cos(angle), np.sin(angle)
+            F[n, :2, :2] = np.array([[c, -s], [s, c]]) @ np.array([[1.3, 0.2], [0.0, 0.8]])
+        F[:, 2, 2] = 1.1 if kinematics.hoop else 1.0
+        full = step.tangent(F)[:, rows[:, None], cols[:, None], rows[None, :], cols[None, :]]
+        assert _relative(step.tangent_components(F, rows, cols), full) < 1e-13
+    F3 = _moderate_stretch(seed=12)
+    full = step.tangent(F3)[:, rows[:, None], cols[:, None], rows[None, :], cols[None, :]]
+    assert np.array_equal(step.tangent_components(F3, rows, cols), full)

@@ -163,44 +163,74 @@ class ViscoelasticStep:
 
     def tangent(self, F: Array) -> Array:
         """dP/dF (closed form, symmetric in (iJ) <-> (kL))."""
+        return self._tangent_block(F, _ALL).reshape(*F.shape[:-2], 3, 3, 3, 3)
+
+    def tangent_components(self, F: Array, rows: Array, cols: Array) -> Array:
+        """Tangent entries A[(i,J),(k,L)] for the component list (rows[p], cols[p]),
+        shape (..., C, C): the values of :meth:`tangent` on the active components.
+
+        Where F vanishes outside those components and (2, 2) (the 2D kinematics), only
+        that block of every term is computed; otherwise the full tangent is indexed.
+        """
+        active = 3 * np.asarray(rows) + np.asarray(cols)
+        block = np.union1d(active, [8])
+        outside = np.setdiff1d(_ALL, block)
+        flat = F.reshape(*F.shape[:-2], 9)
+        if np.any(flat[..., outside] != 0.0):
+            A = self._tangent_block(F, _ALL)
+            return A[..., active[:, None], active[None, :]]
+        where = np.searchsorted(block, active)
+        return self._tangent_block(F, block)[..., where[:, None], where[None, :]]
+
+    def _base_tangent(self, F: Array, idx: Array) -> Array:
+        if len(idx) < 9 and hasattr(self.base, "tangent_components"):
+            return self.base.tangent_components(F, idx // 3, idx % 3)  # type: ignore[no-any-return]
+        A = self.base.tangent(F).reshape(*F.shape[:-2], 9, 9)
+        return A if len(idx) == 9 else A[..., idx[:, None], idx[None, :]]
+
+    def _tangent_block(self, F: Array, idx: Array) -> Array:
+        """The tangent as a matrix over the flat components ``idx`` (3 i + J) of F;
+        exact where F, and so every tensor below, vanishes outside ``idx``."""
         _, scale, F_bar = _isochoric(F)
         F_inv, _ = inv3(F)
-        Fit = np.swapaxes(F_inv, -1, -2)  # F^-T
-        s1 = scale[..., None, None, None, None]
+        shape = F.shape[:-2]
+        rows, cols = idx // 3, idx % 3
+        f = F[..., rows, cols]
+        fit = F_inv[..., cols, rows]  # F^-T
+        s1 = scale[..., None, None]
         s2 = s1**2
-        ij = (..., slice(None), slice(None), None, None)  # a (3, 3) at [i, J, ., .]
-        kl = (..., None, None, slice(None), slice(None))  # at [., ., k, L]
-        # F^-1_Li F^-1_Jk at [i, J, k, L]
-        cross = Fit[..., :, None, None, :] * F_inv[..., None, :, :, None]
-        eye = np.eye(3)
+
+        def outer(x: Array, y: Array) -> Array:
+            return x[..., :, None] * y[..., None, :]
+
+        # F^-1_Li F^-1_Jk at [(i, J), (k, L)]
+        cross = F_inv[..., cols[None, :], rows[:, None]] * F_inv[..., cols[:, None], rows[None, :]]
+        fit_fit = outer(fit, fit)
         # The isochoric part a W_0(F_bar): D A_bar D + P_bar : d2 F_bar / dF dF.
-        A_bar = self.base.tangent(F_bar)
-        P_bar = self.base.stress(F_bar)
-        P_bar_F = np.einsum("...iJ,...iJ->...", P_bar, F)[..., None, None, None, None]
-        F_A = np.einsum("...aB,...aBkL->...kL", F, A_bar)
-        A_F = np.einsum("...iJcD,...cD->...iJ", A_bar, F)
-        F_A_F = np.einsum("...kL,...kL->...", F_A, F)[..., None, None, None, None]
-        iso = s2 * (
-            A_bar
-            - Fit[ij] * F_A[kl] / 3.0
-            - A_F[ij] * Fit[kl] / 3.0
-            + F_A_F * Fit[ij] * Fit[kl] / 9.0
-        ) + s1 * (
-            -(Fit[ij] * P_bar[kl] + P_bar[ij] * Fit[kl]) / 3.0
-            + P_bar_F * (Fit[ij] * Fit[kl] / 9.0 + cross / 3.0)
-        )
-        # The history part H_bar : (J^(-2/3) C - I) / 2.
+        A_bar = self._base_tangent(F_bar, idx)
+        p = self.base.stress(F_bar)[..., rows, cols]
+        p_f = np.sum(p * f, axis=-1)[..., None, None]
+        f_A = np.matmul(f[..., None, :], A_bar)[..., 0, :]
+        A_f = np.matmul(A_bar, f[..., :, None])[..., 0]
+        f_A_f = np.sum(f_A * f, axis=-1)[..., None, None]
+        iso = s2 * (A_bar - (outer(fit, f_A) + outer(A_f, fit)) / 3.0 + f_A_f / 9.0 * fit_fit)
+        iso += s1 * (p_f * (fit_fit / 9.0 + cross / 3.0) - (outer(fit, p) + outer(p, fit)) / 3.0)
+        # The history part H_bar : (J^(-2/3) C - I) / 2; delta_ik H_LJ at [(i, J), (k, L)].
         H = np.broadcast_to(self.history, F.shape)
-        FH = np.matmul(F, H)
-        H_C = np.einsum("...iJ,...iJ->...", FH, F)[..., None, None, None, None]
-        # delta_ik H_LJ at [i, J, k, L]
-        delta_H = eye[:, None, :, None] * np.swapaxes(H, -1, -2)[..., None, :, None, :]
+        fh = np.matmul(F, H)[..., rows, cols]
+        h_c = np.sum(fh * f, axis=-1)[..., None, None]
+        same_row = rows[:, None] == rows[None, :]
+        delta_H = np.where(same_row, H[..., cols[None, :], cols[:, None]], 0.0)
         history = s2 * (
             delta_H
-            - 2.0 / 3.0 * (Fit[kl] * FH[ij] + FH[kl] * Fit[ij])
-            + H_C * (2.0 / 9.0 * Fit[ij] * Fit[kl] + cross / 3.0)
+            - 2.0 / 3.0 * (outer(fh, fit) + outer(fit, fh))
+            + h_c * (2.0 / 9.0 * fit_fit + cross / 3.0)
         )
-        return self.base.tangent(F) + self.weight * iso + history
+        return self._base_tangent(F, idx) + self.weight * iso + history
+
+
+#: Every flat component 3 i + J of a 3x3 tensor.
+_ALL = np.arange(9)
 
 
 def _number_tuple(name: str, values: Sequence[float]) -> tuple[float, ...]:
