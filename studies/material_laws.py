@@ -138,6 +138,7 @@ def render(rows: list[dict[str, Any]]) -> str:
         summary=summary,
         tol_e=_e_tolerance(),
         limit=10.0 ** LOG10_RATIO_LIMITS[0],
+        viscoelastic=VISCOELASTIC,
         missing=(
             ' "not computed": the study was stopped before that identification (rerunning '
             "the script completes the table)."
@@ -158,6 +159,125 @@ def _e_tolerance() -> str:
     at = np.interp(TARGETS, curve.lambda_d, slope)  # lambda_d rises as the ratio falls
     return f"{100.0 * 1e-4 / np.abs(at).min():.2g} %"
 
+
+#: The viscoelastic section of the page (its figures from tests/verification/test_sls.py,
+#: tests/verification/test_viscoelastic_model.py and tests/unit/test_viscoelastic*.py).
+_VISCOELASTIC_ROWS = [
+    (
+        "step potential's stress and tangent against central differences (neo-Hooke, "
+        "Mooney-Rivlin, Ogden; near F = I and at stretches 0.7-1.4, with a history)",
+        "1e-10 to 3e-10",
+        "1e-6",
+    ),
+    (
+        "SLS relaxation, uniaxial stress, strain 1e-4, fast ramp then hold, dt = tau/2 "
+        "... tau/16, against the closed form (E_0, E_inf, tau_E = tau (3K + G_0)/(3K + "
+        "G_inf))",
+        "5.8e-4, 1.8e-4, 1.7e-4, 1.7e-4",
+        "1e-3",
+    ),
+    (
+        "its order in dt (successive differences)",
+        "2.00",
+        "1.8-2.2",
+    ),
+    (
+        "two-term Prony relaxation, uniaxial strain (a prescribed piecewise-linear "
+        "strain): error, change between dt levels",
+        "1.2e-4 (the small-strain error) on every level; changes 1.8e-7 to 1.1e-8",
+        "1e-3; 1e-6",
+    ),
+    (
+        "SLS creep, uniaxial strain, stress ramp then hold (tau_c = tau M_0/M_inf)",
+        "1.9e-4, 9.4e-5, 1.1e-4, 1.1e-4; order 2.00",
+        "1e-3; 1.8-2.2",
+    ),
+    (
+        "a cut-back against the same steps without one (homogeneous block)",
+        "0 (bitwise)",
+        "1e-11",
+    ),
+    (
+        "confiner model (coarse, 10 x 10 D0 gel, E_cell/E_gel = 1, travel 0.5): g = 0 "
+        "against the elastic model",
+        "0 (bitwise)",
+        "1e-12",
+    ),
+    (
+        "ramp over 1e-6 tau against the elastic lambda_d of the base law",
+        "2.3e-8",
+        "1e-3",
+    ),
+    (
+        "ramp over 1 tau, hold to 1000 tau, against the elastic lambda_d of the relaxed law",
+        "1.9e-6",
+        "1e-3",
+    ),
+]
+VISCOELASTIC = (
+    """## Viscoelastic laws
+
+Any of the laws above can relax: `cell.prony_fractions = [g_1, ...]` and
+`cell.prony_times = [tau_1, ...]` (the same for `gel.`) wrap it in
+`confiner.materials.Viscoelastic`, a finite-strain Prony series on its isochoric part
+(Simo 1987; Holzapfel, *Nonlinear Solid Mechanics*, sec. 6.10). Empty lists (the
+default) leave the law elastic.
+
+- **The configured law is the instantaneous response** (E_0: the glassy modulus of a
+  sudden deformation, as in Abaqus' `*VISCOELASTIC` and the standard linear solid's
+  E_0). Its isochoric part W_iso(F) = W(J^(-1/3) F) relaxes with
+  g(t) = g_inf + sum_i g_i exp(-t / tau_i), g(0) = 1, g_inf = 1 - sum g_i > 0; the
+  volumetric rest stays elastic (the cell is nearly incompressible). At small strain:
+  shear modulus G(t) = mu g(t), bulk modulus K constant; one term is the standard
+  linear solid (SLS), with relaxed shear modulus g_inf mu and relaxed Young's modulus
+  E_inf = 9 K g_inf mu / (3 K + g_inf mu) (not g_inf E_0, since K does not relax).
+- **Parameters**: fractions g_i each in (0, 1), summing to < 1; times tau_i > 0 in units
+  of the load program's time scale t_s (tau_i = tau_i [s] / t_s [s]; the default ramp
+  of `load.displacement` lasts 1 t_s), one per fraction. A law with a Prony series
+  needs `formulation = "displacement"` and a travel program (`load.mode = "displacement"`,
+  or `solve(model, program=PistonProgram(...))`: ramps and holds); the pressure mode, a
+  search over static solves, refuses it.
+- **Time integration**: the exact exponential recurrence of the convolution for a
+  fictitious stress linear over each step, h_i <- exp(-dt/tau_i) h_i +
+  g_i gamma_i (S_bar_{n+1} - S_bar_n), gamma_i = tau_i/dt (1 - exp(-dt/tau_i)). With
+  the history frozen, a step is the hyperelastic potential
+  W(F) + a W(J^(-1/3) F) + 1/2 H : (C_bar - I), a = sum g_i (gamma_i - 1), H a constant
+  history stress, so Newton keeps a symmetric tangent; the state (N + 1 stresses per
+  Gauss point) is committed per step and restored on a cut-back. dt -> 0 is the
+  instantaneous law, dt = inf the relaxed one (`Viscoelastic.relaxed`). The derivation
+  is in the docstring of `confiner/materials/_viscoelastic.py`.
+- **Literature values**: whole-cell SLS fits, e.g. Nguyen et al. 2010 (J R Soc
+  Interface 7:1723), give the instantaneous and relaxed moduli and one relaxation
+  time: g_1 = 1 - G_inf / G_0 and tau_1 in seconds over t_s.
+
+```bash
+confiner simulate --set "cell.prony_fractions=[0.6]" --set "cell.prony_times=[1.0]" --json
+```
+
+How it is checked (`tests/unit/test_viscoelastic.py`, `tests/unit/test_viscoelastic_cutback.py`,
+`tests/verification/test_sls.py`, `tests/verification/test_viscoelastic_model.py`):
+
+"""
+    + "| check | measured | tolerance |\n|---|---|---|\n"
+    + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in _VISCOELASTIC_ROWS)
+    + """
+The exponential recurrence is exact where the strain is prescribed piecewise-linear
+(uniaxial strain: no step-size error, only the O(1e-4) of small strain); where the
+strain itself relaxes (uniaxial stress, creep) it converges at second order in dt,
+against the first order of backward Euler. On the confiner model (g = 0.6) the
+relaxed law's lambda_d = 1.2172 differs by 0.17 % from that of a neo-Hooke cell with
+the relaxed small-strain moduli (E_inf, nu_inf): the two laws differ at finite strain,
+so "the relaxed modulus" of this model is its relaxed law, `Viscoelastic.relaxed`.
+
+Cost: a viscoelastic body runs the numpy element routines (its step potential carries
+the state; no compiled kernel). On the default mesh (126 cell
+elements) a default solve with a one-term cell took 1.0x and 1.4x the elastic solve's
+time in two same-run rounds on the shared 2-core machine under a load of 6-7 (45.4 s
+against 45.7 s, 75.3 s against 54.2 s; 53 against 52 Newton iterations): the linear
+solves dominate both, the cell's assembly grows from 7.5 s to 9.4-15.7 s (its
+tangent: ~19 ms per call for the 1134 Gauss points, on the active components only).
+"""
+)
 
 TEMPLATE = """# What the material law changes
 
@@ -218,6 +338,7 @@ On the command line: `--set cell.material=ogden --set "cell.ogden_alpha=[5.0]"`
 for any law and `confiner identify --curve FILE` uses it. The same keys exist for
 the gel (`gel.material`, ...).
 
+{viscoelastic}
 ## Cost
 
 A body with Mooney-Rivlin or Ogden runs compiled element kernels too

@@ -221,10 +221,14 @@ def test_the_configuration_builds_the_law() -> None:
         ({"gel.prony_fractions": [1.0], "gel.prony_times": [1]}, r"in \(0, 1\)"),
         ({"cell.prony_fractions": [0.5], "cell.prony_times": [0]}, r"in \(0, 1e\+12\]"),
         ({"cell.prony_fractions": ["a"]}, "must be a list of numbers"),
-        ({"cell.prony_fractions": [0.5], "cell.prony_times": [1], "cell.formulation": "mixed"},
-         "needs cell.formulation = 'displacement'"),  # fmt: skip
-        ({"gel.prony_fractions": [0.5], "gel.prony_times": [1], "load.mode": "pressure"},
-         "with load.mode = 'pressure'"),  # fmt: skip
+        (
+            {"cell.prony_fractions": [0.5], "cell.prony_times": [1], "cell.formulation": "mixed"},
+            "needs cell.formulation = 'displacement'",
+        ),
+        (
+            {"gel.prony_fractions": [0.5], "gel.prony_times": [1], "load.mode": "pressure"},
+            "with load.mode = 'pressure'",
+        ),
     ],
 )
 def test_bad_prony_keys_give_one_line_errors(updates, message) -> None:

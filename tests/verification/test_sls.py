@@ -18,6 +18,7 @@ the strain itself relaxes (the lateral stretch of uniaxial stress, creep).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -41,7 +42,7 @@ def _moduli(base: NeoHooke) -> tuple[float, float]:
 def _grid(level: int) -> np.ndarray:
     """Ramp in 2 * 2^level steps, hold in steps of 0.5 tau / 2^level (uniform refinement)."""
     ramp = np.linspace(0.0, T_RAMP, 2 * 2**level + 1)
-    hold = np.arange(1, int(round(HOLD / (0.5 * TAU))) * 2**level + 1)
+    hold = np.arange(1, round(HOLD / (0.5 * TAU)) * 2**level + 1)
     return np.concatenate([ramp, T_RAMP + hold * 0.5 * TAU / 2**level])
 
 
@@ -63,7 +64,7 @@ def _stress_history(law: Viscoelastic, times: np.ndarray, lateral_free: bool) ->
     """P_zz at each time under the prescribed axial ramp-hold (lateral free or fixed)."""
     state = law.initial_state(())
     out = [0.0]
-    for t0, t1 in zip(times[:-1], times[1:], strict=True):
+    for t0, t1 in itertools.pairwise(times):
         step = law.incremental(state, t1 - t0)
         s = 1.0 + EPS * min(t1, T_RAMP) / T_RAMP
         a = 1.0
@@ -79,7 +80,7 @@ def _creep_history(law: Viscoelastic, times: np.ndarray, stress: float) -> np.nd
     """Axial strain s - 1 in uniaxial strain under a ramp-hold of P_zz to ``stress``."""
     state = law.initial_state(())
     out = [0.0]
-    for t0, t1 in zip(times[:-1], times[1:], strict=True):
+    for t0, t1 in itertools.pairwise(times):
         step = law.incremental(state, t1 - t0)
         target = stress * min(t1, T_RAMP) / T_RAMP
         s = _root(lambda s, step=step, target=target: float(
@@ -101,7 +102,7 @@ def _study(run: Callable[[np.ndarray], np.ndarray], exact: Callable[[np.ndarray]
     reference = exact(_grid(0))
     scale = abs(reference[-1])
     errors = np.array([np.abs(v - reference).max() / scale for v in values])
-    changes = np.array([np.abs(a - b).max() / scale for a, b in zip(values, values[1:])])
+    changes = np.array([np.abs(a - b).max() / scale for a, b in itertools.pairwise(values)])
     order = float(np.polyfit(np.arange(len(changes)) * np.log(0.5), np.log(changes), 1)[0])
     return errors, changes, order
 

@@ -72,9 +72,7 @@ def test_a_long_hold_gives_the_relaxed_elastic_answer(small_result, record) -> N
     mu_inf, K = (1.0 - G) * mu, lmbda + 2.0 * mu / 3.0
     e_inf = 9.0 * K * mu_inf / (3.0 * K + mu_inf)
     nu_inf = (3.0 * K - 2.0 * mu_inf) / (2.0 * (3.0 * K + mu_inf))
-    matched = solve(
-        build_model(small_config(**{"cell.modulus_ratio": e_inf, "cell.nu": nu_inf}))
-    )
+    matched = solve(build_model(small_config(**{"cell.modulus_ratio": e_inf, "cell.nu": nu_inf})))
     assert matched.status == "converged"
     gap = _stretch_error(relaxed.lambda_d, matched.lambda_d)
     record("relaxed law against neo-Hooke with E_inf, nu_inf (small-strain matched)",

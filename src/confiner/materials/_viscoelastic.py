@@ -76,6 +76,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from confiner.materials._base import Array, Hyperelastic
 from confiner.materials._tensor import det3, inv3
@@ -172,8 +173,8 @@ class ViscoelasticStep:
         Where F vanishes outside those components and (2, 2) (the 2D kinematics), only
         that block of every term is computed; otherwise the full tangent is indexed.
         """
-        active = 3 * np.asarray(rows) + np.asarray(cols)
-        block = np.union1d(active, [8])
+        active = (3 * np.asarray(rows) + np.asarray(cols)).astype(np.intp)
+        block = np.union1d(active, [8]).astype(np.intp)
         outside = np.setdiff1d(_ALL, block)
         flat = F.reshape(*F.shape[:-2], 9)
         if np.any(flat[..., outside] != 0.0):
@@ -182,18 +183,17 @@ class ViscoelasticStep:
         where = np.searchsorted(block, active)
         return self._tangent_block(F, block)[..., where[:, None], where[None, :]]
 
-    def _base_tangent(self, F: Array, idx: Array) -> Array:
+    def _base_tangent(self, F: Array, idx: NDArray[np.intp]) -> Array:
         if len(idx) < 9 and hasattr(self.base, "tangent_components"):
-            return self.base.tangent_components(F, idx // 3, idx % 3)  # type: ignore[no-any-return]
+            return self.base.tangent_components(F, idx // 3, idx % 3)
         A = self.base.tangent(F).reshape(*F.shape[:-2], 9, 9)
         return A if len(idx) == 9 else A[..., idx[:, None], idx[None, :]]
 
-    def _tangent_block(self, F: Array, idx: Array) -> Array:
+    def _tangent_block(self, F: Array, idx: NDArray[np.intp]) -> Array:
         """The tangent as a matrix over the flat components ``idx`` (3 i + J) of F;
         exact where F, and so every tensor below, vanishes outside ``idx``."""
         _, scale, F_bar = _isochoric(F)
         F_inv, _ = inv3(F)
-        shape = F.shape[:-2]
         rows, cols = idx // 3, idx % 3
         f = F[..., rows, cols]
         fit = F_inv[..., cols, rows]  # F^-T
@@ -230,7 +230,7 @@ class ViscoelasticStep:
 
 
 #: Every flat component 3 i + J of a 3x3 tensor.
-_ALL = np.arange(9)
+_ALL: NDArray[np.intp] = np.arange(9, dtype=np.intp)
 
 
 def _number_tuple(name: str, values: Sequence[float]) -> tuple[float, ...]:
