@@ -55,6 +55,14 @@ MAX_OGDEN_ALPHA = 30.0
 #: Largest accepted volume penalty p (``cell.volume_penalty``): V/V0 - 1 falls like
 #: 1/p, to ~1e-6 here, while the tangent's condition number grows like p.
 MAX_VOLUME_PENALTY = 1e6
+#: The cell models (``cell.model``) and the cortex-shell cell's interiors (``cell.interior``).
+CELL_MODELS = ("homogeneous", "cortex_shell")
+INTERIORS = ("solid", "fluid")
+#: Range of the cortex thickness / D0 (``cell.cortex_thickness``): ~70 nm to 1.5 um on a
+#: 15 um cell, around the ~190 nm of Clark et al. 2013.
+CORTEX_THICKNESS_RANGE = (0.005, 0.1)
+#: Largest cortical tension T / (E_gel D0) (``cell.cortex_tension``).
+MAX_CORTEX_TENSION = 1.0
 
 
 def _number_list(key: str, value: Any) -> tuple[float, ...]:
@@ -177,6 +185,20 @@ class GeometryConfig:
             )
 
 
+def _check_cortex(cell: Any) -> None:
+    """The cortex-shell keys (``cell.model`` and the ``cortex_*``/``interior*`` keys)."""
+    _check_choice("cell.model", cell.model, CELL_MODELS)
+    _check_choice("cell.interior", cell.interior, INTERIORS)
+    _check_range("cell.cortex_thickness", cell.cortex_thickness, *CORTEX_THICKNESS_RANGE)
+    _check_range("cell.cortex_modulus_ratio", cell.cortex_modulus_ratio, 0.0, 1e4, open_low=True)
+    _check_range("cell.cortex_tension", cell.cortex_tension, 0.0, MAX_CORTEX_TENSION)
+    if cell.interior_modulus_ratio is not None:
+        _check_range(
+            "cell.interior_modulus_ratio", cell.interior_modulus_ratio, 0.0, 1e4, open_low=True
+        )
+    _check_range("cell.interior_viscosity", cell.interior_viscosity, 0.0, 1e6, open_low=True)
+
+
 @dataclass(frozen=True)
 class CellConfig:
     """Cell material: ratio E_cell/E_gel (or a physical modulus), Poisson's ratio,
@@ -193,10 +215,18 @@ class CellConfig:
     ogden_alpha: tuple[float, ...] = (2.0,)
     ogden_mu_fractions: tuple[float, ...] = (1.0,)
     volume_penalty: float = 0.0
+    model: str = "homogeneous"
+    cortex_thickness: float = 0.013
+    cortex_modulus_ratio: float = 10.0
+    cortex_tension: float = 0.0
+    interior: str = "solid"
+    interior_modulus_ratio: float | None = None
+    interior_viscosity: float = 0.04
 
     def __post_init__(self) -> None:
         _check_choice("cell.formulation", self.formulation, FORMULATIONS)
         _check_range("cell.volume_penalty", self.volume_penalty, 0.0, MAX_VOLUME_PENALTY)
+        _check_cortex(self)
         if self.modulus_ratio is not None:
             _check_range("cell.modulus_ratio", self.modulus_ratio, 0.0, 1e4, open_low=True)
         if self.E_pa is not None:
@@ -351,6 +381,18 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
+    *(
+        ("cell", key)
+        for key in (
+            "model",
+            "cortex_thickness",
+            "cortex_modulus_ratio",
+            "cortex_tension",
+            "interior",
+            "interior_modulus_ratio",
+            "interior_viscosity",
+        )
+    ),
 )
 """Configuration keys introduced after confiner 0.3 (the material laws, the volume
 penalty, the unit cell, the cell height): left out of

@@ -48,6 +48,19 @@ KEY_NOTES: dict[str, str] = {
     "cell.ogden_alpha": "Ogden exponents alpha_p, a list of non-zero numbers in [-30, 30]",
     "cell.ogden_mu_fractions": "each Ogden term's share of the shear modulus, sums to 1",
     "cell.volume_penalty": "p of (p/2) E V0 (V/V0 - 1)^2 on the cell volume, [0, 1e6], 0: off",
+    "cell.model": "homogeneous | cortex_shell (a cortex layer bonded around an interior; "
+    "docs/cortex.md)",
+    "cell.cortex_thickness": "cortex_shell: cortex thickness / D0, [0.005, 0.1] (0.013: ~190 nm "
+    "on a 15 um cell, Clark et al. 2013)",
+    "cell.cortex_modulus_ratio": "cortex_shell: E_cortex / E_gel, > 0 (10: a placeholder, set "
+    "your own; the cortex takes cell.nu and cell.material)",
+    "cell.cortex_tension": "cortex_shell: active cortical tension T / (E_gel D0), [0, 1] (0.2-1.6 "
+    "mN/m: 0.003-0.02 on a 15 um cell and a 5 kPa gel)",
+    "cell.interior": "cortex_shell: solid | fluid (incompressible Newtonian liquid)",
+    "cell.interior_modulus_ratio": "cortex_shell, solid interior: E_interior / E_gel, > 0 "
+    "(unset: the cell's modulus_ratio)",
+    "cell.interior_viscosity": "cortex_shell, fluid interior: eta / (E_gel t_s), (0, 1e6] (0.04: "
+    "200 Pa s, Evans & Yeung 1989, on a 5 kPa gel with t_s = 1 s)",
     "gel.nu": "Poisson's ratio, [0, 0.5)",
     "gel.E_pa": "physical gel modulus in Pa, > 0",
     "gel.formulation": "displacement | mixed",

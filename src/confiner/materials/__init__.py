@@ -9,6 +9,7 @@ from confiner.materials._base import (
     StatefulLaw,
     Volumetric,
 )
+from confiner.materials._fluid import NewtonianFluid
 from confiner.materials._mooney_rivlin import MooneyRivlin, mooney_rivlin_lambda
 from confiner.materials._neo_hooke import LogVolumetric, NeoHooke, lame_parameters
 from confiner.materials._ogden import Ogden, ogden_moduli
@@ -24,6 +25,7 @@ __all__ = [
     "MaterialSettings",
     "MooneyRivlin",
     "NeoHooke",
+    "NewtonianFluid",
     "Ogden",
     "SplitHyperelastic",
     "StatefulLaw",

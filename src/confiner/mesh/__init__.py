@@ -20,12 +20,14 @@ from confiner.mesh._confiner_mesh import (
     build_confiner_mesh,
     register_cell_shape,
 )
+from confiner.mesh._cortex import MIN_CORTEX_LAYERS, surface_circle, with_cortex
 
 __all__ = [
     "BOUNDARIES",
     "CELL_RADIUS",
     "CELL_SHAPES",
     "MESH_PRESETS",
+    "MIN_CORTEX_LAYERS",
     "Block",
     "CellMesh",
     "CellShapeBuilder",
@@ -40,5 +42,7 @@ __all__ = [
     "merge_blocks",
     "register_cell_shape",
     "spherical_cap",
+    "surface_circle",
     "transfinite_block",
+    "with_cortex",
 ]

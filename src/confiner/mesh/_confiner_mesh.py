@@ -522,6 +522,8 @@ def build_confiner_mesh(
     initial_gap: float = 0.0,
     cell_shape: str = "attached_hemisphere",
     cell_parameters: Mapping[str, float] | None = None,
+    cell_parts: Callable[[CellMesh], tuple[CellMesh, Mapping[str, NDArray[np.bool_]]]]
+    | None = None,
 ) -> ConfinerMesh:
     """Mesh the cell and the gel slab.
 
@@ -539,10 +541,17 @@ def build_confiner_mesh(
         ``"spherical_cap"`` (``mesh/_cap.py``).
     cell_parameters : mapping, optional
         The builder's shape parameters (``{"height": 0.3}`` for ``"spherical_cap"``).
+    cell_parts : callable, optional
+        Remeshes the built cell into bonded parts (the cortex layer,
+        :func:`confiner.mesh.with_cortex`): returns the new cell and its
+        ``split_region`` masks.
     """
     if cell_shape not in CELL_SHAPES:
         raise ValueError(f"cell_shape must be one of {tuple(CELL_SHAPES)}, got {cell_shape!r}")
     cell = CELL_SHAPES[cell_shape](spec, **(cell_parameters or {}))
+    parts: Mapping[str, NDArray[np.bool_]] | None = None
+    if cell_parts is not None:
+        cell, parts = cell_parts(cell)
     gel_pts, gel_cells, gel_sets = _gel_mesh(spec, cell.top + initial_gap, gel_height, gel_radius)
     offset = len(cell.points)
     boundaries = {
@@ -551,8 +560,9 @@ def build_confiner_mesh(
         "cell_surface": cell.surface,
         **{f"gel_{side}": gel_sets[side] + offset for side in ("axis", "top", "bottom", "outer")},
     }
-    return ConfinerMesh(
+    mesh = ConfinerMesh(
         points=np.concatenate([cell.points, gel_pts]),
         regions={"cell": cell.cells, "gel": gel_cells + offset},
         boundaries=boundaries,
     )
+    return mesh if parts is None else mesh.split_region("cell", parts)

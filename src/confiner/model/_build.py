@@ -22,6 +22,7 @@ from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh, cell_shape_for
+from confiner.model._cortex import cell_stiffness, cortex_bodies, cortex_parts, cortex_terms
 from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
 from confiner.model._unit_cell import lateral_boundary, outer_radius
@@ -263,6 +264,7 @@ def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
         gel_radius=outer_radius(config),
         cell_shape=shape,
         cell_parameters=shape_parameters,
+        cell_parts=cortex_parts(config),
     )
     if length_scale != 1.0:
         mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
@@ -284,21 +286,25 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     mesh = config_mesh(config, length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
-    bodies = {
-        "cell": SolidBody(
-            Region(mesh.points, mesh.regions["cell"], name="cell"),
-            kin,
-            law_from_settings(e_cell, config.cell),
-            formulation=config.cell.formulation,
-        ),
-        "gel": SolidBody(
-            Region(mesh.points, mesh.regions["gel"], name="gel"),
-            kin,
-            law_from_settings(1.0, config.gel),
-            formulation=config.gel.formulation,
-        ),
-    }
-    contacts = confiner_contacts(mesh, kin, config.contact.penalty, max(e_cell, 1.0), length_scale)
+    if "cortex" in mesh.regions:  # cell.model = "cortex_shell"
+        bodies = cortex_bodies(config, mesh, kin)
+    else:
+        bodies = {
+            "cell": SolidBody(
+                Region(mesh.points, mesh.regions["cell"], name="cell"),
+                kin,
+                law_from_settings(e_cell, config.cell),
+                formulation=config.cell.formulation,
+            )
+        }
+    bodies["gel"] = SolidBody(
+        Region(mesh.points, mesh.regions["gel"], name="gel"),
+        kin,
+        law_from_settings(1.0, config.gel),
+        formulation=config.gel.formulation,
+    )
+    stiffness = max(cell_stiffness(config), 1.0)
+    contacts = confiner_contacts(mesh, kin, config.contact.penalty, stiffness, length_scale)
     supports = confiner_supports(mesh, config.geometry.cell_base, lateral_boundary(config))
-    terms = volume_penalty_terms(config, mesh, kin)
+    terms = [*volume_penalty_terms(config, mesh, kin), *cortex_terms(config, mesh, kin)]
     return Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)

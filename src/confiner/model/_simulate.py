@@ -11,6 +11,7 @@ import numpy as np
 from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.model._build import Model, build_model
+from confiner.model._cortex import interior_pressure
 from confiner.model._piston import PistonForceProblem
 from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
@@ -120,6 +121,7 @@ def _measure(model: Model, ramp_result: RampResult) -> dict[str, Any]:
         "min_jacobian": problem.min_jacobian(u),
         "max_penetration": _penetration(model, u),
         "self_intersections": polyline_self_intersections(surface),
+        "interior_pressure": interior_pressure(model.bodies, problem.terms, problem.points, u),
     }
 
 
@@ -139,6 +141,10 @@ def _history(model: Model, steps: list[StepRecord]) -> tuple[dict[str, float], .
                 "height": cell_height(x, edges),
             }
         )
+        if "interior" in model.bodies:  # a cortex-shell cell
+            out[-1]["interior_pressure"] = interior_pressure(
+                model.bodies, model.problem.terms, model.mesh.points, rec.u
+            )
     return tuple(out)
 
 

@@ -95,6 +95,9 @@ class Result:
         Gauss point (> 0 when valid).
     max_penetration : float
         Largest penetration of any contact pair / D0.
+    interior_pressure : float
+        Mean pressure of a cortex-shell cell's interior / E_gel (NaN for a cell of
+        one region; ``confiner.model._cortex.interior_pressure``).
     self_intersections : int
         Crossings of the deformed cell surface with itself (0 when valid: the
         model has no cell self-contact, so a folded surface is reported invalid).
@@ -126,6 +129,7 @@ class Result:
     min_jacobian: float = float("nan")
     max_penetration: float = float("nan")
     self_intersections: int = 0
+    interior_pressure: float = float("nan")
     newton_iterations: int = 0
     chord_steps: int = 0
     convexified_steps: int = 0
@@ -164,6 +168,8 @@ class Result:
             "n_elements", "n_dofs",
         ]  # fmt: skip
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
+        if self.interior_pressure == self.interior_pressure:  # a cortex-shell cell's
+            out["interior_pressure"] = self.interior_pressure
         out["converged"] = self.converged
         out["modulus_ratio"] = self.config.modulus_ratio
         out["timings"] = dict(self.timings)

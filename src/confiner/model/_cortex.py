@@ -1,0 +1,150 @@
+"""The cortex-shell cell (``cell.model = "cortex_shell"``): its mesh parts, bodies,
+global terms and interior pressure.
+
+The cell is two bonded regions of one mesh (:func:`confiner.mesh.with_cortex`):
+``cortex``, a layer of ``cell.cortex_thickness`` on the free surface with the
+modulus ``cell.cortex_modulus_ratio``, and ``interior``, a solid of
+``cell.interior_modulus_ratio`` (default: the cell's ratio) or an incompressible
+Newtonian liquid (:class:`confiner.materials.NewtonianFluid`). The cortical tension
+``cell.cortex_tension`` is the surface energy T A(u) of the cell's free surface
+(:class:`confiner.fem.SurfaceTension`); a fluid interior's volume is held by the
+seed's volume penalty (eq. 32-33) on the interior's closed boundary. docs/cortex.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from functools import partial
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.config import Config
+from confiner.fem import Region, SolidBody
+from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
+from confiner.fem._global_term import GlobalTerm
+from confiner.fem._kinematics import Kinematics
+from confiner.fem._surface_tension import SurfaceTension
+from confiner.fem._volume_penalty import VolumePenalty
+from confiner.materials import Hyperelastic, NewtonianFluid, law_from_settings
+from confiner.mesh import CellMesh, ConfinerMesh, with_cortex
+
+Array = NDArray[np.float64]
+CellParts = Callable[[CellMesh], tuple[CellMesh, Mapping[str, NDArray[np.bool_]]]]
+
+#: The fluid interior's volume penalty p (of (p/2) K V0 (V/V0 - 1)^2, K its bulk
+#: modulus): the interior's volume error is p_int / (p K), ~1e-5 of the pressure.
+FLUID_VOLUME_PENALTY = 1e3
+
+
+def is_cortex_shell(config: Config) -> bool:
+    """Whether ``config`` asks for the cortex-shell cell."""
+    return config.cell.model == "cortex_shell"
+
+
+def cortex_parts(config: Config) -> CellParts | None:
+    """The mesh builder's ``cell_parts`` for the cortex-shell cell, or None."""
+    if not is_cortex_shell(config):
+        return None
+    return partial(with_cortex, thickness=config.cell.cortex_thickness)
+
+
+def interior_modulus(config: Config) -> float:
+    """E_interior / E_gel of a solid interior: ``cell.interior_modulus_ratio``, or the cell's."""
+    ratio = config.cell.interior_modulus_ratio
+    return config.modulus_ratio if ratio is None else ratio
+
+
+def cell_stiffness(config: Config) -> float:
+    """The cell's stiffest modulus / E_gel (the contact penalty's scale)."""
+    if not is_cortex_shell(config):
+        return config.modulus_ratio
+    if config.cell.interior == "fluid":
+        return config.cell.cortex_modulus_ratio
+    return max(config.cell.cortex_modulus_ratio, interior_modulus(config))
+
+
+def cortex_bodies(
+    config: Config, mesh: ConfinerMesh, kinematics: Kinematics
+) -> dict[str, SolidBody]:
+    """The ``cortex`` and ``interior`` bodies of a cortex-shell cell."""
+    cell = config.cell
+    cortex = law_from_settings(cell.cortex_modulus_ratio, cell)
+    interior: Hyperelastic
+    if cell.interior == "fluid":
+        interior = NewtonianFluid.for_cell(cell.interior_viscosity, cell.cortex_modulus_ratio)
+        formulation = "displacement"  # a history-dependent law has no mixed form
+    else:
+        interior = law_from_settings(interior_modulus(config), cell)
+        formulation = cell.formulation
+    return {
+        "cortex": SolidBody(
+            Region(mesh.points, mesh.regions["cortex"], name="cortex"),
+            kinematics,
+            cortex,
+            name="cortex",
+            formulation=cell.formulation,
+        ),
+        "interior": SolidBody(
+            Region(mesh.points, mesh.regions["interior"], name="interior"),
+            kinematics,
+            interior,
+            name="interior",
+            formulation=formulation,
+        ),
+    }
+
+
+def cortex_terms(config: Config, mesh: ConfinerMesh, kinematics: Kinematics) -> list[GlobalTerm]:
+    """The cortical tension on the free surface, and a fluid interior's volume penalty."""
+    if not is_cortex_shell(config):
+        return []
+    terms: list[GlobalTerm] = []
+    if config.cell.cortex_tension > 0.0:
+        terms.append(
+            SurfaceTension(
+                mesh.points,
+                mesh.cell_surface_edges,
+                kinematics,
+                config.cell.cortex_tension,
+                name="cortex tension",
+            )
+        )
+    if config.cell.interior == "fluid":
+        terms.append(interior_volume_penalty(config, mesh, kinematics))
+    return terms
+
+
+def interior_volume_penalty(
+    config: Config, mesh: ConfinerMesh, kinematics: Kinematics
+) -> VolumePenalty:
+    """The fluid interior's volume held by eq. 32-33 on its closed boundary."""
+    volume = EnclosedVolume(
+        mesh.points, closed_boundary_edges(mesh.regions["interior"]), kinematics
+    )
+    bulk = NewtonianFluid.for_cell(config.cell.interior_viscosity, config.cell.cortex_modulus_ratio)
+    return VolumePenalty(volume, FLUID_VOLUME_PENALTY, bulk.bulk_modulus, name="interior")
+
+
+def interior_pressure(
+    bodies: Mapping[str, SolidBody], terms: Sequence[GlobalTerm], points: Array, u: Array
+) -> float:
+    """The interior's mean pressure / E_gel at ``u``; NaN for a cell without an
+    ``interior`` body.
+
+    The mean of -tr(sigma)/3 over the interior's current volume v, from the
+    virial identity integral_v tr(sigma) dv = integral_V P : F dV = sum_a x_a . f_a
+    (f_a the interior body's nodal internal forces at the current positions x_a;
+    exact for the discrete stress of any formulation), plus the pressure of an
+    interior volume penalty, -p K (V/V0 - 1).
+    """
+    body = bodies.get("interior")
+    if body is None:
+        return float("nan")
+    x = (points + u.reshape(points.shape))[body.cells]  # (E, 9, 2)
+    virial = float(np.sum(body.element_forces(u) * x.reshape(len(x), -1)))
+    pressure = -virial / (3.0 * body.volume(u))
+    for term in terms:
+        if isinstance(term, VolumePenalty) and term.name == "interior":
+            pressure -= term.stiffness * (term.volume_ratio(u) - 1.0)
+    return pressure
