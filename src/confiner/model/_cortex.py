@@ -7,8 +7,9 @@ modulus ``cell.cortex_modulus_ratio``, and ``interior``, a solid of
 ``cell.interior_modulus_ratio`` (default: the cell's ratio) or an incompressible
 Newtonian liquid (:class:`confiner.materials.NewtonianFluid`). The cortical tension
 ``cell.cortex_tension`` is the surface energy T A(u) of the cell's free surface
-(:class:`confiner.fem.SurfaceTension`); a fluid interior's volume is held by the
-seed's volume penalty (eq. 32-33) on the interior's closed boundary. docs/cortex.md.
+(:class:`confiner.fem.SurfaceTension`); the interior's volume is held by the
+seed's volume penalty (eq. 32-33) on its closed boundary when it is fluid or under
+tension. docs/cortex.md.
 """
 
 from __future__ import annotations
@@ -27,13 +28,14 @@ from confiner.fem._kinematics import Kinematics
 from confiner.fem._surface_tension import SurfaceTension
 from confiner.fem._volume_penalty import VolumePenalty
 from confiner.materials import Hyperelastic, NewtonianFluid, law_from_settings
+from confiner.materials._fluid import FLUID_BULK_FACTOR
 from confiner.mesh import CellMesh, ConfinerMesh, with_cortex
 
 Array = NDArray[np.float64]
 CellParts = Callable[[CellMesh], tuple[CellMesh, Mapping[str, NDArray[np.bool_]]]]
 
-#: The fluid interior's volume penalty p (of (p/2) K V0 (V/V0 - 1)^2, K its bulk
-#: modulus): the interior's volume error is p_int / (p K), ~1e-5 of the pressure.
+#: The interior's volume penalty p (of (p/2) K V0 (V/V0 - 1)^2, K = 10 max(1, the
+#: cell's stiffest modulus)): the volume error is p_int / (p K) <= 1e-4 p_int / E_gel.
 FLUID_VOLUME_PENALTY = 1e3
 
 
@@ -110,7 +112,7 @@ def cortex_terms(config: Config, mesh: ConfinerMesh, kinematics: Kinematics) -> 
                 name="cortex tension",
             )
         )
-    if config.cell.interior == "fluid":
+    if config.cell.interior == "fluid" or config.cell.cortex_tension > 0.0:
         terms.append(interior_volume_penalty(config, mesh, kinematics))
     return terms
 
