@@ -131,21 +131,28 @@ def interior_volume_penalty(
 def interior_pressure(
     bodies: Mapping[str, SolidBody], terms: Sequence[GlobalTerm], points: Array, u: Array
 ) -> float:
-    """The interior's mean pressure / E_gel at ``u``; NaN for a cell without an
-    ``interior`` body.
+    """The interior's pressure / E_gel at ``u``; NaN for a cell without an ``interior``.
 
-    The mean of -tr(sigma)/3 over the interior's current volume v, from the
+    A solid interior: the mean of -tr(sigma)/3 over its current volume v, from the
     virial identity integral_v tr(sigma) dv = integral_V P : F dV = sum_a x_a . f_a
     (f_a the interior body's nodal internal forces at the current positions x_a;
     exact for the discrete stress of any formulation), plus the pressure of an
     interior volume penalty, -p K (V/V0 - 1).
+
+    A fluid interior: the volume penalty's pressure alone, the multiplier of the
+    volume constraint. (Its Gauss-point bulk term adds K mean(ln J) ~ K (V/V0 - 1),
+    below 1e-4 of it; the incremental potential's viscous stress has a trace of
+    order (eta/dt) |dev E_rel|^2, a time-discretisation error that vanishes with the
+    step and is no pressure.)
     """
     body = bodies.get("interior")
     if body is None:
         return float("nan")
-    x = (points + u.reshape(points.shape))[body.cells]  # (E, 9, 2)
-    virial = float(np.sum(body.element_forces(u) * x.reshape(len(x), -1)))
-    pressure = -virial / (3.0 * body.volume(u))
+    pressure = 0.0
+    if not isinstance(body.material, NewtonianFluid):
+        x = (points + u.reshape(points.shape))[body.cells]  # (E, 9, 2)
+        virial = float(np.sum(body.element_forces(u) * x.reshape(len(x), -1)))
+        pressure = -virial / (3.0 * body.volume(u))
     for term in terms:
         if isinstance(term, VolumePenalty) and term.name == "interior":
             pressure -= term.stiffness * (term.volume_ratio(u) - 1.0)
