@@ -84,6 +84,7 @@ nav:
       - Assumptions and when they break: assumptions.md
       - The model in detail: model.md
       - The measured cell shape (spherical caps): cell_shape.md
+      - The cortex-shell cell: cortex.md
       - Configuration: configuration.md
       - Material laws: materials.md
       - A culture under the confiner: culture.md
