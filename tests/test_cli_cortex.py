@@ -9,8 +9,14 @@ import pytest
 
 from confiner.cli import main
 
-SMALL = ["--set", "mesh.preset=coarse", "--set", "geometry.gel_radius=10",
-         "--set", "geometry.gel_height=10"]  # fmt: skip
+SMALL = [
+    "--set",
+    "mesh.preset=coarse",
+    "--set",
+    "geometry.gel_radius=10",
+    "--set",
+    "geometry.gel_height=10",
+]
 
 
 def _simulate(capsys, *settings: str) -> dict:

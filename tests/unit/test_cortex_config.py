@@ -22,18 +22,39 @@ def test_the_defaults_are_the_homogeneous_cell_with_todays_digest() -> None:
 @pytest.mark.parametrize(
     ("key", "value", "message"),
     [
-        ("cell.model", "shell", r"cell.model = 'shell' is not one of 'homogeneous', 'cortex_shell'"),
-        ("cell.interior", "gas", r"cell.interior = 'gas' is not one of 'solid', 'fluid'"),
-        ("cell.cortex_thickness", 0.2, r"cell.cortex_thickness = 0.2 is outside the allowed range \[0.005, 0.1\]"),
-        ("cell.cortex_tension", -0.1, r"cell.cortex_tension = -0.1 is outside the allowed range \[0, 1\]"),
-        ("cell.cortex_modulus_ratio", 0.0, r"cell.cortex_modulus_ratio = 0.0 is outside the allowed range \(0, 10000\]"),
+        (
+            "cell.model",
+            "shell",
+            "is not one of 'homogeneous', 'cortex_shell'",
+        ),
+        ("cell.interior", "gas", "'gas' is not one of 'solid', 'fluid'"),
+        (
+            "cell.cortex_thickness",
+            0.2,
+            r"0.2 is outside the allowed range \[0.005, 0.1\]",
+        ),
+        (
+            "cell.cortex_tension",
+            -0.1,
+            r"-0.1 is outside the allowed range \[0, 1\]",
+        ),
+        (
+            "cell.cortex_modulus_ratio",
+            0.0,
+            r"0.0 is outside the allowed range \(0, 10000\]",
+        ),
         ("cell.interior_modulus_ratio", -1.0, r"cell.interior_modulus_ratio = -1.0 is outside"),
-        ("cell.interior_viscosity", 0.0, r"cell.interior_viscosity = 0.0 is outside the allowed range \(0, 1e\+06\]"),
+        (
+            "cell.interior_viscosity",
+            0.0,
+            r"0.0 is outside the allowed range \(0, 1e\+06\]",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_values_are_refused_with_the_range(key, value, message) -> None:
-    with pytest.raises(ConfigError, match=message):
+    with pytest.raises(ConfigError, match=message) as error:
         Config().with_updates({key: value})
+    assert str(error.value).startswith(key)  # the key named first
 
 
 def test_the_interior_modulus_defaults_to_the_cells() -> None:
@@ -43,8 +64,9 @@ def test_the_interior_modulus_defaults_to_the_cells() -> None:
 
 
 def test_the_built_cortex_shell_model() -> None:
-    config = small_config(**{"cell.model": "cortex_shell", "cell.cortex_tension": 0.01,
-                             "cell.modulus_ratio": 0.5})  # fmt: skip
+    config = small_config(
+        **{"cell.model": "cortex_shell", "cell.cortex_tension": 0.01, "cell.modulus_ratio": 0.5}
+    )
     model = build_model(config)
     assert list(model.bodies) == ["cortex", "interior", "gel"]
     assert model.mesh.cell_regions == ("cortex", "interior")

@@ -23,8 +23,11 @@ SHAPES = [("attached_hemisphere", {}), ("suspended_sphere", {}), ("spherical_cap
 
 
 def _volume(mesh, name: str) -> float:
-    body = SolidBody(Region(mesh.points, mesh.regions[name], name=name), Axisymmetric(),
-                     NeoHooke.from_youngs(1.0, 0.3))  # fmt: skip
+    body = SolidBody(
+        Region(mesh.points, mesh.regions[name], name=name),
+        Axisymmetric(),
+        NeoHooke.from_youngs(1.0, 0.3),
+    )
     return body.reference_volume()
 
 
@@ -33,8 +36,12 @@ def _volume(mesh, name: str) -> float:
 def test_the_cortex_layer_of_every_shape(shape, parameters, t) -> None:
     spec = MESH_PRESETS["default"]
     plain = build_confiner_mesh(spec, cell_shape=shape, cell_parameters=parameters)
-    mesh = build_confiner_mesh(spec, cell_shape=shape, cell_parameters=parameters,
-                               cell_parts=partial(with_cortex, thickness=t))  # fmt: skip
+    mesh = build_confiner_mesh(
+        spec,
+        cell_shape=shape,
+        cell_parameters=parameters,
+        cell_parts=partial(with_cortex, thickness=t),
+    )
     assert mesh.cell_regions == ("cortex", "interior")
     # Regions build (Region refuses a non-positive reference Jacobian at any Gauss point).
     for name in mesh.cell_regions:
@@ -61,7 +68,7 @@ def test_the_cortex_layer_of_every_shape(shape, parameters, t) -> None:
         # Quadratic arcs: the discrete shell volume is good to ~1e-6.
         assert _volume(mesh, "cortex") == pytest.approx(exact, rel=1e-5)
     else:
-        assert R == pytest.approx(cap_radius(0.2))
+        assert pytest.approx(cap_radius(0.2)) == R
 
 
 def test_a_cortex_that_does_not_fit_is_refused() -> None:

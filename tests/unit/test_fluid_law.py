@@ -54,8 +54,13 @@ def test_cauchy_stress_tends_to_the_newtonian_stress(dt: float, record) -> None:
     # The bulk part: K ln J / J I, J = det(F) / det(F_n) ~ 1 + tr(L) dt.
     volumetric = np.log(np.linalg.det(F)) / np.linalg.det(F) * np.eye(3)
     error = np.max(np.abs(sigma - volumetric - newtonian)) / np.max(np.abs(newtonian))
-    record(f"fluid law: sigma vs 2 eta dev D, dt = {dt:g}", f"{error:.1e}", "Newtonian",
-           f"{20 * dt:g}", "backward-Euler strain, error O(|L| dt)")  # fmt: skip
+    record(
+        f"fluid law: sigma vs 2 eta dev D, dt = {dt:g}",
+        f"{error:.1e}",
+        "Newtonian",
+        f"{20 * dt:g}",
+        "backward-Euler strain, error O(|L| dt)",
+    )
     assert error < 20 * dt
 
 

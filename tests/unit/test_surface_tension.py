@@ -25,8 +25,13 @@ def test_area_of_the_sphere(kinematics, exact, record) -> None:
     term, cell = _sphere(kinematics)
     area = term.area(np.zeros(2 * len(cell.points)))
     error = abs(area / exact - 1.0)
-    record(f"surface tension: sphere's area ({kinematics.name}, coarse)", f"{error:.1e}",
-           "4 pi R^2 / pi R", "1e-5", "quadratic arcs of 1/8 to 1/16 of a half circle")  # fmt: skip
+    record(
+        f"surface tension: sphere's area ({kinematics.name}, coarse)",
+        f"{error:.1e}",
+        "4 pi R^2 / pi R",
+        "1e-5",
+        "quadratic arcs of 1/8 to 1/16 of a half circle",
+    )
     assert error < 1e-5
     assert term.energy(np.zeros(2 * len(cell.points))) == pytest.approx(0.7 * area, rel=1e-14)
 

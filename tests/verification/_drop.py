@@ -36,7 +36,7 @@ def _shoot(a: float, k: float) -> tuple[float, float, float]:
     """(z at the equator, volume, r at the equator) from the contact line."""
 
     def rhs(_s, y):
-        r, z, psi, _v = y
+        r, _z, psi, _v = y
         return [np.cos(psi), np.sin(psi), k - np.sin(psi) / r, 2 * np.pi * r * r * np.sin(psi)]
 
     def equator(_s, y):
@@ -64,7 +64,7 @@ def drop_between_plates(h: float, volume: float, tension: float = 1.0) -> Drop:
         z, v, _ = _shoot(x[0], x[1])
         return [2 * z / h - 1, v / volume - 1]
 
-    (a, k), info, ok, msg = fsolve(residual, guess, full_output=True, xtol=1e-13)
+    (a, k), _info, ok, msg = fsolve(residual, guess, full_output=True, xtol=1e-13)
     if ok != 1 or max(abs(np.asarray(residual((a, k))))) > 1e-9:
         raise RuntimeError(f"Young-Laplace shooting failed at h = {h}: {msg}")
     p = k * tension

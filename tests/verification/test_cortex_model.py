@@ -54,11 +54,20 @@ def test_a_cortex_of_the_interiors_law_is_the_homogeneous_cell(record) -> None:
     assert shell.converged and same_mesh.converged and today.converged
     split = abs(shell.lambda_d / same_mesh.lambda_d - 1)
     mesh_difference = abs(shell.lambda_d / today.lambda_d - 1)
-    record("cortex shell with the interior's law vs one body on the same mesh", f"{split:.1e}",
-           "homogeneous, same mesh", "1e-9", "the same equations, assembled in two bodies")  # fmt: skip
-    record("cortex shell with the interior's law vs today's homogeneous mesh",
-           f"lambda_d {mesh_difference:.1e}", "homogeneous, default O-grid", "2e-3",
-           "mesh difference (small model, coarse preset)")  # fmt: skip
+    record(
+        "cortex shell with the interior's law vs one body on the same mesh",
+        f"{split:.1e}",
+        "homogeneous, same mesh",
+        "1e-9",
+        "the same equations, assembled in two bodies",
+    )
+    record(
+        "cortex shell with the interior's law vs today's homogeneous mesh",
+        f"lambda_d {mesh_difference:.1e}",
+        "homogeneous, default O-grid",
+        "2e-3",
+        "mesh difference (small model, coarse preset)",
+    )
     assert split < 1e-9
     assert mesh_difference < 2e-3
     assert shell.piston_force == pytest.approx(same_mesh.piston_force, rel=1e-8)

@@ -16,9 +16,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.fem import CavityPressure, SurfaceTension
+from confiner.fem import Axisymmetric, CavityPressure, SurfaceTension
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
-from confiner.fem import Axisymmetric
 from confiner.materials import NeoHooke
 from confiner.model._cortex import interior_pressure
 from tests.verification._free_sphere import (
@@ -38,10 +37,12 @@ def test_tension_pressurises_a_free_sphere_by_laplaces_law(record) -> None:
     tension = SurfaceTension(cell.points, surface_edges(cell), Axisymmetric(), T)
     problem, bodies = free_sphere(
         cell,
-        [(cell.cells[parts["cortex"]], law, "displacement"),
-         (cell.cells[parts["interior"]], law, "displacement")],
+        [
+            (cell.cells[parts["cortex"]], law, "displacement"),
+            (cell.cells[parts["interior"]], law, "displacement"),
+        ],
         [tension],
-    )  # fmt: skip
+    )
     u = equilibrium(problem)
     radii = [radius(cell, u, node) for node in cell.surface]
     R = float(np.mean(radii))
@@ -49,8 +50,13 @@ def test_tension_pressurises_a_free_sphere_by_laplaces_law(record) -> None:
     assert max(radii) - min(radii) < 1e-5 * R  # round (1.6e-6: mid vs end nodes of the arcs)
     p = interior_pressure({"interior": bodies[1]}, [tension], cell.points, u)
     error = abs(p / (2 * T / R) - 1)
-    record("cortex tension: free sphere's interior pressure vs 2T/R (coarse)", f"{error:.1e}",
-           "Laplace 2T/R", "1e-5", "quadratic arcs (area to 3e-6)")  # fmt: skip
+    record(
+        "cortex tension: free sphere's interior pressure vs 2T/R (coarse)",
+        f"{error:.1e}",
+        "Laplace 2T/R",
+        "1e-5",
+        "quadratic arcs (area to 3e-6)",
+    )
     assert error < 1e-5
 
 
@@ -92,10 +98,20 @@ def test_inflated_cortex_against_thick_shell_and_membrane_theory(t, record) -> N
         lam = 0.5 * (a + b) / R
         membrane_errors.append(abs(p / (2 * mu * t / R * (1 / lam - 1 / lam**7)) - 1))
     stretch = a / A
-    record(f"cortex shell t = {t}: FE vs exact thick incompressible sphere", f"{max(fem_errors):.1e}",
-           f"closed form, lambda up to {stretch:.3f}", "4e-4", "nu = 0.4999: mu / K = 2e-4")  # fmt: skip
-    record(f"cortex shell t = {t}: FE vs thin membrane (mid-surface)", f"{max(membrane_errors):.1e}",
-           "(2 mu t/R)(1/l - 1/l^7)", "1e-3", "thickness error O((t/R)^2) at the mid-surface")  # fmt: skip
+    record(
+        f"cortex shell t = {t}: FE vs exact thick incompressible sphere",
+        f"{max(fem_errors):.1e}",
+        f"closed form, lambda up to {stretch:.3f}",
+        "4e-4",
+        "nu = 0.4999: mu / K = 2e-4",
+    )
+    record(
+        f"cortex shell t = {t}: FE vs thin membrane (mid-surface)",
+        f"{max(membrane_errors):.1e}",
+        "(2 mu t/R)(1/l - 1/l^7)",
+        "1e-3",
+        "thickness error O((t/R)^2) at the mid-surface",
+    )
     assert stretch > 1.15
     assert max(fem_errors) < 4e-4
     assert max(membrane_errors) < 1e-3

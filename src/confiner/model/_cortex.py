@@ -120,12 +120,18 @@ def cortex_terms(config: Config, mesh: ConfinerMesh, kinematics: Kinematics) -> 
 def interior_volume_penalty(
     config: Config, mesh: ConfinerMesh, kinematics: Kinematics
 ) -> VolumePenalty:
-    """The fluid interior's volume held by eq. 32-33 on its closed boundary."""
+    """The interior's volume held by eq. 32-33 on its closed boundary.
+
+    A fluid interior always; a solid one under a cortical tension (the cell keeps
+    its volume, osmotically, while the tension pressurises it: a soft compressible
+    interior would otherwise be crushed by the Laplace pressure 4T/D0). The
+    penalty's modulus is K = 10 max(1, the cell's stiffest modulus), with p = 1e3.
+    """
     volume = EnclosedVolume(
         mesh.points, closed_boundary_edges(mesh.regions["interior"]), kinematics
     )
-    bulk = NewtonianFluid.for_cell(config.cell.interior_viscosity, config.cell.cortex_modulus_ratio)
-    return VolumePenalty(volume, FLUID_VOLUME_PENALTY, bulk.bulk_modulus, name="interior")
+    bulk = FLUID_BULK_FACTOR * max(1.0, cell_stiffness(config))
+    return VolumePenalty(volume, FLUID_VOLUME_PENALTY, bulk, name="interior")
 
 
 def interior_pressure(
