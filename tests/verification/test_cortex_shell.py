@@ -18,7 +18,8 @@ import pytest
 
 from confiner.fem import Axisymmetric, CavityPressure, SurfaceTension
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
-from confiner.materials import NeoHooke
+from confiner.fem._volume_penalty import VolumePenalty
+from confiner.materials import NeoHooke, NewtonianFluid
 from confiner.model._cortex import interior_pressure
 from tests.verification._free_sphere import (
     equator_node,
@@ -137,3 +138,42 @@ def test_small_strain_shell_and_the_thickness_error() -> None:
     rate = np.polyfit(np.log(ratios), np.log(thin_errors), 1)[0]
     assert 0.9 < rate < 1.1, rate
     assert thin_errors[0] < 0.01  # t/R = 0.01
+
+
+def test_a_fluid_interior_under_tension_holds_the_laplace_pressure(record) -> None:
+    """Fluid interior, stiff cortex (E = 10), tension T: the volume is held, so the cortex
+    stays unstrained and the interior carries the whole Laplace pressure 2T/R: the
+    volume constraint's multiplier plus the fluid's Gauss-point bulk share (1e-3 of it).
+    The cortex is nearly incompressible (nu = 0.4999): at nu = 0.49 it thins under the
+    pressure and its hoop stress raises the interior's by 2e-3 (a physical effect)."""
+    T = 0.05
+    cell, parts = sphere_with_cortex(0.013)
+    fluid = NewtonianFluid.for_cell(0.04, 10.0)
+    wall = closed_boundary_edges(cell.cells[parts["interior"]])
+    hold = VolumePenalty(
+        EnclosedVolume(cell.points, wall, Axisymmetric()), 1e3, fluid.bulk_modulus, "interior"
+    )
+    tension = SurfaceTension(cell.points, surface_edges(cell), Axisymmetric(), T)
+    problem, bodies = free_sphere(
+        cell,
+        [
+            (cell.cells[parts["cortex"]], NeoHooke.from_youngs(10.0, 0.4999), "displacement"),
+            (cell.cells[parts["interior"]], fluid, "displacement"),
+        ],
+        [tension, hold],
+    )
+    assert bodies[1].stateful
+    problem.begin_step(np.zeros(problem.n_dofs), 1.0)
+    u = equilibrium(problem)
+    R = float(np.mean([radius(cell, u, node) for node in cell.surface]))
+    p = interior_pressure({"interior": bodies[1]}, [tension, hold], cell.points, u)
+    error = abs(p / (2 * T / R) - 1)
+    record(
+        "cortex tension, fluid interior: its pressure vs 2T/R (coarse)",
+        f"{error:.1e}",
+        "Laplace 2T/R",
+        "1e-4",
+        "the cortex's compressibility (1 - 2 nu) and the volume error",
+    )
+    assert abs(hold.volume_ratio(u) - 1) < 1e-5
+    assert error < 1e-4

@@ -145,17 +145,21 @@ def interior_pressure(
     exact for the discrete stress of any formulation), plus the pressure of an
     interior volume penalty, -p K (V/V0 - 1).
 
-    A fluid interior: the volume penalty's pressure alone, the multiplier of the
-    volume constraint. (Its Gauss-point bulk term adds K mean(ln J) ~ K (V/V0 - 1),
-    below 1e-4 of it; the incremental potential's viscous stress has a trace of
-    order (eta/dt) |dev E_rel|^2, a time-discretisation error that vanishes with the
-    step and is no pressure.)
+    A fluid interior: the volume penalty's pressure (the multiplier of the volume
+    constraint) plus the mean pressure of its elastic part (the Gauss-point bulk
+    term K ln J, which takes ~K / (p K_hold) = 1e-3 of it). The incremental
+    potential's viscous stress is left out: its trace, of order
+    (eta/dt) |dev E_rel|^2, is a time-discretisation error, not a pressure.
     """
     body = bodies.get("interior")
     if body is None:
         return float("nan")
-    pressure = 0.0
-    if not isinstance(body.material, NewtonianFluid):
+    if isinstance(body.material, NewtonianFluid):
+        F = body.deformation_gradient(u)
+        P = body.material.stress(F)  # the fluid at rest: its elastic part
+        trace = np.einsum("...iJ,...iJ->...", P, F)  # tr(P F^T) = J tr(sigma)
+        pressure = -float(np.sum(trace * body.dV)) / (3.0 * body.volume(u))
+    else:
         x = (points + u.reshape(points.shape))[body.cells]  # (E, 9, 2)
         virial = float(np.sum(body.element_forces(u) * x.reshape(len(x), -1)))
         pressure = -virial / (3.0 * body.volume(u))
