@@ -45,7 +45,14 @@ def test_simulate_json_has_the_interior_pressure(capsys) -> None:
         ("cell.cortex_thickness=0.1",),
         ("cell.cortex_tension=1",),
         ("cell.modulus_ratio=0.01",),
-        ("cell.modulus_ratio=0.01", "cell.cortex_modulus_ratio=0.01"),
+        pytest.param(
+            ("cell.modulus_ratio=0.01", "cell.cortex_modulus_ratio=0.01"),
+            marks=pytest.mark.xfail(
+                reason="a cell all soft (cortex 0.01 too): the thin cortex elements fold at "
+                "travel 0.34, lambda_d 1.39 (min J 0.002); docs/cortex.md",
+                strict=True,
+            ),
+        ),
         ("cell.modulus_ratio=0.01", "cell.cortex_tension=1"),
         ("cell.modulus_ratio=0.01", "cell.cortex_thickness=0.1", "cell.cortex_tension=0.1"),
         ("geometry.cell_shape=suspended_sphere", "cell.cortex_tension=0.05"),

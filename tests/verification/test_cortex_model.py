@@ -71,3 +71,28 @@ def test_a_cortex_of_the_interiors_law_is_the_homogeneous_cell(record) -> None:
     assert split < 1e-9
     assert mesh_difference < 2e-3
     assert shell.piston_force == pytest.approx(same_mesh.piston_force, rel=1e-8)
+
+
+@pytest.mark.slow
+def test_a_fluid_interior_resists_a_fast_ramp_more_than_a_slow_one(record) -> None:
+    """The same travel in 0.1 t_s and in 100 t_s: the viscous interior (eta = 0.04) makes
+    the fast ramp's piston force larger; the slow one is the near-inviscid limit."""
+    from confiner.solver import PistonProgram
+
+    config = small_config(**{"cell.model": "cortex_shell", "cell.interior": "fluid",
+                             "load.displacement": 0.2})  # fmt: skip
+    results = {}
+    for duration in (0.1, 100.0):
+        program = PistonProgram((0.0, duration), (0.0, 0.2))
+        results[duration] = solve(build_model(config), program=program)
+        assert results[duration].converged, results[duration].reason
+    fast, slow = results[0.1], results[100.0]
+    record(
+        "cortex shell, fluid interior: piston force, ramp in 0.1 t_s over 100 t_s",
+        f"{fast.piston_force / slow.piston_force:.3f}",
+        "> 1 (viscous resistance)",
+        "> 1.01",
+        "eta / (E_gel t_s) = 0.04 against the cortex's E = 10",
+    )
+    assert fast.piston_force > 1.01 * slow.piston_force
+    assert abs(fast.volume_ratio - slow.volume_ratio) < 1e-3
