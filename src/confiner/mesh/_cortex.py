@@ -92,8 +92,8 @@ def with_cortex(
     --------
     >>> from confiner.mesh import MESH_PRESETS, CELL_SHAPES
     >>> cell, parts = with_cortex(CELL_SHAPES["attached_hemisphere"](MESH_PRESETS["coarse"]), 0.02)
-    >>> int(parts["cortex"].sum()), len(cell.surface) == 2 * int(parts["cortex"].sum()) // 2 + 1
-    (16, True)
+    >>> int(parts["cortex"].sum()), len(cell.surface)  # 2 layers x 8 surface edges
+    (16, 17)
     """
     if layers < MIN_CORTEX_LAYERS:
         raise ValueError(f"a cortex needs >= {MIN_CORTEX_LAYERS} element layers, got {layers}")
