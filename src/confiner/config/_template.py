@@ -52,6 +52,19 @@ KEY_NOTES: dict[str, str] = {
     "isochoric modulus, each in (0, 1), sum < 1; [] (default): elastic",
     "cell.prony_times": "relaxation times tau_i / t_s (t_s: the load program's time unit; the "
     "default ramp lasts 1 t_s), each in (0, 1e12], one per fraction",
+    "cell.model": "homogeneous | cortex_shell (a cortex layer bonded around an interior; "
+    "docs/cortex.md)",
+    "cell.cortex_thickness": "cortex_shell: cortex thickness / D0, [0.005, 0.1] (0.013: ~190 nm "
+    "on a 15 um cell, Clark et al. 2013)",
+    "cell.cortex_modulus_ratio": "cortex_shell: E_cortex / E_gel, > 0 (10: a placeholder, set "
+    "your own; the cortex takes cell.nu and cell.material)",
+    "cell.cortex_tension": "cortex_shell: active cortical tension T / (E_gel D0), [0, 1] (0.2-1.6 "
+    "mN/m: 0.003-0.02 on a 15 um cell and a 5 kPa gel)",
+    "cell.interior": "cortex_shell: solid | fluid (incompressible Newtonian liquid)",
+    "cell.interior_modulus_ratio": "cortex_shell, solid interior: E_interior / E_gel, > 0 "
+    "(unset: the cell's modulus_ratio)",
+    "cell.interior_viscosity": "cortex_shell, fluid interior: eta / (E_gel t_s), (0, 1e6] (0.04: "
+    "200 Pa s, Evans & Yeung 1989, on a 5 kPa gel with t_s = 1 s)",
     "gel.nu": "Poisson's ratio, [0, 0.5)",
     "gel.E_pa": "physical gel modulus in Pa, > 0",
     "gel.formulation": "displacement | mixed",

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+import functools
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,13 @@ from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
 from confiner.materials import law_from_settings
 from confiner.mesh import MESH_PRESETS, ConfinerMesh, build_confiner_mesh, cell_shape_for
+from confiner.model._cortex import (
+    cell_stiffness,
+    cortex_bodies,
+    cortex_parts,
+    cortex_terms,
+    interior_pressure,
+)
 from confiner.model._glass import glass_contacts
 from confiner.model._global_terms import volume_penalty_terms
 from confiner.model._problem import Problem
@@ -152,6 +160,10 @@ class Model:
         The contact pairs by name.
     problem : Problem
         What the solver works on.
+    interior_pressure : callable or None
+        For a cell with an interior (``cell.model = "cortex_shell"``): its pressure
+        / E_gel at a displacement, a column of the outputs over time
+        (:mod:`confiner.model._history`); None otherwise.
     """
 
     config: Config
@@ -160,6 +172,7 @@ class Model:
     bodies: dict[str, SolidBody]
     contacts: dict[str, ContactSet]
     problem: Problem
+    interior_pressure: Callable[[Array], float] | None = None
 
     @classmethod
     def assemble(
@@ -272,6 +285,7 @@ def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
         gel_radius=outer_radius(config),
         cell_shape=shape,
         cell_parameters=shape_parameters,
+        cell_parts=cortex_parts(config),
     )
     if length_scale != 1.0:
         mesh = dataclasses.replace(mesh, points=mesh.points * length_scale)
@@ -293,29 +307,38 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
     mesh = config_mesh(config, length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio
-    bodies = {
-        "cell": SolidBody(
-            Region(mesh.points, mesh.regions["cell"], name="cell"),
-            kin,
-            law_from_settings(e_cell, config.cell),
-            formulation=config.cell.formulation,
-        ),
-        "gel": SolidBody(
-            Region(mesh.points, mesh.regions["gel"], name="gel"),
-            kin,
-            law_from_settings(1.0, config.gel),
-            formulation=config.gel.formulation,
-        ),
-    }
+    if "cortex" in mesh.regions:  # cell.model = "cortex_shell"
+        bodies = cortex_bodies(config, mesh, kin)
+    else:
+        bodies = {
+            "cell": SolidBody(
+                Region(mesh.points, mesh.regions["cell"], name="cell"),
+                kin,
+                law_from_settings(e_cell, config.cell),
+                formulation=config.cell.formulation,
+            )
+        }
+    bodies["gel"] = SolidBody(
+        Region(mesh.points, mesh.regions["gel"], name="gel"),
+        kin,
+        law_from_settings(1.0, config.gel),
+        formulation=config.gel.formulation,
+    )
+    stiffness = max(cell_stiffness(config), 1.0)
     contacts = confiner_contacts(
         mesh,
         kin,
         config.contact.penalty,
-        max(e_cell, 1.0),
+        stiffness,
         length_scale,
         glass=config.contact.glass,
         suspended=config.geometry.cell_shape == "suspended_sphere",
     )
     supports = confiner_supports(mesh, config.geometry.cell_base, lateral_boundary(config))
-    terms = volume_penalty_terms(config, mesh, kin)
-    return Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)
+    terms = [*volume_penalty_terms(config, mesh, kin), *cortex_terms(config, mesh, kin)]
+    model = Model.assemble(config, mesh, kin, bodies, contacts, supports, terms)
+    if "interior" in bodies:  # a cortex-shell cell: its interior's pressure over time
+        model.interior_pressure = functools.partial(
+            interior_pressure, model.bodies, model.problem.terms, mesh.points
+        )
+    return model

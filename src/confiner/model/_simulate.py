@@ -10,6 +10,7 @@ from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.config._load_program import program_breakpoints
 from confiner.model._build import Model, build_model
+from confiner.model._cortex import interior_pressure
 from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._piston import PistonForceProblem
 from confiner.model._unit_cell import area_per_cell, beyond_the_side
@@ -114,6 +115,7 @@ def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Pen
         "max_penetration": penetration.depth,
         "lowest_point": float(surface[:, 1].min()),
         "self_intersections": polyline_self_intersections(surface),
+        "interior_pressure": interior_pressure(model.bodies, problem.terms, problem.points, u),
     }, penetration
 
 
