@@ -11,6 +11,7 @@ import os
 import subprocess
 import sys
 import tomllib
+from pathlib import Path
 
 import matplotlib
 import pandas as pd
@@ -426,11 +427,32 @@ def test_a_file_that_is_not_a_curve_is_one_line(tmp_path, capsys):
 
 def test_a_pressure_column_on_a_travel_curve_is_said_to_be_unused(tmp_path, capsys) -> None:
     """A pressure_kpa column is kept but does not enter a fixed-travel master curve's
-    look-up: the run says so (the provenance too), never silently."""
+    look-up (given with --curve): the run says so (the provenance too), never silently."""
+    from confiner.data import curves as shipped
+
     table = tmp_path / "p.csv"
     table.write_text("cell_id,d0_um,df_um,e_gel_kpa,pressure_kpa\nc1,15,18,5,0.5\n")
     out = tmp_path / "out.csv"
-    assert main(["identify", str(table), "--out", str(out)]) == 0
+    curve = Path(shipped.__file__).parent / "axisymmetric-bonded-hemisphere-d0.5.tsv"
+    assert main(["identify", str(table), "--out", str(out), "--curve", str(curve)]) == 0
     err = capsys.readouterr().err
     assert "pressure_kpa column is carried through, not used" in err and "--surface" in err
     assert "pressure_kpa" in pd.read_csv(out).columns
+
+
+def test_a_pressure_column_picks_the_shipped_surface(tmp_path, capsys) -> None:
+    """Without --curve/--surface a pressure_kpa column (or --pressure-kpa) is used: the
+    shipped master surface over P/E_gel of the laterally infinite gel identifies the cells."""
+    table = tmp_path / "p.csv"
+    table.write_text("cell_id,d0_um,df_um,e_gel_kpa,pressure_kpa\nc1,15,19.77,5,0.5\n")
+    out = tmp_path / "out.csv"
+    assert main(["identify", str(table), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "carried through" not in captured.err + captured.out
+    assert "master surface axisymmetric-bonded-hemisphere-pressure_ratio" in captured.out
+    row = pd.read_csv(out).iloc[0]
+    assert row["status"] == "ok" and 1400 < row["e_cell_pa"] < 1700
+    argv = ["identify", "--d0-um", "15", "--df-um", "19.77", "--e-gel-kpa", "5"]
+    assert main([*argv, "--pressure-kpa", "0.5", "--json"]) == 0
+    single = json.loads(capsys.readouterr().out)
+    assert single["e_cell_pa"] == pytest.approx(row["e_cell_pa"], rel=1e-5)

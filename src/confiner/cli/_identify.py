@@ -353,7 +353,7 @@ def _run_table(args: argparse.Namespace) -> int:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(report.counts.items()))
         kind = "master surface" if getattr(curve, "axis", None) else "master curve"
         print(f"{report.n_rows} rows: {counts} ({kind} {curve.table_id})")
-        if "pressure_kpa" in report.provenance and not args.quiet:
+        if kind == "master curve" and "pressure_kpa" in report.provenance and not args.quiet:
             print(
                 "  note: the pressure_kpa column is carried through, not used: this master "
                 "curve is for a fixed piston travel; give --surface FILE (a master surface "
