@@ -14,6 +14,7 @@ import pytest
 from confiner import ExtrapolationWarning, UsageError
 from confiner.cli import main
 from confiner.curves import MasterSurface
+from confiner.data import curves as shipped_curves
 from confiner.identify import identify_cells, identify_file, identify_on_surface
 from tests.identification._surface_analytic import analytic_surface, lam, ratio_of
 
@@ -176,8 +177,11 @@ def test_cli_whole_file_pressure_and_its_errors(surface, tmp_path, capsys):
     assert main([*args, "--pressure-kpa", "0.1"]) == 0
     assert json.loads(capsys.readouterr().out)["counts"] == {"ok": 1}
     one = ["identify", "--d0-um", "15", "--df-um", "18", "--e-gel-kpa", "5"]
-    assert main([*one, "--pressure-kpa", "0.1"]) == 2  # the shipped curve has no pressure
+    travel = str(Path(shipped_curves.__file__).parent / "axisymmetric-bonded-hemisphere-d0.5.tsv")
+    assert main([*one, "--pressure-kpa", "0.1", "--curve", travel]) == 2  # no pressure in it
     assert "--pressure-kpa needs a master surface" in capsys.readouterr().err
+    assert main([*one, "--pressure-kpa", "0.1", "--json"]) == 0  # the shipped surface
+    assert json.loads(capsys.readouterr().out)["status"] == "ok"
     assert main([*one, "--surface", surface_file]) == 2
     assert "give pressure_kpa" in capsys.readouterr().err
     assert main([*one, "--surface", surface_file, "--curve", surface_file]) == 2

@@ -3,6 +3,7 @@ sweep engine reuses every checkpointed point and reproduces the shipped tables."
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -89,7 +90,19 @@ def test_curve_build_from_missing_or_old_store(tmp_path, capsys) -> None:
     out = str(tmp_path / "c.tsv")
     assert main(["curve", "build", "--from", str(tmp_path / "none.jsonl"), "--out", out]) == 2
     assert "not found" in capsys.readouterr().err
-    old = ROOT / "data" / "curves" / "axisymmetric.jsonl"
+    # A curve checkpoint as confiner <= 0.3 wrote it (no key, no checksum): a line of the
+    # shipped axisymmetric checkpoint before it was recomputed at 69fd0d6.
+    old = tmp_path / "old.jsonl"
+    line = {
+        "ratio": 1.0,
+        "confiner_version": "0.3.0",
+        "status": "converged",
+        "reason": "converged",
+        "lambda_d": 1.092242471694977,
+        "config_hash": "96275f7f5926e7d2",
+        "git_commit": "b48bb4fc7738e8c97c5122f9b5ef24b60aa0f75a",
+    }
+    old.write_text(json.dumps(line) + "\n")
     assert main(["curve", "build", "--from", str(old), "--out", out]) == 2
     assert "for a curve checkpoint use --checkpoint" in capsys.readouterr().err
 
