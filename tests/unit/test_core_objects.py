@@ -74,10 +74,11 @@ def test_body_dofs_follow_the_kinematics_dimension() -> None:
 
 def test_kinematics_by_name() -> None:
     assert isinstance(kinematics_from_name("axisymmetric"), Axisymmetric)
-    assert set(KINEMATICS) == {"axisymmetric", "plane_strain"}
+    assert set(KINEMATICS) == {"axisymmetric", "plane_strain", "3d"}
     assert Axisymmetric().hoop and not PlaneStrain().hoop
+    assert kinematics_from_name("3d").dim == 3 and not kinematics_from_name("3d").hoop
     with pytest.raises(ValueError, match="unknown kinematics"):
-        kinematics_from_name("3d")
+        kinematics_from_name("4d")
 
 
 def test_cell_shapes_are_registered_builders() -> None:

@@ -14,6 +14,7 @@ from confiner.fem._kinematics import Kinematics
 from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
 from confiner.fem._psd import project_psd
 from confiner.fem._region import Region
+from confiner.fem._solid3d import Gradient3D, nodal_gradients, volume_ratio_at
 from confiner.materials import CompilableLaw, Hyperelastic, SplitHyperelastic, StatefulLaw
 from confiner.materials._tensor import det3, inv2
 
@@ -24,14 +25,16 @@ TANGENT_PROJECTIONS = ("pointwise", "element")
 
 
 class SolidBody:
-    """Hyperelastic (or history-dependent) body on a region of quad9 elements.
+    """Hyperelastic (or history-dependent) body on a region of quad9 or hex27 elements.
 
     Parameters
     ----------
     region : Region
         Cells, element type and quadrature, with the reference geometry.
     kinematics : Kinematics
-        Axisymmetric or plane strain.
+        Axisymmetric or plane strain on quad9, or :class:`~confiner.fem.ThreeD` on
+        hex27 (numpy routines on dN/dX, :mod:`confiner.fem._solid3d`; displacement
+        formulation only).
     material : Hyperelastic
         Material law; a :class:`~confiner.materials.StatefulLaw` keeps a state per
         Gauss point, committed between load steps (:meth:`begin_step`).
@@ -79,6 +82,11 @@ class SolidBody:
             raise ValueError(
                 f"{region.name}: a {region.dim}D region cannot take {kinematics.name} kinematics"
             )
+        if kinematics.dim == 3 and formulation != "displacement":
+            raise ValueError(
+                f"{region.name}: formulation {formulation!r} is not available in 3D yet; "
+                "use 'displacement'"
+            )
         self.region = region
         self.name = region.name if name is None else name
         self.formulation = formulation
@@ -90,9 +98,12 @@ class SolidBody:
         qw, N, dNdX = region.weights, region.N, region.dNdX
         radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
         self.dV = region.det * qw[None, :] * kinematics.volume_factor(radius)
-        self.B = kinematics.operator(N, dNdX, radius)  # (E, Q, C, n dim)
-        self._B_flat = self.B.reshape(len(self.cells), -1, self.B.shape[-1])
-        self._Bt_flat = np.ascontiguousarray(np.swapaxes(self._B_flat, 1, 2))
+        # 3D: F, forces and tangents from dN/dX (no dense B, see fem/_solid3d.py).
+        self._grad3d = Gradient3D(dNdX) if kinematics.dim == 3 else None
+        if self._grad3d is None:
+            self.B = kinematics.operator(N, dNdX, radius)  # (E, Q, C, n dim)
+            self._B_flat = self.B.reshape(len(self.cells), -1, self.B.shape[-1])
+            self._Bt_flat = np.ascontiguousarray(np.swapaxes(self._B_flat, 1, 2))
         self.dofs = DofMap(0, kinematics.dim).element_dofs(self.cells)
         comps = kinematics.components
         self._ci = comps[:, 0]
@@ -213,7 +224,7 @@ class SolidBody:
         """Compiled kernels for the Gauss-point law, where it names some through its
         ``compiled_law()`` hook (:class:`~confiner.materials.CompilableLaw`)."""
         spec = law.compiled_law() if isinstance(law, CompilableLaw) else None
-        if spec is None:
+        if spec is None or self._grad3d is not None:  # the kernels are quad9's
             return None
         samples = (
             self.reference,
@@ -249,12 +260,15 @@ class SolidBody:
         cached = self._F_cache
         if cached is not None and np.array_equal(cached[0], u):
             return cached[1]
-        n_elem, n_qp, n_comp, _ = self.B.shape
         ue = u[self.dofs]
-        Fc = np.matmul(self._B_flat, ue[:, :, None]).reshape(n_elem, n_qp, n_comp) + self._delta
-        F = np.zeros((n_elem, n_qp, 3, 3))
-        F[:, :, 2, 2] = 1.0
-        F[:, :, self._ci, self._cj] = Fc
+        if self._grad3d is not None:
+            F = self._grad3d.deformation_gradient(ue)
+        else:
+            n_elem, n_qp, n_comp, _ = self.B.shape
+            Fc = np.matmul(self._B_flat, ue[:, :, None]).reshape(n_elem, n_qp, n_comp)
+            F = np.zeros((n_elem, n_qp, 3, 3))
+            F[:, :, 2, 2] = 1.0
+            F[:, :, self._ci, self._cj] = Fc + self._delta
         F.flags.writeable = False  # shared through the cache
         self._F_cache = (u.copy(), F)
         return F
@@ -280,6 +294,8 @@ class SolidBody:
                 forces += self._volumetric.element_forces(self.deformation_gradient(u))
             return forces
         F = self.deformation_gradient(u)
+        if self._grad3d is not None:
+            return self._grad3d.forces(self._law.stress(F) * self.dV[:, :, None, None])
         P = self._law.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
         forces = np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
         if self._volumetric is not None:
@@ -320,6 +336,8 @@ class SolidBody:
             w, V = np.linalg.eigh(0.5 * (Ac + np.swapaxes(Ac, -1, -2)))
             Ac = (V * np.maximum(w, 0.0)[..., None, :]) @ np.swapaxes(V, -1, -2)
         Ac = Ac * self.dV[:, :, None, None]
+        if self._grad3d is not None:
+            return self._grad3d.stiffness(Ac)
         # K_e = sum_q B_q^T A_q B_q: (A B) per Gauss point, then one product over
         # (q, component) with the stored B^T (no transposed copy of a big array).
         n_elem = len(self.cells)
@@ -339,6 +357,8 @@ class SolidBody:
             r/R, on the axis its limit dr/dR). A valid mesh has every value positive.
         """
         current = self.reference + u[self.dofs].reshape(self.reference.shape)
+        if self._grad3d is not None:
+            return volume_ratio_at(current, self._dN_samples, self._ref_det_samples)
         jac = np.tensordot(current, self._dN_samples, axes=([1], [1]))  # (E, I, q, j)
         det = jac[:, 0, :, 0] * jac[:, 1, :, 1] - jac[:, 0, :, 1] * jac[:, 1, :, 0]
         ratio = det / self._ref_det_samples
@@ -387,16 +407,12 @@ class SolidBody:
             mean = np.einsum("eq,eqij->eij", weights, sigma_q)
             nodal = np.repeat(mean[:, None], self.cells.shape[1], axis=1)
             return self._average_at_nodes(nodal, n_points)
-        N, dN = self.region.element.shape_functions(self.region.element.node_coordinates)
-        jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
-        dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv2(jac)[0])
-        radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
-        on_axis = radius < 1e-12
-        B = self.kinematics.operator(N, dNdX, np.where(on_axis, 1.0, radius))
-        ue = u[self.dofs]
-        Fc = np.einsum("eqcd,ed->eqc", B, ue) + self._delta
-        F = np.broadcast_to(np.eye(3), (*Fc.shape[:2], 3, 3)).copy()
-        F[:, :, self._ci, self._cj] = Fc
+        if self._grad3d is not None:
+            at_nodes = Gradient3D(nodal_gradients(self.region.element, self.reference))
+            F = at_nodes.deformation_gradient(u[self.dofs])
+            on_axis = np.zeros(F.shape[:2], dtype=bool)
+        else:
+            F, on_axis = self._nodal_deformation_gradient_2d(u)
         if self.kinematics.hoop:
             # On the axis u_r/r -> du_r/dr (L'Hospital).
             F[:, :, 2, 2] = np.where(on_axis, F[:, :, 0, 0], F[:, :, 2, 2])
@@ -413,6 +429,20 @@ class SolidBody:
             _, dU, _ = self._volumetric.volumetric.values(Jbar_nodes)
             sigma = sigma + dU[..., None, None] * np.eye(3)
         return self._average_at_nodes(sigma, n_points)
+
+    def _nodal_deformation_gradient_2d(self, u: Array) -> tuple[Array, NDArray[np.bool_]]:
+        """F at the element nodes (E, n, 3, 3) and which nodes lie on the axis."""
+        N, dN = self.region.element.shape_functions(self.region.element.node_coordinates)
+        jac = np.einsum("eaI,qaj->eqIj", self.reference, dN)
+        dNdX = np.einsum("qaj,eqjI->eqaI", dN, inv2(jac)[0])
+        radius = np.einsum("qa,ea->eq", N, self.reference[:, :, 0])
+        on_axis = radius < 1e-12
+        B = self.kinematics.operator(N, dNdX, np.where(on_axis, 1.0, radius))
+        ue = u[self.dofs]
+        Fc = np.einsum("eqcd,ed->eqc", B, ue) + self._delta
+        F = np.broadcast_to(np.eye(3), (*Fc.shape[:2], 3, 3)).copy()
+        F[:, :, self._ci, self._cj] = Fc
+        return F, on_axis
 
     def _average_at_nodes(self, sigma: Array, n_points: int) -> Array:
         """Average per-element nodal values (E, n, 3, 3) over the elements of each node."""

@@ -1,8 +1,8 @@
-"""Two-dimensional kinematics of a 3D body: axisymmetric or plane strain.
+"""Kinematics of a body: axisymmetric or plane strain (2D), or three-dimensional.
 
 The kinematics is a *type*, not a flag: it says which components of the 3x3
 deformation gradient are active, how nodal displacements map onto them and how
-a 2D area element becomes a volume element.
+a 2D area element becomes a volume element (in 3D: all nine, dV itself).
 """
 
 from __future__ import annotations
@@ -90,18 +90,66 @@ def _in_plane_operator(dNdX: Array, components: NDArray[np.int64]) -> Array:
     return B
 
 
-Kinematics = PlaneStrain | Axisymmetric
+@dataclass(frozen=True)
+class ThreeD:
+    """Three-dimensional kinematics: every component of F active, no hoop term.
+
+    The components are (i, J) in row-major order (F_iJ at position 3 i + J). A
+    body with this kinematics evaluates F, forces and tangents from the
+    shape-function gradients directly (:mod:`confiner.fem._solid3d`); the dense
+    :meth:`operator` is the same map written out, for checks.
+    """
+
+    name: str = "3d"
+    #: Displacement components per node.
+    dim: int = 3
+    #: Whether the last active component is a hoop stretch (never in 3D).
+    hoop: bool = False
+    #: Axis labels of the reference coordinates.
+    axis_labels: tuple[str, ...] = ("x", "y", "z")
+    components: NDArray[np.int64] = field(
+        default_factory=lambda: np.array([(i, j) for i in range(3) for j in range(3)])
+    )
+
+    def volume_factor(self, radius: Array) -> Array:
+        """Factor turning the reference dV into dV: one."""
+        return np.ones_like(radius)
+
+    def operator(self, N: Array, dNdX: Array, radius: Array) -> Array:
+        """Dense map from element nodal displacements to the nine F components.
+
+        Parameters
+        ----------
+        N : ndarray, shape (Q, n)
+        dNdX : ndarray, shape (E, Q, n, 3)
+        radius : ndarray, shape (E, Q)
+            Unused (no hoop term).
+
+        Returns
+        -------
+        ndarray, shape (E, Q, 9, 3 n)
+        """
+        n_elem, n_qp, n_nodes, _ = dNdX.shape
+        B = np.zeros((n_elem, n_qp, 9, 3 * n_nodes))
+        for i in range(3):
+            for J in range(3):
+                B[:, :, 3 * i + J, i : 3 * n_nodes : 3] = dNdX[:, :, :, J]
+        return B
+
+
+Kinematics = PlaneStrain | Axisymmetric | ThreeD
 
 
 #: Kinematics types by configuration name.
-KINEMATICS: dict[str, type[PlaneStrain] | type[Axisymmetric]] = {
+KINEMATICS: dict[str, type[PlaneStrain] | type[Axisymmetric] | type[ThreeD]] = {
     "axisymmetric": Axisymmetric,
     "plane_strain": PlaneStrain,
+    "3d": ThreeD,
 }
 
 
 def kinematics_from_name(name: str) -> Kinematics:
-    """Return the kinematics object for ``'axisymmetric'`` or ``'plane_strain'``."""
+    """Return the kinematics object for ``'axisymmetric'``, ``'plane_strain'`` or ``'3d'``."""
     try:
         return KINEMATICS[name]()
     except KeyError:

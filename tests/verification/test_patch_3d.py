@@ -1,0 +1,114 @@
+"""3D patch tests: distorted hexahedron27 meshes reproduce homogeneous states exactly.
+
+Every case solves the full nonlinear FE problem; a homogeneous deformation lies
+in the hex27 space (isoparametric: any linear field), so the error is round-off:
+tolerance 1e-8 as in 2D (verification.md 5.1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from confiner.fem import HEX27, Region, SolidBody, ThreeD
+from confiner.materials import Hyperelastic, NeoHooke
+from confiner.model import Problem
+from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver, ramp
+
+from ..unit.test_hex27 import LAWS, distorted_cube
+
+TOL = 1e-8
+
+
+def _solve(
+    points: np.ndarray,
+    cells: np.ndarray,
+    law: Hyperelastic,
+    prescribed: np.ndarray,
+    values: np.ndarray,
+) -> tuple[np.ndarray, SolidBody]:
+    body = SolidBody(Region(points, cells, HEX27), ThreeD(), law)
+    problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
+    result = ramp(
+        problem,
+        1.0,
+        make_linear_solver("superlu"),
+        NewtonSettings(residual_rtol=1e-12, residual_atol=1e-13, increment_atol=1e-12),
+        SteppingSettings(initial_step=1.0, max_step=1.0),
+    )
+    assert result.converged, result.reason
+    return problem.displacement(result.q, 1.0), body
+
+
+def _on_boundary(points: np.ndarray) -> np.ndarray:
+    return np.any((np.abs(points) < 1e-12) | (np.abs(points - 1.0) < 1e-12), axis=1)
+
+
+@pytest.mark.parametrize("name", list(LAWS))
+@pytest.mark.parametrize("scale", [1e-4, 1.0], ids=["linear", "finite"])
+def test_homogeneous_deformation_on_a_distorted_hex27_patch(
+    name: str, scale: float, record
+) -> None:
+    """Boundary nodes at u = (F0 - I) X; interior nodes (all moved by up to 15 % of h)
+    must follow it, with the law's P(F0) at every Gauss point and W(F0) V as energy."""
+    law = LAWS[name]
+    points, cells = distorted_cube(n=2, seed=7)
+    G = scale * np.array([[0.15, 0.1, -0.05], [0.05, -0.1, 0.12], [-0.08, 0.04, 0.1]])
+    F0 = np.eye(3) + G
+    exact = (points @ G.T).ravel()
+    prescribed = np.repeat(_on_boundary(points), 3)
+    u, body = _solve(points, cells, law, prescribed, exact)
+    err = np.abs(u - exact).max()
+    P = law.stress(body.deformation_gradient(u))
+    err_p = np.abs(P - law.stress(F0)).max()
+    energy = body.energy(u)
+    err_w = abs(energy - float(law.energy(F0))) / abs(float(law.energy(F0)))
+    record(f"3D patch, homogeneous F, {name}, {'finite' if scale == 1 else 'linear'}",
+           f"u {err:.1e}, P {err_p:.1e}, W {err_w:.1e}", "u = (F0 - I) X exactly",
+           "1e-8 (W relative; 1e-5 at strain 1e-4)", "round-off")  # fmt: skip
+    assert err < TOL * scale
+    assert err_p < TOL * scale
+    # At strains of 1e-4 the energy (~1e-8) is a difference of O(1) terms: its
+    # round-off is eps / 1e-8 ~ 1e-8 relative per term, summed over 729 points.
+    assert err_w < (1e-8 if scale == 1.0 else 1e-5)
+    # Interior nodes carry no net force (equilibrium of the homogeneous state).
+    f = np.zeros_like(u)
+    np.add.at(f, body.dofs, body.element_forces(u))
+    assert np.abs(f[~prescribed]).max() < 1e-10
+
+
+@pytest.mark.parametrize("s", [0.7, 1.3])
+def test_uniaxial_stress_of_a_block_against_closed_form_neo_hooke(s: float, record) -> None:
+    """[0, 1]^3 stretched to s along z, symmetry planes x = 0, y = 0, z = 0 and free
+    sides: the lateral stretch a solves mu (a^2 - 1) + lambda ln(a^2 s) = 0, and
+    P_zz = mu (s - 1/s) + lambda ln(a^2 s) / s."""
+    law = NeoHooke.from_youngs(1.0, 0.45)
+    mu, lam = law.mu, law.lmbda
+    a = brentq(lambda x: mu * (x * x - 1.0) + lam * np.log(x * x * s), 0.5, 2.0, xtol=1e-15)
+    pzz = mu * (s - 1.0 / s) + lam * np.log(a * a * s) / s
+    points, cells = distorted_cube(n=2, seed=8)
+    x, y, z = points.T
+    prescribed = np.zeros((len(points), 3), dtype=bool)
+    prescribed[:, 0] = np.abs(x) < 1e-12
+    prescribed[:, 1] = np.abs(y) < 1e-12
+    prescribed[:, 2] = (np.abs(z) < 1e-12) | (np.abs(z - 1.0) < 1e-12)
+    values = np.zeros((len(points), 3))
+    values[:, 2] = np.where(np.abs(z - 1.0) < 1e-12, s - 1.0, 0.0)
+    u, body = _solve(points, cells, law, prescribed.ravel(), values.ravel())
+    exact = np.column_stack([(a - 1.0) * x, (a - 1.0) * y, (s - 1.0) * z]).ravel()
+    err = np.abs(u - exact).max()
+    P = law.stress(body.deformation_gradient(u))
+    err_p = np.abs(P[..., 2, 2] - pzz).max()
+    # The top's reaction is the force P_zz times the unit reference area.
+    f = np.zeros_like(u)
+    np.add.at(f, body.dofs, body.element_forces(u))
+    top = np.flatnonzero(np.abs(z - 1.0) < 1e-12)
+    reaction = f[3 * top + 2].sum()
+    record(f"3D block, uniaxial stress s = {s}, neo-Hooke nu 0.45",
+           f"u {err:.1e}, P_zz {err_p:.1e}, force {abs(reaction - pzz):.1e}",
+           f"a = {a:.10f}, P_zz = {pzz:.10f} (closed form)", "1e-8", "round-off")  # fmt: skip
+    assert err < TOL
+    assert err_p < TOL
+    assert abs(reaction - pzz) < TOL
+    assert np.abs(P[..., 0, 0]).max() < TOL and np.abs(P[..., 1, 1]).max() < TOL
