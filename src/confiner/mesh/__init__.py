@@ -1,4 +1,4 @@
-"""Structured quad9 meshes of the cell and the gel."""
+"""Structured meshes of the cell and the gel: quad9 (2D) and hexahedron27 (3D)."""
 
 from confiner.mesh._block import Block, block_cells, merge_blocks, transfinite_block
 from confiner.mesh._cap import (  # registers "spherical_cap"
@@ -20,19 +20,31 @@ from confiner.mesh._confiner_mesh import (
     build_confiner_mesh,
     register_cell_shape,
 )
+from confiner.mesh._confiner_mesh3d import (
+    MESH_PRESETS_3D,
+    SYMMETRIES,
+    ConfinerMesh3D,
+    MeshSpec3D,
+    build_confiner_mesh_3d,
+)
 
 __all__ = [
     "BOUNDARIES",
     "CELL_RADIUS",
     "CELL_SHAPES",
     "MESH_PRESETS",
+    "MESH_PRESETS_3D",
+    "SYMMETRIES",
     "Block",
     "CellMesh",
     "CellShapeBuilder",
     "ConfinerMesh",
+    "ConfinerMesh3D",
     "MeshSpec",
+    "MeshSpec3D",
     "block_cells",
     "build_confiner_mesh",
+    "build_confiner_mesh_3d",
     "cap_radius",
     "cap_volume",
     "cell_shape_for",

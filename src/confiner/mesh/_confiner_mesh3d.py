@@ -1,0 +1,240 @@
+"""The three-dimensional confiner mesh: the hemispherical cell and a graded gel box.
+
+Lengths in D0. The cell is the hemisphere of radius 0.5 on the glass z = 0
+(:mod:`confiner.mesh._hemisphere`); the gel the box above it, z in [h, h + H]
+with h the cell's top, x and y in [0, L] (quarter), [-L, L] x [0, L] (half) or
+[-L, L]^2 (none). The gel is a graded tensor grid: uniform elements of
+``gel_size`` over the cell (out to ``gel_near_radius`` and down to
+``gel_near_depth``), then growing by ``gel_growth`` up to ``gel_max_size`` (the 2D
+model's transition layers are not built in 3D yet). A half or full model is the
+quarter mirrored about x = 0 and then y = 0, so the three describe the same
+discretisation of a symmetric problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.fem._element import HEX27
+from confiner.mesh._confiner_mesh import CELL_RADIUS
+from confiner.mesh._grading import uniform_then_geometric, with_midpoints
+from confiner.mesh._hemisphere import hemisphere_octant_grids
+from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: The symmetry of a 3D model: which planes bound it.
+SYMMETRIES = ("quarter", "half", "none")
+
+
+@dataclass(frozen=True)
+class MeshSpec3D:
+    """Resolution of the 3D confiner mesh (lengths in D0).
+
+    Parameters
+    ----------
+    cell_core : int
+        Elements along each edge of the cell's core cube (and of each shell patch).
+    cell_shell : int
+        Elements across the cell's shell, core to surface.
+    core_fraction : float
+        Side of the core cube as a fraction of the cell radius.
+    shell_ratio : float
+        Growth of the shell's element sizes outwards (< 1: finer at the surface).
+    gel_size : float
+        Gel element size over the cell.
+    gel_near_radius, gel_near_depth : float
+        Extent (x and y) and depth of the uniformly fine gel region.
+    gel_growth : float
+        Growth factor of gel elements beyond it.
+    gel_max_size : float
+        Largest gel element.
+    """
+
+    cell_core: int = 4
+    cell_shell: int = 3
+    core_fraction: float = 0.45
+    shell_ratio: float = 0.8
+    gel_size: float = 0.125
+    gel_near_radius: float = 1.0
+    gel_near_depth: float = 0.5
+    gel_growth: float = 1.6
+    gel_max_size: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.cell_core < 1 or self.cell_shell < 1:
+            raise ValueError(
+                f"cell_core and cell_shell must be >= 1, got {self.cell_core}, {self.cell_shell}"
+            )
+        if not 0.1 <= self.core_fraction <= 0.55:
+            raise ValueError(f"core_fraction must be in [0.1, 0.55], got {self.core_fraction}")
+
+    def refined(self, factor: float) -> MeshSpec3D:
+        """A spec with element sizes divided by ``factor`` (counts multiplied)."""
+        return MeshSpec3D(
+            cell_core=max(1, round(self.cell_core * factor)),
+            cell_shell=max(1, round(self.cell_shell * factor)),
+            core_fraction=self.core_fraction,
+            shell_ratio=self.shell_ratio ** (1.0 / factor),
+            gel_size=self.gel_size / factor,
+            gel_near_radius=self.gel_near_radius,
+            gel_near_depth=self.gel_near_depth,
+            gel_growth=self.gel_growth ** (1.0 / factor),
+            gel_max_size=self.gel_max_size / factor,
+        )
+
+
+#: 3D resolutions by name; each refinement halves every element size.
+MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
+    "coarse": MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.25),
+    "default": MeshSpec3D(),
+    "fine": MeshSpec3D().refined(2.0),
+}
+
+
+@dataclass(frozen=True)
+class ConfinerMesh3D:
+    """Nodes, named regions and named boundaries of a 3D confiner model.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 3)
+        Node coordinates in D0.
+    regions : mapping of str to ndarray
+        Hexahedron27 connectivity of ``"cell"`` and ``"gel"``.
+    boundaries : mapping of str to ndarray
+        Node sets (sorted): ``cell_base``, ``cell_surface``, ``gel_bottom``,
+        ``gel_top``, ``gel_outer`` and, where the model has that symmetry plane,
+        ``cell_symmetry_x`` / ``gel_symmetry_x`` (the plane x = 0) and
+        ``cell_symmetry_y`` / ``gel_symmetry_y`` (y = 0).
+    faces : mapping of str to ndarray
+        Quad9 faces (outward node lists, shape (F, 9)) of ``cell_surface``,
+        ``cell_base``, ``gel_bottom`` and ``gel_top``: the future contact surfaces.
+    symmetry : str
+        ``"quarter"``, ``"half"`` or ``"none"``.
+    """
+
+    points: Array
+    regions: Mapping[str, IntArray]
+    boundaries: Mapping[str, IntArray]
+    faces: Mapping[str, IntArray]
+    symmetry: str
+
+    @property
+    def n_points(self) -> int:
+        """Number of nodes."""
+        return len(self.points)
+
+    @property
+    def element(self) -> str:
+        """The element type of every region."""
+        return HEX27.name
+
+
+def _gel_grid(spec: MeshSpec3D, bottom: float, height: float, half_width: float) -> Array:
+    xy = with_midpoints(
+        uniform_then_geometric(
+            half_width, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
+        )
+    )
+    z = bottom + with_midpoints(
+        uniform_then_geometric(
+            height, spec.gel_near_depth, spec.gel_size, spec.gel_growth, spec.gel_max_size
+        )
+    )
+    gx, gy, gz = np.meshgrid(xy, xy, z, indexing="ij")
+    return np.stack([gx, gy, gz], axis=-1)
+
+
+def _symmetric(points: Array, cells: IntArray, symmetry: str) -> tuple[Array, IntArray]:
+    if symmetry in ("half", "none"):
+        points, cells = mirrored(points, cells, axis=0)
+    if symmetry == "none":
+        points, cells = mirrored(points, cells, axis=1)
+    return points, cells
+
+
+def build_confiner_mesh_3d(
+    spec: MeshSpec3D | None = None,
+    symmetry: str = "quarter",
+    gel_height: float = 39.0,
+    gel_half_width: float = 50.0,
+    initial_gap: float = 0.0,
+) -> ConfinerMesh3D:
+    """Mesh the hemispherical cell and the gel box in 3D.
+
+    Parameters
+    ----------
+    spec : MeshSpec3D, optional
+        Resolution (default :class:`MeshSpec3D`).
+    symmetry : {"quarter", "half", "none"}
+        Quarter: x, y >= 0 with the symmetry planes x = 0 and y = 0; half: y >= 0
+        with the plane y = 0; none: the whole cell and gel.
+    gel_height : float
+        Gel thickness in D0.
+    gel_half_width : float
+        Half the gel box's side in D0 (the 2D model's gel radius).
+    initial_gap : float
+        Gap between the cell's top and the gel's bottom in D0.
+
+    Examples
+    --------
+    >>> mesh = build_confiner_mesh_3d(MeshSpec3D(cell_core=1, cell_shell=1, gel_size=0.5),
+    ...                               gel_height=1.0, gel_half_width=1.0)
+    >>> mesh.points.shape[1], sorted(mesh.regions), mesh.symmetry
+    (3, ['cell', 'gel'], 'quarter')
+    """
+    spec = MeshSpec3D() if spec is None else spec
+    if symmetry not in SYMMETRIES:
+        raise ValueError(
+            f"symmetry must be one of {', '.join(SYMMETRIES)}, got {symmetry!r}; "
+            "'quarter' is the default"
+        )
+    R = CELL_RADIUS
+    if gel_half_width <= R:
+        raise ValueError(f"gel_half_width must exceed the cell radius {R}, got {gel_half_width}")
+    cell_grids = hemisphere_octant_grids(
+        R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio
+    )
+    cell_pts, cell_cells = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
+    bottom = R + initial_gap
+    gel_pts, gel_cells = _symmetric(
+        *merge_hex_blocks([_gel_grid(spec, bottom, gel_height, gel_half_width)]), symmetry
+    )
+    offset = len(cell_pts)
+    points = np.concatenate([cell_pts, gel_pts])
+    gel_cells = gel_cells + offset
+    tol = 1e-9
+    x, y, z = points.T
+    is_cell = np.arange(len(points)) < offset
+    sets = {
+        "cell_base": is_cell & (np.abs(z) < tol),
+        "cell_surface": is_cell & (np.abs(np.linalg.norm(points, axis=1) - R) < tol),
+        "gel_bottom": ~is_cell & (np.abs(z - bottom) < tol),
+        "gel_top": ~is_cell & (np.abs(z - bottom - gel_height) < tol),
+        "gel_outer": ~is_cell
+        & ((np.abs(np.abs(x) - gel_half_width) < tol) | (np.abs(np.abs(y) - gel_half_width) < tol)),
+    }
+    planes = {"quarter": ("x", "y"), "half": ("y",), "none": ()}[symmetry]
+    for name in planes:
+        on_plane = np.abs(points[:, "xyz".index(name)]) < tol
+        sets[f"cell_symmetry_{name}"] = is_cell & on_plane
+        sets[f"gel_symmetry_{name}"] = ~is_cell & on_plane
+    faces = {
+        "cell_surface": boundary_faces(cell_cells, sets["cell_surface"]),
+        "cell_base": boundary_faces(cell_cells, sets["cell_base"]),
+        "gel_bottom": boundary_faces(gel_cells, sets["gel_bottom"]),
+        "gel_top": boundary_faces(gel_cells, sets["gel_top"]),
+    }
+    return ConfinerMesh3D(
+        points=points,
+        regions={"cell": cell_cells, "gel": gel_cells},
+        boundaries={k: np.flatnonzero(v) for k, v in sets.items()},
+        faces=faces,
+        symmetry=symmetry,
+    )

@@ -1,0 +1,106 @@
+"""The 3D confiner mesh: the cube-sphere hemisphere, the gel box, the symmetry models."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from confiner.fem import HEX27, Region
+from confiner.mesh import MeshSpec3D, build_confiner_mesh_3d
+
+R = 0.5
+SMALL_GEL = {"gel_height": 2.0, "gel_half_width": 2.0}
+
+
+def _face_areas_and_normals(points: np.ndarray, faces: np.ndarray) -> tuple[float, np.ndarray]:
+    """Area (3x3 Gauss) of quad9 faces and the unit normal at each face centre."""
+    s, w = np.polynomial.legendre.leggauss(3)
+    st = np.array([(a, b) for a in s for b in s])
+    wt = np.outer(w, w).ravel()
+    _, dN = HEX27.facet_shape_functions(st)
+    x = points[faces]  # (F, 9, 3)
+    t1 = np.einsum("qa,fai->fqi", dN[:, :, 0], x)
+    t2 = np.einsum("qa,fai->fqi", dN[:, :, 1], x)
+    n = np.cross(t1, t2)
+    area = float(np.sum(np.linalg.norm(n, axis=-1) * wt))
+    _, dNc = HEX27.facet_shape_functions(np.zeros((1, 2)))
+    nc = np.cross(np.einsum("a,fai->fi", dNc[0, :, 0], x), np.einsum("a,fai->fi", dNc[0, :, 1], x))
+    return area, nc / np.linalg.norm(nc, axis=1, keepdims=True)
+
+
+def test_hemisphere_volume_converges_at_fourth_order(record) -> None:
+    """The quarter hemisphere's volume against pi R^3 / 6: the quadratic geometry's
+    error falls like h^4 (fitted rate), from 0.17 % at one core element."""
+    exact = 2.0 * np.pi / 3.0 * R**3 / 4.0
+    errors, sizes = [], []
+    for k in (1, 2, 4):
+        spec = MeshSpec3D(cell_core=k, cell_shell=k, shell_ratio=1.0, gel_size=1.0)
+        mesh = build_confiner_mesh_3d(spec, **SMALL_GEL)
+        region = Region(mesh.points, mesh.regions["cell"], HEX27)
+        errors.append(abs(np.sum(region.det * region.weights) / exact - 1.0))
+        sizes.append(1.0 / k)
+    rate = np.polyfit(np.log(sizes), np.log(errors), 1)[0]
+    record("3D hemisphere (quarter) volume vs 2 pi R^3 / 3 / 4",
+           f"errors {', '.join(f'{e:.1e}' for e in errors)}, rate {rate:.2f}",
+           "h^4 (quadratic geometry)", "rate in [3.7, 4.3], error < 1e-5 at 4 core elements",
+           "quadratic faces: surface error h^3, volume error h^4")  # fmt: skip
+    assert 3.7 < rate < 4.3
+    assert errors[-1] < 1e-5
+
+
+@pytest.mark.parametrize("symmetry", ["quarter", "half", "none"])
+def test_mesh_is_valid_and_its_boundaries_are_where_they_belong(symmetry: str) -> None:
+    spec = MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.5)
+    mesh = build_confiner_mesh_3d(spec, symmetry=symmetry, **SMALL_GEL)
+    parts = {"quarter": 4, "half": 2, "none": 1}[symmetry]
+    assert mesh.points.shape[1] == 3 and mesh.element == "hexahedron27"
+    for name, cells in mesh.regions.items():
+        region = Region(mesh.points, cells, HEX27, name=name)  # raises on a bad Jacobian
+        assert region.sample_det.min() > 0.0
+        quality = region.sample_det.min(axis=1) / region.sample_det.max(axis=1)
+        assert quality.min() > 0.1, name
+    gel = Region(mesh.points, mesh.regions["gel"], HEX27)
+    assert np.sum(gel.det * gel.weights) == pytest.approx(4 * 2 * 2 * 2 / parts, rel=1e-12)
+    p, b = mesh.points, mesh.boundaries
+    assert np.allclose(np.linalg.norm(p[b["cell_surface"]], axis=1), R)
+    assert np.allclose(p[b["cell_base"], 2], 0.0) and np.allclose(p[b["gel_bottom"], 2], R)
+    assert set(b["cell_base"]).isdisjoint(b["gel_bottom"])  # separate bodies
+    planes = {"quarter": {"x", "y"}, "half": {"y"}, "none": set()}[symmetry]
+    assert {k[-1] for k in b if "symmetry" in k} == planes
+    # Faces: outward, with the areas of the quarter/half/whole surfaces.
+    area, normal = _face_areas_and_normals(p, mesh.faces["cell_surface"])
+    centres = p[mesh.faces["cell_surface"][:, -1]]
+    assert np.all(np.einsum("fi,fi->f", normal, centres) > 0.0)
+    assert area == pytest.approx(2 * np.pi * R**2 / parts, rel=1e-3)
+    area, normal = _face_areas_and_normals(p, mesh.faces["cell_base"])
+    assert np.allclose(normal, [0, 0, -1]) and area == pytest.approx(np.pi * R**2 / parts, rel=1e-3)
+    area, normal = _face_areas_and_normals(p, mesh.faces["gel_bottom"])
+    assert np.allclose(normal, [0, 0, -1]) and area == pytest.approx(16.0 / parts, rel=1e-12)
+    _, normal = _face_areas_and_normals(p, mesh.faces["gel_top"])
+    assert np.allclose(normal, [0, 0, 1])
+
+
+def test_half_and_whole_models_are_the_quarter_mirrored() -> None:
+    spec = MeshSpec3D(cell_core=2, cell_shell=1, gel_size=0.5)
+    quarter, half, whole = (
+        build_confiner_mesh_3d(spec, symmetry=s, **SMALL_GEL) for s in ("quarter", "half", "none")
+    )
+    for name in ("cell", "gel"):
+        assert len(half.regions[name]) == 2 * len(quarter.regions[name])
+        assert len(whole.regions[name]) == 4 * len(quarter.regions[name])
+    # Every node of the whole model has its mirror images in it, and the quarter's
+    # nodes are the whole model's nodes with x, y >= 0.
+    keys = {tuple(np.round(q, 9)) for q in whole.points}
+    for sx, sy in ((-1, 1), (1, -1), (-1, -1)):
+        assert all(tuple(np.round(q * [sx, sy, 1], 9)) in keys for q in whole.points[::7])
+    first = whole.points[(whole.points[:, 0] > -1e-12) & (whole.points[:, 1] > -1e-12)]
+    assert len(first) == len(quarter.points)
+
+
+def test_bad_symmetry_and_spec_say_what_to_use() -> None:
+    with pytest.raises(ValueError, match="symmetry must be one of quarter, half, none"):
+        build_confiner_mesh_3d(symmetry="octant")
+    with pytest.raises(ValueError, match="core_fraction must be in"):
+        MeshSpec3D(core_fraction=0.7)
+    with pytest.raises(ValueError, match="gel_half_width must exceed"):
+        build_confiner_mesh_3d(gel_half_width=0.4)
