@@ -8,7 +8,7 @@ from confiner.results._result import (
     Result,
     ResultMesh,
 )
-from confiner.results._vtu import write_vtu
+from confiner.results._vtu import write_state_vtu, write_vtu
 
 __all__ = [
     "STATUS_CONVERGED",
@@ -20,5 +20,6 @@ __all__ = [
     "contact_radius",
     "lateral_diameter",
     "sample_edges",
+    "write_state_vtu",
     "write_vtu",
 ]

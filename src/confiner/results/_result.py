@@ -28,16 +28,16 @@ class ResultMesh:
 
     Attributes
     ----------
-    points : ndarray, shape (n, 2)
+    points : ndarray, shape (n, 2) or (n, 3)
         Reference node coordinates / D0.
     regions : mapping of str to ndarray
-        Quad9 connectivity of each named region.
+        Quad9 (hexahedron27 in 3D) connectivity of each named region.
     cell_regions : tuple of str
         The regions that make the cell.
     cell_surface : ndarray of int
         The cell's free surface nodes, in order.
     kinematics : str
-        ``"axisymmetric"`` or ``"plane_strain"``.
+        ``"axisymmetric"``, ``"plane_strain"`` or ``"3d"``.
     element : str
         The element type of every region (VTK name).
     """

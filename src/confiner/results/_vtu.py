@@ -1,13 +1,22 @@
-"""ParaView output: one VTU file per load step and a PVD collection (via meshio)."""
+"""ParaView output: one VTU file per load step and a PVD collection (via meshio).
+
+2D meshes are written as quad9 (VTK cell type 28) in the plane z = 0, 3D meshes as
+hexahedron27 (VTK_TRIQUADRATIC_HEXAHEDRON, type 29; confiner's hex27 node order is
+VTK's).
+"""
 
 from __future__ import annotations
 
+import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+from confiner._files import write_atomic
 
 if TYPE_CHECKING:
     from confiner.results._result import Result, ResultMesh
@@ -71,3 +80,40 @@ def write_vtu(result: Result, path: str | Path, fields: FieldSource | None = Non
     pvd = stem.with_suffix(".pvd")
     ET.ElementTree(collection).write(pvd, xml_declaration=True)
     return [*written, final, pvd]
+
+
+def write_state_vtu(
+    mesh: ResultMesh, u: Array, path: str | Path, fields: Mapping[str, Array] | None = None
+) -> Path:
+    """Write one state of ``mesh`` (2D quad9 or 3D hexahedron27) as a VTU file.
+
+    The file is written to a temporary name and renamed (an existing file is
+    replaced whole or not at all).
+
+    Parameters
+    ----------
+    mesh : ResultMesh
+        Reference geometry in D0; ``mesh.element`` is the VTK/meshio cell name.
+    u : ndarray, shape (n_points * dim,)
+        Displacement in D0 (node-major).
+    path : path
+        The ``.vtu`` file.
+    fields : mapping, optional
+        Further nodal fields (name -> one value, or one row, per node).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import meshio
+
+    points = np.zeros((mesh.n_points, 3))
+    points[:, : mesh.points.shape[1]] = mesh.points
+    cells = [(mesh.element, np.concatenate(list(mesh.regions.values())))]
+    data = _point_fields(mesh, np.asarray(u, dtype=float), None)
+    data.update(fields or {})
+    path = Path(path)
+    with tempfile.TemporaryDirectory() as folder:
+        scratch = Path(folder) / "state.vtu"
+        meshio.Mesh(points, cells, point_data=data).write(scratch)
+        return write_atomic(path, scratch.read_bytes())
