@@ -104,3 +104,31 @@ def test_bad_symmetry_and_spec_say_what_to_use() -> None:
         MeshSpec3D(core_fraction=0.7)
     with pytest.raises(ValueError, match="gel_half_width must exceed"):
         build_confiner_mesh_3d(gel_half_width=0.4)
+
+
+def test_the_configuration_describes_the_3d_mesh() -> None:
+    from confiner import Config
+    from confiner._errors import ConfigError
+    from confiner.model import config_mesh_3d
+
+    base = Config().with_updates(
+        {"mesh.preset": "coarse", "geometry.gel_height": 2.0, "geometry.gel_radius": 3.0}
+    )
+    quarter = config_mesh_3d(base)
+    half = config_mesh_3d(base.with_updates({"geometry.symmetry": "half"}))
+    assert quarter.symmetry == "quarter" and half.symmetry == "half"
+    assert len(half.regions["cell"]) == 2 * len(quarter.regions["cell"])
+    assert np.isclose(quarter.points[:, 0].max(), 3.0) and np.isclose(
+        quarter.points[:, 2].max(), 2.5
+    )
+    finer = config_mesh_3d(base.with_updates({"mesh.refinement": 2.0}))
+    assert len(finer.regions["cell"]) == 8 * len(quarter.regions["cell"])
+    with pytest.raises(ConfigError, match=r"geometry\.symmetry = 'octant' is not one of"):
+        base.with_updates({"geometry.symmetry": "octant"})
+    with pytest.raises(ConfigError, match="no 3D resolution; use one of"):
+        config_mesh_3d(base.with_updates({"mesh.preset": "seed"}))
+    with pytest.raises(ConfigError, match="attached hemisphere only"):
+        config_mesh_3d(base.with_updates({"geometry.cell_height": 0.3}))
+    with pytest.raises(ConfigError, match="unit cell of a culture is not built"):
+        config_mesh_3d(Config().with_updates({"geometry.cell_spacing": 4.0}))
+    assert Config().digest() == "96275f7f5926e7d2"  # the new key at its default

@@ -109,6 +109,8 @@ def _check_material(section: Any, name: str) -> None:
 
 #: Outer side of the gel: traction-free, or a roller (symmetry) boundary u_r = 0.
 LATERAL_BOUNDARIES = ("free", "roller")
+#: The parts of a 3D model that can be meshed (``geometry.symmetry``).
+SYMMETRY_CHOICES = ("quarter", "half", "none")
 #: Smallest cell spacing / D0: the cells' initial footprints (diameter 1) must not overlap.
 MIN_CELL_SPACING = 1.0
 #: Largest cell spacing / D0 (beyond it, use ``lateral = "roller"`` with ``gel_radius``).
@@ -131,6 +133,9 @@ class GeometryConfig:
     ``cell_height`` is the attached cell's height h0 / D0 (D0: the footprint's
     diameter, what a microscope sees from above): 0.5 is the hemisphere, below it a
     spherical cap (contact angle 2 atan(2 h0); ``mesh/_cap.py``).
+    ``symmetry`` is the part of a 3D model that is meshed: ``"quarter"`` (two
+    symmetry planes, x = 0 and y = 0), ``"half"`` (y = 0) or ``"none"``
+    (:func:`confiner.model.config_mesh_3d`); the 2D models ignore it.
     """
 
     cell_shape: str = "attached_hemisphere"
@@ -140,8 +145,10 @@ class GeometryConfig:
     lateral: str = "free"
     cell_spacing: float | None = None
     cell_height: float = 0.5
+    symmetry: str = "quarter"
 
     def __post_init__(self) -> None:
+        _check_choice("geometry.symmetry", self.symmetry, SYMMETRY_CHOICES)
         _check_choice(
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
         )
@@ -351,6 +358,7 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
+    ("geometry", "symmetry"),
 )
 """Configuration keys introduced after confiner 0.3 (the material laws, the volume
 penalty, the unit cell, the cell height): left out of

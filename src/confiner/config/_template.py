@@ -35,6 +35,8 @@ KEY_NOTES: dict[str, str] = {
     "geometry.cell_spacing": "centre distance of the cells of a culture (square array) / D0, "
     "(1, 2000]; set: the unit cell, radius spacing/sqrt(pi) (plane strain spacing/2), "
     "the outer side is then a roller",
+    "geometry.symmetry": "quarter | half | none (3D models: the symmetry planes x = 0 and "
+    "y = 0, only y = 0, or the whole cell; the 2D models ignore it)",
     "geometry.cell_height": (
         "attached cell's height at its centre / footprint diameter D0, 0.2-0.5 "
         "(0.5: hemisphere; below: spherical cap)"

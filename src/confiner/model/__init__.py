@@ -8,6 +8,7 @@ from confiner.model._build import (
     confiner_contacts,
     confiner_supports,
 )
+from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._problem import EnergyParts, Problem, ProblemState
 from confiner.model._simulate import (
     piston_area,
@@ -25,6 +26,7 @@ __all__ = [
     "Supports",
     "build_model",
     "config_mesh",
+    "config_mesh_3d",
     "confiner_contacts",
     "confiner_supports",
     "piston_area",

@@ -1,0 +1,53 @@
+"""The 3D confiner mesh that a configuration describes (no 3D solve yet: contact next)."""
+
+from __future__ import annotations
+
+from confiner._errors import ConfigError
+from confiner.config import Config
+from confiner.mesh import MESH_PRESETS_3D, ConfinerMesh3D, build_confiner_mesh_3d
+
+
+def config_mesh_3d(config: Config) -> ConfinerMesh3D:
+    """The 3D mesh of ``config``: ``mesh.preset`` and ``mesh.refinement`` (3D
+    resolutions of the same names), ``geometry.symmetry``, ``geometry.gel_height``
+    and ``geometry.gel_radius`` (the gel box's half-width), all in D0.
+
+    Raises
+    ------
+    ConfigError
+        For a setting the 3D mesh does not build yet (another cell shape or height,
+        a culture's unit cell, the seed preset), naming it and what to use.
+
+    Examples
+    --------
+    >>> from confiner import Config
+    >>> mesh = config_mesh_3d(Config().with_updates({"mesh.preset": "coarse"}))
+    >>> mesh.symmetry, mesh.points.shape[1]
+    ('quarter', 3)
+    """
+    geometry = config.geometry
+    if geometry.cell_shape != "attached_hemisphere" or geometry.cell_height != 0.5:
+        raise ConfigError(
+            f"geometry.cell_shape = {geometry.cell_shape!r} with geometry.cell_height = "
+            f"{geometry.cell_height!r}: the 3D mesh has the attached hemisphere only so far; "
+            "use 'attached_hemisphere' with cell_height 0.5"
+        )
+    if geometry.cell_spacing is not None:
+        raise ConfigError(
+            f"geometry.cell_spacing = {geometry.cell_spacing!r}: the 3D unit cell of a "
+            "culture is not built yet; leave geometry.cell_spacing unset"
+        )
+    if config.mesh.preset not in MESH_PRESETS_3D:
+        raise ConfigError(
+            f"mesh.preset = {config.mesh.preset!r} has no 3D resolution; use one of "
+            f"{', '.join(map(repr, MESH_PRESETS_3D))} (and mesh.refinement)"
+        )
+    spec = MESH_PRESETS_3D[config.mesh.preset]
+    if config.mesh.refinement != 1.0:
+        spec = spec.refined(config.mesh.refinement)
+    return build_confiner_mesh_3d(
+        spec,
+        symmetry=geometry.symmetry,
+        gel_height=geometry.gel_height,
+        gel_half_width=geometry.gel_radius,
+    )
