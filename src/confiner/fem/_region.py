@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.fem._element import QUAD9, Element
-from confiner.materials._tensor import det2, inv2
+from confiner.materials._tensor import det2, det3, inv2, inv3
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -16,12 +16,17 @@ SAMPLES_PER_DIRECTION = 5
 
 
 def _inverse_and_det(jac: Array) -> tuple[Array, Array]:
-    """Inverse and determinant of (..., d, d) matrices (closed form for d = 2)."""
+    """Inverse and determinant of (..., d, d) matrices (closed form for d = 2, 3)."""
     if jac.shape[-1] == 2:
         return inv2(jac)
-    inverse = np.asarray(np.linalg.inv(jac), dtype=np.float64)
-    determinant = np.asarray(np.linalg.det(jac), dtype=np.float64)
-    return inverse, determinant
+    return inv3(jac)
+
+
+def _jacobians(reference: Array, dN: Array) -> Array:
+    """dX/dxi (E, Q, dim, dim) of elements with nodes ``reference`` (E, n, dim)."""
+    if reference.shape[-1] == 3:
+        return np.matmul(np.swapaxes(reference, 1, 2)[:, None], dN[None])
+    return np.einsum("eaI,qaj->eqIj", reference, dN)
 
 
 class Region:
@@ -86,7 +91,7 @@ class Region:
         self.reference = np.asarray(points, dtype=float)[self.cells]
         self.points, self.weights = element.quadrature(self.quadrature_order)
         self.N, self.dN = element.shape_functions(self.points)
-        jac = np.einsum("eaI,qaj->eqIj", self.reference, self.dN)
+        jac = _jacobians(self.reference, self.dN)
         inv_jac, self.det = _inverse_and_det(jac)
         if np.any(self.det <= 0.0):
             bad = int(np.argmin(self.det.min(axis=1)))
@@ -94,14 +99,20 @@ class Region:
                 f"{name}: element {bad} has a non-positive reference Jacobian; "
                 "the mesh is tangled or not counter-clockwise"
             )
-        self.dNdX = np.einsum("qaj,eqjI->eqaI", self.dN, inv_jac)
+        if element.dim == 3:  # batched products: einsum is slow on 27-node elements
+            self.dNdX = np.matmul(self.dN[None], inv_jac)
+        else:
+            self.dNdX = np.einsum("qaj,eqjI->eqaI", self.dN, inv_jac)
         samples = element.sample_points(SAMPLES_PER_DIRECTION)
         self.sample_N, self.sample_dN = element.shape_functions(samples)
-        sample_jac = np.einsum("eaI,qaj->eqIj", self.reference, self.sample_dN)
-        self.sample_det = det2(sample_jac) if element.dim == 2 else np.linalg.det(sample_jac)
+        sample_jac = _jacobians(self.reference, self.sample_dN)
+        self.sample_det = det2(sample_jac) if element.dim == 2 else det3(sample_jac)
         eye = np.eye(element.dim)
         safe = np.where(np.abs(self.sample_det)[..., None, None] > 0, sample_jac, eye)
-        self.sample_inverse_jacobian = np.linalg.inv(safe)
+        if element.dim == 3:
+            self.sample_inverse_jacobian = inv3(safe)[0]
+        else:
+            self.sample_inverse_jacobian = np.linalg.inv(safe)
 
     @property
     def dim(self) -> int:
