@@ -87,6 +87,7 @@ nav:
       - Configuration: configuration.md
       - Material laws: materials.md
       - A culture under the confiner: culture.md
+      - Three dimensions (foundation): 3d.md
       - Sweeps on Dask: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:

@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.fem import ELEMENTS, HEX27, KINEMATICS, DofMap, Region, SolidBody, ThreeD
+from confiner.fem import ELEMENTS, HEX27, KINEMATICS, DofMap, Region, SolidBody, ThreeD, _solid3d
 from confiner.fem._hex27 import mirror_permutation
-from confiner.fem._solid3d import CHUNK
 from confiner.materials import MooneyRivlin, NeoHooke, Ogden
 from confiner.mesh._hex_block import hex_block_cells
 
@@ -139,10 +138,10 @@ def test_3d_forces_and_tangent_against_finite_differences(name: str, record) -> 
     assert np.abs(K - np.swapaxes(K, 1, 2)).max() < 1e-12 * np.abs(K).max()
 
 
-def test_3d_tangent_equals_the_dense_operator_form() -> None:
+def test_3d_tangent_equals_the_dense_operator_form(monkeypatch: pytest.MonkeyPatch) -> None:
     """The dN/dX contraction (chunked) equals sum_q B^T A B with the dense ThreeD B."""
     points, cells = distorted_cube(n=2, seed=5)
-    cells = np.concatenate([cells] * (CHUNK // 8 + 1))  # more than one chunk
+    monkeypatch.setattr(_solid3d, "CHUNK", 3)  # 8 elements in three chunks, the last short
     region = Region(points, cells, HEX27)
     law = LAWS["mooney_rivlin"]
     body = SolidBody(region, ThreeD(), law)
