@@ -8,6 +8,7 @@ from confiner.contact._curve import (
 )
 from confiner.contact._mortar import MortarContact, MortarSurface, mortar_surface
 from confiner.contact._pairs import ContactSet, PlaneContact
+from confiner.contact._plane3d import PlaneContact3D, face_points
 from confiner.contact._surface import SurfacePoints, surface_nodes
 from confiner.contact._terms import ContactContribution
 
@@ -18,8 +19,10 @@ __all__ = [
     "MortarContact",
     "MortarSurface",
     "PlaneContact",
+    "PlaneContact3D",
     "SmoothMasterCurve",
     "SurfacePoints",
+    "face_points",
     "mortar_surface",
     "point_curve_gap",
     "smooth_master_curve",
