@@ -128,3 +128,53 @@ def test_block_pressed_onto_the_glass_is_uniaxial_stress(s: float, record) -> No
     assert np.abs(contact.gaps(xc)).max() < 1e-8
     assert err < 1e-7
     assert force == pytest.approx(-pzz, rel=1e-6)
+
+
+def test_sliding_hemisphere_pressed_onto_the_glass(record) -> None:
+    """The quarter hemisphere resting on the glass (a sliding base: contact only),
+    pressed at its cap (z >= 0.45, u_z = -0.08 D0): the base stays on the glass to the
+    gap tolerance, its rim slides outwards, and the glass carries the cap's load."""
+    mesh = build_confiner_mesh_3d(
+        MeshSpec3D(cell_core=2, cell_shell=1, gel_size=1.0), gel_height=1.0, gel_half_width=1.0
+    )
+    cells = mesh.regions["cell"]
+    nodes, local = np.unique(cells, return_inverse=True)
+    points, cells = mesh.points[nodes], local.reshape(cells.shape)
+    x, y, z = points.T
+    base = boundary_faces(cells, np.abs(z) < 1e-12)
+    surface = face_points(points, base)
+    contact = PlaneContact3D("cell-glass", surface, penalty=100.0 / surface.size)
+    fixed = np.zeros((len(points), 3), dtype=bool)
+    fixed[np.abs(x) < 1e-12, 0] = True
+    fixed[np.abs(y) < 1e-12, 1] = True
+    cap = z >= 0.45
+    fixed[cap, 2] = True
+    pattern = np.zeros((len(points), 3))
+    pattern[cap, 2] = -0.08
+    body = SolidBody(Region(points, cells, HEX27), ThreeD(), NeoHooke.from_youngs(1.0, 0.45))
+    loaded = 3 * np.flatnonzero(cap) + 2
+    problem = Problem(points, [body], [contact], fixed.ravel(), pattern.ravel(), loaded)
+    result = ramp(
+        problem,
+        1.0,
+        make_linear_solver("auto"),
+        NewtonSettings(),
+        SteppingSettings(initial_step=0.5, max_step=1.0, gap_tolerance=1e-9),
+    )
+    assert result.converged, result.reason
+    u = problem.displacement(result.q, 1.0)
+    xc = problem.positions(u)
+    gaps = contact.gaps(xc)
+    glass = float(np.sum(contact.pressure(xc) * surface.weight))
+    f = np.zeros_like(u)
+    np.add.at(f, body.dofs, body.element_forces(u))
+    cap_load = -float(f[loaded].sum())
+    rim = surface.nodes[np.abs(np.hypot(x, y)[surface.nodes] - 0.5) < 1e-9]
+    slide = float(np.min(np.hypot(*xc[rim, :2].T)) - 0.5)
+    record("3D sliding hemisphere pressed onto the glass (quarter, cap u_z = -0.08 D0)",
+           f"max |gap| {np.abs(gaps).max():.1e}, glass/cap force {glass / cap_load - 1:.1e}, "
+           f"rim slide {slide:.4f} D0", "gaps closed; glass carries the cap's load",
+           "gap 1e-8, force 1e-6", "Uzawa to gap_tolerance 1e-9")  # fmt: skip
+    assert np.abs(gaps).max() < 1e-8 and body.min_jacobian(u) > 0
+    assert glass == pytest.approx(cap_load, rel=1e-6)
+    assert slide > 0.005
