@@ -48,9 +48,9 @@ def face_points(points: Array, faces: IntArray) -> SurfacePoints:
     t2 = np.einsum("ga,fai->fgi", dN[:, :, 1], X)
     dA = np.linalg.norm(np.cross(t1, t2), axis=-1) * w  # (F, g)
     per_node = np.einsum("ga,fg->fa", N, dA)
-    weight = np.bincount(
-        faces.ravel(), weights=per_node.ravel(), minlength=len(points)
-    ).astype(np.float64)
+    weight = np.bincount(faces.ravel(), weights=per_node.ravel(), minlength=len(points)).astype(
+        np.float64
+    )
     nodes = np.unique(faces)
     return SurfacePoints(nodes=nodes, weight=weight[nodes], size=np.sqrt(weight[nodes]))
 
