@@ -72,6 +72,10 @@ def test_homogeneous_deformation_on_a_distorted_hex27_patch(
     # At strains of 1e-4 the energy (~1e-8) is a difference of O(1) terms: its
     # round-off is eps / 1e-8 ~ 1e-8 relative per term, summed over 729 points.
     assert err_w < (1e-8 if scale == 1.0 else 1e-5)
+    # The nodal Cauchy stress (VTU output) is sigma(F0) = P F0^T / J at every node.
+    sigma = body.cauchy_stress_at_nodes(u, len(points))
+    expected = law.stress(F0) @ F0.T / np.linalg.det(F0)
+    assert np.abs(sigma - expected).max() < TOL * scale
     # Interior nodes carry no net force (equilibrium of the homogeneous state).
     f = np.zeros_like(u)
     np.add.at(f, body.dofs, body.element_forces(u))
