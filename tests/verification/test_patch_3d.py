@@ -116,3 +116,48 @@ def test_uniaxial_stress_of_a_block_against_closed_form_neo_hooke(s: float, reco
     assert err_p < TOL
     assert abs(reaction - pzz) < TOL
     assert np.abs(P[..., 0, 0]).max() < TOL and np.abs(P[..., 1, 1]).max() < TOL
+
+
+def test_a_history_dependent_law_in_3d_matches_backward_euler(record) -> None:
+    """The test law of tests/unit/test_stateful_law.py on the distorted hex27 cube:
+    rollers on x = 0, y = 0, z = 0, the top pulled to 1.2 then held; F = diag(a, a, s)
+    and each committed step's a is the backward-Euler root of the free sides' traction
+    P_11 + eta (a - a_n) / dt = 0 at that step's time and duration."""
+    from confiner.solver import PistonProgram
+    from tests.unit.test_stateful_law import ETA, _ViscousNeoHooke
+
+    elastic = NeoHooke.from_youngs(1.0, 0.3)
+    points, cells = distorted_cube(n=2, seed=12)
+    body = SolidBody(Region(points, cells, HEX27), ThreeD(), _ViscousNeoHooke(elastic, ETA))
+    x, y, z = points.T
+    prescribed = np.column_stack([np.abs(x) < 1e-12, np.abs(y) < 1e-12,
+                                  (np.abs(z) < 1e-12) | (np.abs(z - 1) < 1e-12)])  # fmt: skip
+    pattern = np.zeros((len(points), 3))
+    pattern[:, 2] = np.where(np.abs(z - 1.0) < 1e-12, 1.0, 0.0)
+    problem = Problem(points, [body], [], prescribed.ravel(), pattern.ravel(), np.zeros(0, int))
+    result = ramp(
+        problem,
+        PistonProgram((0.0, 1.0, 3.0), (0.0, 0.2, 0.2)),
+        make_linear_solver("auto"),
+        NewtonSettings(residual_rtol=1e-12, residual_atol=1e-13, increment_atol=1e-12),
+        SteppingSettings(initial_step=0.25, max_step=0.25),
+    )
+    assert result.converged, result.reason
+    side = np.flatnonzero(np.abs(x - 1.0) < 1e-12)
+    a_prev, t_prev, error, stretches = 1.0, 0.0, 0.0, []
+    for rec in result.steps:
+        dt, s = rec.time - t_prev, 1.0 + rec.load
+
+        def traction(a: float, s: float = s, a_prev: float = a_prev, dt: float = dt) -> float:
+            return float(elastic.stress(np.diag([a, a, s]))[0, 0]) + ETA / dt * (a - a_prev)
+
+        a = brentq(traction, 0.5, 1.5, xtol=1e-15, rtol=1e-15)
+        error = max(error, float(np.abs(1.0 + rec.u.reshape(-1, 3)[side, 0] - a).max()))
+        a_prev, t_prev = a, rec.time
+        stretches.append(a)
+    record("3D stateful law: ramp-hold against backward Euler (hex27 patch)", f"{error:.1e}",
+           "homogeneous root", "1e-9", "exact on a patch; Newton tolerance 1e-12")  # fmt: skip
+    assert any(rec.time > 1.0 for rec in result.steps)
+    assert error < 1e-9
+    held = [a for a, rec in zip(stretches, result.steps, strict=True) if rec.time >= 1.0]
+    assert held[0] - held[-1] > 1e-3  # the sides creep inwards during the hold
