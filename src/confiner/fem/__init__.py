@@ -4,12 +4,13 @@ from confiner.fem._assembly import ReducedAssembler
 from confiner.fem._body import SolidBody
 from confiner.fem._cavity_pressure import CavityPressure
 from confiner.fem._dofs import DofMap
-from confiner.fem._element import ELEMENTS, QUAD9, Element, Quad9
+from confiner.fem._element import ELEMENTS, HEX27, QUAD9, Element, Hex27, Quad9
 from confiner.fem._kinematics import (
     KINEMATICS,
     Axisymmetric,
     Kinematics,
     PlaneStrain,
+    ThreeD,
     kinematics_from_name,
 )
 from confiner.fem._region import Region
@@ -17,12 +18,14 @@ from confiner.fem._surface_tension import SurfaceTension
 
 __all__ = [
     "ELEMENTS",
+    "HEX27",
     "KINEMATICS",
     "QUAD9",
     "Axisymmetric",
     "CavityPressure",
     "DofMap",
     "Element",
+    "Hex27",
     "Kinematics",
     "PlaneStrain",
     "Quad9",
@@ -30,5 +33,6 @@ __all__ = [
     "Region",
     "SolidBody",
     "SurfaceTension",
+    "ThreeD",
     "kinematics_from_name",
 ]

@@ -14,7 +14,7 @@ from confiner.results._result import (
     Result,
     ResultMesh,
 )
-from confiner.results._vtu import write_vtu
+from confiner.results._vtu import write_state_vtu, write_vtu
 
 __all__ = [
     "HISTORY_COLUMNS",
@@ -30,5 +30,6 @@ __all__ = [
     "lateral_diameter",
     "sample_edges",
     "write_history",
+    "write_state_vtu",
     "write_vtu",
 ]
