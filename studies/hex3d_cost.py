@@ -14,8 +14,8 @@ then the scatter), one PARDISO factorisation and solve of K du = -r; with
 from __future__ import annotations
 
 import argparse
-import os
 import json
+import os
 import platform
 import resource
 import subprocess
@@ -127,8 +127,8 @@ def main() -> None:
     for case in args.cases:
         cmd = [sys.executable, __file__, "--one", case] + (["--newton"] if args.newton else [])
         line = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
-        record = {**json.loads(line.strip().splitlines()[-1]), "commit": commit,
-                  "machine": f"{platform.node()} ({platform.processor() or platform.machine()})"}  # fmt: skip
+        machine = f"{platform.node()} ({platform.processor() or platform.machine()})"
+        record = {**json.loads(line.strip().splitlines()[-1]), "commit": commit, "machine": machine}
         print(json.dumps(record))
         with out.open("a", encoding="utf-8") as fh:
             fh.write(json.dumps(record) + "\n")

@@ -125,11 +125,11 @@ def description_text(description: dict[str, Any]) -> str:
 
 def main() -> None:
     """Write the CSV and its JSON description."""
-    from confiner._files import write_bytes_atomic
+    from confiner._files import write_atomic
 
     text, description = make_example()
-    write_bytes_atomic(OUT / f"{FILE_STEM}.csv", text.encode())
-    write_bytes_atomic(OUT / f"{FILE_STEM}.json", description_text(description).encode())
+    write_atomic(OUT / f"{FILE_STEM}.csv", text.encode())
+    write_atomic(OUT / f"{FILE_STEM}.json", description_text(description).encode())
     print(f"wrote {OUT / FILE_STEM}.csv and .json ({text.count(chr(10)) - 1} cells)")
 
 
