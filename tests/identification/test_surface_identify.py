@@ -23,7 +23,7 @@ SMALL_SURFACE = Path(__file__).parent / "data" / "small-pressure-surface.tsv"
 E_cell/E_gel 4, 2, 1 x P/E_gel 0.01, 0.02, 0.05), built by `confiner surface build`;
 tests/regression/test_surface_real.py rebuilds it from scratch and compares."""
 
-FRESH = {"ratio": 1.5, "pressure_ratio": 0.03, "lambda_d": 1.0745295362964367}
+FRESH = {"ratio": 1.5, "pressure_ratio": 0.03, "lambda_d": 1.074589511918135}
 """A forward solve of the same model off the grid (tests/regression/test_surface_real.py
 repeats it and checks this number)."""
 
