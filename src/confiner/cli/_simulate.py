@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from typing import Any
 
@@ -61,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
     from confiner import __version__
     from confiner._files import check_output
     from confiner.model import build_model, piston_program, solve
+    from confiner.model._cortex import cell_summary
     from confiner.plots import plot_deformed
     from confiner.results import check_history_output, write_history, write_vtu
 
@@ -129,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print("(dimensionless: lengths in initial cell diameters D0, stresses in E_gel)")
         print(f"status          {result.status} ({result.reason})")
-        print(f"E_cell/E_gel    {config.modulus_ratio:g}")
+        print(f"cell            {cell_summary(config)}")
         if result.converged:
             print(f"lambda_d        {result.lambda_d:.6f}  (Df/D0)")
         else:
@@ -149,6 +151,8 @@ def run(args: argparse.Namespace) -> int:
             )
         print(f"piston pressure {result.piston_pressure:.6g} E_gel")
         print(f"cell V/V0       {result.volume_ratio:.6f}")
+        if math.isfinite(result.interior_pressure):
+            print(f"interior p      {result.interior_pressure:.6g} E_gel")
         print(f"energy          {result.energy:.9g} E_gel D0^3")
         print(f"min J           {result.min_jacobian:.4f}")
         print(f"penetration     {result.max_penetration:.3g} D0")
@@ -176,7 +180,9 @@ def _culture(config: Any, cells_per_mm2: float | None, d0_um: float | None) -> A
 
 def _chart_title(config: Any, result: Any) -> str:
     """The history chart's title: the cell, the time scale and the outcome."""
+    from confiner.model._cortex import cell_summary
+
     return (
-        f"E_cell/E_gel = {config.modulus_ratio:g}, t_s = {config.load.time_scale_s:g} s: "
+        f"{cell_summary(config)}, t_s = {config.load.time_scale_s:g} s: "
         f"{result.status}, final lambda_d = {result.lambda_d:.4f}"
     )

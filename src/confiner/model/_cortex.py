@@ -57,6 +57,30 @@ def interior_modulus(config: Config) -> float:
     return config.modulus_ratio if ratio is None else ratio
 
 
+def cell_summary(config: Config) -> str:
+    """The cell's moduli in words, for a summary line or a chart title.
+
+    Examples
+    --------
+    >>> from confiner.config import Config
+    >>> cell_summary(Config())
+    'E_cell/E_gel = 1'
+    >>> fluid = {"cell.model": "cortex_shell", "cell.interior": "fluid"}
+    >>> cell_summary(Config().with_updates(fluid))
+    'cortex E/E_gel = 10 (0.013 D0, T = 0), fluid interior eta = 0.04 E_gel t_s'
+    """
+    if not is_cortex_shell(config):
+        return f"E_cell/E_gel = {config.modulus_ratio:g}"
+    cell = config.cell
+    cortex = (
+        f"cortex E/E_gel = {cell.cortex_modulus_ratio:g} ({cell.cortex_thickness:g} D0, "
+        f"T = {cell.cortex_tension:g})"
+    )
+    if cell.interior == "fluid":
+        return f"{cortex}, fluid interior eta = {cell.interior_viscosity:g} E_gel t_s"
+    return f"{cortex}, interior E/E_gel = {interior_modulus(config):g}"
+
+
 def cell_stiffness(config: Config) -> float:
     """The cell's stiffest modulus / E_gel (the contact penalty's scale)."""
     if not is_cortex_shell(config):
