@@ -75,6 +75,20 @@ def closed_boundary_edges(cells: IntArray) -> IntArray:
     return edges[counts[inverse.ravel()] == 1]
 
 
+def affine_factor(kinematics: Kinematics, what: str = "volume") -> tuple[float, float]:
+    """(a, b) of the kinematics' measure factor f(r) = a + b r (axisymmetric 2 pi r,
+    plane strain 1); an error if it is not affine (``what`` names the measure)."""
+    f0, f1 = (float(v) for v in kinematics.volume_factor(np.array([0.0, 1.0])))
+    if not np.isclose(float(kinematics.volume_factor(np.array([2.0]))[0]), 2 * f1 - f0):
+        raise ValueError(f"{kinematics.name}: the {what} factor f(r) must be affine in r")
+    return f0, f1 - f0
+
+
+def edge_dofs(edges: IntArray) -> IntArray:
+    """Global DOFs of every quadratic edge, (m, 6): (r0, z0, r1, z1, r2, z2)."""
+    return (2 * edges[:, :, None] + np.arange(2)).reshape(len(edges), 6)
+
+
 class EnclosedVolume:
     """Volume enclosed by a set of quadratic boundary edges, with exact derivatives.
 
@@ -105,15 +119,12 @@ class EnclosedVolume:
         self.points = np.asarray(points, dtype=float)
         self.edges = np.asarray(edges, dtype=np.int64).reshape(-1, 3)
         self.kinematics = kinematics
-        f0, f1 = (float(v) for v in kinematics.volume_factor(np.array([0.0, 1.0])))
-        if not np.isclose(float(kinematics.volume_factor(np.array([2.0]))[0]), 2 * f1 - f0):
-            raise ValueError(f"{kinematics.name}: the volume factor f(r) must be affine in r")
         # g(r) = a r + b r^2 / 2 with f(r) = a + b r.
-        self._a, self._b = f0, f1 - f0
+        self._a, self._b = affine_factor(kinematics, "volume")
         xi, self._w = gauss_legendre_1d(EDGE_QUADRATURE_ORDER)
         self._N, self._dN = _edge_basis(xi)  # (Q, 3)
         #: Global DOFs of every edge, (m, 6): (r0, z0, r1, z1, r2, z2).
-        self.dofs = (2 * self.edges[:, :, None] + np.arange(2)).reshape(len(self.edges), 6)
+        self.dofs = edge_dofs(self.edges)
 
     @property
     def n_dofs(self) -> int:

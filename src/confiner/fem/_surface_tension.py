@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._enclosed_volume import _edge_basis
+from confiner.fem._enclosed_volume import _edge_basis, affine_factor, edge_dofs
 from confiner.fem._global_term import TermHessian
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._quad9 import gauss_legendre_1d
@@ -85,14 +85,11 @@ class SurfaceTension:
         self.kinematics = kinematics
         self.tension = float(tension)
         self.name = name
-        f0, f1 = (float(v) for v in kinematics.volume_factor(np.array([0.0, 1.0])))
-        if not np.isclose(float(kinematics.volume_factor(np.array([2.0]))[0]), 2 * f1 - f0):
-            raise ValueError(f"{kinematics.name}: the area factor f(r) must be affine in r")
-        self._a, self._b = f0, f1 - f0
+        self._a, self._b = affine_factor(kinematics, "area")
         xi, self._w = gauss_legendre_1d(SURFACE_QUADRATURE_ORDER)
         self._N, self._dN = _edge_basis(xi)  # (Q, 3)
         #: Global DOFs of every edge, (m, 6): (r0, z0, r1, z1, r2, z2).
-        self.dofs = (2 * self.edges[:, :, None] + np.arange(2)).reshape(len(self.edges), 6)
+        self.dofs = edge_dofs(self.edges)
 
     @property
     def n_dofs(self) -> int:
