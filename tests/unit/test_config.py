@@ -24,7 +24,7 @@ def test_defaults_are_the_documented_ones() -> None:
     [
         ("cell.nu", 0.5, "cell.nu = 0.5 is outside the allowed range [0, 0.5)"),
         ("cell.modulus_ratio", -1.0, "cell.modulus_ratio"),
-        ("model.kinematics", "3d", "'axisymmetric', 'plane_strain'"),
+        ("model.kinematics", "4d", "'axisymmetric', 'plane_strain', '3d'"),
         ("load.mode", "force", "load.mode"),
         ("cell.colour", "red", "unknown key cell.colour"),
         ("nosuch.key", 1, "unknown section 'nosuch'"),

@@ -69,6 +69,13 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     if args.cells_per_mm2 is not None or args.d0_um is not None:
         config = _culture(config, args.cells_per_mm2, args.d0_um)
+    if args.plot and config.model.kinematics == "3d":
+        from confiner._errors import UsageError
+
+        raise UsageError(
+            "--plot draws the 2D models; for model.kinematics = 3d write ParaView files "
+            "with --vtu PATH"
+        )
     if args.plot:
         check_output(args.plot, force=args.force, suffixes=(".png", ".svg", ".pdf"), what="plot")
     if args.vtu:

@@ -275,12 +275,12 @@ class GelConfig:
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """Kinematics of the 2D model."""
+    """Kinematics of the model: axisymmetric or plane strain (2D), or 3d (docs/3d.md)."""
 
     kinematics: str = "axisymmetric"
 
     def __post_init__(self) -> None:
-        _check_choice("model.kinematics", self.kinematics, ("axisymmetric", "plane_strain"))
+        _check_choice("model.kinematics", self.kinematics, ("axisymmetric", "plane_strain", "3d"))
 
 
 @dataclass(frozen=True)

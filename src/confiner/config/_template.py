@@ -77,7 +77,7 @@ KEY_NOTES: dict[str, str] = {
     "gel.volume_penalty": "the same on the gel slab's volume, [0, 1e6], 0: off",
     "gel.prony_fractions": "viscoelastic gel: Prony fractions (list, sum < 1); []: elastic",
     "gel.prony_times": "relaxation times tau_i / t_s (list, one per fraction)",
-    "model.kinematics": "axisymmetric | plane_strain",
+    "model.kinematics": "axisymmetric | plane_strain | 3d (docs/3d.md; geometry.symmetry)",
     "load.mode": "displacement (piston travel) | pressure",
     "load.displacement": "piston travel / D0, (0, 2]",
     "load.pressure_ratio": "piston pressure / E_gel, (0, 10] (pressure mode)",

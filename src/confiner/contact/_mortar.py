@@ -283,27 +283,35 @@ class MortarContact:
         its tangential node motions (negative stiffness), see
         :mod:`confiner.fem._psd`.
         """
-        surf = self.surface
-        coef = surf.node_coef
         pg, energy, d2_gap, active, a = self._point_terms(x)
         used = a != 0.0
         point_hess = (
             a[used, None, None] * pg.hess[used]
             if geometric
-            else np.zeros((int(used.sum()), 20, 20))
+            else np.zeros((int(used.sum()), *pg.hess.shape[1:]))
         )
         if convex and geometric:
             point_hess = project_psd(point_hess)
-        blocks = [(stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used], point_hess)]
-        # Per active node: d2Phi (grad g_j)(grad g_j)^T over the union of its points' stencils.
-        act = np.flatnonzero(active)
-        if len(act):
-            pts = surf.node_points[act]  # (k, t)
-            v = (coef[act][:, :, None] * pg.grad[pts]).reshape(len(act), -1)
-            node_dofs = stencil_dofs(pg.nodes[pts].reshape(len(act), -1))
-            h_node = d2_gap[act, None, None] * v[:, :, None] * v[:, None, :]
-            blocks.append((node_dofs, np.zeros_like(v), h_node))
+        blocks = [(self._stencil(pg.nodes[used]), a[used, None] * pg.grad[used], point_hess)]
+        blocks += self._node_blocks(pg, np.flatnonzero(active), d2_gap)
         return ContactContribution(float(energy.sum()), blocks)
+
+    def _stencil(self, nodes: IntArray) -> IntArray:
+        """Global DOFs of each row of node stencils."""
+        return stencil_dofs(nodes)
+
+    def _node_blocks(
+        self, pg: _PointGaps, act: IntArray, d2_gap: Array
+    ) -> list[tuple[IntArray, Array, Array]]:
+        """Per active node: d2Phi (grad g_j)(grad g_j)^T over the union of its points' stencils."""
+        if not len(act):
+            return []
+        surf = self.surface
+        pts = surf.node_points[act]  # (k, t)
+        v = (surf.node_coef[act][:, :, None] * pg.grad[pts]).reshape(len(act), -1)
+        node_dofs = stencil_dofs(pg.nodes[pts].reshape(len(act), -1))
+        h_node = d2_gap[act, None, None] * v[:, :, None] * v[:, None, :]
+        return [(node_dofs, np.zeros_like(v), h_node)]
 
     def _point_terms(self, x: Array) -> tuple[_PointGaps, Array, Array, NDArray[np.bool_], Array]:
         """Point gaps, nodal AL terms and a_q = sum_j dPhi/dg_j coef_jq per point.
@@ -328,7 +336,7 @@ class MortarContact:
         """
         pg, _, _, _, a = self._point_terms(x)
         used = a != 0.0
-        return [(stencil_dofs(pg.nodes[used]), a[used, None] * pg.grad[used])]
+        return [(self._stencil(pg.nodes[used]), a[used, None] * pg.grad[used])]
 
     def pressure(self, x: Array) -> Array:
         """Nodal contact pressure <lambda - p g>_+."""

@@ -131,6 +131,16 @@ class ConfinerMesh3D:
         return len(self.points)
 
     @property
+    def cell_regions(self) -> tuple[str, ...]:
+        """The regions that make the cell."""
+        return ("cell",)
+
+    @property
+    def cell_surface(self) -> IntArray:
+        """The cell's outer surface nodes (sorted)."""
+        return self.boundaries["cell_surface"]
+
+    @property
     def element(self) -> str:
         """The element type of every region."""
         return HEX27.name

@@ -262,13 +262,14 @@ class Model:
         for pair in self.contacts.values():
             nodes, values = pair.nodal_pressure(x)
             pressure[nodes] = np.maximum(pressure[nodes], values)
-        return {
-            "cauchy_stress_rr": sigma[:, 0, 0],
-            "cauchy_stress_zz": sigma[:, 1, 1],
-            "cauchy_stress_rz": sigma[:, 0, 1],
-            "cauchy_stress_thth": sigma[:, 2, 2],
-            "contact_pressure": pressure,
-        }
+        if self.kinematics.dim == 3:
+            names = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2),
+                     "yz": (1, 2)}  # fmt: skip
+        else:
+            names = {"rr": (0, 0), "zz": (1, 1), "rz": (0, 1), "thth": (2, 2)}
+        out = {f"cauchy_stress_{k}": sigma[:, i, j] for k, (i, j) in names.items()}
+        out["contact_pressure"] = pressure
+        return out
 
 
 def config_mesh(config: Config, length_scale: float = 1.0) -> ConfinerMesh:
@@ -304,6 +305,12 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         checking that the model has no intrinsic length scale: every result is
         the same in D0 units (``tests/verification/test_forward_model.py``).
     """
+    if config.model.kinematics == "3d":
+        from confiner.model._build3d import build_model_3d
+
+        if length_scale != 1.0:
+            raise ValueError("length_scale is a check of the 2D models only")
+        return build_model_3d(config)
     mesh = config_mesh(config, length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio

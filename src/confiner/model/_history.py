@@ -15,12 +15,14 @@ Time is kept twice: ``time`` in units of the time scale t_s, ``time_s`` in secon
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.model._measure3d import cell_height_3d, lateral_diameter_3d
 from confiner.model._unit_cell import area_per_cell
 from confiner.results import cell_height, lateral_diameter
 
@@ -92,7 +94,15 @@ def history_rows(
     tuple of dict
         Dimensionless values (D0, E_gel, t_s) except ``time_s`` (seconds).
     """
-    edges = model.mesh.cell_surface_edges
+    if model.kinematics.dim == 3:
+        from confiner.model._build3d import model_mesh_3d
+
+        faces = model_mesh_3d(model).faces["cell_surface"]
+        diameter = functools.partial(lateral_diameter_3d, faces=faces)
+        height = functools.partial(cell_height_3d, faces=faces)
+    else:
+        diameter = functools.partial(lateral_diameter, surface_edges=model.mesh.cell_surface_edges)
+        height = functools.partial(cell_height, surface_edges=model.mesh.cell_surface_edges)
     scale = model.config.load.time_scale_s
     area = area_per_cell(model.config)
     rows = []
@@ -102,8 +112,8 @@ def history_rows(
             "time": rec.time,
             "time_s": rec.time * scale,
             "displacement": rec.load,
-            "lambda_d": lateral_diameter(x, edges),
-            "height": cell_height(x, edges),
+            "lambda_d": diameter(x),
+            "height": height(x),
             "piston_force": rec.piston_force,
             "piston_pressure": rec.piston_force / area,
             "energy": rec.energy,

@@ -6,12 +6,21 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.config._load_program import program_breakpoints
 from confiner.model._build import Model, build_model
+from confiner.model._build3d import SYMMETRY_FACTOR, model_mesh_3d
 from confiner.model._cortex import interior_pressure
 from confiner.model._history import StepColumns, history_rows, with_columns
+from confiner.model._measure3d import (
+    cell_height_3d,
+    deepest_penetration_3d,
+    lateral_diameter_3d,
+    lowest_point_3d,
+)
 from confiner.model._piston import PistonForceProblem
 from confiner.model._unit_cell import area_per_cell, beyond_the_side
 from confiner.results import (
@@ -98,6 +107,8 @@ def piston_program(config: Config) -> PistonProgram:
 
 def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
     """The measured quantities of the final state, and its deepest penetration."""
+    if model.kinematics.dim == 3:
+        return _measure_3d(model, ramp_result)
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
@@ -129,6 +140,38 @@ def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Pen
     }, penetration
 
 
+def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
+    """The 3D form of :func:`_measure`: forces and energies of the whole cell and gel
+    (the symmetry model's times :data:`~confiner.model._build3d.SYMMETRY_FACTOR`)."""
+    problem = model.problem
+    u = problem.displacement(ramp_result.q, ramp_result.load)
+    x = problem.positions(u)
+    mesh = model_mesh_3d(model)
+    faces = mesh.faces["cell_surface"]
+    factor = SYMMETRY_FACTOR[mesh.symmetry]
+    _, f_int = problem.gradient(u)
+    gc = model.gel_cell
+    piston_force = factor * problem.piston_force(f_int)
+    pos = gc.positions(x)
+    radial = np.column_stack([np.hypot(pos[:, 0], pos[:, 1]), pos[:, 2]])
+    penetration = deepest_penetration_3d(x, problem.contacts, mesh)
+    return {
+        "lambda_d": lateral_diameter_3d(x, faces),
+        "height": cell_height_3d(x, faces),
+        "contact_radius": contact_radius(radial, gc.pressure(x)),
+        "piston_force": piston_force,
+        "piston_pressure": piston_force / piston_area(model.config),
+        "displacement": ramp_result.load,
+        "volume_ratio": model.cell_volume_ratio(u),
+        "energy": factor * problem.energy(u).elastic,
+        "min_jacobian": problem.min_jacobian(u),
+        "max_penetration": penetration.depth,
+        "lowest_point": lowest_point_3d(x, faces),
+        "self_intersections": 0,
+        "interior_pressure": None,
+    }, penetration
+
+
 def _validity(
     config: Config, measured: dict[str, Any], penetration: Penetration
 ) -> tuple[str, str] | None:
@@ -157,6 +200,7 @@ def result_mesh(model: Model) -> ResultMesh:
         cell_regions=mesh.cell_regions,
         cell_surface=mesh.cell_surface,
         kinematics=model.kinematics.name,
+        element=getattr(mesh, "element", "quad9"),
     )
 
 

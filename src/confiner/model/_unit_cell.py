@@ -68,6 +68,8 @@ def area_per_cell(config: Config) -> float:
     per unit depth (plane strain half model; spacing / 2 for a unit cell).
     """
     radius = outer_radius(config)
+    if config.model.kinematics == "3d":  # the whole gel box, side 2 R
+        return 4.0 * radius**2
     return math.pi * radius**2 if config.model.kinematics == "axisymmetric" else radius
 
 

@@ -1,0 +1,670 @@
+"""Weighted-gap frictionless contact of a 3D slave surface on a master surface of quad9 faces.
+
+The 3D counterpart of :mod:`confiner.contact._mortar`. Each slave node j gets one
+constraint on its weighted gap
+
+    g_j = (1 / W_j) * integral(phi_j * g dA),   W_j = integral(phi_j dA),
+
+over the slave faces (4 x 4 Gauss points per quad9 face), phi_j the piecewise
+bilinear hat of node j on the face's 3 x 3 node grid, and g the signed distance of
+the slave point to the master surface along the master's outward normal. The
+master is the cell's quad9 faces themselves (C0 across their edges; see
+docs/3d.md for what that costs and why it was chosen).
+
+The gap of a point p on a master face c(xi) is g = (p - c(xi*)) . n(xi*), with
+xi* the closest-point projection, R_a = (p - c) . c_,a = 0. Its derivatives with
+respect to the point and the face's nine nodes are exact: with G(xi, w) =
+(p - c) . n and the implicit xi*(w) (xi_w = -R_xi^-1 R_w), and G_xi = 0 at the
+projection,
+
+    dg/dw   = G_w,
+    d2g/dw2 = G_ww + G_wxi xi_w + xi_w^T G_xiw + xi_w^T G_xixi xi_w,
+
+all from the derivatives of G in (p - c, c_,1, c_,2), which are closed forms of the
+unit normal of a cross product.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from confiner.contact._mortar import MortarContact
+from confiner.contact._terms import ContactContribution
+from confiner.fem._psd import project_psd
+from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d
+from confiner.fem._quad9 import shape_functions as quad9_shape_functions
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Gauss points per direction on each slave face.
+POINTS_PER_DIRECTION = 4
+#: Master faces tried for each slave point (the nearest by their centre node).
+CANDIDATE_FACES = 6
+
+#: A patch basis and its derivatives up to third order: N (k, K), dN (k, K, 2),
+#: d2N (k, K, 2, 2), d3N (k, K, 2, 2, 2).
+Jets = tuple[Array, Array, Array, Array]
+
+_IX = np.rint(NODE_XI[:, 0]).astype(np.int64) + 1
+_IY = np.rint(NODE_XI[:, 1]).astype(np.int64) + 1
+
+
+def stencil_dofs_3d(nodes: IntArray) -> IntArray:
+    """Global DOFs (3 per node) of each row of node stencils, shape (k, 3 n)."""
+    return (3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 3 * nodes.shape[1])
+
+
+def _lagrange_jets(s: Array) -> tuple[Array, Array, Array]:
+    """Quadratic Lagrange basis on -1, 0, 1 and its first and second derivatives."""
+    one = np.ones_like(s)
+    L = np.stack([0.5 * s * (s - 1.0), 1.0 - s * s, 0.5 * s * (s + 1.0)], axis=-1)
+    dL = np.stack([s - 0.5, -2.0 * s, s + 0.5], axis=-1)
+    d2L = np.stack([one, -2.0 * one, one], axis=-1)
+    return L, dL, d2L
+
+
+def quad9_jets(xi: Array) -> tuple[Array, Array, Array, Array]:
+    """Quad9 shape functions and their derivatives up to third order at ``xi`` (k, 2).
+
+    Returns N (k, 9), dN (k, 9, 2), d2N (k, 9, 2, 2) and d3N (k, 9, 2, 2, 2).
+    """
+    lx, dlx, d2lx = (v[:, _IX] for v in _lagrange_jets(xi[:, 0]))
+    ly, dly, d2ly = (v[:, _IY] for v in _lagrange_jets(xi[:, 1]))
+    zero = np.zeros_like(lx)
+    N = lx * ly
+    dN = np.stack([dlx * ly, lx * dly], axis=-1)
+    d2N = np.stack(
+        [np.stack([d2lx * ly, dlx * dly], -1), np.stack([dlx * dly, lx * d2ly], -1)], axis=-2
+    )
+    a112, a122 = d2lx * dly, dlx * d2ly
+    d3N = np.stack(
+        [
+            np.stack([np.stack([zero, a112], -1), np.stack([a112, a122], -1)], -2),
+            np.stack([np.stack([a112, a122], -1), np.stack([a122, zero], -1)], -2),
+        ],
+        axis=-3,
+    )
+    return N, dN, d2N, d3N
+
+
+def _skew(v: Array) -> Array:
+    """[v]x with [v]x w = v x w, for v of shape (k, 3)."""
+    out = np.zeros((*v.shape[:-1], 3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
+    return out
+
+
+def project_on_surface(
+    p: Array,
+    P: Array,
+    jets: Callable[[IntArray, Array, int], Jets],
+    xi0: Array,
+    box: tuple[float, float],
+) -> tuple[Array, Array]:
+    """Closest-point projection of points on surface patches (Newton on R_a = (p - c) . c_,a).
+
+    Parameters
+    ----------
+    p : ndarray, shape (k, 3)
+    P : ndarray, shape (k, K, 3)
+        Each point's patch: its control positions.
+    jets : callable
+        ``jets(rows, xi, order)`` -> the basis of the patches of points ``rows`` and
+        its derivatives up to ``order`` at ``xi`` (len(rows), 2).
+    xi0 : ndarray, shape (k, 2)
+        Start.
+    box : (float, float)
+        The patch's parameter range (the projection may end outside it).
+
+    Returns
+    -------
+    xi : ndarray, shape (k, 2)
+    gap : ndarray, shape (k,)
+        Signed distance along the patch normal c_,1 x c_,2 (positive outside).
+    """
+    xi = np.array(xi0, dtype=float)
+    width = box[1] - box[0]
+    rows = np.arange(len(p))
+    for _ in range(40):
+        N, dN, d2N, _ = jets(rows, xi[rows], 2)
+        Pr = P[rows]
+        t = np.einsum("kab,kai->kbi", dN, Pr)
+        r = p[rows] - np.einsum("ka,kai->ki", N, Pr)
+        R = np.einsum("ki,kbi->kb", r, t)
+        J = -np.einsum("kbi,kci->kbc", t, t) + np.einsum(
+            "ki,kbci->kbc", r, np.einsum("kabc,kai->kbci", d2N, Pr)
+        )
+        # Gauss-Newton (the metric) where the full Jacobian is not negative definite.
+        det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+        bad = (det <= 0.0) | (J[:, 0, 0] >= 0.0)
+        J[bad] = -np.einsum("kbi,kci->kbc", t[bad], t[bad])
+        step = -np.linalg.solve(J, R[..., None])[..., 0]
+        size = np.abs(step).max(axis=1)
+        step *= np.minimum(1.0, 0.25 * width / np.maximum(size, 1e-300))[:, None]
+        xi[rows] = np.clip(xi[rows] + step, box[0] - width, box[1] + width)
+        # Points whose last step was at round-off are done (one more step each for the
+        # quadratic rate's last digits).
+        rows = rows[size >= 1e-15 * width]
+        if not len(rows):
+            break
+    everyone = np.arange(len(p))
+    N, dN, _, _ = jets(everyone, xi, 1)
+    t = np.einsum("kab,kai->kbi", dN, P)
+    a = np.cross(t[:, 0], t[:, 1])
+    n = a / np.linalg.norm(a, axis=1)[:, None]
+    gap = np.einsum("ki,ki->k", p - np.einsum("ka,kai->ki", N, P), n)
+    return xi, gap
+
+
+def project_on_faces(p: Array, xm: Array) -> tuple[Array, Array]:
+    """Closest-point projection of points on quad9 faces (``xm`` (k, 9, 3)), from their
+    centres; see :func:`project_on_surface`."""
+    return project_on_surface(
+        p, xm, lambda rows, xi, order: quad9_jets(xi), np.zeros((len(p), 2)), (-1.0, 1.0)
+    )
+
+
+def point_face_gap(p: Array, xm: Array, xi: Array) -> tuple[Array, Array, Array | None]:
+    """Signed gap of points to their quad9 faces (``xm`` (k, 9, 3)) at the converged
+    projections ``xi`` and its exact derivatives; see :func:`point_surface_gap`."""
+    return point_surface_gap(p, xm, quad9_jets(xi))
+
+
+def point_surface_gap(
+    p: Array, xm: Array, jets: Jets, hessian: bool = True
+) -> tuple[Array, Array, Array | None]:
+    """Signed gap of points to their surface patches and its exact derivatives.
+
+    Parameters
+    ----------
+    p : ndarray, shape (k, 3)
+        The points.
+    xm : ndarray, shape (k, K, 3)
+        Each point's patch: its K control positions.
+    jets : tuple
+        The patch basis (k, K) and its derivatives up to third order at the
+        converged projections (:func:`project_on_surface`).
+
+    Returns
+    -------
+    gap : ndarray, shape (k,)
+    grad : ndarray, shape (k, 3 + 3 K)
+        With respect to (p, x_1 .. x_K), three components each.
+    hess : ndarray, shape (k, 3 + 3 K, 3 + 3 K), or None without ``hessian``
+    """
+    k = len(p)
+    N, dN, d2N, d3N = jets
+    n_w = 3 + 3 * N.shape[1]
+    c = np.einsum("ka,kai->ki", N, xm)
+    t = np.einsum("kab,kai->kbi", dN, xm)  # (k, 2, 3)
+    r = p - c
+    a = np.cross(t[:, 0], t[:, 1])
+    s = np.linalg.norm(a, axis=1)
+    n = a / s[:, None]
+    g = np.einsum("ki,ki->k", r, n)
+    eye = np.eye(3)
+    P = eye - n[:, :, None] * n[:, None, :]
+    q = np.einsum("kij,kj->ki", P, r) / s[:, None]
+    # Derivatives of G = r . n(t1 x t2) in v = (r, t1, t2).
+    Ja = np.concatenate([-_skew(t[:, 1]), _skew(t[:, 0])], axis=2)  # (k, 3, 6) = da/dt
+    f_v = np.concatenate([n, np.cross(t[:, 1], q), np.cross(q, t[:, 0])], axis=1)
+    if not hessian:  # G_w = L^T f_v, L = dv/dw
+        grad = np.empty((k, n_w))
+        grad[:, :3] = f_v[:, :3]
+        grad[:, 3:] = (
+            -N[:, :, None] * f_v[:, None, :3]
+            + dN[:, :, 0, None] * f_v[:, None, 3:6]
+            + dN[:, :, 1, None] * f_v[:, None, 6:9]
+        ).reshape(k, n_w - 3)
+        return g, grad, None
+    tt = np.einsum("kabc,kai->kbci", d2N, xm)  # (k, 2, 2, 3)
+    ttt = np.einsum("kabcd,kai->kbcdi", d3N, xm)  # (k, 2, 2, 2, 3)
+    Gaa = (
+        -(
+            n[:, :, None] * r[:, None, :]
+            + r[:, :, None] * n[:, None, :]
+            + g[:, None, None] * (eye - 3.0 * n[:, :, None] * n[:, None, :])
+        )
+        / (s**2)[:, None, None]
+    )
+    f_vv = np.zeros((k, 9, 9))
+    G_rt = np.einsum("kij,kjm->kim", P / s[:, None, None], Ja)
+    f_vv[:, :3, 3:] = G_rt
+    f_vv[:, 3:, :3] = np.swapaxes(G_rt, 1, 2)
+    G_tt = np.einsum("kji,kjl,klm->kim", Ja, Gaa, Ja)
+    M = -_skew(q)
+    G_tt[:, :3, 3:] += M
+    G_tt[:, 3:, :3] += np.swapaxes(M, 1, 2)
+    f_vv[:, 3:, 3:] = G_tt
+
+    # v as a function of w = (p, x_1..x_K) and xi.
+    def spread(coef: Array) -> Array:  # (k, K) -> (k, 3, 3 K): coef_a * I
+        return (coef[:, None, :, None] * eye[None, :, None, :]).reshape(k, 3, n_w - 3)
+
+    L = np.zeros((k, 9, n_w))
+    L[:, :3, :3] = eye
+    L[:, :3, 3:] = -spread(N)
+    for al in range(2):
+        L[:, 3 + 3 * al : 6 + 3 * al, 3:] = spread(dN[:, :, al])
+    v_xi = np.zeros((k, 9, 2))
+    v_xi[:, :3, :] = -np.swapaxes(t, 1, 2)
+    v_xi[:, 3:6, :] = np.swapaxes(tt[:, 0], 1, 2)
+    v_xi[:, 6:9, :] = np.swapaxes(tt[:, 1], 1, 2)
+    v_wxi = np.zeros((k, 9, n_w, 2))
+    for be in range(2):
+        v_wxi[:, :3, 3:, be] = -spread(dN[:, :, be])
+        for al in range(2):
+            v_wxi[:, 3 + 3 * al : 6 + 3 * al, 3:, be] = spread(d2N[:, :, al, be])
+    v_xixi = np.zeros((k, 9, 2, 2))
+    v_xixi[:, :3] = -np.moveaxis(tt, 3, 1)
+    v_xixi[:, 3:6] = np.moveaxis(ttt[:, 0], 3, 1)
+    v_xixi[:, 6:9] = np.moveaxis(ttt[:, 1], 3, 1)
+    G_w = np.einsum("kvw,kv->kw", L, f_v)
+    fL = np.einsum("kuv,kvw->kuw", f_vv, L)
+    G_ww = np.einsum("kuw,kuz->kwz", L, fL)
+    G_wxi = np.einsum("kuw,kub->kwb", fL, v_xi) + np.einsum("kvwb,kv->kwb", v_wxi, f_v)
+    G_xixi = np.einsum("kub,kuv,kvc->kbc", v_xi, f_vv, v_xi) + np.einsum(
+        "kv,kvbc->kbc", f_v, v_xixi
+    )
+    # Projection condition R_a = r . t_a: R_v (k, 2, 9).
+    R_v = np.zeros((k, 2, 9))
+    R_v[:, 0, :3], R_v[:, 1, :3] = t[:, 0], t[:, 1]
+    R_v[:, 0, 3:6], R_v[:, 1, 6:9] = r, r
+    R_w = np.einsum("kav,kvw->kaw", R_v, L)
+    R_xi = np.einsum("kav,kvb->kab", R_v, v_xi)
+    xi_w = -np.linalg.solve(R_xi, R_w)  # (k, 2, n_w)
+    cross = np.einsum("kwb,kbz->kwz", G_wxi, xi_w)
+    hess = (
+        G_ww + cross + np.swapaxes(cross, 1, 2) + np.einsum("kbw,kbc,kcz->kwz", xi_w, G_xixi, xi_w)
+    )
+    return g, G_w, hess
+
+
+@dataclass(frozen=True)
+class MortarSurface3D:
+    """Quadrature of a slave surface of quad9 faces and the node-hat couplings.
+
+    The 3D :class:`~confiner.contact._mortar.MortarSurface`: the same fields, with
+    ``point_nodes`` the nine nodes of each point's face.
+    """
+
+    nodes: IntArray
+    point_nodes: IntArray
+    point_shape: Array
+    node_points: IntArray
+    node_coef: Array
+    weight: Array
+    size: Array
+
+    def point_positions(self, x: Array) -> Array:
+        """Current positions of the quadrature points."""
+        return np.einsum("qk,qki->qi", self.point_shape, x[self.point_nodes])
+
+    def __len__(self) -> int:
+        return len(self.nodes)
+
+
+def mortar_surface_3d(points: Array, faces: IntArray) -> MortarSurface3D:
+    """Set up the weighted-gap quadrature of a slave surface of quad9 faces.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n_points, 3)
+        Reference coordinates (D0).
+    faces : ndarray of int, shape (F, 9)
+        The slave faces (quad9 node order).
+    """
+    st, gw = gauss_legendre_2d(POINTS_PER_DIRECTION)
+    N, dN = quad9_shape_functions(st)
+    X = points[faces]
+    t1 = np.einsum("ga,fai->fgi", dN[:, :, 0], X)
+    t2 = np.einsum("ga,fai->fgi", dN[:, :, 1], X)
+    dA = np.linalg.norm(np.cross(t1, t2), axis=-1) * gw[None]  # (F, g)
+    # Piecewise bilinear hats on the face's 3 x 3 node grid.
+    hat = np.maximum(0.0, 1.0 - np.abs(st[:, None, 0] - NODE_XI[None, :, 0])) * np.maximum(
+        0.0, 1.0 - np.abs(st[:, None, 1] - NODE_XI[None, :, 1])
+    )  # (g, 9)
+    n_faces, n_g = dA.shape
+    point_id = np.arange(n_faces * n_g).reshape(n_faces, n_g)
+    g_idx, a_idx = np.nonzero(hat)
+    rows = faces[:, a_idx].ravel()  # global node of each (face, pair)
+    pts = point_id[:, g_idx].ravel()
+    coef = (hat[g_idx, a_idx][None, :] * dA[:, g_idx]).ravel()
+    nodes, local = np.unique(rows, return_inverse=True)
+    weight = np.bincount(local, weights=coef, minlength=len(nodes))
+    order = np.argsort(local, kind="stable")
+    local, pts, coef = local[order], pts[order], coef[order]
+    counts = np.bincount(local, minlength=len(nodes))
+    node_points = np.zeros((len(nodes), int(counts.max())), dtype=np.int64)
+    node_coef = np.zeros(node_points.shape)
+    slot = np.arange(len(local)) - np.repeat(np.cumsum(counts) - counts, counts)
+    node_points[local, slot] = pts
+    node_coef[local, slot] = coef / weight[local]
+    return MortarSurface3D(
+        nodes=nodes.astype(np.int64),
+        point_nodes=np.repeat(faces, n_g, axis=0),
+        point_shape=np.tile(N, (n_faces, 1)),
+        node_points=node_points,
+        node_coef=node_coef,
+        weight=weight.astype(np.float64),
+        size=np.sqrt(weight).astype(np.float64),
+    )
+
+
+@dataclass(frozen=True)
+class FaceSurface:
+    """The C0 master surface of quad9 faces, with the interface of
+    :class:`~confiner.contact._grid_surface.GridSurface` (parameters in [-1, 1]^2)."""
+
+    faces: IntArray
+
+    def __len__(self) -> int:
+        return len(self.faces)
+
+    @property
+    def ids(self) -> IntArray:
+        """Control nodes of each face: its nine nodes."""
+        return self.faces
+
+    def controls(self, x: Array, faces: IntArray) -> Array:
+        """Control positions of ``faces``, shape (k, 9, 3)."""
+        return x[self.faces[faces]]
+
+    def jets(self, faces: IntArray, xi: Array, order: int = 3) -> Jets:
+        """The quad9 basis and its derivatives at ``xi`` (k, 2)."""
+        return quad9_jets(xi)
+
+    def candidates(self, p: Array, x: Array) -> IntArray:
+        """The :data:`CANDIDATE_FACES` faces nearest each point by their centre, (k, c)."""
+        k = min(CANDIDATE_FACES, len(self))
+        _, cand = cKDTree(x[self.faces[:, 8]]).query(p, k=k)
+        return np.asarray(cand, dtype=np.int64).reshape(len(p), k)
+
+    box = (-1.0, 1.0)
+
+    @property
+    def signs(self) -> Array:
+        """Every control is a node itself (no mirror images)."""
+        return np.ones((*self.faces.shape, 3))
+
+
+class MasterSurface(Protocol):
+    """What the 3D pair needs of its master: quad9 faces or the C1 grid surface."""
+
+    @property
+    def ids(self) -> IntArray: ...
+    @property
+    def signs(self) -> Array: ...
+    @property
+    def box(self) -> tuple[float, float]: ...
+    def __len__(self) -> int: ...
+    def controls(self, x: Array, faces: IntArray) -> Array: ...
+    def jets(self, faces: IntArray, xi: Array, order: int = 3) -> Jets: ...
+    def candidates(self, p: Array, x: Array) -> IntArray: ...
+
+
+def surface_projection(
+    p: Array,
+    x: Array,
+    master: MasterSurface,
+    hint: tuple[IntArray, Array] | None = None,
+) -> tuple[IntArray, Array, Array]:
+    """Patch, projection and signed gap of each point on a master surface.
+
+    Each point is projected on the master's candidate patches (the nearest by their
+    centre); the patch whose projection is the most interior wins. Where two patches
+    meet, both projections reach the shared edge together, so the choice changes
+    without a jump in the gap (on a C1 master, without a kink either).
+
+    Parameters
+    ----------
+    hint : (faces, xi), optional
+        A patch and start per point (the last projection; face -1 for none): a point
+        whose projection stays inside its hinted patch keeps it, the others search.
+    """
+    lo, hi = master.box
+    centre = 0.5 * (lo + hi)
+    face = np.full(len(p), -1, dtype=np.int64)
+    xi = np.zeros((len(p), 2))
+    gap = np.zeros(len(p))
+    search = np.arange(len(p))
+    if hint is not None:
+        known = np.flatnonzero(hint[0] >= 0)
+        if len(known):
+            f = hint[0][known]
+            xi_k, gap_k = project_on_surface(
+                p[known],
+                master.controls(x, f),
+                lambda rows, xi_, order: master.jets(f[rows], xi_, order),
+                np.clip(hint[1][known], lo, hi),
+                master.box,
+            )
+            ok = np.all((xi_k >= lo) & (xi_k <= hi), axis=1)
+            face[known[ok]], xi[known[ok]], gap[known[ok]] = f[ok], xi_k[ok], gap_k[ok]
+            search = np.flatnonzero(face < 0)
+    if len(search):
+        cand = master.candidates(p[search], x)
+        k = cand.shape[1]
+        flat = cand.ravel()
+        xi_s, gap_s = project_on_surface(
+            np.repeat(p[search], k, axis=0),
+            master.controls(x, flat),
+            lambda rows, xi_, order: master.jets(flat[rows], xi_, order),
+            np.full((len(flat), 2), centre),
+            master.box,
+        )
+        xi_s, gap_s = xi_s.reshape(len(search), k, 2), gap_s.reshape(len(search), k)
+        best = np.argmin(np.abs(xi_s - centre).max(axis=2), axis=1)
+        rows = np.arange(len(search))
+        face[search], xi[search], gap[search] = (
+            cand[rows, best],
+            xi_s[rows, best],
+            gap_s[rows, best],
+        )
+    return face, xi, gap
+
+
+@dataclass
+class _NearGaps:
+    """Gaps of all points; stencils and derivatives of the points near the master only."""
+
+    gap: Array  # (q,)
+    slot: IntArray  # (q,): row of each point in the arrays below, -1 if not near
+    nodes: IntArray  # (k, 9 + K)
+    signs: Array  # (k, 3 (9 + K)): +1, or -1 on a mirrored control's component
+    grad: Array  # (k, 3 (9 + K))
+    hess: Array | None  # (k, 3 (9 + K), 3 (9 + K)), None on the residual path
+
+
+@dataclass
+class MortarContact3D(MortarContact):
+    """Frictionless contact of a 3D slave surface (weighted gaps) on a master surface.
+
+    Parameters
+    ----------
+    name : str
+    surface : MortarSurface3D
+        Slave side (:func:`mortar_surface_3d`).
+    master : FaceSurface or GridSurface
+        The master surface, normals outward (gap positive outside).
+    penalty : ndarray, shape (n,)
+        Augmented-Lagrangian penalty per slave node (pressure per length).
+    near : float
+        Distance (D0) beyond which a point is treated as certainly separated.
+    """
+
+    surface: MortarSurface3D  # type: ignore[assignment]
+    master: MasterSurface  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        self.multiplier = np.zeros(len(self.surface))
+        self._master_nodes = np.unique(self.master.ids)
+        n_q = len(self.surface.point_nodes)
+        # The last projection of every point: the start of the next (Newton iterates
+        # and line-search trials move the points little).
+        self._hint = (np.full(n_q, -1, dtype=np.int64), np.zeros((n_q, 2)))
+
+    def _project(self, p: Array, x: Array, idx: IntArray) -> tuple[IntArray, Array, Array]:
+        """Projections of the points ``idx`` (positions ``p``), started from the last."""
+        face, xi, gap = surface_projection(
+            p, x, self.master, (self._hint[0][idx], self._hint[1][idx])
+        )
+        self._hint[0][idx], self._hint[1][idx] = face, xi
+        return face, xi, gap
+
+    def coupled_dofs(self) -> IntArray:
+        """Every DOF this contact can couple (slave and master nodes)."""
+        nodes = np.unique(np.concatenate([self.surface.point_nodes.ravel(), self._master_nodes]))
+        return (3 * nodes[:, None] + np.arange(3)).ravel()
+
+    def _nearest_master(self, p: Array, x: Array) -> Array:
+        """Distance of each point to the nearest master node (an upper bound on |gap|)."""
+        dist, _ = cKDTree(x[self._master_nodes]).query(p)
+        return np.asarray(dist, dtype=float)
+
+    def _point_distances(self, x: Array) -> Array:
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            return self._cache[1].gap
+        p = self.surface.point_positions(x)
+        gap = self._nearest_master(p, x)
+        idx = np.flatnonzero(gap < self.near)
+        if len(idx):
+            _, _, gap[idx] = self._project(p[idx], x, idx)
+        return gap
+
+    def _point_gaps(self, x: Array, hessian: bool = False) -> _NearGaps:  # type: ignore[override]
+        """Gaps of all points, stencils and gradients near the master (and their Hessians
+        when asked: the residual path needs none). The last result is kept."""
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            cached = self._cache[1]
+            assert isinstance(cached, _NearGaps)
+            if cached.hess is not None or not hessian:
+                return cached
+        result = self._compute_point_gaps(x, hessian)
+        self._cache = (x.copy(), result)  # type: ignore[assignment]
+        return result
+
+    def _compute_point_gaps(  # type: ignore[override]
+        self, x: Array, hessian: bool = True
+    ) -> _NearGaps:
+        surf = self.surface
+        p = surf.point_positions(x)
+        gap = self._nearest_master(p, x)
+        idx = np.flatnonzero(gap < self.near)
+        slot = np.full(len(p), -1, dtype=np.int64)
+        slot[idx] = np.arange(len(idx))
+        k, n_s = len(idx), surf.point_nodes.shape[1]
+        n_m = self.master.ids.shape[1]
+        width = 3 * (n_s + n_m)
+        nodes = np.zeros((k, n_s + n_m), dtype=np.int64)
+        signs = np.ones((k, width))
+        grad = np.zeros((k, width))
+        hess = np.zeros((k, width, width)) if hessian else None
+        if k:
+            face, xi, _ = self._project(p[idx], x, idx)
+            g, g_w, h_w = point_surface_gap(
+                p[idx],
+                self.master.controls(x, face),
+                self.master.jets(face, xi, 3 if hessian else 1),
+                hessian,
+            )
+            gap[idx] = g
+            nodes[:, :n_s] = surf.point_nodes[idx]
+            nodes[:, n_s:] = self.master.ids[face]
+            signs[:, 3 * n_s :] = self.master.signs[face].reshape(k, -1)
+            s_m = signs[:, 3 * n_s :]
+            Ns = surf.point_shape[idx]  # p = sum_b Ns_b y_b
+            ns3 = 3 * n_s
+            grad[:, :ns3] = (Ns[:, :, None] * g_w[:, None, :3]).reshape(k, ns3)
+            grad[:, ns3:] = s_m * g_w[:, 3:]
+        if k and hess is not None and h_w is not None:
+            s_m = signs[:, 3 * n_s :]
+            Ns = surf.point_shape[idx]
+            ns3 = 3 * n_s
+            hess[:, :ns3, :ns3] = (
+                Ns[:, :, None, None, None] * Ns[:, None, None, :, None] * h_w[:, None, :3, None, :3]
+            ).reshape(k, ns3, ns3)
+            hess[:, :ns3, ns3:] = (Ns[:, :, None, None] * h_w[:, None, :3, 3:]).reshape(
+                k, ns3, width - ns3
+            ) * s_m[:, None, :]
+            hess[:, ns3:, :ns3] = np.swapaxes(hess[:, :ns3, ns3:], 1, 2)
+            hess[:, ns3:, ns3:] = s_m[:, :, None] * h_w[:, 3:, 3:] * s_m[:, None, :]
+        return _NearGaps(gap, slot, nodes, signs, grad, hess)
+
+    def _near_rows(self, pg: _NearGaps, a: Array) -> IntArray:
+        """Rows (in the near arrays) of the points that carry a force."""
+        rows = pg.slot[np.flatnonzero(a != 0.0)]
+        return rows[rows >= 0]
+
+    def contribution(
+        self, x: Array, geometric: bool = True, convex: bool = False
+    ) -> ContactContribution:
+        """Energy and derivatives at nodal positions ``x`` (see the 2D pair)."""
+        pg = self._point_gaps(x, hessian=True)
+        _, energy, d2_gap, active, a = self._point_terms(x)
+        assert pg.hess is not None
+        rows = self._near_rows(pg, a)
+        pts = np.flatnonzero(pg.slot >= 0)[rows]
+        weight = a[pts]
+        point_hess = (
+            weight[:, None, None] * pg.hess[rows]
+            if geometric
+            else np.zeros((len(rows), *pg.hess.shape[1:]))
+        )
+        if convex and geometric:
+            point_hess = project_psd(point_hess)
+        blocks = [(stencil_dofs_3d(pg.nodes[rows]), weight[:, None] * pg.grad[rows], point_hess)]
+        blocks += self._node_blocks(pg, np.flatnonzero(active), d2_gap)
+        return ContactContribution(float(energy.sum()), blocks)
+
+    def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
+        """Energy gradient only, as (dofs (k, w), grad (k, w)) blocks."""
+        pg = self._point_gaps(x)
+        _, _, _, _, a = self._point_terms(x)
+        rows = self._near_rows(pg, a)
+        pts = np.flatnonzero(pg.slot >= 0)[rows]
+        return [(stencil_dofs_3d(pg.nodes[rows]), a[pts, None] * pg.grad[rows])]
+
+    def _node_blocks(  # type: ignore[override]
+        self, pg: _NearGaps, act: IntArray, d2_gap: Array
+    ) -> list[tuple[IntArray, Array, Array]]:
+        """Per active node, d2Phi (grad g_j)(grad g_j)^T on the distinct DOFs its points touch."""
+        surf = self.surface
+        blocks: list[tuple[IntArray, Array, Array]] = []
+        for j in act:
+            used = surf.node_coef[j] != 0.0
+            pts = surf.node_points[j, used]
+            near = pg.slot[pts] >= 0
+            rows = pg.slot[pts[near]]
+            if not len(rows):
+                continue
+            dofs = stencil_dofs_3d(pg.nodes[rows]).ravel()
+            vals = (surf.node_coef[j, used][near, None] * pg.grad[rows]).ravel()
+            uniq, inv = np.unique(dofs, return_inverse=True)
+            v = np.bincount(inv, weights=vals, minlength=len(uniq))
+            blocks.append(
+                (uniq[None, :], np.zeros((1, len(uniq))), d2_gap[j] * np.outer(v, v)[None])
+            )
+        return blocks
+
+
+__all__ = [
+    "FaceSurface",
+    "MortarContact3D",
+    "MortarSurface3D",
+    "mortar_surface_3d",
+    "point_face_gap",
+    "point_surface_gap",
+    "project_on_faces",
+    "project_on_surface",
+    "surface_projection",
+]

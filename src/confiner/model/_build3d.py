@@ -1,0 +1,165 @@
+"""The 3D confiner model: the cell and the gel box of a configuration, with their contacts.
+
+The 3D counterpart of :func:`confiner.model.build_model`: the same laws, supports and
+pairs on the hexahedron27 mesh of :func:`confiner.model.config_mesh_3d`. The quarter
+model (default) is held on its symmetry planes x = 0 and y = 0; the gel's top is the
+piston; the gel bottom is the weighted-gap slave on the cell's quad9 faces
+(:class:`~confiner.contact._mortar3d.MortarContact3D`); the cell surface and the gel
+bottom rest on the glass z = 0 (:class:`~confiner.contact.PlaneContact3D`, at nodes).
+"""
+
+from __future__ import annotations
+
+from typing import cast
+
+import numpy as np
+
+from confiner._errors import ConfigError
+from confiner.config import Config
+from confiner.contact import ContactSet
+from confiner.contact._grid_surface import grid_surface
+from confiner.contact._mortar3d import MortarContact3D, mortar_surface_3d
+from confiner.contact._plane3d import PlaneContact3D, face_points
+from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
+from confiner.fem._element import HEX27
+from confiner.materials import law_from_settings
+from confiner.mesh import ConfinerMesh, ConfinerMesh3D
+from confiner.model._build import Model, Supports
+from confiner.model._mesh3d import config_mesh_3d
+
+#: The whole model's share of each symmetry model (forces and energies are reported
+#: for the whole cell and gel).
+SYMMETRY_FACTOR = {"quarter": 4.0, "half": 2.0, "none": 1.0}
+
+
+def confiner_supports_3d(
+    mesh: ConfinerMesh3D, cell_base: str = "bonded", lateral: str = "free"
+) -> Supports:
+    """Symmetry planes, the cell's base on the glass and the piston on the gel's top.
+
+    Parameters
+    ----------
+    mesh : ConfinerMesh3D
+    cell_base : {"bonded", "sliding"}
+        The base fixed on the glass, or free to slide along it (held vertically).
+    lateral : {"free", "roller"}
+        The gel box's outer sides: free, or symmetry planes (normal displacement 0).
+    """
+    dofs = DofMap(mesh.n_points, 3)
+    prescribed = np.zeros(dofs.n_dofs, dtype=bool)
+    pattern = np.zeros(dofs.n_dofs)
+    for axis, name in ((0, "x"), (1, "y")):
+        for body in ("cell", "gel"):
+            nodes = mesh.boundaries.get(f"{body}_symmetry_{name}")
+            if nodes is not None:
+                prescribed[dofs.node_dofs(nodes, axis)] = True
+    base = mesh.boundaries["cell_base"]
+    prescribed[dofs.node_dofs(base, 2)] = True
+    if cell_base == "bonded":
+        prescribed[dofs.node_dofs(base)] = True
+    top = mesh.boundaries["gel_top"]
+    prescribed[dofs.node_dofs(top)] = True
+    pattern[dofs.node_dofs(top, 2)] = -1.0
+    if lateral == "roller":
+        outer = mesh.boundaries["gel_outer"]
+        half_width = np.abs(mesh.points[outer, :2]).max()
+        for axis in (0, 1):
+            side = outer[np.abs(np.abs(mesh.points[outer, axis]) - half_width) < 1e-9]
+            prescribed[dofs.node_dofs(side, axis)] = True
+    return Supports(prescribed, pattern, dofs.node_dofs(top, 2))
+
+
+def confiner_contacts_3d(
+    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0
+) -> dict[str, ContactSet]:
+    """The three frictionless pairs of the 3D model, by name (see the module).
+
+    Parameters
+    ----------
+    mesh : ConfinerMesh3D
+    penalty : float
+        ``contact.penalty`` per unit stiffness; each point's penalty is
+        ``penalty * stiffness`` over its tributary length (the converged answer does
+        not depend on it).
+    stiffness : float
+        The stiffer modulus of the pair / E_gel.
+    """
+    kappa = penalty * stiffness
+    slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
+    master = grid_surface(mesh.points, mesh.faces["gel_bottom"])
+    cell_glass = face_points(mesh.points, mesh.faces["cell_surface"])
+    gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
+    return {
+        "gel-cell": MortarContact3D("gel-cell", slave, master, kappa / slave.size, near=0.25),
+        "cell-glass": PlaneContact3D("cell-glass", cell_glass, kappa / cell_glass.size),
+        "gel-glass": PlaneContact3D("gel-glass", gel_glass, kappa / gel_glass.size),
+    }
+
+
+def model_mesh_3d(model: Model) -> ConfinerMesh3D:
+    """The 3D mesh of a model built by :func:`build_model_3d`."""
+    if not isinstance(model.mesh, ConfinerMesh3D):
+        raise TypeError("not a 3D model")
+    return model.mesh
+
+
+def _refuse_unsupported(config: Config) -> None:
+    """A clear error for what the 3D model does not do yet."""
+    refused = {
+        "cell.model": (config.cell.model, "homogeneous"),
+        "cell.formulation": (config.cell.formulation, "displacement"),
+        "gel.formulation": (config.gel.formulation, "displacement"),
+        "load.mode": (config.load.mode, "displacement"),
+    }
+    for key, (value, supported) in refused.items():
+        if value != supported:
+            raise ConfigError(
+                f"{key} = {value!r} is not available with model.kinematics = '3d' yet; "
+                f"use {supported!r} (or an axisymmetric / plane-strain model)"
+            )
+    for key, penalty in (
+        ("cell.volume_penalty", config.cell.volume_penalty),
+        ("gel.volume_penalty", config.gel.volume_penalty),
+    ):
+        if penalty:
+            raise ConfigError(
+                f"{key} is not available with model.kinematics = '3d' yet; leave it at 0 "
+                "(or use an axisymmetric / plane-strain model)"
+            )
+
+
+def build_model_3d(config: Config) -> Model:
+    """Build the 3D confiner model of ``config`` (dimensionless: D0 = 1, E_gel = 1).
+
+    Raises
+    ------
+    ConfigError
+        For a setting the 3D model does not have yet, naming it and what to use.
+
+    Examples
+    --------
+    >>> from confiner import Config
+    >>> model = build_model_3d(Config().with_updates(
+    ...     {"model.kinematics": "3d", "mesh.preset": "coarse",
+    ...      "geometry.gel_height": 3.0, "geometry.gel_radius": 3.0}))
+    >>> model.kinematics.dim, sorted(model.contacts)
+    (3, ['cell-glass', 'gel-cell', 'gel-glass'])
+    """
+    _refuse_unsupported(config)
+    mesh = config_mesh_3d(config)
+    kin = kinematics_from_name("3d")
+    bodies = {
+        "cell": SolidBody(
+            Region(mesh.points, mesh.regions["cell"], HEX27, name="cell"),
+            kin,
+            law_from_settings(config.modulus_ratio, config.cell),
+        ),
+        "gel": SolidBody(
+            Region(mesh.points, mesh.regions["gel"], HEX27, name="gel"),
+            kin,
+            law_from_settings(1.0, config.gel),
+        ),
+    }
+    contacts = confiner_contacts_3d(mesh, config.contact.penalty, max(config.modulus_ratio, 1.0))
+    supports = confiner_supports_3d(mesh, config.geometry.cell_base, config.geometry.lateral)
+    return Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)

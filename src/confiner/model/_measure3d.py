@@ -1,0 +1,79 @@
+"""What a microscope measures on a 3D cell: its widest footprint, its height, its lowest point.
+
+The 3D counterparts of :func:`confiner.results.lateral_diameter` and
+:func:`confiner.results.cell_height`, on a grid of points over every quad9 face of the
+cell's surface (the faces' nodes and the points between them, so that a face bulging
+between its nodes is seen).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from confiner.contact._mortar3d import FaceSurface, surface_projection
+from confiner.fem._quad9 import sample_grid
+from confiner.fem._quad9 import shape_functions as quad9_shape_functions
+from confiner.mesh import ConfinerMesh3D
+from confiner.results._validity import Penetration, _ContactPoints
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Sample points per direction on each face (nodes included).
+PER_FACE_DIRECTION = 9
+
+
+def sample_faces(x: Array, faces: IntArray, per_direction: int = PER_FACE_DIRECTION) -> Array:
+    """Positions of a regular grid of points on every quad9 face, shape (F * m, 3)."""
+    N, _ = quad9_shape_functions(sample_grid(per_direction))
+    return np.einsum("ga,fai->fgi", N, x[faces]).reshape(-1, 3)
+
+
+def lateral_diameter_3d(x: Array, faces: IntArray) -> float:
+    """Largest footprint diameter / D0: twice the largest distance from the z axis."""
+    p = sample_faces(x, faces)
+    return float(2.0 * np.hypot(p[:, 0], p[:, 1]).max())
+
+
+def axis_diameters_3d(x: Array, faces: IntArray) -> tuple[float, float]:
+    """Diameters / D0 along x and along y: twice the largest |x| and |y| of the surface."""
+    p = sample_faces(x, faces)
+    return float(2.0 * np.abs(p[:, 0]).max()), float(2.0 * np.abs(p[:, 1]).max())
+
+
+def cell_height_3d(x: Array, faces: IntArray) -> float:
+    """Height / D0: the highest point of the cell's surface above the glass z = 0."""
+    return float(sample_faces(x, faces)[:, 2].max())
+
+
+def lowest_point_3d(x: Array, faces: IntArray) -> float:
+    """The lowest point of the surface (negative: below the glass)."""
+    return float(sample_faces(x, faces)[:, 2].min())
+
+
+def deepest_penetration_3d(
+    x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D
+) -> Penetration:
+    """The deepest penetration of a 3D state and where it is (the 2D checks' 3D form).
+
+    The contact points' gaps of every pair; the sampled cell surface and gel bottom
+    against the glass; the cell surface's nodes near the gel against the gel's bottom
+    faces (signed distance along their outward normal).
+    """
+    depths = {
+        f"the {c.name} contact points": max(0.0, -float(np.min(c.point_gaps(x)))) for c in contacts
+    }
+    cell_faces, gel_faces = mesh.faces["cell_surface"], mesh.faces["gel_bottom"]
+    depths["the cell surface below the glass"] = max(0.0, -lowest_point_3d(x, cell_faces))
+    depths["the gel surface below the glass"] = max(0.0, -lowest_point_3d(x, gel_faces))
+    nodes = np.unique(cell_faces)
+    top = x[nodes]
+    near = top[top[:, 2] > x[np.unique(gel_faces), 2].min() - 0.05]
+    if len(near):
+        _, _, gap = surface_projection(near, x, FaceSurface(gel_faces))
+        depths["cell nodes inside the gel"] = max(0.0, -float(gap.min()))
+    site = max(depths, key=lambda k: depths[k])
+    return Penetration(depths[site], site)

@@ -1,0 +1,81 @@
+"""The 3D quarter model against the axisymmetric model (issue 17, the seed's question).
+
+Usage: ``python studies/hex3d_vs_axisym.py [--ratios 1 10 0.3 0.1] [--presets coarse
+default] [--out docs/data/hex3d_vs_axisym.jsonl]``. The attached bonded hemisphere
+under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel box of
+half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
+box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
+JSON line per solve, appended as it finishes (a rerun skips the cases on file).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+GEL_HEIGHT, HALF_WIDTH, AREA_RADIUS = 3.0, 10.0, 11.28
+
+
+def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str, object]:
+    from confiner import Config, simulate
+
+    config = Config().with_updates(
+        {
+            "model.kinematics": kinematics,
+            "cell.modulus_ratio": ratio,
+            "mesh.preset": preset,
+            "geometry.gel_height": GEL_HEIGHT,
+            "geometry.gel_radius": radius,
+        }
+    )
+    start = time.perf_counter()
+    r = simulate(config)
+    return {
+        "kinematics": kinematics,
+        "modulus_ratio": ratio,
+        "preset": preset,
+        "gel_radius": radius,
+        "status": r.status,
+        "reason": r.reason,
+        "lambda_d": r.lambda_d,
+        "height": r.height,
+        "contact_radius": r.contact_radius,
+        "piston_force": r.piston_force,
+        "volume_ratio": r.volume_ratio,
+        "max_penetration": r.max_penetration,
+        "newton_iterations": r.newton_iterations,
+        "n_dofs": r.n_dofs,
+        "wall_s": time.perf_counter() - start,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--ratios", type=float, nargs="+", default=[1.0, 10.0, 0.3, 0.1])
+    parser.add_argument("--presets", nargs="+", default=["coarse", "default"])
+    parser.add_argument("--out", default="docs/data/hex3d_vs_axisym.jsonl")
+    args = parser.parse_args()
+    out = Path(args.out)
+    done = set()
+    if out.exists():
+        for line in out.read_text().splitlines():
+            rec = json.loads(line)
+            done.add((rec["kinematics"], rec["modulus_ratio"], rec["preset"], rec["gel_radius"]))
+    todo = []
+    for ratio in args.ratios:
+        todo += [("axisymmetric", ratio, "default", HALF_WIDTH)]
+        todo += [("axisymmetric", ratio, "default", AREA_RADIUS)]
+        todo += [("3d", ratio, preset, HALF_WIDTH) for preset in args.presets]
+    for key in todo:
+        if key in done:
+            continue
+        rec = case(*key)
+        print(json.dumps(rec), flush=True)
+        with out.open("a") as f:
+            f.write(json.dumps(rec) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,121 @@
+"""The 3D confiner model solved end to end: symmetry, equilibrium, contact, the CLI.
+
+The small model here (the coarse 3D preset at refinement 0.5: one core and one shell
+element across the cell, gel elements of 0.5 D0, a 2 x 2 x 2 D0 gel quarter) is far
+too coarse for accurate numbers (its gel faces cannot follow the contact edge: the
+cell's nodes end 0.016 D0 inside the gel's faces, which validity reports); the
+accuracy study against the axisymmetric model is ``studies/hex3d_vs_axisym.py``
+(docs/3d.md). What is checked here holds on any mesh.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from confiner import Config
+from confiner._errors import ConfigError
+from confiner.cli import main
+from confiner.model import build_model, solve
+
+SMALL = {
+    "model.kinematics": "3d",
+    "mesh.preset": "coarse",
+    "mesh.refinement": 0.5,
+    "geometry.gel_height": 2.0,
+    "geometry.gel_radius": 2.0,
+    "load.displacement": 0.2,
+}
+
+
+@pytest.fixture(scope="module")
+def solved():  # type: ignore[no-untyped-def]
+    out = {}
+    for symmetry in ("quarter", "half"):
+        model = build_model(Config().with_updates({**SMALL, "geometry.symmetry": symmetry}))
+        out[symmetry] = (model, solve(model))
+    return out
+
+
+def test_quarter_and_half_models_agree(solved) -> None:  # type: ignore[no-untyped-def]
+    """The quarter model (two symmetry planes) and the half model (one) give the same
+    answer to the Newton tolerance (solver.residual_rtol 1e-9 of the forces): measured
+    1.2e-11 in lambda_d, 2.5e-9 in the height and 1.3e-8 in the piston force."""
+    (_, q), (_, h) = solved["quarter"], solved["half"]
+    assert q.newton_iterations > 0 and h.newton_iterations > 0
+    for key in ("lambda_d", "height", "piston_force", "volume_ratio", "contact_radius"):
+        assert getattr(q, key) == pytest.approx(getattr(h, key), rel=1e-7), key
+    assert q.lambda_d > 1.005  # the cell widened
+
+
+def test_the_solved_state_is_in_equilibrium_with_closed_gaps(solved) -> None:  # type: ignore[no-untyped-def]
+    """Vertical balance of each body: the piston's force on the gel = the cell's push on
+    the gel + the glass under the gel; the gel's push on the cell = the base reaction +
+    the glass under the cell. The gel-cell forces are equal and opposite (the pair's
+    gradient sums to zero vertically), and the gaps are closed to
+    ``contact.gap_tolerance`` (the KKT residual)."""
+    model, result = solved["quarter"]
+    assert result.steps, result.reason
+    problem = model.problem
+    u = result.steps[-1].u
+    x = problem.positions(u)
+    f_int = problem.internal_force(u)
+    n = problem.n_dofs
+
+    def force(pair: str) -> np.ndarray:
+        out = np.zeros(n)
+        for dofs, grad in model.contacts[pair].force_blocks(x):
+            out += np.bincount(dofs.ravel(), weights=grad.ravel(), minlength=n)
+        return out.reshape(-1, 3)
+
+    gel_cell, cell_glass, gel_glass = force("gel-cell"), force("cell-glass"), force("gel-glass")
+    scale = abs(problem.piston_force(f_int))
+    assert scale > 1e-3
+    # z only: the mirror images of the gel's nodes beyond the symmetry planes make the
+    # pair push across those planes (their supports take it), as the model does.
+    assert abs(gel_cell[:, 2].sum()) < 1e-10 * scale
+    gel_nodes = np.unique(model.mesh.regions["gel"])
+    cell_nodes = np.unique(model.mesh.regions["cell"])
+    total = (f_int.reshape(-1, 3) + gel_cell + cell_glass + gel_glass)[:, 2]
+    # The z-reactions: the piston (gel top) and the base (cell), and free DOFs ~0.
+    tol = 1e-6 * scale
+    on_gel = gel_cell[gel_nodes, 2].sum()
+    on_cell = gel_cell[cell_nodes, 2].sum()
+    top = model.mesh.boundaries["gel_top"]
+    base = model.mesh.boundaries["cell_base"]
+    free_z = np.ones(len(x), dtype=bool)
+    free_z[top] = free_z[base] = False
+    assert np.abs(total[free_z]).max() < tol
+    assert -total[top].sum() == pytest.approx(problem.piston_force(f_int), abs=tol)
+    # Each body's elastic forces sum to zero, so its supports carry what touches it.
+    assert on_gel + gel_glass[:, 2].sum() == pytest.approx(total[top].sum(), abs=tol)
+    assert on_cell + cell_glass[:, 2].sum() == pytest.approx(total[base].sum(), abs=tol)
+    assert on_cell == pytest.approx(-on_gel, abs=1e-10 * scale)
+    assert problem.max_complementarity(u) <= model.config.contact.gap_tolerance
+
+
+def test_unsupported_settings_are_refused_with_the_key() -> None:
+    """What the 3D model does not have yet is a ConfigError naming the key."""
+    for key, value in (
+        ("cell.model", "cortex_shell"),
+        ("load.mode", "pressure"),
+        ("cell.formulation", "mixed"),
+        ("geometry.cell_shape", "suspended_sphere"),
+    ):
+        with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+            build_model(Config().with_updates({**SMALL, key: value}))
+
+
+def test_cli_simulate_3d_json(capsys: pytest.CaptureFixture[str]) -> None:
+    """``confiner simulate --set model.kinematics=3d ... --json`` prints the result; a
+    2D-only option (--plot) is a usage error, not a traceback."""
+    args = ["simulate", "--json", *[f"--set={k}={v}" for k, v in SMALL.items()]]
+    code = main(args)
+    data = json.loads(capsys.readouterr().out)
+    assert data["config"]["model"]["kinematics"] == "3d"
+    assert data["lambda_d"] is not None or data["last_converged_lambda_d"] > 1.0
+    assert code in (0, 1)
+    assert main([*args, "--plot", "x.png"]) == 2
+    assert "--vtu" in capsys.readouterr().err
