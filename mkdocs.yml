@@ -90,7 +90,7 @@ nav:
       - Material laws: materials.md
       - A culture under the confiner: culture.md
       - Is the gel big enough? (gel size): gel_size.md
-      - Three dimensions (foundation): 3d.md
+      - Three dimensions: 3d.md
       - Sweeps on Dask: sweeps.md
       - The seed thesis's study: seed_study.md
   - Verification:

@@ -88,7 +88,7 @@ def test_the_solved_state_is_in_equilibrium_with_closed_gaps(solved) -> None:  #
     free_z = np.ones(len(x), dtype=bool)
     free_z[top] = free_z[base] = False
     assert np.abs(total[free_z]).max() < tol
-    assert -total[top].sum() == pytest.approx(problem.piston_force(f_int), abs=tol)
+    assert -4.0 * total[top].sum() == pytest.approx(problem.piston_force(f_int), abs=4 * tol)
     # Each body's elastic forces sum to zero, so its supports carry what touches it.
     assert on_gel + gel_glass[:, 2].sum() == pytest.approx(total[top].sum(), abs=tol)
     assert on_cell + cell_glass[:, 2].sum() == pytest.approx(total[base].sum(), abs=tol)
@@ -119,3 +119,17 @@ def test_cli_simulate_3d_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert code in (0, 1)
     assert main([*args, "--plot", "x.png"]) == 2
     assert "--vtu" in capsys.readouterr().err
+
+
+def test_cli_simulate_3d_writes_paraview_files(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--vtu`` in 3D writes hexahedron27 cells with the 3D stress components, and the
+    summary prints (no interior: its pressure is not a number, not a crash)."""
+    meshio = pytest.importorskip("meshio")
+    out = tmp_path / "cell3d"
+    code = main(["simulate", *[f"--set={k}={v}" for k, v in SMALL.items()], "--vtu", str(out)])
+    assert code in (0, 1)
+    assert "lambda_d" in capsys.readouterr().out
+    mesh = meshio.read(out.with_suffix(".vtu"))
+    assert mesh.cells[0].type == "hexahedron27"
+    assert {"displacement", "cauchy_stress_xz", "contact_pressure"} <= set(mesh.point_data)
+    assert mesh.point_data["contact_pressure"].max() > 0.0

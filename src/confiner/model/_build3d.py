@@ -162,4 +162,6 @@ def build_model_3d(config: Config) -> Model:
     }
     contacts = confiner_contacts_3d(mesh, config.contact.penalty, max(config.modulus_ratio, 1.0))
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, config.geometry.lateral)
-    return Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)
+    model = Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)
+    model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]
+    return model

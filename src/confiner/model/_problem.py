@@ -98,6 +98,8 @@ class Problem:
         self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
+        #: The whole piston's force over the modelled part's (4 for a 3D quarter model).
+        self.force_scale = 1.0
         #: Seconds spent in contact (energies, forces, tangent blocks) and in the bodies'
         #: convexified element tangents, summed over every call (profiling only).
         self.contact_time = 0.0
@@ -244,7 +246,7 @@ class Problem:
 
     def piston_force(self, f_int: Array) -> float:
         """Compressive force the piston exerts on the gel (positive pushing down)."""
-        return float(-f_int[self.loaded_dofs].sum())
+        return float(-self.force_scale * f_int[self.loaded_dofs].sum())
 
     @property
     def stateful(self) -> bool:

@@ -141,8 +141,8 @@ def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Pen
 
 
 def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
-    """The 3D form of :func:`_measure`: forces and energies of the whole cell and gel
-    (the symmetry model's times :data:`~confiner.model._build3d.SYMMETRY_FACTOR`)."""
+    """The 3D form of :func:`_measure`: the force and the energy of the whole cell and
+    gel (the symmetry model's times :data:`~confiner.model._build3d.SYMMETRY_FACTOR`)."""
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
@@ -151,7 +151,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
     factor = SYMMETRY_FACTOR[mesh.symmetry]
     _, f_int = problem.gradient(u)
     gc = model.gel_cell
-    piston_force = factor * problem.piston_force(f_int)
+    piston_force = problem.piston_force(f_int)  # the whole piston's (problem.force_scale)
     pos = gc.positions(x)
     radial = np.column_stack([np.hypot(pos[:, 0], pos[:, 1]), pos[:, 2]])
     penetration = deepest_penetration_3d(x, problem.contacts, mesh)
@@ -168,7 +168,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
         "max_penetration": penetration.depth,
         "lowest_point": lowest_point_3d(x, faces),
         "self_intersections": 0,
-        "interior_pressure": None,
+        "interior_pressure": float("nan"),
     }, penetration
 
 
