@@ -20,40 +20,27 @@ takes percentiles of the identified moduli (no linearisation).
 
 from __future__ import annotations
 
-import warnings
-from statistics import NormalDist
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from confiner import _progress
-from confiner._errors import ExtrapolationWarning, UsageError
+from confiner._errors import UsageError
 from confiner.curves import CurveInterpolant, MasterCurve, default_curve
 from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
-    STATUS_EXTRAPOLATED,
-    STATUS_IMPLAUSIBLE,
-    STATUS_OK,
-    STATUS_OUT_OF_RANGE,
-    WIDE_INTERVAL_FACTOR,
     Identification,
-    _append,
     _broadcast,
     _invalid_reasons,
-    _wide_note,
+    assemble_statuses,
     check_options,
-    warn_implausible,
+    interval,
+    lambda_ratio,
+    method_metadata,
+    within_reach,
 )
-from confiner.identify._plausible import implausible_reasons
 
 if TYPE_CHECKING:
     from confiner.curves import MasterSurface, SurfaceInterpolant
-
-"""Every status a cell can get; only ``ok`` is a number to use without a second look."""
-
-"""Intervals with high/low above this are flagged in the note, with their cause."""
-
-"""``extrapolate=True`` goes at most this far beyond the table in log10(E_cell/E_gel)."""
 
 
 def _as_interpolant(curve: MasterCurve | CurveInterpolant | None) -> CurveInterpolant:
@@ -145,97 +132,76 @@ def identify_cells(
             "identify --parameter cortex_tension`)"
         )
     d0, df, egel, sd, se = _broadcast(d0_um, df_um, e_gel_kpa, sigma_d_um, sigma_e_gel_rel)
+    inputs = d0, df, egel, sd, se
     n = len(d0)
-    reasons = _invalid_reasons(d0, df, egel, sd, se)
+    reasons = _invalid_reasons(*inputs)
     bad = reasons != ""
     # Invalid rows are masked below; their arithmetic may warn harmlessly.
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+        lam = lambda_ratio(d0, df, bad)
         x, inside = interp.log10_ratio(lam, extrapolate=extrapolate, warn=False)
-        lo_x, hi_x = interp.log_ratio_range
-        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
-        ok = ~bad & (inside | (extrapolate & near))
+        ok = ~bad & within_reach(x, inside, interp.log_ratio_range, extrapolate)
         ratio = np.where(ok, 10.0**x, np.nan)
         e_gel_pa = 1e3 * egel
         e_cell = ratio * e_gel_pa
-        z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
-        if method == "delta":
-            sigma_lam = sd / d0 * np.sqrt(1.0 + lam**2)
-            slope = np.log(10.0) * interp.slope(lam)
-            sigma_ln = np.sqrt((slope * sigma_lam) ** 2 + se**2)
-            low, high = e_cell * np.exp(-z * sigma_ln), e_cell * np.exp(z * sigma_ln)
-            mc_outside = np.zeros(n)
-        else:
-            low, high, mc_outside = _monte_carlo(
-                interp, d0, df, egel, sd, se, ok, confidence, n_samples, seed, extrapolate
-            )
-    low, high = np.where(ok, low, np.nan), np.where(ok, high, np.nan)
+        slope = np.log(10.0) * interp.slope(lam)  # d ln E_cell / d lambda_d
 
-    status = np.full(n, STATUS_OK, dtype=object)
-    note = np.full(n, "", dtype=object)
-    extrapolated = ok & ~inside
-    implausible = implausible_reasons(d0, df, egel, sd, se)
-    suspect = ok & (implausible != "")
-    note[suspect] = implausible[suspect]
-    status[extrapolated] = STATUS_EXTRAPOLATED
-    status[suspect] = STATUS_IMPLAUSIBLE
-    out = ~bad & ~ok
-    status[out] = STATUS_OUT_OF_RANGE
+        def sigma_ln() -> np.ndarray:
+            sigma_lam = sd / d0 * np.sqrt(1.0 + lam**2)
+            return np.sqrt((slope * sigma_lam) ** 2 + se**2)
+
+        def sample(
+            idx: np.ndarray, d0_s: np.ndarray, df_s: np.ndarray, egel_s: np.ndarray
+        ) -> tuple[np.ndarray, np.ndarray]:
+            x_s, inside_s = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
+            return 10.0**x_s * 1e3 * egel_s, inside_s
+
+        bounds = interval(method, e_cell, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+
     lam_lo, lam_hi = interp.lambda_range
-    stiff = out & (lam < lam_lo)
-    soft = out & (lam > lam_hi)
-    note[stiff] = (
-        f"lambda_d below {lam_lo:.5g}: stiffer than E_cell/E_gel = "
-        f"{10 ** interp.log_ratio_range[1]:g}, or shrank"
-    )
-    note[soft] = f"lambda_d above {lam_hi:.5g}: softer than E_cell/E_gel = " + (
-        f"{10 ** interp.log_ratio_range[0]:g}"
-    )
-    if extrapolate:
-        far = out & ~bad
-        note[far] = np.char.add(
-            note[far].astype(str),
-            f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: not extrapolated",
-        ).astype(object)
-    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
-    for i in np.flatnonzero(out & (implausible != "")):
-        _append(note, i, implausible[i])
-    for i in np.flatnonzero(extrapolated):
-        _append(note, i, f"extrapolated beyond the table (lambda_d {lam_lo:.5g}..{lam_hi:.5g})")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-        amplification = np.abs(np.log(10.0) * interp.slope(lam)) * np.sqrt(1.0 + lam**2)
-    for i in np.flatnonzero(wide):
-        _append(
-            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
+
+    def out_notes(out: np.ndarray) -> np.ndarray:
+        text = np.full(n, "", dtype=object)
+        text[out & (lam < lam_lo)] = (
+            f"lambda_d below {lam_lo:.5g}: stiffer than E_cell/E_gel = "
+            f"{10 ** interp.log_ratio_range[1]:g}, or shrank"
         )
-    if method == "monte_carlo":
-        partial = ok & (mc_outside > 0)
-        for i in np.flatnonzero(partial):
-            note[i] += f"{'; ' if note[i] else ''}{mc_outside[i]:.0%} of samples outside the table"
-    if extrapolated.any():
-        warnings.warn(
-            f"{int(extrapolated.sum())} cell(s) extrapolated beyond master curve "
-            f"{interp.curve.table_id!r} (lambda_d {lam_lo:.5g}..{lam_hi:.5g}); their status "
-            "is 'extrapolated'",
-            ExtrapolationWarning,
-            stacklevel=2,
+        text[out & (lam > lam_hi)] = f"lambda_d above {lam_hi:.5g}: softer than E_cell/E_gel = " + (
+            f"{10 ** interp.log_ratio_range[0]:g}"
         )
-    warn_implausible(suspect, implausible)
+        if extrapolate:
+            text[out] = np.char.add(
+                text[out].astype(str),
+                f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: "
+                "not extrapolated",
+            ).astype(object)
+        return text
+
+    marks = assemble_statuses(
+        inputs,
+        reasons,
+        ok=ok,
+        inside=inside,
+        lam=lam,
+        slope_ln=slope,
+        bounds=bounds,
+        out_notes=out_notes,
+        extrapolated_note=lambda i: (
+            f"extrapolated beyond the table (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
+        ),
+    )
+    marks.warn(f"master curve {interp.curve.table_id!r} (lambda_d {lam_lo:.5g}..{lam_hi:.5g})")
     return Identification(
         lambda_d=lam,
         modulus_ratio=ratio,
         e_cell_pa=e_cell,
-        e_cell_low_pa=low,
-        e_cell_high_pa=high,
-        status=status,
-        note=note,
+        e_cell_low_pa=bounds[0],
+        e_cell_high_pa=bounds[1],
+        status=marks.status,
+        note=marks.note,
         metadata={
             "table_id": interp.curve.table_id,
-            "method": method,
-            "confidence": confidence,
-            "n_samples": n_samples if method == "monte_carlo" else 0,
-            "extrapolate": extrapolate,
+            **method_metadata(method, confidence, n_samples, extrapolate),
         },
     )
 
@@ -263,79 +229,3 @@ def _on_surface(
             "(the pressure applied, kPa), or use a master curve"
         )
     return identify_on_surface(d0_um, df_um, e_gel_kpa, pressure_kpa, surface=surface, **options)
-
-
-def _monte_carlo(
-    interp: CurveInterpolant,
-    d0: np.ndarray,
-    df: np.ndarray,
-    egel: np.ndarray,
-    sd: np.ndarray,
-    se: np.ndarray,
-    ok: np.ndarray,
-    confidence: float,
-    n_samples: int,
-    seed: int | None,
-    extrapolate: bool,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Percentile interval of E_cell from sampled inputs (chunked to bound memory)."""
-    rng = np.random.default_rng(seed)
-    n = len(d0)
-    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
-    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
-    rows = np.flatnonzero(ok)
-    chunk = max(1, 2_000_000 // max(n_samples, 1))
-    show = len(rows) > chunk  # a bar only when there is more than one chunk of work
-    with _progress.bar(len(rows) if show else 0, desc="Monte Carlo", unit="cell") as bar:
-        for start in range(0, len(rows), chunk):
-            idx = rows[start : start + chunk]
-            _mc_chunk(
-                interp,
-                d0,
-                df,
-                egel,
-                sd,
-                se,
-                idx,
-                n_samples,
-                q,
-                rng,
-                extrapolate,
-                low,
-                high,
-                outside,
-            )
-            if show:
-                bar.update(len(idx))
-    return low, high, outside
-
-
-def _mc_chunk(
-    interp: CurveInterpolant,
-    d0: np.ndarray,
-    df: np.ndarray,
-    egel: np.ndarray,
-    sd: np.ndarray,
-    se: np.ndarray,
-    idx: np.ndarray,
-    n_samples: int,
-    q: np.ndarray,
-    rng: np.random.Generator,
-    extrapolate: bool,
-    low: np.ndarray,
-    high: np.ndarray,
-    outside: np.ndarray,
-) -> None:
-    """Sample one chunk of cells; fills ``low``, ``high`` and ``outside`` at ``idx``."""
-    shape = (len(idx), n_samples)
-    d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-    df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-    # Log-normal gel modulus: positive, relative spread sigma_e_gel_rel.
-    egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
-    x_s, inside = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
-    e_s = 10.0**x_s * 1e3 * egel_s
-    outside[idx] = 1.0 - inside.mean(axis=1)
-    has = np.isfinite(e_s).any(axis=1)
-    if has.any():
-        pct = np.nanpercentile(e_s[has], q, axis=1)
-        low[idx[has]], high[idx[has]] = pct[0], pct[1]

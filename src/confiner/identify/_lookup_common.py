@@ -1,15 +1,25 @@
-"""What both look-up paths share (master curve and master surface): the statuses,
-the result type, input checks and the notes on wide intervals."""
+"""What the look-up paths share (the master curve over E_cell/E_gel, the one over the
+cortical tension, the master surface): the statuses, the result type, input checks,
+the Monte Carlo sampler, the status and note assembly and the notes on wide intervals.
+
+Each path brings only its own inverse: a sampled (D0, Df, E_gel) becomes the quantity
+it identifies (``E_cell = E_gel x ratio``, ``T = T* E_gel D0``, or the surface's
+look-up at the sample's own second coordinate), and a cell out of range gets its own
+words."""
 
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from statistics import NormalDist
 from typing import Any
 
 import numpy as np
 
-from confiner._errors import ImplausibleInputWarning, UsageError
+from confiner import _progress
+from confiner._errors import ExtrapolationWarning, ImplausibleInputWarning, UsageError
+from confiner.identify._plausible import implausible_reasons
 
 STATUS_OK = "ok"
 
@@ -27,12 +37,13 @@ STATUS_EXTRAPOLATED = "extrapolated"
 
 
 STATUSES = (STATUS_OK, STATUS_IMPLAUSIBLE, STATUS_EXTRAPOLATED, STATUS_OUT_OF_RANGE, STATUS_INVALID)
-
+"""Every status a cell can get; only ``ok`` is a number to use without a second look."""
 
 WIDE_INTERVAL_FACTOR = 10.0
-
+"""Intervals with high/low above this are flagged in the note, with their cause."""
 
 MAX_EXTRAPOLATION_DECADES = 1.0
+"""``extrapolate=True`` goes at most this far beyond the table in log10 of the parameter."""
 
 
 @dataclass
@@ -145,13 +156,268 @@ def _invalid_reasons(
     return reasons
 
 
-def warn_implausible(suspect: np.ndarray, implausible: np.ndarray) -> None:
-    """One ImplausibleInputWarning for the rows ``suspect``, quoting the first one's reason
-    (attributed to the caller of the identification function)."""
-    if suspect.any():
-        warnings.warn(
-            f"{int(suspect.sum())} cell(s) with implausible inputs (status 'implausible'): "
-            f"{implausible[np.flatnonzero(suspect)[0]]}",
-            ImplausibleInputWarning,
-            stacklevel=3,
+def lambda_ratio(d0: np.ndarray, df: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """lambda_d = Df/D0, NaN on the ``bad`` rows (and where D0 is not positive)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+
+
+def within_reach(
+    x: np.ndarray, inside: np.ndarray, log_ratio_range: tuple[float, float], extrapolate: bool
+) -> np.ndarray:
+    """Rows with an answer: inside the table, or (``extrapolate``) at most
+    :data:`MAX_EXTRAPOLATION_DECADES` beyond it in log10 of the parameter."""
+    lo_x, hi_x = log_ratio_range
+    with np.errstate(invalid="ignore"):
+        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
+    return inside | (extrapolate & near)
+
+
+def lognormal_interval(
+    value: np.ndarray, sigma_ln: np.ndarray, confidence: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The delta method's interval ``value exp(+-z sigma_ln)`` at ``confidence``."""
+    z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
+    return value * np.exp(-z * sigma_ln), value * np.exp(z * sigma_ln)
+
+
+Inputs = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""The broadcast inputs ``(d0, df, egel, sd, se)``: diameters (µm), gel modulus (kPa),
+the diameter uncertainty (µm) and the gel's relative one."""
+
+
+Sample = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+"""A look-up's per-sample inverse: ``(idx, d0_s, df_s, egel_s) -> (value_s, inside_s)``.
+
+``idx`` are the cells (rows of the inputs) of this chunk; ``d0_s``, ``df_s`` (µm) and
+``egel_s`` (kPa) their samples, shape ``(len(idx), n_samples)``. It returns the
+identified quantity per sample in the output's unit (NaN where it has none) and
+whether each sample lay inside the table."""
+
+
+def monte_carlo(
+    sample: Sample,
+    d0: np.ndarray,
+    df: np.ndarray,
+    egel: np.ndarray,
+    sd: np.ndarray,
+    se: np.ndarray,
+    ok: np.ndarray,
+    confidence: float,
+    n_samples: int,
+    seed: int | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Percentile interval of the quantity ``sample`` identifies, from sampled inputs.
+
+    Both diameters get independent normal errors ``sd`` (µm), the gel modulus a
+    log-normal one (positive, relative spread ``se``); the cells ``ok`` are sampled
+    in chunks of at most 2e6 samples (a progress bar when there is more than one).
+
+    Returns
+    -------
+    low, high : numpy.ndarray
+        The interval at ``confidence`` (NaN for cells not sampled or with no finite sample).
+    outside : numpy.ndarray
+        The fraction of each cell's samples outside the table.
+    """
+    rng = np.random.default_rng(seed)
+    n = len(d0)
+    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
+    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
+    rows = np.flatnonzero(ok)
+    chunk = max(1, 2_000_000 // max(n_samples, 1))
+    show = len(rows) > chunk  # a bar only when there is more than one chunk of work
+    with _progress.bar(len(rows) if show else 0, desc="Monte Carlo", unit="cell") as bar:
+        for start in range(0, len(rows), chunk):
+            idx = rows[start : start + chunk]
+            shape = (len(idx), n_samples)
+            d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+            df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
+            egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
+            value_s, inside = sample(idx, d0_s, df_s, egel_s)
+            outside[idx] = 1.0 - inside.mean(axis=1)
+            has = np.isfinite(value_s).any(axis=1)
+            if has.any():
+                pct = np.nanpercentile(value_s[has], q, axis=1)
+                low[idx[has]], high[idx[has]] = pct[0], pct[1]
+            if show:
+                bar.update(len(idx))
+    return low, high, outside
+
+
+def interval(
+    method: str,
+    value: np.ndarray,
+    sigma_ln: Callable[[], np.ndarray],
+    sample: Sample,
+    inputs: Inputs,
+    ok: np.ndarray,
+    confidence: float,
+    n_samples: int,
+    seed: int | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The interval of an identified ``value`` at ``confidence``, by either method.
+
+    Parameters
+    ----------
+    method : {"delta", "monte_carlo"}
+        ``delta``: the log-normal interval of the linearised ``sigma_ln()``
+        (:func:`lognormal_interval`); ``monte_carlo``: :func:`monte_carlo` with the
+        path's per-sample inverse ``sample``.
+    value : numpy.ndarray
+        The identified quantity, in the output's unit.
+    sigma_ln : callable
+        The delta method's standard uncertainty of ``ln value`` (called only for it).
+    sample : callable
+        See :data:`Sample`.
+    inputs : tuple of numpy.ndarray
+        ``(d0, df, egel, sd, se)``, broadcast (:data:`Inputs`).
+    ok : numpy.ndarray of bool
+        Cells with an answer; the others get NaN.
+    confidence : float
+        Level of the interval.
+    n_samples : int
+        Monte Carlo samples per cell.
+    seed : int or None
+        Monte Carlo random seed.
+
+    Returns
+    -------
+    low, high : numpy.ndarray
+        The interval (NaN unless ``ok``).
+    outside : numpy.ndarray
+        The fraction of each cell's samples outside the table (zeros for ``delta``).
+    """
+    if method == "delta":
+        low, high = lognormal_interval(value, sigma_ln(), confidence)
+        outside = np.zeros(len(value))
+    else:
+        low, high, outside = monte_carlo(sample, *inputs, ok, confidence, n_samples, seed)
+    return np.where(ok, low, np.nan), np.where(ok, high, np.nan), outside
+
+
+@dataclass(frozen=True)
+class Statuses:
+    """Per-cell statuses and notes of a look-up, and the masks its warnings need.
+
+    Attributes
+    ----------
+    status, note : numpy.ndarray of str
+        As :class:`Identification`'s.
+    extrapolated : numpy.ndarray of bool
+        Cells computed beyond the table.
+    suspect : numpy.ndarray of bool
+        Cells computed from implausible inputs.
+    implausible : numpy.ndarray of str
+        Why each cell's inputs are implausible (empty: plausible).
+    """
+
+    status: np.ndarray
+    note: np.ndarray
+    extrapolated: np.ndarray
+    suspect: np.ndarray
+    implausible: np.ndarray
+
+    def warn(self, beyond: str) -> None:
+        """An ExtrapolationWarning for the extrapolated cells (``beyond``: the table, in
+        words) and one ImplausibleInputWarning quoting the first suspect cell's reason,
+        both attributed to the caller of the identification function calling this."""
+        if self.extrapolated.any():
+            warnings.warn(
+                f"{int(self.extrapolated.sum())} cell(s) extrapolated beyond {beyond}; their "
+                "status is 'extrapolated'",
+                ExtrapolationWarning,
+                stacklevel=3,
+            )
+        if self.suspect.any():
+            warnings.warn(
+                f"{int(self.suspect.sum())} cell(s) with implausible inputs (status "
+                f"'implausible'): {self.implausible[np.flatnonzero(self.suspect)[0]]}",
+                ImplausibleInputWarning,
+                stacklevel=3,
+            )
+
+
+def assemble_statuses(
+    inputs: Inputs,
+    reasons: np.ndarray,
+    *,
+    ok: np.ndarray,
+    inside: np.ndarray,
+    lam: np.ndarray,
+    slope_ln: np.ndarray,
+    bounds: tuple[np.ndarray, np.ndarray, np.ndarray],
+    out_notes: Callable[[np.ndarray], np.ndarray],
+    extrapolated_note: Callable[[int], str],
+    table: str = "table",
+) -> Statuses:
+    """Statuses and notes of one look-up, in the order every path writes them.
+
+    Parameters
+    ----------
+    inputs : tuple of numpy.ndarray
+        ``(d0, df, egel, sd, se)``, broadcast (:data:`Inputs`).
+    reasons : numpy.ndarray of str
+        Why each row is invalid (empty: valid).
+    ok, inside : numpy.ndarray of bool
+        Cells with an answer; cells inside the table.
+    lam : numpy.ndarray
+        lambda_d = Df/D0.
+    slope_ln : numpy.ndarray
+        d ln(parameter) / d lambda_d, for the notes on wide intervals.
+    bounds : tuple of numpy.ndarray
+        ``(low, high, outside)`` from :func:`interval`.
+    out_notes : callable
+        ``out_notes(out)`` with the mask of out-of-range cells: an array of the
+        length of ``lam`` whose entries at ``out`` say why each is out of range.
+    extrapolated_note : callable
+        ``extrapolated_note(i)``: the note of extrapolated cell ``i``.
+    table : str
+        What the samples lie outside of, in the notes (``table`` or ``curve``).
+
+    Returns
+    -------
+    Statuses
+    """
+    d0, df, egel, sd, se = inputs
+    low, high, mc_outside = bounds
+    n = len(d0)
+    bad = reasons != ""
+    status = np.full(n, STATUS_OK, dtype=object)
+    note = np.full(n, "", dtype=object)
+    extrapolated = ok & ~inside
+    implausible = implausible_reasons(d0, df, egel, sd, se)
+    suspect = ok & (implausible != "")
+    note[suspect] = implausible[suspect]
+    status[extrapolated] = STATUS_EXTRAPOLATED
+    status[suspect] = STATUS_IMPLAUSIBLE
+    out = ~bad & ~ok
+    status[out] = STATUS_OUT_OF_RANGE
+    note[out] = out_notes(out)[out]
+    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
+    for i in np.flatnonzero(out & (implausible != "")):
+        _append(note, i, implausible[i])
+    for i in np.flatnonzero(extrapolated):
+        _append(note, i, extrapolated_note(int(i)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
+        amplification = np.abs(slope_ln) * np.sqrt(1.0 + lam**2)
+    for i in np.flatnonzero(wide):
+        _append(
+            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
         )
+    for i in np.flatnonzero(ok & (mc_outside > 0)):
+        _append(note, i, f"{mc_outside[i]:.0%} of samples outside the {table}")
+    return Statuses(status, note, extrapolated, suspect, implausible)
+
+
+def method_metadata(
+    method: str, confidence: float, n_samples: int, extrapolate: bool
+) -> dict[str, Any]:
+    """The options every look-up records in its metadata, in file order."""
+    return {
+        "method": method,
+        "confidence": confidence,
+        "n_samples": n_samples if method == "monte_carlo" else 0,
+        "extrapolate": extrapolate,
+    }

@@ -24,33 +24,26 @@ coordinate.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
-from statistics import NormalDist
 from typing import Any
 
 import numpy as np
 
-from confiner import _progress
-from confiner._errors import ExtrapolationWarning, UsageError
+from confiner._errors import UsageError
 from confiner.curves._surface_interpolate import SurfaceInterpolant
 from confiner.curves._surface_table import MasterSurface
 from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
-    STATUS_EXTRAPOLATED,
-    STATUS_IMPLAUSIBLE,
-    STATUS_OK,
-    STATUS_OUT_OF_RANGE,
-    WIDE_INTERVAL_FACTOR,
     Identification,
-    _append,
     _broadcast,
     _invalid_reasons,
-    _wide_note,
+    assemble_statuses,
     check_options,
-    warn_implausible,
+    interval,
+    lambda_ratio,
+    method_metadata,
+    within_reach,
 )
-from confiner.identify._plausible import implausible_reasons
 
 
 @dataclass(frozen=True)
@@ -170,116 +163,96 @@ def identify_on_surface(
     d0, df, egel, av, sd, se = _broadcast(
         d0_um, df_um, e_gel_kpa, axis_values, sigma_d_um, sigma_e_gel_rel
     )
+    inputs = d0, df, egel, sd, se
     n = len(d0)
-    reasons = _axis_reasons(_invalid_reasons(d0, df, egel, sd, se), av, spec)
+    reasons = _axis_reasons(_invalid_reasons(*inputs), av, spec)
     bad = reasons != ""
     per = egel if spec.per == "e_gel_kpa" else d0
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+        lam = lambda_ratio(d0, df, bad)
         coord = np.where(bad, np.nan, av / per)
         inv = interp.invert(lam, coord, extrapolate=extrapolate)
         x, inside, y_in = inv["x"], inv["inside"], inv["y_inside"]
-        lo_x, hi_x = interp.log_ratio_range
-        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
-        ok = ~bad & y_in & (inside | (extrapolate & near))
+        ok = ~bad & y_in & within_reach(x, inside, interp.log_ratio_range, extrapolate)
         ratio = np.where(ok, 10.0**x, np.nan)
         e_cell = ratio * 1e3 * egel
-        z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
         slope = math.log(10.0) * inv["slope"]
-        if method == "delta":
+
+        def sigma_ln() -> np.ndarray:
             x_c = math.log(10.0) * interp.dlog10_ratio_dln_value(lam, coord)
             a_e, a_d = (-1.0, 0.0) if spec.per == "e_gel_kpa" else (0.0, -1.0)
             d_d0 = slope * (-lam / d0) + x_c * a_d / d0
             d_df = slope / d0
             d_e = 1.0 + x_c * a_e
-            sigma_ln = np.sqrt((d_d0 * sd) ** 2 + (d_df * sd) ** 2 + (d_e * se) ** 2)
-            low, high = e_cell * np.exp(-z * sigma_ln), e_cell * np.exp(z * sigma_ln)
-            mc_outside = np.zeros(n)
-        else:
-            low, high, mc_outside = _monte_carlo(
-                interp, spec, d0, df, egel, av, sd, se, ok, confidence, n_samples, seed, extrapolate
-            )
-    low, high = np.where(ok, low, np.nan), np.where(ok, high, np.nan)
+            return np.sqrt((d_d0 * sd) ** 2 + (d_df * sd) ** 2 + (d_e * se) ** 2)
 
-    status = np.full(n, STATUS_OK, dtype=object)
-    note = np.full(n, "", dtype=object)
-    extrapolated = ok & ~inside
-    implausible = implausible_reasons(d0, df, egel, sd, se)
-    suspect = ok & (implausible != "")
-    note[suspect] = implausible[suspect]
-    status[extrapolated] = STATUS_EXTRAPOLATED
-    status[suspect] = STATUS_IMPLAUSIBLE
-    out = ~bad & ~ok
-    status[out] = STATUS_OUT_OF_RANGE
+        def sample(
+            idx: np.ndarray, d0_s: np.ndarray, df_s: np.ndarray, egel_s: np.ndarray
+        ) -> tuple[np.ndarray, np.ndarray]:
+            # Each sample is inverted at its own second coordinate.
+            per_s = egel_s if spec.per == "e_gel_kpa" else d0_s
+            out = interp.invert(df_s / d0_s, av[idx, None] / per_s, extrapolate=extrapolate)
+            return 10.0 ** out["x"] * 1e3 * egel_s, out["inside"]
+
+        bounds = interval(method, e_cell, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+
     ax_lo, ax_hi = interp.axis_range
     r_lo, r_hi = 10.0 ** interp.log_ratio_range[0], 10.0 ** interp.log_ratio_range[1]
-    for i in np.flatnonzero(out):
-        if not y_in[i]:
-            text = (
-                f"{spec.symbol} = {coord[i]:.4g} ({spec.column} / {spec.per}) outside the "
-                f"surface's {ax_lo:g}..{ax_hi:g}"
-            )
-        elif lam[i] < inv["lam_lo"][i]:
-            text = (
-                f"lambda_d below {inv['lam_lo'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
-                f"stiffer than E_cell/E_gel = {r_hi:g}, or shrank"
-            )
-        else:
-            text = (
-                f"lambda_d above {inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
-                f"softer than E_cell/E_gel = {r_lo:g}"
-            )
-        if extrapolate and y_in[i]:
-            text += (
-                f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: "
-                "not extrapolated"
-            )
-        _append(note, i, text)
-        if implausible[i]:
-            _append(note, i, implausible[i])
-    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
-    for i in np.flatnonzero(extrapolated):
-        _append(
-            note,
-            i,
+
+    def out_notes(out: np.ndarray) -> np.ndarray:
+        text = np.full(n, "", dtype=object)
+        for i in np.flatnonzero(out):
+            if not y_in[i]:
+                text[i] = (
+                    f"{spec.symbol} = {coord[i]:.4g} ({spec.column} / {spec.per}) outside the "
+                    f"surface's {ax_lo:g}..{ax_hi:g}"
+                )
+            elif lam[i] < inv["lam_lo"][i]:
+                text[i] = (
+                    f"lambda_d below {inv['lam_lo'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
+                    f"stiffer than E_cell/E_gel = {r_hi:g}, or shrank"
+                )
+            else:
+                text[i] = (
+                    f"lambda_d above {inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
+                    f"softer than E_cell/E_gel = {r_lo:g}"
+                )
+            if extrapolate and y_in[i]:
+                text[i] += (
+                    f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: "
+                    "not extrapolated"
+                )
+        return text
+
+    marks = assemble_statuses(
+        inputs,
+        reasons,
+        ok=ok,
+        inside=inside,
+        lam=lam,
+        slope_ln=slope,
+        bounds=bounds,
+        out_notes=out_notes,
+        extrapolated_note=lambda i: (
             f"extrapolated beyond the table (lambda_d {inv['lam_lo'][i]:.5g}.."
-            f"{inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g})",
-        )
-    with np.errstate(divide="ignore", invalid="ignore"):
-        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-        amplification = np.abs(slope) * np.sqrt(1.0 + lam**2)
-    for i in np.flatnonzero(wide):
-        _append(
-            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
-        )
-    if method == "monte_carlo":
-        for i in np.flatnonzero(ok & (mc_outside > 0)):
-            _append(note, i, f"{mc_outside[i]:.0%} of samples outside the table")
-    if extrapolated.any():
-        warnings.warn(
-            f"{int(extrapolated.sum())} cell(s) extrapolated beyond master surface "
-            f"{interp.table_id!r} along E_cell/E_gel; their status is 'extrapolated'",
-            ExtrapolationWarning,
-            stacklevel=2,
-        )
-    warn_implausible(suspect, implausible)
+            f"{inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g})"
+        ),
+    )
+    marks.warn(f"master surface {interp.table_id!r} along E_cell/E_gel")
     return Identification(
         lambda_d=lam,
         modulus_ratio=ratio,
         e_cell_pa=e_cell,
-        e_cell_low_pa=low,
-        e_cell_high_pa=high,
-        status=status,
-        note=note,
+        e_cell_low_pa=bounds[0],
+        e_cell_high_pa=bounds[1],
+        status=marks.status,
+        note=marks.note,
         metadata={
             "table_id": interp.table_id,
             "table_kind": "master surface",
             "second_axis": spec.axis,
             "second_axis_input": f"{spec.column} / {spec.per}",
-            "method": method,
-            "confidence": confidence,
-            "n_samples": n_samples if method == "monte_carlo" else 0,
-            "extrapolate": extrapolate,
+            **method_metadata(method, confidence, n_samples, extrapolate),
         },
     )
 
@@ -298,47 +271,3 @@ def _axis_reasons(reasons: np.ndarray, values: np.ndarray, spec: AxisInput) -> n
             sep = np.where(reasons[mask] == "", "", "; ")
             reasons[mask] = reasons[mask] + sep + text
     return reasons
-
-
-def _monte_carlo(
-    interp: SurfaceInterpolant,
-    spec: AxisInput,
-    d0: np.ndarray,
-    df: np.ndarray,
-    egel: np.ndarray,
-    av: np.ndarray,
-    sd: np.ndarray,
-    se: np.ndarray,
-    ok: np.ndarray,
-    confidence: float,
-    n_samples: int,
-    seed: int | None,
-    extrapolate: bool,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Percentile interval of E_cell from sampled inputs, each inverted at its own
-    second coordinate (chunked to bound memory)."""
-    rng = np.random.default_rng(seed)
-    n = len(d0)
-    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
-    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
-    rows = np.flatnonzero(ok)
-    chunk = max(1, 2_000_000 // max(n_samples, 1))
-    show = len(rows) > chunk
-    with _progress.bar(len(rows) if show else 0, desc="Monte Carlo", unit="cell") as bar:
-        for start in range(0, len(rows), chunk):
-            idx = rows[start : start + chunk]
-            shape = (len(idx), n_samples)
-            d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-            df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-            egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
-            per_s = egel_s if spec.per == "e_gel_kpa" else d0_s
-            out = interp.invert(df_s / d0_s, av[idx, None] / per_s, extrapolate=extrapolate)
-            e_s = 10.0 ** out["x"] * 1e3 * egel_s
-            outside[idx] = 1.0 - out["inside"].mean(axis=1)
-            has = np.isfinite(e_s).any(axis=1)
-            if has.any():
-                pct = np.nanpercentile(e_s[has], q, axis=1)
-                low[idx[has]], high[idx[has]] = pct[0], pct[1]
-            if show:
-                bar.update(len(idx))
-    return low, high, outside

@@ -20,30 +20,23 @@ samples D0, Df and E_gel and takes percentiles of T.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
-from statistics import NormalDist
 from typing import Any
 
 import numpy as np
 
-from confiner._errors import ExtrapolationWarning, UsageError
+from confiner._errors import UsageError
 from confiner.curves import CurveInterpolant, MasterCurve
 from confiner.identify._lookup_common import (
-    MAX_EXTRAPOLATION_DECADES,
-    STATUS_EXTRAPOLATED,
-    STATUS_IMPLAUSIBLE,
-    STATUS_OK,
-    STATUS_OUT_OF_RANGE,
-    WIDE_INTERVAL_FACTOR,
-    _append,
     _broadcast,
     _invalid_reasons,
-    _wide_note,
+    assemble_statuses,
     check_options,
-    warn_implausible,
+    interval,
+    lambda_ratio,
+    method_metadata,
+    within_reach,
 )
-from confiner.identify._plausible import implausible_reasons
 
 TENSION_PARAMETER = "cell.cortex_tension"
 """The configuration key of a master curve over the cortical tension."""
@@ -171,122 +164,71 @@ def identify_tension(
     check_options(method, confidence, n_samples)
     interp = curve if isinstance(curve, CurveInterpolant) else CurveInterpolant(curve)
     d0, df, egel, sd, se = _broadcast(d0_um, df_um, e_gel_kpa, sigma_d_um, sigma_e_gel_rel)
+    inputs = d0, df, egel, sd, se
     n = len(d0)
-    reasons = _invalid_reasons(d0, df, egel, sd, se)
+    reasons = _invalid_reasons(*inputs)
     bad = reasons != ""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        lam = np.where(bad, np.nan, df / np.where(d0 > 0, d0, np.nan))
+        lam = lambda_ratio(d0, df, bad)
         x, inside = interp.log10_ratio(lam, extrapolate=extrapolate, warn=False)
-        lo_x, hi_x = interp.log_ratio_range
-        near = (x >= lo_x - MAX_EXTRAPOLATION_DECADES) & (x <= hi_x + MAX_EXTRAPOLATION_DECADES)
-        ok = ~bad & (inside | (extrapolate & near))
+        ok = ~bad & within_reach(x, inside, interp.log_ratio_range, extrapolate)
         t_star = np.where(ok, 10.0**x, np.nan)
         t_mn = t_star * egel * d0  # mN/m: T* x E_gel [kPa] x D0 [µm]
-        z = NormalDist().inv_cdf(0.5 + 0.5 * confidence)
         s = np.log(10.0) * interp.slope(lam)  # d ln T* / d lambda_d
-        if method == "delta":
-            rel = sd / d0
-            sigma_ln = np.sqrt(rel**2 * ((1.0 - s * lam) ** 2 + s**2) + se**2)
-            low, high = t_mn * np.exp(-z * sigma_ln), t_mn * np.exp(z * sigma_ln)
-            mc_outside = np.zeros(n)
-        else:
-            low, high, mc_outside = _monte_carlo(
-                interp, d0, df, egel, sd, se, ok, confidence, n_samples, seed, extrapolate
-            )
-    low, high = np.where(ok, low, np.nan), np.where(ok, high, np.nan)
 
-    status = np.full(n, STATUS_OK, dtype=object)
-    note = np.full(n, "", dtype=object)
-    extrapolated = ok & ~inside
-    implausible = implausible_reasons(d0, df, egel, sd, se)
-    suspect = ok & (implausible != "")
-    note[suspect] = implausible[suspect]
-    status[extrapolated] = STATUS_EXTRAPOLATED
-    status[suspect] = STATUS_IMPLAUSIBLE
-    out = ~bad & ~ok
-    status[out] = STATUS_OUT_OF_RANGE
+        def sigma_ln() -> np.ndarray:
+            rel = sd / d0
+            return np.sqrt(rel**2 * ((1.0 - s * lam) ** 2 + s**2) + se**2)
+
+        def sample(
+            idx: np.ndarray, d0_s: np.ndarray, df_s: np.ndarray, egel_s: np.ndarray
+        ) -> tuple[np.ndarray, np.ndarray]:
+            x_s, inside_s = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
+            return 10.0**x_s * egel_s * d0_s, inside_s  # T (mN/m) of each sample
+
+        bounds = interval(method, t_mn, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+
+    lo_x, hi_x = interp.log_ratio_range
     lam_lo, lam_hi = interp.lambda_range
-    note[out & (lam < lam_lo)] = (
-        f"lambda_d below {lam_lo:.5g}: more tension than T/(E_gel D0) = {10**hi_x:g}, the "
-        "curve's end, or the cell shrank"
-    )
-    note[out & (lam > lam_hi)] = (
-        f"lambda_d above {lam_hi:.5g}: less tension than T/(E_gel D0) = {10**lo_x:g}, the "
-        "curve's end (the cell widened more than the curve's cell does at that tension)"
-    )
-    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
-    for i in np.flatnonzero(out & (implausible != "")):
-        _append(note, i, implausible[i])
-    for i in np.flatnonzero(extrapolated):
-        _append(note, i, f"extrapolated beyond the curve (lambda_d {lam_lo:.5g}..{lam_hi:.5g})")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-        amplification = np.abs(s) * np.sqrt(1.0 + lam**2)
-    for i in np.flatnonzero(wide):
-        _append(
-            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
+
+    def out_notes(out: np.ndarray) -> np.ndarray:
+        text = np.full(n, "", dtype=object)
+        text[out & (lam < lam_lo)] = (
+            f"lambda_d below {lam_lo:.5g}: more tension than T/(E_gel D0) = {10**hi_x:g}, the "
+            "curve's end, or the cell shrank"
         )
-    if method == "monte_carlo":
-        for i in np.flatnonzero(ok & (mc_outside > 0)):
-            _append(note, i, f"{mc_outside[i]:.0%} of samples outside the curve")
-    if extrapolated.any():
-        warnings.warn(
-            f"{int(extrapolated.sum())} cell(s) extrapolated beyond master curve "
-            f"{interp.curve.table_id!r}; their status is 'extrapolated'",
-            ExtrapolationWarning,
-            stacklevel=2,
+        text[out & (lam > lam_hi)] = (
+            f"lambda_d above {lam_hi:.5g}: less tension than T/(E_gel D0) = {10**lo_x:g}, the "
+            "curve's end (the cell widened more than the curve's cell does at that tension)"
         )
-    warn_implausible(suspect, implausible)
+        return text
+
+    marks = assemble_statuses(
+        inputs,
+        reasons,
+        ok=ok,
+        inside=inside,
+        lam=lam,
+        slope_ln=s,
+        bounds=bounds,
+        out_notes=out_notes,
+        extrapolated_note=lambda i: (
+            f"extrapolated beyond the curve (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
+        ),
+        table="curve",
+    )
+    marks.warn(f"master curve {interp.curve.table_id!r}")
     return TensionIdentification(
         lambda_d=lam,
         cortex_tension=t_star,
         cortex_tension_mn_per_m=t_mn,
-        cortex_tension_low_mn_per_m=low,
-        cortex_tension_high_mn_per_m=high,
-        status=status,
-        note=note,
+        cortex_tension_low_mn_per_m=bounds[0],
+        cortex_tension_high_mn_per_m=bounds[1],
+        status=marks.status,
+        note=marks.note,
         metadata={
             "table_id": interp.curve.table_id,
             "parameter": TENSION_PARAMETER,
-            "method": method,
-            "confidence": confidence,
-            "n_samples": n_samples if method == "monte_carlo" else 0,
-            "extrapolate": extrapolate,
+            **method_metadata(method, confidence, n_samples, extrapolate),
         },
     )
-
-
-def _monte_carlo(
-    interp: CurveInterpolant,
-    d0: np.ndarray,
-    df: np.ndarray,
-    egel: np.ndarray,
-    sd: np.ndarray,
-    se: np.ndarray,
-    ok: np.ndarray,
-    confidence: float,
-    n_samples: int,
-    seed: int | None,
-    extrapolate: bool,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Percentile interval of T (mN/m) from sampled D0, Df and E_gel."""
-    rng = np.random.default_rng(seed)
-    n = len(d0)
-    low, high, outside = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
-    q = 100.0 * np.array([0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
-    rows = np.flatnonzero(ok)
-    chunk = max(1, 2_000_000 // max(n_samples, 1))
-    for start in range(0, len(rows), chunk):
-        idx = rows[start : start + chunk]
-        shape = (len(idx), n_samples)
-        d0_s = d0[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-        df_s = df[idx, None] + sd[idx, None] * rng.standard_normal(shape)
-        egel_s = egel[idx, None] * np.exp(se[idx, None] * rng.standard_normal(shape))
-        x_s, inside = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
-        t_s = 10.0**x_s * egel_s * d0_s
-        outside[idx] = 1.0 - inside.mean(axis=1)
-        has = np.isfinite(t_s).any(axis=1)
-        if has.any():
-            pct = np.nanpercentile(t_s[has], q, axis=1)
-            low[idx[has]], high[idx[has]] = pct[0], pct[1]
-    return low, high, outside
