@@ -13,14 +13,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._enclosed_volume import EnclosedVolume
-from confiner.fem._global_term import TermHessian
+from confiner.fem._enclosed_volume import EnclosedVolume, VolumeTerm
+from confiner.fem._global_term import TermHessian, psd_blocks
 
 Array = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
-class CavityPressure:
+class CavityPressure(VolumeTerm):
     """Pi = -p (V(u) - V0) on the volume of a cavity.
 
     Parameters
@@ -45,15 +44,8 @@ class CavityPressure:
     """
 
     def __init__(self, volume: EnclosedVolume, pressure: float, name: str = "cavity") -> None:
-        self.volume = volume
+        super().__init__(volume, name)
         self.pressure = float(pressure)
-        self.name = name
-        self.reference_volume = volume.volume(np.zeros(volume.n_dofs))
-
-    @property
-    def dofs(self) -> IntArray:
-        """Global DOFs of the edge blocks, shape (m, 6)."""
-        return self.volume.dofs
 
     def energy(self, u: Array) -> float:
         """-p (V - V0) (E_gel D0^3)."""
@@ -66,7 +58,5 @@ class CavityPressure:
     def hessian(self, u: Array, convex: bool = False) -> TermHessian:
         """-p d2V/du2 in edge blocks; with ``convex``, projected onto the PSD cone."""
         blocks = -self.pressure * self.volume.edge_hessians(u)
-        if convex:
-            w, V = np.linalg.eigh(blocks)
-            blocks = (V * np.maximum(w, 0.0)[:, None, :]) @ np.swapaxes(V, 1, 2)
-        return TermHessian(self.dofs, blocks, np.zeros((self.volume.n_dofs, 0)), np.zeros(0))
+        blocks = psd_blocks(blocks) if convex else blocks
+        return TermHessian.of_blocks(self.dofs, blocks, self.volume.n_dofs)

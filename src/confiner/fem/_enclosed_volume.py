@@ -37,21 +37,15 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.fem._edge_loop import EdgeLoop
 from confiner.fem._kinematics import Kinematics
-from confiner.fem._quad9 import EDGE_NODES, gauss_legendre_1d
+from confiner.fem._quad9 import EDGE_NODES
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 #: Gauss points per edge: exact for the degree-5 axisymmetric integrand (see above).
 EDGE_QUADRATURE_ORDER = 3
-
-
-def _edge_basis(xi: Array) -> tuple[Array, Array]:
-    """Quadratic Lagrange basis on the edge nodes (start, middle, end) at xi = -1, 0, 1."""
-    values = np.stack([0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)], axis=-1)
-    derivs = np.stack([xi - 0.5, -2.0 * xi, xi + 0.5], axis=-1)
-    return values, derivs
 
 
 def closed_boundary_edges(cells: IntArray) -> IntArray:
@@ -75,21 +69,7 @@ def closed_boundary_edges(cells: IntArray) -> IntArray:
     return edges[counts[inverse.ravel()] == 1]
 
 
-def affine_factor(kinematics: Kinematics, what: str = "volume") -> tuple[float, float]:
-    """(a, b) of the kinematics' measure factor f(r) = a + b r (axisymmetric 2 pi r,
-    plane strain 1); an error if it is not affine (``what`` names the measure)."""
-    f0, f1 = (float(v) for v in kinematics.volume_factor(np.array([0.0, 1.0])))
-    if not np.isclose(float(kinematics.volume_factor(np.array([2.0]))[0]), 2 * f1 - f0):
-        raise ValueError(f"{kinematics.name}: the {what} factor f(r) must be affine in r")
-    return f0, f1 - f0
-
-
-def edge_dofs(edges: IntArray) -> IntArray:
-    """Global DOFs of every quadratic edge, (m, 6): (r0, z0, r1, z1, r2, z2)."""
-    return (2 * edges[:, :, None] + np.arange(2)).reshape(len(edges), 6)
-
-
-class EnclosedVolume:
+class EnclosedVolume(EdgeLoop):
     """Volume enclosed by a set of quadratic boundary edges, with exact derivatives.
 
     Parameters
@@ -116,24 +96,13 @@ class EnclosedVolume:
     """
 
     def __init__(self, points: Array, edges: IntArray, kinematics: Kinematics) -> None:
-        self.points = np.asarray(points, dtype=float)
-        self.edges = np.asarray(edges, dtype=np.int64).reshape(-1, 3)
-        self.kinematics = kinematics
-        # g(r) = a r + b r^2 / 2 with f(r) = a + b r.
-        self._a, self._b = affine_factor(kinematics, "volume")
-        xi, self._w = gauss_legendre_1d(EDGE_QUADRATURE_ORDER)
-        self._N, self._dN = _edge_basis(xi)  # (Q, 3)
-        #: Global DOFs of every edge, (m, 6): (r0, z0, r1, z1, r2, z2).
-        self.dofs = edge_dofs(self.edges)
-
-    @property
-    def n_dofs(self) -> int:
-        """Global DOF count of the problem (2 per node)."""
-        return 2 * len(self.points)
+        super().__init__(points, edges, kinematics, order=EDGE_QUADRATURE_ORDER, measure="volume")
 
     def _at_points(self, u: Array) -> tuple[Array, Array, Array, Array, Array]:
-        """r, dz/dxi, g, g', g'' at the edge quadrature points, each (m, Q)."""
-        x = self.points[self.edges] + np.asarray(u)[self.dofs].reshape(-1, 3, 2)
+        """r, dz/dxi, g, g', g'' at the edge quadrature points, each (m, Q).
+
+        g(r) = a r + b r^2 / 2 with f(r) = a + b r."""
+        x = self.positions(u)
         r = x[:, :, 0] @ self._N.T
         dz = x[:, :, 1] @ self._dN.T
         g = self._a * r + 0.5 * self._b * r * r
@@ -161,10 +130,7 @@ class EnclosedVolume:
 
     def gradient(self, u: Array) -> Array:
         """dV/du, the global vector of length 2 n_points (zero off the edges' DOFs)."""
-        out: Array = np.bincount(
-            self.dofs.ravel(), weights=self.edge_gradients(u).ravel(), minlength=self.n_dofs
-        ).astype(float)
-        return out
+        return self.assemble(self.edge_gradients(u))
 
     def edge_hessians(self, u: Array) -> Array:
         """d2V/dx2 of every edge, local blocks of shape (m, 6, 6) over :attr:`dofs`.
@@ -180,3 +146,27 @@ class EnclosedVolume:
         H[:, :, 0, :, 1] = rz
         H[:, :, 1, :, 0] = np.swapaxes(rz, 1, 2)
         return H.reshape(-1, 6, 6)
+
+
+class VolumeTerm:
+    """What a global term on an enclosed volume sets up: the volume, its reference
+    value V0 and the DOFs of its edge blocks (the volume penalty, the cavity pressure).
+
+    Parameters
+    ----------
+    volume : EnclosedVolume
+        The volume the term acts on.
+    name : str
+        Label used in messages.
+    """
+
+    def __init__(self, volume: EnclosedVolume, name: str) -> None:
+        self.volume = volume
+        self.name = name
+        #: V0, the volume at u = 0 (D0^3; plane strain: D0^2 per unit depth).
+        self.reference_volume = volume.volume(np.zeros(volume.n_dofs))
+
+    @property
+    def dofs(self) -> IntArray:
+        """Global DOFs of the edge blocks, shape (m, 6)."""
+        return self.volume.dofs

@@ -44,6 +44,19 @@ class TermHessian:
     factors: Array
     weights: Array
 
+    @classmethod
+    def of_blocks(cls, dofs: IntArray, blocks: Array, n_dofs: int) -> TermHessian:
+        """Local blocks only (an empty low-rank part over ``n_dofs`` global DOFs)."""
+        return cls(dofs, blocks, np.zeros((n_dofs, 0)), np.zeros(0))
+
+
+def psd_blocks(blocks: Array) -> Array:
+    """Each symmetric block (m, s, s) projected onto the PSD cone: its negative
+    eigenvalues set to zero (the ``convex`` Hessian of a global term)."""
+    w, V = np.linalg.eigh(blocks)
+    out: Array = (V * np.maximum(w, 0.0)[:, None, :]) @ np.swapaxes(V, 1, 2)
+    return out
+
 
 class GlobalTerm(Protocol):
     """What :class:`~confiner.model.Problem` needs of a global energy term."""

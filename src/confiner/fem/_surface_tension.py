@@ -28,10 +28,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._enclosed_volume import _edge_basis, affine_factor, edge_dofs
-from confiner.fem._global_term import TermHessian
+from confiner.fem._edge_loop import EdgeLoop
+from confiner.fem._global_term import TermHessian, psd_blocks
 from confiner.fem._kinematics import Kinematics
-from confiner.fem._quad9 import gauss_legendre_1d
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -40,7 +39,7 @@ IntArray = NDArray[np.int64]
 SURFACE_QUADRATURE_ORDER = 5
 
 
-class SurfaceTension:
+class SurfaceTension(EdgeLoop):
     """Pi = T A(u): an isotropic tension ``T`` on a surface of quadratic edges.
 
     Parameters
@@ -80,25 +79,13 @@ class SurfaceTension:
     ) -> None:
         if not tension >= 0.0:
             raise ValueError(f"{name}: the tension must be >= 0, got {tension!r}")
-        self.points = np.asarray(points, dtype=float)
-        self.edges = np.asarray(edges, dtype=np.int64).reshape(-1, 3)
-        self.kinematics = kinematics
+        super().__init__(points, edges, kinematics, order=SURFACE_QUADRATURE_ORDER, measure="area")
         self.tension = float(tension)
         self.name = name
-        self._a, self._b = affine_factor(kinematics, "area")
-        xi, self._w = gauss_legendre_1d(SURFACE_QUADRATURE_ORDER)
-        self._N, self._dN = _edge_basis(xi)  # (Q, 3)
-        #: Global DOFs of every edge, (m, 6): (r0, z0, r1, z1, r2, z2).
-        self.dofs = edge_dofs(self.edges)
-
-    @property
-    def n_dofs(self) -> int:
-        """Global DOF count of the problem (2 per node)."""
-        return 2 * len(self.points)
 
     def _at_points(self, u: Array) -> tuple[Array, Array, Array, Array]:
         """f(r), L = |x'|, t = x'/L (m, Q, 2) and the current x' at the quadrature points."""
-        x = self.points[self.edges] + np.asarray(u)[self.dofs].reshape(-1, 3, 2)
+        x = self.positions(u)
         r = np.einsum("qa,ea->eq", self._N, x[:, :, 0])
         dx = np.einsum("qa,eac->eqc", self._dN, x)
         length = np.sqrt(np.einsum("eqc,eqc->eq", dx, dx))
@@ -123,10 +110,7 @@ class SurfaceTension:
 
     def gradient(self, u: Array) -> Array:
         """d(T A)/du, the global vector of length 2 n_points."""
-        out: Array = np.bincount(
-            self.dofs.ravel(), weights=self.edge_gradients(u).ravel(), minlength=self.n_dofs
-        ).astype(float)
-        return out
+        return self.assemble(self.edge_gradients(u))
 
     def edge_hessians(self, u: Array) -> Array:
         """d2(T A)/dx2 of every edge, local blocks of shape (m, 6, 6) over :attr:`dofs`."""
@@ -147,7 +131,5 @@ class SurfaceTension:
         eigenvalues set to zero).
         """
         blocks = self.edge_hessians(u)
-        if convex:
-            w, V = np.linalg.eigh(blocks)
-            blocks = (V * np.maximum(w, 0.0)[:, None, :]) @ np.swapaxes(V, 1, 2)
-        return TermHessian(self.dofs, blocks, np.zeros((self.n_dofs, 0)), np.zeros(0))
+        blocks = psd_blocks(blocks) if convex else blocks
+        return TermHessian.of_blocks(self.dofs, blocks, self.n_dofs)

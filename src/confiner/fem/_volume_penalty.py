@@ -29,14 +29,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._enclosed_volume import EnclosedVolume
-from confiner.fem._global_term import TermHessian
+from confiner.fem._enclosed_volume import EnclosedVolume, VolumeTerm
+from confiner.fem._global_term import TermHessian, psd_blocks
 
 Array = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
-class VolumePenalty:
+class VolumePenalty(VolumeTerm):
     """Pi = (p / 2) E V0 (V / V0 - 1)^2 on the volume a set of boundary edges encloses.
 
     Parameters
@@ -69,21 +68,14 @@ class VolumePenalty:
             raise ValueError(f"{name}: the volume penalty must be >= 0, got {penalty!r}")
         if not modulus > 0.0:
             raise ValueError(f"{name}: the modulus must be > 0, got {modulus!r}")
-        self.volume = volume
+        super().__init__(volume, name)
         self.penalty = float(penalty)
         self.modulus = float(modulus)
-        self.name = name
-        self.reference_volume = volume.volume(np.zeros(volume.n_dofs))
         if not self.reference_volume > 0.0:
             raise ValueError(
                 f"{name}: the boundary encloses a volume of {self.reference_volume:.3g}; "
                 "its edges must run with the body on their left"
             )
-
-    @property
-    def dofs(self) -> IntArray:
-        """Global DOFs of the edge blocks, shape (m, 6)."""
-        return self.volume.dofs
 
     @property
     def stiffness(self) -> float:
@@ -113,8 +105,6 @@ class VolumePenalty:
         takes for semi-definite.)
         """
         blocks = self.stiffness * (self.volume_ratio(u) - 1.0) * self.volume.edge_hessians(u)
-        if convex:
-            w, V = np.linalg.eigh(blocks)
-            blocks = (V * np.maximum(w, 0.0)[:, None, :]) @ np.swapaxes(V, 1, 2)
+        blocks = psd_blocks(blocks) if convex else blocks
         weight = self.stiffness / self.reference_volume
         return TermHessian(self.dofs, blocks, self.volume.gradient(u)[:, None], np.array([weight]))
