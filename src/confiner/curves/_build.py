@@ -25,7 +25,7 @@ from confiner.curves._parameter import (
     curve_parameter,
     normalised_for,
 )
-from confiner.sweep import Store, Task, run_tasks, simulate_point
+from confiner.sweep import Store, SweepResult, Task, run_tasks, simulate_point
 
 
 def curve_base_config(config: Config, parameter: str = DEFAULT_PARAMETER) -> Config:
@@ -232,9 +232,40 @@ def compute_points(
     """
     wanted = [float(r) for r in ratios]
     tasks = curve_tasks(config, wanted, parameter)
+    result = run_points(
+        tasks,
+        "curve",
+        checkpoint=checkpoint,
+        workers=workers,
+        executor=executor,
+        progress=progress,
+        bar=bar,
+    )
+    by_ratio = {t.fields["ratio"]: e for t, e in zip(result.tasks, result.entries, strict=True)}
+    return sorted((_point(by_ratio[r], r) for r in wanted), key=lambda p: -p["ratio"])
+
+
+def run_points(
+    tasks: list[Task],
+    label: str,
+    *,
+    checkpoint: str | os.PathLike[str] | None,
+    workers: int,
+    executor: Any,
+    progress: Callable[[dict[str, Any]], None] | None,
+    bar: bool,
+) -> SweepResult:
+    """Run a table's points (:func:`curve_tasks`, or a surface's) through
+    :func:`confiner.sweep.run_tasks` over the ``checkpoint`` store (default: a
+    temporary one), points of any code commit and of the legacy keys reused.
+
+    ``label`` names the table in the progress bar (``curve``, ``surface``); the other
+    parameters are :func:`compute_points`' (``progress``: the callback per point,
+    ``bar``: the progress bar).
+    """
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(checkpoint if checkpoint is not None else Path(tmp) / "points.jsonl")
-        result = run_tasks(
+        return run_tasks(
             tasks,
             store,
             executor=executor,
@@ -242,11 +273,9 @@ def compute_points(
             any_commit=True,
             adopt=_adopt_legacy(tasks),
             progress=bar,
-            label="curve",
+            label=label,
             callback=progress,
         )
-    by_ratio = {t.fields["ratio"]: e for t, e in zip(result.tasks, result.entries, strict=True)}
-    return sorted((_point(by_ratio[r], r) for r in wanted), key=lambda p: -p["ratio"])
 
 
 def _point(entry: dict[str, Any] | None, ratio: float) -> dict[str, Any]:

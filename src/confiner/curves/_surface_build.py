@@ -13,9 +13,7 @@ from __future__ import annotations
 import datetime as dt
 import os
 import platform
-import tempfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +22,7 @@ from confiner._errors import ConfigError
 from confiner._provenance import git_commit
 from confiner._version import __version__
 from confiner.config import Config
-from confiner.curves._build import _adopt_legacy, curve_base_config, curve_tasks
+from confiner.curves._build import curve_base_config, curve_tasks, run_points
 from confiner.curves._curve import curve_label
 from confiner.curves._grid import log_ratio_grid
 from confiner.curves._surface_error import surface_leave_one_out
@@ -37,7 +35,6 @@ from confiner.curves._surface_table import (
     surface_columns,
 )
 from confiner.curves._table import COLUMNS
-from confiner.sweep import Store, run_tasks
 
 RATIO_KEY = "cell.modulus_ratio"
 
@@ -114,19 +111,15 @@ def compute_surface_points(
     with its ``ratio`` and ``axis_value`` (a point that raised has status ``error``).
     """
     tasks = surface_tasks(config, axis, values, ratios)
-    with tempfile.TemporaryDirectory() as tmp:
-        store = Store(checkpoint if checkpoint is not None else Path(tmp) / "points.jsonl")
-        result = run_tasks(
-            tasks,
-            store,
-            executor=executor,
-            workers=workers,
-            any_commit=True,
-            adopt=_adopt_legacy(tasks),
-            progress=bar,
-            label="surface",
-            callback=progress,
-        )
+    result = run_points(
+        tasks,
+        "surface",
+        checkpoint=checkpoint,
+        workers=workers,
+        executor=executor,
+        progress=progress,
+        bar=bar,
+    )
     points = []
     for task, entry in zip(result.tasks, result.entries, strict=True):
         if entry is None:  # pragma: no cover - run_tasks returns every point or raises
