@@ -40,6 +40,40 @@ def _save(fig: plt.Figure, path: str | os.PathLike[str]) -> Path:
     return write_atomic(path, buf.getvalue())
 
 
+def finish_lambda_chart(
+    fig: plt.Figure,
+    ax: plt.Axes,
+    path: str | os.PathLike[str],
+    *,
+    xlabel: str,
+    title: str,
+    legend_fontsize: float | None = 8,
+) -> Path:
+    """Label a chart of lambda_d against ``xlabel``, title it, grid and legend it, save it.
+
+    Parameters
+    ----------
+    fig, ax : matplotlib Figure and Axes
+        The chart, its lines drawn.
+    path : path
+        Image file (.png, .svg, .pdf).
+    xlabel, title : str
+        The x axis' label and the title (small type).
+    legend_fontsize : float, optional
+        The legend's type size (None: matplotlib's default).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("lambda_d = Df / D0")
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=legend_fontsize)
+    return _save(fig, path)
+
+
 def describe_curve(curve: MasterCurve) -> str:
     """The model behind a master curve in words (cell, base, kinematics, load, nu).
 
@@ -86,12 +120,9 @@ def plot_curve(curve: MasterCurve, path: str | os.PathLike[str]) -> Path:
     if (~ok).any():
         for r in curve.ratio[~ok]:
             ax.axvline(r, color="C3", lw=0.8, ls=":")
-    ax.set_xlabel("E_cell / E_gel")
-    ax.set_ylabel("lambda_d = Df / D0")
-    ax.set_title(describe_curve(curve), fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    return _save(fig, path)
+    return finish_lambda_chart(
+        fig, ax, path, xlabel="E_cell / E_gel", title=describe_curve(curve), legend_fontsize=None
+    )
 
 
 def plot_abacus(
@@ -180,12 +211,9 @@ def plot_abacus(
             x_lo, x_hi = float(np.nanmin(e)) / 10, float(np.nanmax(e)) * 10
     if x_lo is not None:
         ax.set_xlim(x_lo, x_hi)
-    ax.set_xlabel("E_cell (Pa)")
-    ax.set_ylabel("lambda_d = Df / D0")
-    ax.set_title(f"Abacus: {describe_curve(curve)}", fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    return _save(fig, path)
+    return finish_lambda_chart(
+        fig, ax, path, xlabel="E_cell (Pa)", title=f"Abacus: {describe_curve(curve)}"
+    )
 
 
 def plot_gel_sweep(
@@ -214,12 +242,13 @@ def plot_gel_sweep(
             color="C0",
             label="gels " + ", ".join(f"{v:g}" for v in g) + " kPa",
         )
-    ax.legend(fontsize=8)
-    ax.set_xlabel("E_gel (kPa)")
-    ax.set_ylabel("lambda_d = Df / D0")
-    ax.set_title(f"E_cell = {e_cell_pa:g} Pa; {describe_curve(curve)}", fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    return _save(fig, path)
+    return finish_lambda_chart(
+        fig,
+        ax,
+        path,
+        xlabel="E_gel (kPa)",
+        title=f"E_cell = {e_cell_pa:g} Pa; {describe_curve(curve)}",
+    )
 
 
 def plot_population(

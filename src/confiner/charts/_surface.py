@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from confiner._errors import OutOfTableRangeWarning, UsageError
-from confiner.charts._charts import _save, describe_curve
+from confiner.charts._charts import describe_curve, finish_lambda_chart
 from confiner.curves import MasterCurve, MasterSurface, SurfaceInterpolant
 
 
@@ -87,12 +87,8 @@ def plot_surface_abacus(
         if any(np.isclose(v, c) for c in chosen):
             ax.semilogx(ratios[ok[:, j]], lam[ok[:, j], j], "o", ms=3, color="k")
     ax.plot([], [], "o", ms=3, color="k", label="FE solves")
-    ax.set_xlabel("E_cell / E_gel")
-    ax.set_ylabel("lambda_d = Df / D0")
-    ax.set_title(f"Abacus by {_label(surface)}: {_describe(surface)}", fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    return _save(fig, path)
+    title = f"Abacus by {_label(surface)}: {_describe(surface)}"
+    return finish_lambda_chart(fig, ax, path, xlabel="E_cell / E_gel", title=title)
 
 
 def plot_surface_against_axis(
@@ -141,12 +137,6 @@ def plot_surface_against_axis(
             ax.plot(axis, lam, color=color, label=f"E_cell/E_gel {r:g}")
     if interp.core.log_axis:
         ax.set_xscale("log")
-    ax.set_xlabel(
-        _label(surface)
-        + (" (pressure / gel modulus)" if surface.axis == "load.pressure_ratio" else "")
-    )
-    ax.set_ylabel("lambda_d = Df / D0")
-    ax.set_title(f"lambda_d against {_label(surface)}: {_describe(surface)}", fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    return _save(fig, path)
+    what = " (pressure / gel modulus)" if surface.axis == "load.pressure_ratio" else ""
+    title = f"lambda_d against {_label(surface)}: {_describe(surface)}"
+    return finish_lambda_chart(fig, ax, path, xlabel=_label(surface) + what, title=title)
