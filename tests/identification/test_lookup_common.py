@@ -16,8 +16,7 @@ from confiner.identify._lookup_common import (
     STATUS_IMPLAUSIBLE,
     STATUS_OK,
     STATUS_OUT_OF_RANGE,
-    assemble_statuses,
-    interval,
+    Inversion,
     monte_carlo,
 )
 from confiner.identify._plausible import implausible_reasons
@@ -67,10 +66,10 @@ def test_the_sampler_is_seeded_and_skips_cells_without_an_answer() -> None:
 
 
 def test_the_delta_interval_is_log_normal_and_nan_without_an_answer() -> None:
-    inputs = _inputs(2)
-    value, ok = np.array([100.0, 100.0]), np.array([True, False])
-    low, high, outside = interval(
-        "delta", value, lambda: np.full(2, 0.1), lambda *a: a, inputs, ok, 0.95, 0, None
+    ok, value, anything = np.array([True, False]), np.array([100.0, 100.0]), np.ones(2)
+    found = Inversion(_inputs(2), np.array(["", ""]), anything, ok, ok, anything)
+    low, high, outside = found.interval(
+        "delta", value, lambda: np.full(2, 0.1), lambda *a: a, 0.95, 0, None
     )
     np.testing.assert_allclose([low[0], high[0]], 100.0 * np.exp([-Z95 * 0.1, Z95 * 0.1]))
     assert np.isnan(low[1]) and np.isnan(high[1]) and not outside.any()
@@ -89,16 +88,13 @@ def test_statuses_and_notes_come_in_one_order() -> None:
     low = np.array([90.0, 80.0, np.nan, np.nan, 10.0])
     high = np.array([110.0, 120.0, np.nan, np.nan, 1000.0])
     outside = np.array([0.0, 0.0, 0.0, 0.0, 0.1])
-    marks = assemble_statuses(
-        (d0, df, egel, sd, se),
-        reasons,
-        ok=ok,
-        inside=inside,
-        lam=df / d0,
-        slope_ln=np.full(5, 2.0),
-        bounds=(low, high, outside),
-        out_notes=lambda out: np.where(out, "too soft", "(not out)"),
-        extrapolated_note=lambda i: f"extrapolated cell {i}",
+    found = Inversion(
+        (d0, df, egel, sd, se), reasons, lam=df / d0, ok=ok, inside=inside, slope_ln=np.full(5, 2.0)
+    )
+    marks = found.statuses(
+        (low, high, outside),
+        lambda out: np.where(out, "too soft", "(not out)"),
+        lambda i: f"extrapolated cell {i}",
         table="curve",
     )
     implausible = implausible_reasons(d0, df, egel, sd, se)

@@ -29,11 +29,10 @@ from confiner.curves import CurveInterpolant, MasterCurve, default_curve
 from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
     Identification,
+    Inversion,
     _broadcast,
     _invalid_reasons,
-    assemble_statuses,
     check_options,
-    interval,
     lambda_ratio,
     method_metadata,
     within_reach,
@@ -156,7 +155,8 @@ def identify_cells(
             x_s, inside_s = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
             return 10.0**x_s * 1e3 * egel_s, inside_s
 
-        bounds = interval(method, e_cell, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+        found = Inversion(inputs, reasons, lam=lam, ok=ok, inside=inside, slope_ln=slope)
+        bounds = found.interval(method, e_cell, sigma_ln, sample, confidence, n_samples, seed)
 
     lam_lo, lam_hi = interp.lambda_range
 
@@ -177,19 +177,10 @@ def identify_cells(
             ).astype(object)
         return text
 
-    marks = assemble_statuses(
-        inputs,
-        reasons,
-        ok=ok,
-        inside=inside,
-        lam=lam,
-        slope_ln=slope,
-        bounds=bounds,
-        out_notes=out_notes,
-        extrapolated_note=lambda i: (
-            f"extrapolated beyond the table (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
-        ),
-    )
+    def extrapolated_note(i: int) -> str:
+        return f"extrapolated beyond the table (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
+
+    marks = found.statuses(bounds, out_notes, extrapolated_note)
     marks.warn(f"master curve {interp.curve.table_id!r} (lambda_d {lam_lo:.5g}..{lam_hi:.5g})")
     return Identification(
         lambda_d=lam,

@@ -245,57 +245,6 @@ def monte_carlo(
     return low, high, outside
 
 
-def interval(
-    method: str,
-    value: np.ndarray,
-    sigma_ln: Callable[[], np.ndarray],
-    sample: Sample,
-    inputs: Inputs,
-    ok: np.ndarray,
-    confidence: float,
-    n_samples: int,
-    seed: int | None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The interval of an identified ``value`` at ``confidence``, by either method.
-
-    Parameters
-    ----------
-    method : {"delta", "monte_carlo"}
-        ``delta``: the log-normal interval of the linearised ``sigma_ln()``
-        (:func:`lognormal_interval`); ``monte_carlo``: :func:`monte_carlo` with the
-        path's per-sample inverse ``sample``.
-    value : numpy.ndarray
-        The identified quantity, in the output's unit.
-    sigma_ln : callable
-        The delta method's standard uncertainty of ``ln value`` (called only for it).
-    sample : callable
-        See :data:`Sample`.
-    inputs : tuple of numpy.ndarray
-        ``(d0, df, egel, sd, se)``, broadcast (:data:`Inputs`).
-    ok : numpy.ndarray of bool
-        Cells with an answer; the others get NaN.
-    confidence : float
-        Level of the interval.
-    n_samples : int
-        Monte Carlo samples per cell.
-    seed : int or None
-        Monte Carlo random seed.
-
-    Returns
-    -------
-    low, high : numpy.ndarray
-        The interval (NaN unless ``ok``).
-    outside : numpy.ndarray
-        The fraction of each cell's samples outside the table (zeros for ``delta``).
-    """
-    if method == "delta":
-        low, high = lognormal_interval(value, sigma_ln(), confidence)
-        outside = np.zeros(len(value))
-    else:
-        low, high, outside = monte_carlo(sample, *inputs, ok, confidence, n_samples, seed)
-    return np.where(ok, low, np.nan), np.where(ok, high, np.nan), outside
-
-
 @dataclass(frozen=True)
 class Statuses:
     """Per-cell statuses and notes of a look-up, and the masks its warnings need.
@@ -338,77 +287,137 @@ class Statuses:
             )
 
 
-def assemble_statuses(
-    inputs: Inputs,
-    reasons: np.ndarray,
-    *,
-    ok: np.ndarray,
-    inside: np.ndarray,
-    lam: np.ndarray,
-    slope_ln: np.ndarray,
-    bounds: tuple[np.ndarray, np.ndarray, np.ndarray],
-    out_notes: Callable[[np.ndarray], np.ndarray],
-    extrapolated_note: Callable[[int], str],
-    table: str = "table",
-) -> Statuses:
-    """Statuses and notes of one look-up, in the order every path writes them.
+@dataclass(frozen=True)
+class Inversion:
+    """One look-up's cells and what the table's inverse found at them.
 
-    Parameters
+    Attributes
     ----------
     inputs : tuple of numpy.ndarray
         ``(d0, df, egel, sd, se)``, broadcast (:data:`Inputs`).
     reasons : numpy.ndarray of str
         Why each row is invalid (empty: valid).
-    ok, inside : numpy.ndarray of bool
-        Cells with an answer; cells inside the table.
     lam : numpy.ndarray
-        lambda_d = Df/D0.
+        lambda_d = Df/D0 (NaN on invalid rows).
+    ok : numpy.ndarray of bool
+        Cells with an answer (:func:`within_reach`, and the path's own conditions).
+    inside : numpy.ndarray of bool
+        Cells inside the table.
     slope_ln : numpy.ndarray
-        d ln(parameter) / d lambda_d, for the notes on wide intervals.
-    bounds : tuple of numpy.ndarray
-        ``(low, high, outside)`` from :func:`interval`.
-    out_notes : callable
-        ``out_notes(out)`` with the mask of out-of-range cells: an array of the
-        length of ``lam`` whose entries at ``out`` say why each is out of range.
-    extrapolated_note : callable
-        ``extrapolated_note(i)``: the note of extrapolated cell ``i``.
-    table : str
-        What the samples lie outside of, in the notes (``table`` or ``curve``).
-
-    Returns
-    -------
-    Statuses
+        d ln(parameter) / d lambda_d at each cell, for the notes on wide intervals.
     """
-    d0, df, egel, sd, se = inputs
-    low, high, mc_outside = bounds
-    n = len(d0)
-    bad = reasons != ""
-    status = np.full(n, STATUS_OK, dtype=object)
-    note = np.full(n, "", dtype=object)
-    extrapolated = ok & ~inside
-    implausible = implausible_reasons(d0, df, egel, sd, se)
-    suspect = ok & (implausible != "")
-    note[suspect] = implausible[suspect]
-    status[extrapolated] = STATUS_EXTRAPOLATED
-    status[suspect] = STATUS_IMPLAUSIBLE
-    out = ~bad & ~ok
-    status[out] = STATUS_OUT_OF_RANGE
-    note[out] = out_notes(out)[out]
-    status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
-    for i in np.flatnonzero(out & (implausible != "")):
-        _append(note, i, implausible[i])
-    for i in np.flatnonzero(extrapolated):
-        _append(note, i, extrapolated_note(int(i)))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
-        amplification = np.abs(slope_ln) * np.sqrt(1.0 + lam**2)
-    for i in np.flatnonzero(wide):
-        _append(
-            note, i, _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i])
-        )
-    for i in np.flatnonzero(ok & (mc_outside > 0)):
-        _append(note, i, f"{mc_outside[i]:.0%} of samples outside the {table}")
-    return Statuses(status, note, extrapolated, suspect, implausible)
+
+    inputs: Inputs
+    reasons: np.ndarray
+    lam: np.ndarray
+    ok: np.ndarray
+    inside: np.ndarray
+    slope_ln: np.ndarray
+
+    def interval(
+        self,
+        method: str,
+        value: np.ndarray,
+        sigma_ln: Callable[[], np.ndarray],
+        sample: Sample,
+        confidence: float,
+        n_samples: int,
+        seed: int | None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The interval of the identified ``value`` at ``confidence``, by either method.
+
+        Parameters
+        ----------
+        method : {"delta", "monte_carlo"}
+            ``delta``: the log-normal interval of the linearised ``sigma_ln()``
+            (:func:`lognormal_interval`); ``monte_carlo``: :func:`monte_carlo` with
+            the path's per-sample inverse ``sample``.
+        value : numpy.ndarray
+            The identified quantity, in the output's unit.
+        sigma_ln : callable
+            The delta method's standard uncertainty of ``ln value`` (called only for it).
+        sample : callable
+            See :data:`Sample`.
+        confidence : float
+            Level of the interval.
+        n_samples : int
+            Monte Carlo samples per cell.
+        seed : int or None
+            Monte Carlo random seed.
+
+        Returns
+        -------
+        low, high : numpy.ndarray
+            The interval (NaN unless :attr:`ok`).
+        outside : numpy.ndarray
+            The fraction of each cell's samples outside the table (zeros for ``delta``).
+        """
+        ok = self.ok
+        if method == "delta":
+            low, high = lognormal_interval(value, sigma_ln(), confidence)
+            outside = np.zeros(len(value))
+        else:
+            low, high, outside = monte_carlo(sample, *self.inputs, ok, confidence, n_samples, seed)
+        return np.where(ok, low, np.nan), np.where(ok, high, np.nan), outside
+
+    def statuses(
+        self,
+        bounds: tuple[np.ndarray, np.ndarray, np.ndarray],
+        out_notes: Callable[[np.ndarray], np.ndarray],
+        extrapolated_note: Callable[[int], str],
+        table: str = "table",
+    ) -> Statuses:
+        """Statuses and notes of the cells, in the order every path writes them.
+
+        Parameters
+        ----------
+        bounds : tuple of numpy.ndarray
+            ``(low, high, outside)`` from :meth:`interval`.
+        out_notes : callable
+            ``out_notes(out)`` with the mask of out-of-range cells: an array of the
+            length of :attr:`lam` whose entries at ``out`` say why each is out of range.
+        extrapolated_note : callable
+            ``extrapolated_note(i)``: the note of extrapolated cell ``i``.
+        table : str
+            What the samples lie outside of, in the notes (``table`` or ``curve``).
+
+        Returns
+        -------
+        Statuses
+        """
+        d0, df, egel, sd, se = self.inputs
+        low, high, mc_outside = bounds
+        ok, lam, reasons = self.ok, self.lam, self.reasons
+        n = len(d0)
+        bad = reasons != ""
+        status = np.full(n, STATUS_OK, dtype=object)
+        note = np.full(n, "", dtype=object)
+        extrapolated = ok & ~self.inside
+        implausible = implausible_reasons(d0, df, egel, sd, se)
+        suspect = ok & (implausible != "")
+        note[suspect] = implausible[suspect]
+        status[extrapolated] = STATUS_EXTRAPOLATED
+        status[suspect] = STATUS_IMPLAUSIBLE
+        out = ~bad & ~ok
+        status[out] = STATUS_OUT_OF_RANGE
+        note[out] = out_notes(out)[out]
+        status[bad] = np.char.add("invalid_input: ", reasons[bad].astype(str)).astype(object)
+        for i in np.flatnonzero(out & (implausible != "")):
+            _append(note, i, implausible[i])
+        for i in np.flatnonzero(extrapolated):
+            _append(note, i, extrapolated_note(int(i)))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            wide = ok & (high / low > WIDE_INTERVAL_FACTOR)
+            amplification = np.abs(self.slope_ln) * np.sqrt(1.0 + lam**2)
+        for i in np.flatnonzero(wide):
+            _append(
+                note,
+                i,
+                _wide_note(high[i] / low[i], sd[i] / d0[i], amplification[i], se[i], lam[i]),
+            )
+        for i in np.flatnonzero(ok & (mc_outside > 0)):
+            _append(note, i, f"{mc_outside[i]:.0%} of samples outside the {table}")
+        return Statuses(status, note, extrapolated, suspect, implausible)
 
 
 def method_metadata(

@@ -35,11 +35,10 @@ from confiner.curves._surface_table import MasterSurface
 from confiner.identify._lookup_common import (
     MAX_EXTRAPOLATION_DECADES,
     Identification,
+    Inversion,
     _broadcast,
     _invalid_reasons,
-    assemble_statuses,
     check_options,
-    interval,
     lambda_ratio,
     method_metadata,
     within_reach,
@@ -194,7 +193,8 @@ def identify_on_surface(
             out = interp.invert(df_s / d0_s, av[idx, None] / per_s, extrapolate=extrapolate)
             return 10.0 ** out["x"] * 1e3 * egel_s, out["inside"]
 
-        bounds = interval(method, e_cell, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+        found = Inversion(inputs, reasons, lam=lam, ok=ok, inside=inside, slope_ln=slope)
+        bounds = found.interval(method, e_cell, sigma_ln, sample, confidence, n_samples, seed)
 
     ax_lo, ax_hi = interp.axis_range
     r_lo, r_hi = 10.0 ** interp.log_ratio_range[0], 10.0 ** interp.log_ratio_range[1]
@@ -224,20 +224,13 @@ def identify_on_surface(
                 )
         return text
 
-    marks = assemble_statuses(
-        inputs,
-        reasons,
-        ok=ok,
-        inside=inside,
-        lam=lam,
-        slope_ln=slope,
-        bounds=bounds,
-        out_notes=out_notes,
-        extrapolated_note=lambda i: (
+    def extrapolated_note(i: int) -> str:
+        return (
             f"extrapolated beyond the table (lambda_d {inv['lam_lo'][i]:.5g}.."
             f"{inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g})"
-        ),
-    )
+        )
+
+    marks = found.statuses(bounds, out_notes, extrapolated_note)
     marks.warn(f"master surface {interp.table_id!r} along E_cell/E_gel")
     return Identification(
         lambda_d=lam,

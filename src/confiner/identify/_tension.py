@@ -28,11 +28,10 @@ import numpy as np
 from confiner._errors import UsageError
 from confiner.curves import CurveInterpolant, MasterCurve
 from confiner.identify._lookup_common import (
+    Inversion,
     _broadcast,
     _invalid_reasons,
-    assemble_statuses,
     check_options,
-    interval,
     lambda_ratio,
     method_metadata,
     within_reach,
@@ -186,7 +185,8 @@ def identify_tension(
             x_s, inside_s = interp.log10_ratio(df_s / d0_s, extrapolate=extrapolate, warn=False)
             return 10.0**x_s * egel_s * d0_s, inside_s  # T (mN/m) of each sample
 
-        bounds = interval(method, t_mn, sigma_ln, sample, inputs, ok, confidence, n_samples, seed)
+        found = Inversion(inputs, reasons, lam=lam, ok=ok, inside=inside, slope_ln=s)
+        bounds = found.interval(method, t_mn, sigma_ln, sample, confidence, n_samples, seed)
 
     lo_x, hi_x = interp.log_ratio_range
     lam_lo, lam_hi = interp.lambda_range
@@ -203,20 +203,10 @@ def identify_tension(
         )
         return text
 
-    marks = assemble_statuses(
-        inputs,
-        reasons,
-        ok=ok,
-        inside=inside,
-        lam=lam,
-        slope_ln=s,
-        bounds=bounds,
-        out_notes=out_notes,
-        extrapolated_note=lambda i: (
-            f"extrapolated beyond the curve (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
-        ),
-        table="curve",
-    )
+    def extrapolated_note(i: int) -> str:
+        return f"extrapolated beyond the curve (lambda_d {lam_lo:.5g}..{lam_hi:.5g})"
+
+    marks = found.statuses(bounds, out_notes, extrapolated_note, table="curve")
     marks.warn(f"master curve {interp.curve.table_id!r}")
     return TensionIdentification(
         lambda_d=lam,
