@@ -136,24 +136,31 @@ def _invalid_reasons(
     """Per-row reasons (empty string: valid), joined with '; '."""
     reasons = np.full(len(d0), "", dtype=object)
     checks = (
-        (d0, "d0_um", "> 0", lambda v: v > 0),
-        (df, "df_um", "> 0", lambda v: v > 0),
-        (egel, "e_gel_kpa", "> 0", lambda v: v > 0),
-        (sd, "sigma_d_um", ">= 0", lambda v: v >= 0),
-        (se, "sigma_e_gel_rel", ">= 0", lambda v: v >= 0),
+        (d0, "d0_um", False),
+        (df, "df_um", False),
+        (egel, "e_gel_kpa", False),
+        (sd, "sigma_d_um", True),
+        (se, "sigma_e_gel_rel", True),
     )
-    for values, name, rule, test in checks:
-        missing = ~np.isfinite(values)
-        with np.errstate(invalid="ignore"):
-            wrong = ~missing & ~test(values)
-        for mask, text in (
-            (missing, f"{name} missing or not a number"),
-            (wrong, f"{name} must be {rule}"),
-        ):
-            if mask.any():
-                sep = np.where(reasons[mask] == "", "", "; ")
-                reasons[mask] = reasons[mask] + sep + text
+    for values, name, allow_zero in checks:
+        add_reasons(reasons, values, name, allow_zero=allow_zero)
     return reasons
+
+
+def add_reasons(reasons: np.ndarray, values: np.ndarray, name: str, *, allow_zero: bool) -> None:
+    """Add the input ``name``'s reasons to ``reasons`` (in place, joined with '; '):
+    missing or not a number, or not > 0 (``allow_zero``: negative)."""
+    missing = ~np.isfinite(values)
+    with np.errstate(invalid="ignore"):
+        wrong = ~missing & ((values < 0) if allow_zero else (values <= 0))
+    rule = ">= 0" if allow_zero else "> 0"
+    for mask, text in (
+        (missing, f"{name} missing or not a number"),
+        (wrong, f"{name} must be {rule}"),
+    ):
+        if mask.any():
+            sep = np.where(reasons[mask] == "", "", "; ")
+            reasons[mask] = reasons[mask] + sep + text
 
 
 def lambda_ratio(d0: np.ndarray, df: np.ndarray, bad: np.ndarray) -> np.ndarray:

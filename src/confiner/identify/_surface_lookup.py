@@ -38,6 +38,7 @@ from confiner.identify._lookup_common import (
     Inversion,
     _broadcast,
     _invalid_reasons,
+    add_reasons,
     check_options,
     lambda_ratio,
     method_metadata,
@@ -252,15 +253,5 @@ def identify_on_surface(
 
 def _axis_reasons(reasons: np.ndarray, values: np.ndarray, spec: AxisInput) -> np.ndarray:
     """Add the second input's own reasons (missing, negative or zero) to ``reasons``."""
-    missing = ~np.isfinite(values)
-    with np.errstate(invalid="ignore"):
-        wrong = ~missing & ((values < 0) if spec.allow_zero else (values <= 0))
-    rule = ">= 0" if spec.allow_zero else "> 0"
-    for mask, text in (
-        (missing, f"{spec.column} missing or not a number"),
-        (wrong, f"{spec.column} must be {rule}"),
-    ):
-        if mask.any():
-            sep = np.where(reasons[mask] == "", "", "; ")
-            reasons[mask] = reasons[mask] + sep + text
+    add_reasons(reasons, values, spec.column, allow_zero=spec.allow_zero)
     return reasons
