@@ -133,3 +133,32 @@ def test_cli_simulate_3d_writes_paraview_files(tmp_path, capsys) -> None:  # typ
     assert mesh.cells[0].type == "hexahedron27"
     assert {"displacement", "cauchy_stress_xz", "contact_pressure"} <= set(mesh.point_data)
     assert mesh.point_data["contact_pressure"].max() > 0.0
+
+
+def test_elongated_cell_mesh_and_footprint_before_loading() -> None:
+    """geometry.cell_aspect stretches the hemisphere into a half-ellipsoid of the same
+    height, volume and footprint area; unloaded, every footprint ratio is 1."""
+    from confiner.model._measure3d import footprint_3d
+
+    for aspect in (1.5, 2.0):
+        model = build_model(Config().with_updates({**SMALL, "geometry.cell_aspect": aspect}))
+        mesh = model.mesh
+        surface = mesh.points[mesh.boundaries["cell_surface"]]
+        assert surface[:, 0].max() == pytest.approx(0.5 * np.sqrt(aspect), rel=1e-12)
+        assert surface[:, 1].max() == pytest.approx(0.5 / np.sqrt(aspect), rel=1e-12)
+        assert surface[:, 2].max() == pytest.approx(0.5, rel=1e-12)
+        volume = 4 * model.cell.reference_volume()
+        hemisphere = 4 * build_model(Config().with_updates(SMALL)).cell.reference_volume()
+        assert volume == pytest.approx(hemisphere, rel=1e-12)
+        ratios = footprint_3d(mesh.points, mesh.points, mesh.faces["cell_surface"], "quarter")
+        assert ratios == pytest.approx(
+            {"lambda_x": 1.0, "lambda_y": 1.0, "area_ratio": 1.0, "lambda_area": 1.0}, abs=1e-14
+        )
+
+
+def test_elongated_cell_is_refused_in_2d() -> None:
+    """An elongated cell needs the 3D model: the 2D build says so with the key."""
+    with pytest.raises(ConfigError, match=r"geometry\.cell_aspect"):
+        build_model(Config().with_updates({"geometry.cell_aspect": 1.5}))
+    with pytest.raises(ConfigError, match=r"geometry\.cell_aspect"):
+        Config().with_updates({"geometry.cell_aspect": 0.5})

@@ -123,6 +123,8 @@ LATERAL_BOUNDARIES = ("free", "roller")
 SYMMETRY_CHOICES = ("quarter", "half", "none")
 #: Smallest cell spacing / D0: the cells' initial footprints (diameter 1) must not overlap.
 MIN_CELL_SPACING = 1.0
+#: Largest footprint aspect ratio of the elongated 3D cell (``geometry.cell_aspect``).
+MAX_CELL_ASPECT = 3.0
 #: Largest cell spacing / D0 (beyond it, use ``lateral = "roller"`` with ``gel_radius``).
 MAX_CELL_SPACING = 2000.0
 _DEFAULT_GEL_RADIUS = 50.0
@@ -146,6 +148,10 @@ class GeometryConfig:
     ``symmetry`` is the part of a 3D model that is meshed: ``"quarter"`` (two
     symmetry planes, x = 0 and y = 0), ``"half"`` (y = 0) or ``"none"``
     (:func:`confiner.model.config_mesh_3d`); the 2D models ignore it.
+    ``cell_aspect`` (3D only) is the attached cell's footprint aspect ratio, major over
+    minor axis: 1 the hemisphere, above it a half-ellipsoid of the same height whose
+    footprint has the area of a D0 disc (axes D0 sqrt(aspect) along x and
+    D0 / sqrt(aspect) along y).
     """
 
     cell_shape: str = "attached_hemisphere"
@@ -156,9 +162,11 @@ class GeometryConfig:
     cell_spacing: float | None = None
     cell_height: float = 0.5
     symmetry: str = "quarter"
+    cell_aspect: float = 1.0
 
     def __post_init__(self) -> None:
         _check_choice("geometry.symmetry", self.symmetry, SYMMETRY_CHOICES)
+        _check_range("geometry.cell_aspect", self.cell_aspect, 1.0, MAX_CELL_ASPECT)
         _check_choice(
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
         )
@@ -423,6 +431,7 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "lateral"),
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
+    ("geometry", "cell_aspect"),
     ("contact", "glass"),
     *(("load", key) for key in ("program", "speed", "hold", "release", "rest", "time_scale_s")),
     ("solver", "max_time_step"),

@@ -41,6 +41,10 @@ KEY_NOTES: dict[str, str] = {
         "attached cell's height at its centre / footprint diameter D0, 0.2-0.5 "
         "(0.5: hemisphere; below: spherical cap)"
     ),
+    "geometry.cell_aspect": (
+        "3D only: the attached cell's footprint aspect ratio, 1-3 (1: hemisphere; above: a "
+        "half-ellipsoid, footprint area that of a D0 disc, long axis along x)"
+    ),
     "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",

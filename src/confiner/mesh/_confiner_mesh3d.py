@@ -175,6 +175,7 @@ def build_confiner_mesh_3d(
     gel_height: float = 39.0,
     gel_half_width: float = 50.0,
     initial_gap: float = 0.0,
+    cell_aspect: float = 1.0,
 ) -> ConfinerMesh3D:
     """Mesh the hemispherical cell and the gel box in 3D.
 
@@ -191,6 +192,9 @@ def build_confiner_mesh_3d(
         Half the gel box's side in D0 (the 2D model's gel radius).
     initial_gap : float
         Gap between the cell's top and the gel's bottom in D0.
+    cell_aspect : float
+        Footprint aspect ratio: the hemisphere stretched by sqrt(aspect) along x and
+        shrunk by it along y (a half-ellipsoid of the same height and footprint area).
 
     Examples
     --------
@@ -212,6 +216,8 @@ def build_confiner_mesh_3d(
         R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio
     )
     cell_pts, cell_cells = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
+    stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
+    cell_pts = cell_pts * stretch
     bottom = R + initial_gap
     gel_pts, gel_cells = _symmetric(
         *merge_hex_blocks([_gel_grid(spec, bottom, gel_height, gel_half_width)]), symmetry
@@ -224,7 +230,7 @@ def build_confiner_mesh_3d(
     is_cell = np.arange(len(points)) < offset
     sets = {
         "cell_base": is_cell & (np.abs(z) < tol),
-        "cell_surface": is_cell & (np.abs(np.linalg.norm(points, axis=1) - R) < tol),
+        "cell_surface": is_cell & (np.abs(np.linalg.norm(points / stretch, axis=1) - R) < tol),
         "gel_bottom": ~is_cell & (np.abs(z - bottom) < tol),
         "gel_top": ~is_cell & (np.abs(z - bottom - gel_height) < tol),
         "gel_outer": ~is_cell

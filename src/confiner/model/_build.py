@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner._errors import ConfigError
 from confiner.config import Config
 from confiner.contact import (
     ContactSet,
@@ -311,6 +312,12 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         if length_scale != 1.0:
             raise ValueError("length_scale is a check of the 2D models only")
         return build_model_3d(config)
+    if config.geometry.cell_aspect != 1.0:
+        raise ConfigError(
+            f"geometry.cell_aspect = {config.geometry.cell_aspect!r}: an elongated cell needs "
+            "model.kinematics = '3d' (the 2D models are round or infinitely long); leave "
+            "it at 1 or set model.kinematics = 3d"
+        )
     mesh = config_mesh(config, length_scale)
     kin = kinematics_from_name(config.model.kinematics)
     e_cell = config.modulus_ratio

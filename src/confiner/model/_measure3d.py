@@ -38,12 +38,6 @@ def lateral_diameter_3d(x: Array, faces: IntArray) -> float:
     return float(2.0 * np.hypot(p[:, 0], p[:, 1]).max())
 
 
-def axis_diameters_3d(x: Array, faces: IntArray) -> tuple[float, float]:
-    """Diameters / D0 along x and along y: twice the largest |x| and |y| of the surface."""
-    p = sample_faces(x, faces)
-    return float(2.0 * np.abs(p[:, 0]).max()), float(2.0 * np.abs(p[:, 1]).max())
-
-
 def cell_height_3d(x: Array, faces: IntArray) -> float:
     """Height / D0: the highest point of the cell's surface above the glass z = 0."""
     return float(sample_faces(x, faces)[:, 2].max())
@@ -77,3 +71,49 @@ def deepest_penetration_3d(
         depths["cell nodes inside the gel"] = max(0.0, -float(gap.min()))
     site = max(depths, key=lambda k: depths[k])
     return Penetration(depths[site], site)
+
+
+def footprint_3d(x: Array, reference: Array, faces: IntArray, symmetry: str) -> dict[str, float]:
+    """The cell's outline seen from above, against its initial outline.
+
+    The surface samples are projected on the glass (mirrored into the whole cell for a
+    quarter or half model); their convex hull is the outline a microscope sees of a
+    convex cell. The same samples of the reference state are the initial outline, so
+    the hull's polygon error cancels in the ratios (1 exactly before loading).
+
+    Parameters
+    ----------
+    x, reference : ndarray, shape (n_points, 3)
+        Current and reference nodal positions.
+    faces : ndarray of int, shape (F, 9)
+        The cell's surface faces.
+    symmetry : str
+        The model's symmetry.
+
+    Returns
+    -------
+    dict
+        ``lambda_x``, ``lambda_y``: the diameters along x (the long axis) and y over
+        their initial values; ``area_ratio``: the projected area over the initial
+        one; ``lambda_area``: its square root, the change of the area-equivalent
+        diameter.
+    """
+    from scipy.spatial import ConvexHull
+
+    def outline(points: Array) -> Array:
+        p = sample_faces(points, faces)[:, :2]
+        if symmetry in ("quarter", "half"):
+            p = np.concatenate([p, p * [1.0, -1.0]])
+        if symmetry == "quarter":
+            p = np.concatenate([p, p * [-1.0, 1.0]])
+        return p
+
+    now, before = outline(x), outline(reference)
+    ratio = float(ConvexHull(now).volume / ConvexHull(before).volume)  # 2D: areas
+    extent = np.abs(now).max(axis=0) / np.abs(before).max(axis=0)
+    return {
+        "lambda_x": float(extent[0]),
+        "lambda_y": float(extent[1]),
+        "area_ratio": ratio,
+        "lambda_area": float(np.sqrt(ratio)),
+    }

@@ -50,4 +50,5 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
         symmetry=geometry.symmetry,
         gel_height=geometry.gel_height,
         gel_half_width=geometry.gel_radius,
+        cell_aspect=geometry.cell_aspect,
     )

@@ -18,6 +18,7 @@ from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._measure3d import (
     cell_height_3d,
     deepest_penetration_3d,
+    footprint_3d,
     lateral_diameter_3d,
     lowest_point_3d,
 )
@@ -169,6 +170,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
         "lowest_point": lowest_point_3d(x, faces),
         "self_intersections": 0,
         "interior_pressure": float("nan"),
+        "footprint": footprint_3d(x, problem.points, faces, mesh.symmetry),
     }, penetration
 
 

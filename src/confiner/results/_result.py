@@ -102,6 +102,10 @@ class Result:
     interior_pressure : float
         Mean pressure of a cortex-shell cell's interior / E_gel (NaN for a cell of
         one region; ``confiner.model._cortex.interior_pressure``).
+    footprint : mapping
+        3D models: the outline seen from above against the initial footprint
+        (``lambda_x``, ``lambda_y``, ``area_ratio``, ``lambda_area``;
+        :func:`confiner.model._measure3d.footprint_3d`); empty for the 2D models.
     self_intersections : int
         Crossings of the deformed cell surface with itself (0 when valid: the
         model has no cell self-contact, so a folded surface is reported invalid).
@@ -135,6 +139,7 @@ class Result:
     max_penetration: float = float("nan")
     self_intersections: int = 0
     interior_pressure: float = float("nan")
+    footprint: Mapping[str, float] = field(default_factory=dict)
     newton_iterations: int = 0
     chord_steps: int = 0
     convexified_steps: int = 0
@@ -175,6 +180,8 @@ class Result:
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         if self.interior_pressure == self.interior_pressure:  # a cortex-shell cell's
             out["interior_pressure"] = self.interior_pressure
+        if self.footprint:
+            out["footprint"] = dict(self.footprint)
         out["converged"] = self.converged
         out["modulus_ratio"] = self.config.modulus_ratio
         out["timings"] = dict(self.timings)
