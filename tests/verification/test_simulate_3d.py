@@ -162,3 +162,27 @@ def test_elongated_cell_is_refused_in_2d() -> None:
         build_model(Config().with_updates({"geometry.cell_aspect": 1.5}))
     with pytest.raises(ConfigError, match=r"geometry\.cell_aspect"):
         Config().with_updates({"geometry.cell_aspect": 0.5})
+
+
+def test_unit_cell_of_a_square_array_in_3d() -> None:
+    """geometry.cell_spacing in 3D: the quarter model is the unit cell of a square array
+    (half-width spacing / 2, every side a symmetry plane); the cell widens equally along
+    both axes and bulges most towards the diagonal gaps between its neighbours."""
+    config = Config().with_updates(
+        {k: v for k, v in SMALL.items() if k != "geometry.gel_radius"}
+        | {"geometry.cell_spacing": 1.5}
+    )
+    model = build_model(config)
+    points = model.mesh.points
+    assert np.abs(points[:, :2]).max() == pytest.approx(0.75, abs=1e-12)
+    dofs = np.arange(points.size).reshape(-1, 3)
+    for axis in (0, 1):
+        side = np.flatnonzero(np.abs(points[:, axis] - 0.75) < 1e-12)
+        assert model.problem.prescribed[dofs[side, axis]].all()
+        below_piston = np.setdiff1d(side, model.mesh.boundaries["gel_top"])
+        assert not model.problem.prescribed[dofs[below_piston, 2]].any()
+    result = solve(model)
+    assert result.steps
+    fp = result.footprint
+    assert fp["lambda_x"] == pytest.approx(fp["lambda_y"], rel=1e-9)
+    assert result.lambda_d > fp["lambda_x"] > 1.0

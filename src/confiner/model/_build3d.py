@@ -26,6 +26,7 @@ from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh, ConfinerMesh3D
 from confiner.model._build import Model, Supports
 from confiner.model._mesh3d import config_mesh_3d
+from confiner.model._unit_cell import lateral_boundary
 
 #: The whole model's share of each symmetry model (forces and energies are reported
 #: for the whole cell and gel).
@@ -161,7 +162,7 @@ def build_model_3d(config: Config) -> Model:
         ),
     }
     contacts = confiner_contacts_3d(mesh, config.contact.penalty, max(config.modulus_ratio, 1.0))
-    supports = confiner_supports_3d(mesh, config.geometry.cell_base, config.geometry.lateral)
+    supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
     model = Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)
     model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]
     return model

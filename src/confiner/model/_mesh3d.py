@@ -5,6 +5,7 @@ from __future__ import annotations
 from confiner._errors import ConfigError
 from confiner.config import Config
 from confiner.mesh import MESH_PRESETS_3D, ConfinerMesh3D, build_confiner_mesh_3d
+from confiner.model._unit_cell import outer_radius
 
 
 def config_mesh_3d(config: Config) -> ConfinerMesh3D:
@@ -32,11 +33,6 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
             f"{geometry.cell_height!r}: the 3D mesh has the attached hemisphere only so far; "
             "use 'attached_hemisphere' with cell_height 0.5"
         )
-    if geometry.cell_spacing is not None:
-        raise ConfigError(
-            f"geometry.cell_spacing = {geometry.cell_spacing!r}: the 3D unit cell of a "
-            "culture is not built yet; leave geometry.cell_spacing unset"
-        )
     if config.mesh.preset not in MESH_PRESETS_3D:
         raise ConfigError(
             f"mesh.preset = {config.mesh.preset!r} has no 3D resolution; use one of "
@@ -49,6 +45,6 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
         spec,
         symmetry=geometry.symmetry,
         gel_height=geometry.gel_height,
-        gel_half_width=geometry.gel_radius,
+        gel_half_width=outer_radius(config),
         cell_aspect=geometry.cell_aspect,
     )
