@@ -51,13 +51,47 @@ def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str,
     }
 
 
+def table(records: list[dict[str, object]]) -> str:
+    """The comparison as a markdown table: per ratio the 2D band and each 3D mesh."""
+    rows = [
+        "| E_cell/E_gel | 2D lambda_d (R = 10 .. 11.28) | 3D mesh | DOF | 3D lambda_d | "
+        "3D - 2D | 3D height (2D) | penetration | Newton | wall |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    ratios = sorted({float(r["modulus_ratio"]) for r in records}, reverse=True)  # type: ignore[arg-type]
+    for ratio in ratios:
+        ref = [
+            r for r in records if r["kinematics"] == "axisymmetric" and r["modulus_ratio"] == ratio
+        ]
+        if len(ref) < 2:
+            continue
+        lo, hi = sorted(float(r["lambda_d"]) for r in ref)  # type: ignore[arg-type]
+        h2 = float(ref[0]["height"])  # type: ignore[arg-type]
+        for r in records:
+            if r["kinematics"] != "3d" or r["modulus_ratio"] != ratio:
+                continue
+            lam = float(r["lambda_d"])  # type: ignore[arg-type]
+            mid = 0.5 * (lo + hi)
+            rows.append(
+                f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {r['preset']} | {r['n_dofs']} | "
+                f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {float(r['height']):.4f} "  # type: ignore[arg-type]
+                f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['newton_iterations']} | "  # type: ignore[arg-type]
+                f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
+            )
+    return "\n".join(rows)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--ratios", type=float, nargs="+", default=[1.0, 10.0, 0.3, 0.1])
     parser.add_argument("--presets", nargs="+", default=["coarse", "default"])
     parser.add_argument("--out", default="docs/data/hex3d_vs_axisym.jsonl")
+    parser.add_argument("--table", action="store_true", help="print the markdown table only")
     args = parser.parse_args()
     out = Path(args.out)
+    if args.table:
+        print(table([json.loads(line) for line in out.read_text().splitlines()]))
+        return
     done = set()
     if out.exists():
         for line in out.read_text().splitlines():
