@@ -1,7 +1,8 @@
 """The 3D quarter model against the axisymmetric model (issue 17, the seed's question).
 
 Usage: ``python studies/hex3d_vs_axisym.py [--ratios 1 10 0.3 0.1] [--presets coarse
-default] [--out docs/data/hex3d_vs_axisym.jsonl]``. The attached bonded hemisphere
+default] [--out docs/data/hex3d_vs_axisym.jsonl]`` (a preset ``name@r`` is that preset
+at ``mesh.refinement = r``, e.g. ``coarse@0.5``). The attached bonded hemisphere
 under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel box of
 half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
 box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
@@ -21,11 +22,13 @@ GEL_HEIGHT, HALF_WIDTH, AREA_RADIUS = 3.0, 10.0, 11.28
 def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str, object]:
     from confiner import Config, simulate
 
+    name, _, refinement = preset.partition("@")  # "coarse@0.5": a preset at a refinement
     config = Config().with_updates(
         {
             "model.kinematics": kinematics,
             "cell.modulus_ratio": ratio,
-            "mesh.preset": preset,
+            "mesh.preset": name,
+            "mesh.refinement": float(refinement or 1.0),
             "geometry.gel_height": GEL_HEIGHT,
             "geometry.gel_radius": radius,
         }
@@ -55,8 +58,8 @@ def table(records: list[dict[str, object]]) -> str:
     """The comparison as a markdown table: per ratio the 2D band and each 3D mesh."""
     rows = [
         "| E_cell/E_gel | 2D lambda_d (R = 10 .. 11.28) | 3D mesh | DOF | 3D lambda_d | "
-        "3D - 2D | 3D height (2D) | penetration | Newton | wall |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "3D - 2D | (lambda_d - 1) 3D / 2D | 3D height (2D) | penetration | Newton | wall |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     ratios = sorted({float(r["modulus_ratio"]) for r in records}, reverse=True)  # type: ignore[arg-type]
     for ratio in ratios:
@@ -67,14 +70,14 @@ def table(records: list[dict[str, object]]) -> str:
             continue
         lo, hi = sorted(float(r["lambda_d"]) for r in ref)  # type: ignore[arg-type]
         h2 = float(ref[0]["height"])  # type: ignore[arg-type]
-        for r in records:
-            if r["kinematics"] != "3d" or r["modulus_ratio"] != ratio:
-                continue
+        three = [r for r in records if r["kinematics"] == "3d" and r["modulus_ratio"] == ratio]
+        for r in sorted(three, key=lambda rec: int(rec["n_dofs"])):  # type: ignore[call-overload]
             lam = float(r["lambda_d"])  # type: ignore[arg-type]
             mid = 0.5 * (lo + hi)
             rows.append(
                 f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {r['preset']} | {r['n_dofs']} | "
-                f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {float(r['height']):.4f} "  # type: ignore[arg-type]
+                f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {(lam - 1) / (mid - 1):.3f} | "
+                f"{float(r['height']):.4f} "  # type: ignore[arg-type]
                 f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['newton_iterations']} | "  # type: ignore[arg-type]
                 f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
             )

@@ -15,7 +15,7 @@ import json
 import numpy as np
 import pytest
 
-from confiner import Config
+from confiner import Config, simulate
 from confiner._errors import ConfigError
 from confiner.cli import main
 from confiner.model import build_model, solve
@@ -186,3 +186,31 @@ def test_unit_cell_of_a_square_array_in_3d() -> None:
     fp = result.footprint
     assert fp["lambda_x"] == pytest.approx(fp["lambda_y"], rel=1e-9)
     assert result.lambda_d > fp["lambda_x"] > 1.0
+
+
+@pytest.mark.slow
+def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
+    """E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a cylinder of
+    radius 10 D0 (11.28 D0, the box's area, changes 2D lambda_d by 1e-4): the 3D
+    lambda_d rises towards the 2D one as both element sizes halve (measured -2.52 % at
+    refinement 0.5, -0.56 % on the coarse mesh, -0.34 % on the default one, docs/3d.md;
+    the default mesh is a 15-min solve, left to the study)."""
+    base = {
+        "cell.modulus_ratio": 1.0,
+        "geometry.gel_height": 3.0,
+        "geometry.gel_radius": 10.0,
+    }
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    errors = []
+    for refinement in (0.5, 1.0):
+        r = simulate(
+            Config().with_updates(
+                {**base, "model.kinematics": "3d", "mesh.preset": "coarse",
+                 "mesh.refinement": refinement}
+            )
+        )  # fmt: skip
+        assert r.steps and r.newton_iterations > 0, r.reason
+        errors.append(r.lambda_d / reference.lambda_d - 1.0)
+    assert errors[0] < errors[1] < 0.0
+    assert abs(errors[1]) < 0.007

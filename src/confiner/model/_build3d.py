@@ -24,8 +24,8 @@ from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh, ConfinerMesh3D
-from confiner.model._build import Model, Supports
 from confiner.model._mesh3d import config_mesh_3d
+from confiner.model._model import Model, Supports
 from confiner.model._unit_cell import lateral_boundary
 
 #: The whole model's share of each symmetry model (forces and energies are reported
