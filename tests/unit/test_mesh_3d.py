@@ -129,6 +129,9 @@ def test_the_configuration_describes_the_3d_mesh() -> None:
         config_mesh_3d(base.with_updates({"mesh.preset": "seed"}))
     with pytest.raises(ConfigError, match="attached hemisphere only"):
         config_mesh_3d(base.with_updates({"geometry.cell_height": 0.3}))
-    with pytest.raises(ConfigError, match="unit cell of a culture is not built"):
-        config_mesh_3d(Config().with_updates({"geometry.cell_spacing": 4.0}))
+    # A culture's unit cell: the box's half-width is half the spacing.
+    unit = config_mesh_3d(
+        base.with_updates({"geometry.gel_radius": 50.0, "geometry.cell_spacing": 4.0})
+    )
+    assert np.isclose(np.abs(unit.points[:, :2]).max(), 2.0)
     assert Config().digest() == "96275f7f5926e7d2"  # the new key at its default

@@ -5,7 +5,6 @@ from __future__ import annotations
 from confiner._errors import ConfigError
 from confiner.config import Config
 from confiner.mesh import MESH_PRESETS_3D, ConfinerMesh3D, build_confiner_mesh_3d
-from confiner.model._unit_cell import outer_radius
 
 
 def config_mesh_3d(config: Config) -> ConfinerMesh3D:
@@ -45,6 +44,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
         spec,
         symmetry=geometry.symmetry,
         gel_height=geometry.gel_height,
-        gel_half_width=outer_radius(config),
+        gel_half_width=(
+            geometry.gel_radius if geometry.cell_spacing is None else 0.5 * geometry.cell_spacing
+        ),
         cell_aspect=geometry.cell_aspect,
     )
