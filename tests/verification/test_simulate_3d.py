@@ -108,15 +108,18 @@ def test_unsupported_settings_are_refused_with_the_key() -> None:
             build_model(Config().with_updates({**SMALL, key: value}))
 
 
-def test_cli_simulate_3d_json(capsys: pytest.CaptureFixture[str]) -> None:
-    """``confiner simulate --set model.kinematics=3d ... --json`` prints the result; a
-    2D-only option (--plot) is a usage error, not a traceback."""
+def test_cli_simulate_3d_json(solved, capsys: pytest.CaptureFixture[str]) -> None:  # type: ignore[no-untyped-def]
+    """``confiner simulate --set model.kinematics=3d ... --json`` prints the in-process
+    solve's answer (an equilibrium: converged, or invalid by the penetration check on
+    this coarse mesh, with exit code 1); a 2D-only option (--plot) is a usage error."""
     args = ["simulate", "--json", *[f"--set={k}={v}" for k, v in SMALL.items()]]
     code = main(args)
     data = json.loads(capsys.readouterr().out)
     assert data["config"]["model"]["kinematics"] == "3d"
-    assert data["lambda_d"] is not None or data["last_converged_lambda_d"] > 1.0
-    assert code in (0, 1)
+    _, expected = solved["quarter"]
+    assert data["status"] == expected.status and code == (0 if expected.converged else 1)
+    lam = data["lambda_d"] if data["lambda_d"] is not None else data["last_converged_lambda_d"]
+    assert lam == pytest.approx(expected.lambda_d, rel=1e-9)
     assert main([*args, "--plot", "x.png"]) == 2
     assert "--vtu" in capsys.readouterr().err
 

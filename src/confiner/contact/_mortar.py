@@ -47,10 +47,11 @@ class MortarSurface:
     ----------
     nodes : ndarray of int, shape (n,)
         Slave chain nodes (one constraint each).
-    point_nodes : ndarray of int, shape (q, 3)
-        Edge nodes of each quadrature point.
-    point_shape : ndarray, shape (q, 3)
-        Edge shape functions at each point.
+    point_nodes : ndarray of int, shape (q, k)
+        Nodes of each quadrature point's edge (2D: 3) or face (3D: 9,
+        :func:`confiner.contact._mortar3d.mortar_surface_3d`).
+    point_shape : ndarray, shape (q, k)
+        Their shape functions at each point.
     node_points : ndarray of int, shape (n, 4)
         The quadrature points in each node's support (padded with coefficient 0).
     node_coef : ndarray, shape (n, 4)

@@ -26,6 +26,7 @@ unit normal of a cross product.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -34,10 +35,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from confiner.contact._mortar import MortarContact
-from confiner.contact._terms import ContactContribution
+from confiner.contact._mortar import MortarContact, MortarSurface
+from confiner.contact._terms import ContactContribution, stencil_dofs
 from confiner.fem._psd import project_psd
-from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d
+from confiner.fem._quad9 import NODE_XI, _lagrange_1d, gauss_legendre_2d
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
 
 Array = NDArray[np.float64]
@@ -56,18 +57,10 @@ _IX = np.rint(NODE_XI[:, 0]).astype(np.int64) + 1
 _IY = np.rint(NODE_XI[:, 1]).astype(np.int64) + 1
 
 
-def stencil_dofs_3d(nodes: IntArray) -> IntArray:
-    """Global DOFs (3 per node) of each row of node stencils, shape (k, 3 n)."""
-    return (3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 3 * nodes.shape[1])
-
-
 def _lagrange_jets(s: Array) -> tuple[Array, Array, Array]:
     """Quadratic Lagrange basis on -1, 0, 1 and its first and second derivatives."""
-    one = np.ones_like(s)
-    L = np.stack([0.5 * s * (s - 1.0), 1.0 - s * s, 0.5 * s * (s + 1.0)], axis=-1)
-    dL = np.stack([s - 0.5, -2.0 * s, s + 0.5], axis=-1)
-    d2L = np.stack([one, -2.0 * one, one], axis=-1)
-    return L, dL, d2L
+    L, dL = _lagrange_1d(s)
+    return L, dL, np.broadcast_to([1.0, -2.0, 1.0], L.shape)
 
 
 def quad9_jets(xi: Array) -> tuple[Array, Array, Array, Array]:
@@ -289,31 +282,7 @@ def point_surface_gap(
     return g, G_w, hess
 
 
-@dataclass(frozen=True)
-class MortarSurface3D:
-    """Quadrature of a slave surface of quad9 faces and the node-hat couplings.
-
-    The 3D :class:`~confiner.contact._mortar.MortarSurface`: the same fields, with
-    ``point_nodes`` the nine nodes of each point's face.
-    """
-
-    nodes: IntArray
-    point_nodes: IntArray
-    point_shape: Array
-    node_points: IntArray
-    node_coef: Array
-    weight: Array
-    size: Array
-
-    def point_positions(self, x: Array) -> Array:
-        """Current positions of the quadrature points."""
-        return np.einsum("qk,qki->qi", self.point_shape, x[self.point_nodes])
-
-    def __len__(self) -> int:
-        return len(self.nodes)
-
-
-def mortar_surface_3d(points: Array, faces: IntArray) -> MortarSurface3D:
+def mortar_surface_3d(points: Array, faces: IntArray) -> MortarSurface:
     """Set up the weighted-gap quadrature of a slave surface of quad9 faces.
 
     Parameters
@@ -349,7 +318,7 @@ def mortar_surface_3d(points: Array, faces: IntArray) -> MortarSurface3D:
     slot = np.arange(len(local)) - np.repeat(np.cumsum(counts) - counts, counts)
     node_points[local, slot] = pts
     node_coef[local, slot] = coef / weight[local]
-    return MortarSurface3D(
+    return MortarSurface(
         nodes=nodes.astype(np.int64),
         point_nodes=np.repeat(faces, n_g, axis=0),
         point_shape=np.tile(N, (n_faces, 1)),
@@ -391,7 +360,7 @@ class FaceSurface:
 
     box = (-1.0, 1.0)
 
-    @property
+    @functools.cached_property
     def signs(self) -> Array:
         """Every control is a node itself (no mirror images)."""
         return np.ones((*self.faces.shape, 3))
@@ -492,8 +461,8 @@ class MortarContact3D(MortarContact):
     Parameters
     ----------
     name : str
-    surface : MortarSurface3D
-        Slave side (:func:`mortar_surface_3d`).
+    surface : MortarSurface
+        Slave side (:func:`mortar_surface_3d`: nine nodes per point).
     master : FaceSurface or GridSurface
         The master surface, normals outward (gap positive outside).
     penalty : ndarray, shape (n,)
@@ -502,7 +471,6 @@ class MortarContact3D(MortarContact):
         Distance (D0) beyond which a point is treated as certainly separated.
     """
 
-    surface: MortarSurface3D  # type: ignore[assignment]
     master: MasterSurface  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
@@ -622,7 +590,7 @@ class MortarContact3D(MortarContact):
         )
         if convex and geometric:
             point_hess = project_psd(point_hess)
-        blocks = [(stencil_dofs_3d(pg.nodes[rows]), weight[:, None] * pg.grad[rows], point_hess)]
+        blocks = [(stencil_dofs(pg.nodes[rows], 3), weight[:, None] * pg.grad[rows], point_hess)]
         blocks += self._node_blocks(pg, np.flatnonzero(active), d2_gap)
         return ContactContribution(float(energy.sum()), blocks)
 
@@ -632,7 +600,7 @@ class MortarContact3D(MortarContact):
         _, _, _, _, a = self._point_terms(x)
         rows = self._near_rows(pg, a)
         pts = np.flatnonzero(pg.slot >= 0)[rows]
-        return [(stencil_dofs_3d(pg.nodes[rows]), a[pts, None] * pg.grad[rows])]
+        return [(stencil_dofs(pg.nodes[rows], 3), a[pts, None] * pg.grad[rows])]
 
     def _node_blocks(  # type: ignore[override]
         self, pg: _NearGaps, act: IntArray, d2_gap: Array
@@ -647,7 +615,7 @@ class MortarContact3D(MortarContact):
             rows = pg.slot[pts[near]]
             if not len(rows):
                 continue
-            dofs = stencil_dofs_3d(pg.nodes[rows]).ravel()
+            dofs = stencil_dofs(pg.nodes[rows], 3).ravel()
             vals = (surf.node_coef[j, used][near, None] * pg.grad[rows]).ravel()
             uniq, inv = np.unique(dofs, return_inverse=True)
             v = np.bincount(inv, weights=vals, minlength=len(uniq))
@@ -660,7 +628,6 @@ class MortarContact3D(MortarContact):
 __all__ = [
     "FaceSurface",
     "MortarContact3D",
-    "MortarSurface3D",
     "mortar_surface_3d",
     "point_face_gap",
     "point_surface_gap",

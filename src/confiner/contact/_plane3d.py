@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from confiner.contact._pairs import PlaneContact
 from confiner.contact._surface import SurfacePoints
-from confiner.contact._terms import ContactContribution, al_terms
+from confiner.contact._terms import ContactContribution, al_terms, stencil_dofs
 from confiner.fem._quad9 import gauss_legendre_2d
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
 
@@ -55,11 +55,6 @@ def face_points(points: Array, faces: IntArray) -> SurfacePoints:
     return SurfacePoints(nodes=nodes, weight=weight[nodes], size=np.sqrt(weight[nodes]))
 
 
-def _stencil_dofs_3d(nodes: IntArray) -> IntArray:
-    """Global DOFs (3 per node) of one-node stencils, shape (k, 3)."""
-    return 3 * nodes[:, None] + np.arange(3)
-
-
 @dataclass
 class PlaneContact3D(PlaneContact):
     """Contact of a 3D surface's nodes with the rigid plane ``x[axis] >= level``.
@@ -82,7 +77,7 @@ class PlaneContact3D(PlaneContact):
 
     def coupled_dofs(self) -> IntArray:
         """Every DOF this contact can couple (its slave nodes; the plane is rigid)."""
-        return _stencil_dofs_3d(self.surface.nodes).ravel()
+        return stencil_dofs(self.surface.nodes[:, None], 3).ravel()
 
     def contribution(
         self, x: Array, geometric: bool = True, convex: bool = False
@@ -98,7 +93,9 @@ class PlaneContact3D(PlaneContact):
         grad[:, self.axis] = d_gap[active]
         hess = np.zeros((len(nodes), 3, 3))
         hess[:, self.axis, self.axis] = d2_gap[active]
-        return ContactContribution(float(energy.sum()), [(_stencil_dofs_3d(nodes), grad, hess)])
+        return ContactContribution(
+            float(energy.sum()), [(stencil_dofs(nodes[:, None], 3), grad, hess)]
+        )
 
     def force_blocks(self, x: Array) -> list[tuple[IntArray, Array]]:
         """Energy gradient only, as (dofs (k, 3), grad (k, 3)) blocks (the residual path)."""
@@ -107,4 +104,4 @@ class PlaneContact3D(PlaneContact):
         nodes = self.surface.nodes[active]
         grad = np.zeros((len(nodes), 3))
         grad[:, self.axis] = d_gap[active]
-        return [(_stencil_dofs_3d(nodes), grad)]
+        return [(stencil_dofs(nodes[:, None], 3), grad)]

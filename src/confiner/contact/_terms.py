@@ -28,9 +28,9 @@ class ContactContribution:
     blocks: list[tuple[IntArray, Array, Array]]
 
 
-def stencil_dofs(nodes: IntArray) -> IntArray:
-    """Global DOFs (2 per node) of each row of node stencils, shape (k, 2 n)."""
-    return (2 * nodes[:, :, None] + np.arange(2)).reshape(len(nodes), 2 * nodes.shape[1])
+def stencil_dofs(nodes: IntArray, dim: int = 2) -> IntArray:
+    """Global DOFs (``dim`` per node) of each row of node stencils, shape (k, dim n)."""
+    return (dim * nodes[:, :, None] + np.arange(dim)).reshape(len(nodes), dim * nodes.shape[1])
 
 
 def al_terms(

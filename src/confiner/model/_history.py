@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.model._build3d import model_mesh_3d
 from confiner.model._measure3d import cell_height_3d, lateral_diameter_3d
 from confiner.model._unit_cell import area_per_cell
 from confiner.results import cell_height, lateral_diameter
@@ -95,8 +96,6 @@ def history_rows(
         Dimensionless values (D0, E_gel, t_s) except ``time_s`` (seconds).
     """
     if model.kinematics.dim == 3:
-        from confiner.model._build3d import model_mesh_3d
-
         faces = model_mesh_3d(model).faces["cell_surface"]
         diameter = functools.partial(lateral_diameter_3d, faces=faces)
         height = functools.partial(cell_height_3d, faces=faces)

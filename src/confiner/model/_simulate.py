@@ -12,7 +12,7 @@ from confiner._errors import ConvergenceError
 from confiner.config import Config
 from confiner.config._load_program import program_breakpoints
 from confiner.model._build import Model, build_model
-from confiner.model._build3d import SYMMETRY_FACTOR, model_mesh_3d
+from confiner.model._build3d import model_mesh_3d
 from confiner.model._cortex import interior_pressure
 from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._measure3d import (
@@ -143,13 +143,12 @@ def _measure(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Pen
 
 def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], Penetration]:
     """The 3D form of :func:`_measure`: the force and the energy of the whole cell and
-    gel (the symmetry model's times :data:`~confiner.model._build3d.SYMMETRY_FACTOR`)."""
+    gel (the symmetry model's times ``problem.force_scale``)."""
     problem = model.problem
     u = problem.displacement(ramp_result.q, ramp_result.load)
     x = problem.positions(u)
     mesh = model_mesh_3d(model)
     faces = mesh.faces["cell_surface"]
-    factor = SYMMETRY_FACTOR[mesh.symmetry]
     _, f_int = problem.gradient(u)
     gc = model.gel_cell
     piston_force = problem.piston_force(f_int)  # the whole piston's (problem.force_scale)
@@ -164,7 +163,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
         "piston_pressure": piston_force / piston_area(model.config),
         "displacement": ramp_result.load,
         "volume_ratio": model.cell_volume_ratio(u),
-        "energy": factor * problem.energy(u).elastic,
+        "energy": problem.force_scale * problem.energy(u).elastic,
         "min_jacobian": problem.min_jacobian(u),
         "max_penetration": penetration.depth,
         "lowest_point": lowest_point_3d(x, faces),
