@@ -230,3 +230,79 @@ def test_charts_refuse_values_outside_the_surface(tmp_path):
     with pytest.raises(UsageError, match="E_cell/E_gel 1000 is outside"):
         plot_surface_against_axis(surface, tmp_path / "p.png", ratios=[1000.0])
     assert not list(tmp_path.iterdir())
+
+
+def _footed_surface() -> MasterSurface:
+    """A flat cap's surface: at h0/D0 = 0.2 and 0.3 the stiff end does not widen at all
+    (lambda_d = 1, the foot), at 0.5 every ratio widens."""
+    ratios = [10.0, 3.0, 1.0, 0.3, 0.1]
+    heights = [0.2, 0.3, 0.5]
+    grid = [
+        [1.0, 1.0, 1.004],
+        [1.0, 1.0 + 3e-7, 1.02],
+        [1.0, 1.01, 1.09],
+        [1.06, 1.12, 1.25],
+        [1.2, 1.3, 1.45],
+    ]
+    return MasterSurface.from_grid(
+        "geometry.cell_height", ratios, heights, grid, metadata={"table_id": "foot"}
+    )
+
+
+def test_a_foot_is_interpolated_forward_and_refused_inverse(kernel):
+    f = SurfaceInterpolant(_footed_surface())
+    # Forward: the foot is data (lambda_d = 1 there), the widening part is the 1D curve.
+    np.testing.assert_allclose(f.lambda_d([10.0, 3.0, 1.0], [0.2, 0.2, 0.5]), [1.0, 1.0, 1.09])
+    # Inverse on the grid: exact where the cell widens, at every height.
+    for ratio, h, value in ((0.3, 0.2, 1.06), (1.0, 0.3, 1.01), (10.0, 0.5, 1.004)):
+        x, inside = f.log10_ratio([value], [h], warn=False)
+        assert inside[0]
+        assert x[0] == pytest.approx(np.log10(ratio), abs=1e-12)
+    # Between the last widening node and the foot the inverse is still monotone.
+    lams = np.linspace(1.0 + 2e-6, 1.06, 50)
+    x, inside = f.log10_ratio(lams, np.full(50, 0.2), warn=False)
+    assert inside.all() and np.all(np.diff(x) < 0)
+    assert x[0] <= np.log10(1.0) + 1e-12  # at most as stiff as the first foot node
+    # In the foot: no number, not even extrapolated, and flagged.
+    for extrapolate in (False, True):
+        out = f.invert([1.0, 1.0 + 5e-7, 0.999], [0.2, 0.25, 0.3], extrapolate=extrapolate)
+        assert out["no_widening"].all() and not out["inside"].any()
+        assert np.isnan(out["x"]).all()
+    # Where there is no foot the stiff side is extrapolated as before.
+    out = f.invert([1.002], [0.5], extrapolate=True)
+    assert not out["no_widening"][0] and np.isfinite(out["x"][0]) and out["x"][0] > 1.0
+
+
+def test_compiled_and_numpy_agree_on_a_foot(monkeypatch):
+    pytest.importorskip("numba")
+    f = SurfaceInterpolant(_footed_surface())
+    rng = np.random.default_rng(3)
+    lams = np.concatenate(
+        [
+            rng.uniform(1.0, 1.5, 3000),
+            rng.uniform(0.999, 1.0 + 1e-6, 1000),
+            [1.0, 1.0 + 1e-6, 1.0 + 2e-6],
+        ]
+    )
+    hs = np.concatenate([rng.uniform(0.19, 0.51, 4000), [0.2, 0.3, 0.45]])
+    fast = f.invert(lams, hs, extrapolate=True)
+    monkeypatch.setattr(SurfaceCore, "compiled", False)
+    slow = f.invert(lams, hs, extrapolate=True)
+    for key in ("inside", "y_inside", "no_widening"):
+        np.testing.assert_array_equal(fast[key], slow[key], err_msg=key)
+    assert fast["no_widening"].sum() > 100
+    # Next to the foot the node lambda_d - 1 is 3e-7 (ratio 3 at h0 0.3): its relative
+    # round-off is 1e-16 / 3e-7 ~ 3e-10, and the slopes there (~1e5) carry it.
+    for key in ("x", "slope", "lam_lo", "lam_hi"):
+        np.testing.assert_allclose(fast[key], slow[key], rtol=1e-8, atol=1e-12, err_msg=key)
+
+
+def test_a_column_that_widens_again_after_its_foot_is_refused():
+    s = _footed_surface()
+    points = dict(s.points)
+    lam_col = points["lambda_d"].copy()
+    i = np.flatnonzero((points["ratio"] == 10.0) & (points["geometry.cell_height"] == 0.2))
+    lam_col[i] = 1.001  # stiffer than a foot node, yet wider
+    points["lambda_d"] = lam_col
+    with pytest.raises(ValueError, match="not strictly decreasing"):
+        SurfaceInterpolant(MasterSurface(s.axis, points, dict(s.metadata)))

@@ -22,6 +22,7 @@ from confiner.curves import (
     shipped_surfaces,
     solve_point,
 )
+from confiner.curves._surface_build import column_updates
 from tests.conftest import small_config
 from tests.identification.test_surface_identify import FRESH, SMALL_SURFACE
 
@@ -96,7 +97,10 @@ def test_shipped_surface_reproduces_fresh_solves_between_points(key):
     i, j = len(ratios) // 2, len(values) // 2
     ratio = float(np.sqrt(ratios[i] * ratios[i + 1]))
     value = float(np.sqrt(values[j] * values[j + 1]))
-    out = solve_point(config.with_updates({surface.axis: value}).to_dict(), ratio)
+    tied = surface.metadata.get("tied_keys", [])
+    out = solve_point(
+        config.with_updates(column_updates(surface.axis, value, tied)).to_dict(), ratio
+    )
     assert out["status"] == "converged"
     table = float(interp.lambda_d(ratio, value))
     assert abs(table - out["lambda_d"]) <= surface.metadata["interpolation_error"]["lambda_d_max"]

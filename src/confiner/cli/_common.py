@@ -43,10 +43,13 @@ def add_curve_option(p: argparse.ArgumentParser) -> None:
     )
 
 
-def curve_from_args(args: argparse.Namespace, pressure_driven: bool = False) -> Any:
+def curve_from_args(
+    args: argparse.Namespace, pressure_driven: bool = False, height_given: bool = False
+) -> Any:
     """The master curve (or surface) named by ``--curve`` or ``--surface``, else the
     shipped curve for the configuration (the shipped surface over P/E_gel when its
-    load is a pressure, or when ``pressure_driven``: a pressure was given)."""
+    load is a pressure, or when ``pressure_driven``: a pressure was given; the shipped
+    surface over h0/D0 when ``height_given``: the cells' heights were given)."""
     from confiner._errors import UsageError
     from confiner.curves import default_curve
 
@@ -65,9 +68,25 @@ def curve_from_args(args: argparse.Namespace, pressure_driven: bool = False) -> 
         from confiner.curves._parameter import curve_parameter
 
         return default_curve(config, parameter=curve_parameter(parameter).key)
+    if height_given:
+        if config.load.mode == "pressure" or pressure_driven:
+            raise UsageError(
+                "the cells' heights (h0_um) and a pressure were both given: no shipped table "
+                "runs over both; give --surface FILE (a surface over one of them), or leave "
+                "out the h0_um column (--map h0_um=...) or the pressure"
+            )
+        return height_surface(config)
     if config.load.mode == "pressure" or pressure_driven:
         return pressure_surface(config)
     return default_curve(config)
+
+
+def height_surface(config: Any) -> Any:
+    """The shipped master surface over the cell height h0/D0 for ``config`` (its cell
+    base picks the bonded or the sliding one); a :class:`LookupError` says which exist."""
+    from confiner.curves import default_surface
+
+    return default_surface(config, axis="geometry.cell_height")
 
 
 def _of_parameter(curve: Any, parameter: str | None, path: str) -> Any:

@@ -51,8 +51,9 @@ def add_parser(subparsers: Any) -> None:
         description=(
             "Identify E_cell (Pa) from the initial and confined diameters (µm) and the gel "
             "modulus (kPa). Give a measurement table (columns cell_id, d0_um, df_um, "
-            "e_gel_kpa; optional sigma_d_um, sigma_e_gel_rel, group, dish, pressure_kpa; any "
-            "other columns are kept) or a Fiji Results export (one row per object per slice), "
+            "e_gel_kpa; optional sigma_d_um, sigma_e_gel_rel, group, dish, pressure_kpa, "
+            "h0_um; any other columns are kept) or a Fiji Results export (one row per "
+            "object per slice), "
             "or one cell with --d0-um, --df-um and --e-gel-kpa. Uses the master curve "
             "(instant); --exact runs forward FE solves for one cell instead."
         ),
@@ -78,6 +79,13 @@ def add_parser(subparsers: Any) -> None:
         type=positive_float,
         help="pressure applied on the piston (kPa), for a master surface over P/E_gel: one "
         "cell, or every row of a table without a pressure_kpa column",
+    )
+    one.add_argument(
+        "--h0-um",
+        type=positive_float,
+        help="initial cell height (µm), for a flatter cell than a hemisphere (h0 < d0/2): "
+        "one cell, or every row of a table without an h0_um column; uses the shipped "
+        "master surface over h0/D0",
     )
     one.add_argument(
         "--sigma-e-gel-rel",
@@ -288,10 +296,13 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
     sheet: str | int | None = args.sheet
     if isinstance(sheet, str) and sheet.isdigit():
         sheet = int(sheet)
+    height = _column_given(args, sheet, "h0_um")
     try:
-        curve = curve_from_args(args, pressure_driven=_pressure_given(args, sheet))
+        curve = curve_from_args(
+            args, pressure_driven=_column_given(args, sheet, "pressure_kpa"), height_given=height
+        )
     except LookupError:
-        if getattr(args, "pressure_kpa", None) is not None:
+        if getattr(args, "pressure_kpa", None) is not None or height:
             raise
         # A pressure_kpa column and no shipped surface for this model: the master
         # curve, with the column carried through (the run says so).
@@ -300,6 +311,7 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
     return {
         "curve": curve,
         "pressure_kpa": getattr(args, "pressure_kpa", None),
+        "h0_um": getattr(args, "h0_um", None),
         "column_map": _column_map(args),
         "sheet": sheet,
         "fiji": _fiji(args),
@@ -311,10 +323,11 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
-def _pressure_given(args: argparse.Namespace, sheet: str | int | None) -> bool:
-    """Whether a pressure comes with the cells: ``--pressure-kpa`` or a ``pressure_kpa``
-    column (then, without --curve/--surface, the shipped surface over P/E_gel is used)."""
-    if getattr(args, "pressure_kpa", None) is not None:
+def _column_given(args: argparse.Namespace, sheet: str | int | None, column: str) -> bool:
+    """Whether a second input comes with the cells: its option (``--pressure-kpa``,
+    ``--h0-um``) or its column (then, without --curve/--surface, the shipped surface over
+    P/E_gel or over h0/D0 is used)."""
+    if getattr(args, column, None) is not None:
         return True
     if args.curve or getattr(args, "surface", None):
         return False
@@ -326,20 +339,24 @@ def _pressure_given(args: argparse.Namespace, sheet: str | int | None) -> bool:
         )
     except (OSError, ValueError, KeyError):
         return False  # identify_file reports why the table cannot be read
-    return "pressure_kpa" in frame.columns
+    return column in frame.columns
 
 
 def _check_pressure(args: argparse.Namespace, curve: Any) -> None:
-    """Refuse --pressure-kpa with a master curve: only a surface over P/E_gel uses it."""
-    if getattr(args, "pressure_kpa", None) is None:
-        return
+    """Refuse --pressure-kpa or --h0-um with a table that does not use it: only a
+    surface over P/E_gel (over h0/D0) does."""
     axis = getattr(curve, "axis", None)
-    if axis != "load.pressure_ratio":
-        what = f"master surface over {axis}" if axis else "master curve"
-        raise UsageError(
-            f"--pressure-kpa needs a master surface over P/E_gel (--surface FILE); the "
-            f"{what} {curve.table_id!r} does not use a pressure"
-        )
+    what = f"master surface over {axis}" if axis else "master curve"
+    for option, needs, symbol, word in (
+        ("pressure_kpa", "load.pressure_ratio", "P/E_gel", "a pressure"),
+        ("h0_um", "geometry.cell_height", "h0/D0", "the cell height"),
+    ):
+        if getattr(args, option, None) is not None and axis != needs:
+            flag = "--" + option.replace("_", "-")
+            raise UsageError(
+                f"{flag} needs a master surface over {symbol} (--surface FILE); the "
+                f"{what} {curve.table_id!r} does not use {word}"
+            )
 
 
 def _run_table(args: argparse.Namespace) -> int:
@@ -428,7 +445,9 @@ def _run_single(args: argparse.Namespace) -> int:
     from confiner.identify import identify_cells
     from confiner.identify._tension import identify_tension, is_tension_curve
 
-    curve = curve_from_args(args, pressure_driven=args.pressure_kpa is not None)
+    curve = curve_from_args(
+        args, pressure_driven=args.pressure_kpa is not None, height_given=args.h0_um is not None
+    )
     _check_pressure(args, curve)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -451,6 +470,7 @@ def _run_single(args: argparse.Namespace) -> int:
                 sigma_e_gel_rel=args.sigma_e_gel_rel or 0.0,
                 curve=curve,
                 pressure_kpa=args.pressure_kpa,
+                h0_um=args.h0_um,
                 **_options(args),
             )
     data = _single_columns(ident, curve)
@@ -477,6 +497,7 @@ def _write_single(args: argparse.Namespace, data: dict[str, Any], curve: Any) ->
         "sigma_d_um": args.sigma_d_um or 0.0,
         "sigma_e_gel_rel": args.sigma_e_gel_rel or 0.0,
         **({"pressure_kpa": args.pressure_kpa} if args.pressure_kpa is not None else {}),
+        **({"h0_um": args.h0_um} if args.h0_um is not None else {}),
         **{k: data[k] for k in data if k not in ("modulus_ratio", "table_id")},
     }
     provenance = {

@@ -51,8 +51,9 @@ def add_parser(subparsers: Any) -> None:
             "values of a second configuration key (--axis, e.g. "
             "load.pressure_ratio=0.01,0.02,0.05 with --set load.mode=pressure), or of the "
             "grid in SPEC.toml ([axes] with cell.modulus_ratio and one other key, [fixed] "
-            "settings, optional base). Points run in parallel (--workers) and are "
-            "checkpointed: rerunning with the same --checkpoint resumes."
+            "settings, [tied] keys that take the second axis' value, optional base). "
+            "Points run in parallel (--workers) and are checkpointed: rerunning with the "
+            "same --checkpoint resumes."
         ),
     )
     b.add_argument("spec", nargs="?", metavar="SPEC.toml", help="grid spec (see above)")
@@ -90,11 +91,18 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
 
 
-def _grid_from_spec(path: str) -> tuple[Any, str, list[float], list[float]]:
-    """(config, axis, values, ratios) of a TOML grid spec with two axes."""
-    from confiner.sweep import Grid
+def _grid_from_spec(path: str) -> tuple[Any, str, list[float], list[float], list[str]]:
+    """(config, axis, values, ratios, tied keys) of a TOML grid spec with two axes and an
+    optional ``[tied]`` table (``"load.displacement" = "geometry.cell_height"``: that key
+    takes the axis' value at every point)."""
+    from pathlib import Path
 
-    grid = Grid.from_toml(path)
+    from confiner.sweep import Grid
+    from confiner.sweep._grid import read_grid_toml
+
+    data = read_grid_toml(path)
+    tied_table = data.pop("tied", {})
+    grid = Grid.from_dict(data, root=Path(path).parent)
     axes = dict(grid.axes)
     if "cell.modulus_ratio" not in axes or len(axes) != 2:
         raise UsageError(
@@ -103,8 +111,13 @@ def _grid_from_spec(path: str) -> tuple[Any, str, list[float], list[float]]:
         )
     ratios = [float(r) for r in axes.pop("cell.modulus_ratio")]
     axis, values = next(iter(axes.items()))
+    if not isinstance(tied_table, dict) or any(v != axis for v in tied_table.values()):
+        raise UsageError(
+            f'{path}: [tied] maps keys to the second axis, e.g. "load.displacement" = '
+            f'"{axis}"; got {tied_table!r}'
+        )
     config = grid.base.with_updates(dict(grid.fixed))
-    return config, axis, [float(v) for v in values], ratios
+    return config, axis, [float(v) for v in values], ratios, list(tied_table)
 
 
 def run_build(args: argparse.Namespace) -> int:
@@ -116,7 +129,7 @@ def run_build(args: argparse.Namespace) -> int:
     if args.spec:
         if args.axis or args.ratios:
             raise UsageError("give a SPEC.toml or --axis/--ratios, not both")
-        config, axis, values, ratios = _grid_from_spec(args.spec)
+        config, axis, values, ratios, tied = _grid_from_spec(args.spec)
         config = config.with_updates(_assignments(args))
     else:
         if args.axis is None:
@@ -127,6 +140,7 @@ def run_build(args: argparse.Namespace) -> int:
         config = config_from_args(args)
         axis, values = args.axis
         ratios = list(args.ratios or log_ratio_grid(args.high, args.low, args.per_decade))
+        tied = []
     if axis == "load.pressure_ratio" and config.load.mode != "pressure":
         raise UsageError(
             "the second axis load.pressure_ratio needs the pressure load: add --set "
@@ -141,6 +155,7 @@ def run_build(args: argparse.Namespace) -> int:
         checkpoint=checkpoint,
         workers=args.workers,
         bar=not args.quiet,
+        tied=tied,
     )
     surface.save(args.out)
     counts = surface.metadata["status_counts"]

@@ -35,7 +35,12 @@ def curve_label(config: Config, parameter: str = DEFAULT_PARAMETER) -> str:
 
 def _configuration_label(config: Config) -> str:
     g, m, load = config.geometry, config.model, config.load
-    shape = f"{g.cell_base}-hemisphere" if g.cell_shape == "attached_hemisphere" else "sphere"
+    if g.cell_shape != "attached_hemisphere":
+        shape = "sphere"
+    elif g.cell_height != 0.5:
+        shape = f"{g.cell_base}-cap{g.cell_height:g}"
+    else:
+        shape = f"{g.cell_base}-hemisphere"
     load_part = (
         f"d{load.displacement:g}" if load.mode == "displacement" else f"p{load.pressure_ratio:g}"
     )

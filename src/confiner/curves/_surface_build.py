@@ -71,15 +71,51 @@ def check_axis(config: Config, axis: str, values: Sequence[float]) -> list[float
     return out
 
 
+def check_tied(config: Config, axis: str, tied: Sequence[str]) -> list[str]:
+    """The keys set equal to the second axis at every point (``[tied]`` in a spec),
+    checked: numeric configuration keys other than the axis and the ratio.
+
+    Raises
+    ------
+    ConfigError
+        Naming the key.
+    """
+    out = []
+    for key in tied:
+        if key in (axis, RATIO_KEY):
+            raise ConfigError(f"[tied] {key} is a swept axis; a tied key follows {axis}")
+        section, _, name = key.partition(".")
+        current = getattr(getattr(config, section, None), name, None) if name else None
+        if not isinstance(current, int | float) or isinstance(current, bool):
+            raise ConfigError(f"[tied] {key!r} is not a numeric configuration key")
+        out.append(key)
+    return out
+
+
+def column_updates(axis: str, value: float, tied: Sequence[str] = ()) -> dict[str, float]:
+    """The configuration updates of one column: the axis and every tied key at ``value``."""
+    return {axis: value, **dict.fromkeys(tied, value)}
+
+
 def surface_tasks(
-    config: Config, axis: str, values: Sequence[float], ratios: Iterable[float]
+    config: Config,
+    axis: str,
+    values: Sequence[float],
+    ratios: Iterable[float],
+    tied: Sequence[str] = (),
 ) -> list[Any]:
     """The sweep tasks of a surface: the curve tasks of each column, the axis value
-    recorded with each point (``axis`` and ``axis_value``)."""
+    recorded with each point (``axis`` and ``axis_value``).
+
+    ``tied`` keys take the axis' value at every point, e.g. ``load.displacement``
+    with ``geometry.cell_height``: each cap pressed until the far-field gel reaches
+    the glass.
+    """
     ratio_list = [float(r) for r in ratios]
+    tied = check_tied(config, axis, tied)
     tasks = []
     for v in check_axis(config, axis, values):
-        for task in curve_tasks(config.with_updates({axis: v}), ratio_list):
+        for task in curve_tasks(config.with_updates(column_updates(axis, v, tied)), ratio_list):
             fields = {**task.fields, "axis": axis, "axis_value": v}
             tasks.append(
                 type(task)(
@@ -104,13 +140,14 @@ def compute_surface_points(
     executor: Any = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
     bar: bool = False,
+    tied: Sequence[str] = (),
 ) -> list[dict[str, Any]]:
     """Solve the surface points not yet in the checkpoint; return every point.
 
     Parameters are those of :func:`build_surface`. Returns one record per grid point
     with its ``ratio`` and ``axis_value`` (a point that raised has status ``error``).
     """
-    tasks = surface_tasks(config, axis, values, ratios)
+    tasks = surface_tasks(config, axis, values, ratios, tied)
     result = run_points(
         tasks,
         "surface",
@@ -130,9 +167,14 @@ def compute_surface_points(
     return points
 
 
-def surface_label(config: Config, axis: str) -> str:
-    """Readable name of a surface, e.g. ``axisymmetric-bonded-hemisphere-pressure_ratio``."""
+def surface_label(config: Config, axis: str, tied: Sequence[str] = ()) -> str:
+    """Readable name of a surface, e.g. ``axisymmetric-bonded-hemisphere-pressure_ratio``,
+    ``axisymmetric-sliding-cap-dh0-cell_height`` (caps pressed by their height)."""
     label, load = curve_label(config), config.load
+    if axis == "geometry.cell_height":
+        label = label.replace("-hemisphere-", "-cap-", 1)
+        if "load.displacement" in tied:
+            label = label.replace(f"-d{load.displacement:g}", "-dh0", 1)
     if axis == "load.pressure_ratio" and load.mode == "pressure":
         return label.replace(f"-p{load.pressure_ratio:g}", "-pressure_ratio", 1)
     if axis == "load.displacement" and load.mode == "displacement":
@@ -140,7 +182,9 @@ def surface_label(config: Config, axis: str) -> str:
     return f"{label}-{axis.split('.')[-1]}"
 
 
-def surface_from_points(config: Config, axis: str, points: list[dict[str, Any]]) -> MasterSurface:
+def surface_from_points(
+    config: Config, axis: str, points: list[dict[str, Any]], tied: Sequence[str] = ()
+) -> MasterSurface:
     """A :class:`MasterSurface` (metadata, valid region, leave-one-out error) from points."""
     base = curve_base_config(config)
     names = surface_columns(axis)
@@ -167,7 +211,7 @@ def surface_from_points(config: Config, axis: str, points: list[dict[str, Any]])
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
         "table_id": "",
-        "label": surface_label(base, axis),
+        "label": surface_label(base, axis, tied),
         "description": (
             f"lambda_d = Df/D0 over E_cell/E_gel and {axis}; every point is an independent "
             "load-ramp solve from the undeformed state (the physical load path)"
@@ -185,7 +229,9 @@ def surface_from_points(config: Config, axis: str, points: list[dict[str, Any]])
         "platform": f"python {platform.python_version()}, numpy {np.__version__}",
         "config_hash": base.digest(),
         "config": base.to_dict(),
-        "config_note": f"{axis} in config is not used: the surface's points sweep it",
+        "config_note": f"{axis} in config is not used: the surface's points sweep it"
+        + (f" ({', '.join(tied)} follow it)" if tied else ""),
+        **({"tied_keys": list(tied)} if tied else {}),
         "mesh_preset": base.mesh.preset,
         "mesh_refinement": base.mesh.refinement,
         "units": {"ratio": COLUMNS["ratio"], axis: metadata_axis_unit(axis), **COLUMNS},
@@ -264,6 +310,7 @@ def build_surface(
     executor: Any = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
     bar: bool = False,
+    tied: Sequence[str] = (),
 ) -> MasterSurface:
     """Compute a master surface lambda_d(E_cell/E_gel, second axis) for one configuration.
 
@@ -289,6 +336,9 @@ def build_surface(
         Called with each newly finished point (a dict).
     bar : bool
         Show a progress bar on stderr.
+    tied : sequence of str
+        Configuration keys set to the second axis' value at every point, e.g.
+        ``("load.displacement",)`` with ``axis = "geometry.cell_height"``.
 
     Returns
     -------
@@ -309,5 +359,6 @@ def build_surface(
         executor=executor,
         progress=progress,
         bar=bar,
+        tied=tied,
     )
-    return surface_from_points(config, axis, points)
+    return surface_from_points(config, axis, points, tied)

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
-from confiner.curves._surface_interpolate import SurfaceCore, SurfaceInterpolant
+from confiner.curves._surface_interpolate import NO_WIDENING, SurfaceCore, SurfaceInterpolant
 
 
 def surface_leave_one_out(interp: SurfaceInterpolant) -> dict[str, Any]:
@@ -23,7 +24,8 @@ def surface_leave_one_out(interp: SurfaceInterpolant) -> dict[str, Any]:
         ``log10_ratio_max``, ``ratio_rel_max`` (as a relative E_cell error),
         ``lambda_d_max``, the same per axis under ``ratio_axis`` and
         ``second_axis``, ``ratio_rel_max_lambda_ge_1_05`` (where lambda_d >= 1.05:
-        below, the curve is flat), ``n_points`` and ``per_point``.
+        below, the curve is flat), ``n_points``, ``n_foot_points`` (lambda_d = 1: no
+        inverse, so no ratio error) and ``per_point``.
     """
     core = interp.core
     per_point: list[dict[str, Any]] = []
@@ -54,12 +56,14 @@ def surface_leave_one_out(interp: SurfaceInterpolant) -> dict[str, Any]:
                 )
 
     def worst(points: list[dict[str, Any]], key: str) -> float:
-        return max((p[key] for p in points), default=0.0)
+        # A point in a foot (lambda_d = 1, no widening) has no inverse: NaN, left out.
+        return max((p[key] for p in points if not math.isnan(p[key])), default=0.0)
 
     summary: dict[str, Any] = {
         "log10_ratio_max": worst(per_point, "log10_ratio"),
         "lambda_d_max": worst(per_point, "lambda_d"),
         "n_points": int(core.lam.size),
+        "n_foot_points": int(np.count_nonzero(core.lam <= 1.0 + NO_WIDENING)),
     }
     summary["ratio_rel_max"] = float(10.0 ** summary["log10_ratio_max"] - 1.0)
     useful = [p for p in per_point if p["lambda_d_value"] >= 1.05]

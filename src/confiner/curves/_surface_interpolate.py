@@ -12,7 +12,13 @@ forward in x, PCHIP inverse in lambda_d). So:
   interpolants (no overshoot);
 - the inverse needs ``L_i(y)`` strictly decreasing in i for every y: checked per
   column at the nodes and, between them, on 64 points per interval; a table that
-  fails either is refused.
+  fails either is refused;
+- except on a **foot**: the stiff end of a column may be flat at lambda_d = 1 (within
+  :data:`NO_WIDENING`), as for a flat cap with a bonded base, whose outline does not
+  widen at all when the cell is stiff. The foot is part of the forward surface (lambda_d
+  = 1 there); the inverse at a y uses the nodes down to the first foot node, and a
+  measured lambda_d within the foot is out of range ("no visible widening": the cell is
+  at least as stiff as the last node that widens), never a number.
 
 Outside the second axis' range the answer is NaN, never extrapolated; beyond the
 ratio range, extrapolation is the 1D path's (linear from the end slope, opt-in).
@@ -36,6 +42,37 @@ CHUNK = 1 << 14
 
 _DENSE = 64
 """Points per interval of the second axis at which the row ordering is checked."""
+
+NO_WIDENING = 1e-6
+"""lambda_d - 1 at or below this is no widening (the foot of a column; 1.5e-5 µm on a
+15 µm cell, far below what a microscope resolves)."""
+
+
+def foot_nodes(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``rows`` (n, n_ratio), lambda_d at the ratio nodes: whether it has a
+    foot, and the number of nodes its inverse uses (those that widen and the first foot
+    node; at least 2)."""
+    widening = np.count_nonzero(rows > 1.0 + NO_WIDENING, axis=1)
+    n_x = rows.shape[1]
+    foot = widening < n_x
+    return foot, np.clip(np.where(foot, widening + 1, n_x), 2, n_x)
+
+
+def _order_fault(values: np.ndarray) -> int | None:
+    """The first step of ``values`` (lambda_d at the ratio nodes, soft end first) that
+    breaks the ordering, or None: strictly decreasing down to the first foot node, then
+    every node in the foot."""
+    in_foot = values <= 1.0 + NO_WIDENING
+    if not in_foot.any():
+        steps = np.diff(values)
+        return None if np.all(steps < 0) else int(np.flatnonzero(~(steps < 0))[0])
+    first = int(np.argmax(in_foot))
+    steps = np.diff(values[: first + 1])
+    if not np.all(steps < 0):
+        return int(np.flatnonzero(~(steps < 0))[0])
+    if not np.all(in_foot[first:]):
+        return first + int(np.argmin(in_foot[first:])) - 1
+    return None
 
 
 def _compiled() -> bool:
@@ -102,11 +139,12 @@ class SurfaceCore:
             return np.where(value > 0, np.log10(np.where(value > 0, value, 1.0)), np.nan)
 
     def _check_order(self) -> None:
-        """Refuse a grid whose lambda_d is not strictly decreasing in the ratio."""
+        """Refuse a grid whose lambda_d is not strictly decreasing in the ratio (down to a
+        foot, see the module docstring)."""
         for j, value in enumerate(self.axis_value(self.y)):
-            steps = np.diff(self.lam[:, j])
-            if not np.all(steps < 0):
-                i = int(np.flatnonzero(~(steps < 0))[0])
+            fault = _order_fault(self.lam[:, j])
+            if fault is not None:
+                i = fault
                 raise ValueError(
                     f"master surface {self.name!r}: lambda_d is not strictly decreasing in "
                     f"E_cell/E_gel at second axis = {value:g} (ratio {10 ** self.x[i]:g} -> "
@@ -117,7 +155,7 @@ class SurfaceCore:
         t = np.linspace(0.0, 1.0, _DENSE + 1)[1:-1]
         yq = (self.y[:-1, None] + np.diff(self.y)[:, None] * t[None, :]).ravel()
         rows = self.rows(yq)
-        bad = ~np.all(np.diff(rows, axis=1) < 0, axis=1)
+        bad = np.array([_order_fault(row) is not None for row in rows], dtype=bool)
         if bad.any():
             raise ValueError(
                 f"master surface {self.name!r}: interpolated along the second axis, lambda_d "
@@ -152,20 +190,23 @@ class SurfaceCore:
             ``x`` (NaN outside unless extrapolated along the ratio), ``slope``
             (d x / d lambda_d; the end slope beyond the ends), ``inside`` (lambda_d
             within the column at y), ``y_inside`` (y within the axis range),
-            ``lam_lo``, ``lam_hi`` (the lambda_d range at y).
+            ``lam_lo``, ``lam_hi`` (the lambda_d range at y), ``no_widening``
+            (lambda_d in the foot at y: the cell did not widen, see the module
+            docstring).
         """
         lam = np.ascontiguousarray(lam, dtype=float).ravel()
         yq = np.ascontiguousarray(yq, dtype=float).ravel()
         n = len(lam)
         out = {k: np.empty(n) for k in ("x", "slope", "lam_lo", "lam_hi")}
-        out["inside"] = np.empty(n, dtype=bool)
-        out["y_inside"] = np.empty(n, dtype=bool)
+        for key in ("inside", "y_inside", "no_widening"):
+            out[key] = np.empty(n, dtype=bool)
         if self.compiled and _compiled():
             from confiner.curves._surface_kernel import inverse_kernel
 
             inverse_kernel(
                 lam, yq, self.x, self.y, self._coef, extrapolate, out["x"], out["slope"],
                 out["inside"], out["y_inside"], out["lam_lo"], out["lam_hi"],
+                out["no_widening"], NO_WIDENING,
             )  # fmt: skip
             return out
         for start in range(0, n, CHUNK):
@@ -195,37 +236,41 @@ class SurfaceCore:
     ) -> dict[str, np.ndarray]:
         """The inverse on one block: the rows at each query's y, the interval of lambda_d
         among them, then the 1D inverse PCHIP's Hermite piece from 4 nodes."""
-        n_x = len(self.x)
         j = np.clip(np.searchsorted(self.y, yq, side="right") - 1, 0, len(self.y) - 2)
         t = (yq - self.y[j]) / (self.y[j + 1] - self.y[j])
         y_in = (yq >= self.y[0]) & (yq <= self.y[-1])
         rows = self._rows_by_interval(j, t)
+        # The usable nodes: all, or down to the first foot node (n_use per query).
+        foot, n_use = foot_nodes(rows)
         # lambda_d decreases with the node index: L_k >= lam > L_(k+1).
-        k = np.clip(np.count_nonzero(rows >= lam[:, None], axis=1) - 1, 0, n_x - 2)
-        offsets = np.clip(k[:, None] + np.arange(-1, 3)[None, :], 0, n_x - 1)
+        k = np.clip(np.count_nonzero(rows >= lam[:, None], axis=1) - 1, 0, n_use - 2)
+        offsets = np.clip(k[:, None] + np.arange(-1, 3)[None, :], 0, (n_use - 1)[:, None])
         near = np.take_along_axis(rows, offsets, axis=1)
         lv = [near[:, c] for c in range(4)]
         xv = [self.x[offsets[:, c]] for c in range(4)]
-        d0 = node_slope(k, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=True)
+        d0 = node_slope(k, n_use, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=True)
         d1 = node_slope(
-            k + 1, n_x, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=False
+            k + 1, n_use, lv[0], lv[1], lv[2], lv[3], xv[0], xv[1], xv[2], xv[3], left=False
         )
         l0, l1, x0, x1 = lv[1], lv[2], xv[1], xv[2]
         h = l1 - l0
         tt = (lam - l0) / h
         x = hermite(tt, h, x0, x1, d0, d1)
         slope = hermite_slope(tt, h, x0, x1, d0, d1)
-        lam_hi, lam_lo = rows[:, 0], rows[:, -1]  # the soft end x[0], the stiff end
-        inside = y_in & (lam >= lam_lo) & (lam <= lam_hi)
-        soft, stiff = y_in & (lam > lam_hi), y_in & (lam < lam_lo)
+        # The soft end x[0], the stiff end (the first foot node where there is a foot).
+        lam_hi, lam_lo = rows[:, 0], np.take_along_axis(rows, (n_use - 1)[:, None], 1)[:, 0]
+        in_foot = foot & (lam <= 1.0 + NO_WIDENING)
+        inside = y_in & (lam >= lam_lo) & (lam <= lam_hi) & ~in_foot
+        soft, stiff = y_in & (lam > lam_hi), y_in & ((lam < lam_lo) | in_foot)
         # Beyond an end, k is the end interval, so d0 (soft end) or d1 (stiff end) is
         # the end node's slope.
         slope = np.where(soft, d0, np.where(stiff, d1, slope))
         slope = np.where(y_in & np.isfinite(lam), slope, np.nan)
         if extrapolate:
             x = np.where(soft, self.x[0] + d0 * (lam - lam_hi), x)
-            x = np.where(stiff, self.x[-1] + d1 * (lam - lam_lo), x)
-            x = np.where(inside | soft | stiff, x, np.nan)
+            # Never beyond a foot: there the ratio is unbounded.
+            x = np.where(stiff & ~foot, self.x[-1] + d1 * (lam - lam_lo), x)
+            x = np.where(inside | soft | (stiff & ~foot), x, np.nan)
         else:
             x = np.where(inside, x, np.nan)
         nan = np.where(y_in, 0.0, np.nan)
@@ -234,6 +279,7 @@ class SurfaceCore:
             "slope": slope,
             "inside": inside,
             "y_inside": y_in,
+            "no_widening": y_in & in_foot,
             "lam_lo": lam_lo + nan,
             "lam_hi": lam_hi + nan,
         }

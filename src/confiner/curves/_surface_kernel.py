@@ -69,11 +69,15 @@ def inverse_kernel(
     out_y_inside: np.ndarray,
     out_lo: np.ndarray,
     out_hi: np.ndarray,
+    out_no_widening: np.ndarray,
+    no_widening: float,
 ) -> None:
     """Fill the outputs for every query (see ``SurfaceCore.inverse`` for their meaning).
 
     ``coef[j, power, i]`` is the cubic in ``t`` of ratio node ``i`` on axis interval
-    ``j``; ``x`` ascending log10 ratios, ``y`` ascending axis coordinates.
+    ``j``; ``x`` ascending log10 ratios, ``y`` ascending axis coordinates. Nodes with
+    lambda_d <= 1 + ``no_widening`` are a foot: the inverse uses the nodes down to the
+    first of them, and a lambda_d in the foot is out of range.
     """
     n_x, n_y = len(x), len(y)
     u = np.empty(n_x)  # lambda_d at the nodes, ascending (soft node last)
@@ -82,6 +86,7 @@ def inverse_kernel(
         v[i] = x[n_x - 1 - i]
     for q in range(len(lam)):
         yy, ll = yq[q], lam[q]
+        out_no_widening[q] = False
         if not (yy >= y[0] and yy <= y[n_y - 1]):
             out_x[q] = out_slope[q] = out_lo[q] = out_hi[q] = math.nan
             out_inside[q] = out_y_inside[q] = False
@@ -94,36 +99,47 @@ def inverse_kernel(
             u[n_x - 1 - i] = ((coef[j, 3, i] * t + coef[j, 2, i]) * t + coef[j, 1, i]) * t + coef[
                 j, 0, i
             ]
-        lo, hi = u[0], u[n_x - 1]
+        n_foot = 0
+        while n_foot < n_x and u[n_foot] <= 1.0 + no_widening:
+            n_foot += 1
+        foot = n_foot > 0
+        start = min(max(n_foot - 1, 0), n_x - 2)
+        us, vs = u[start:], v[start:]
+        n_use = n_x - start
+        lo, hi = us[0], us[n_use - 1]
         out_lo[q], out_hi[q], out_y_inside[q] = lo, hi, True
         if ll != ll:  # NaN lambda_d
             out_x[q] = out_slope[q] = math.nan
             out_inside[q] = False
             continue
+        in_foot = foot and ll <= 1.0 + no_widening
+        out_no_widening[q] = in_foot
         p = 0
-        while p < n_x - 2 and ll >= u[p + 1]:
+        while p < n_use - 2 and ll >= us[p + 1]:
             p += 1
-        inside = lo <= ll <= hi
+        inside = lo <= ll <= hi and not in_foot
         out_inside[q] = inside
         if inside:
-            h = u[p + 1] - u[p]
-            tt = (ll - u[p]) / h
-            d0, d1 = _slope(u, v, p), _slope(u, v, p + 1)
+            h = us[p + 1] - us[p]
+            tt = (ll - us[p]) / h
+            d0, d1 = _slope(us, vs, p), _slope(us, vs, p + 1)
             t2, t3 = tt * tt, tt * tt * tt
             out_x[q] = (
-                (2 * t3 - 3 * t2 + 1) * v[p]
+                (2 * t3 - 3 * t2 + 1) * vs[p]
                 + (t3 - 2 * t2 + tt) * h * d0
-                + (-2 * t3 + 3 * t2) * v[p + 1]
+                + (-2 * t3 + 3 * t2) * vs[p + 1]
                 + (t3 - t2) * h * d1
             )
             out_slope[q] = (
-                (6 * t2 - 6 * tt) / h * v[p]
+                (6 * t2 - 6 * tt) / h * vs[p]
                 + (3 * t2 - 4 * tt + 1) * d0
-                + (-6 * t2 + 6 * tt) / h * v[p + 1]
+                + (-6 * t2 + 6 * tt) / h * vs[p + 1]
                 + (3 * t2 - 2 * tt) * d1
             )
         else:
-            end = 0 if ll < lo else n_x - 1
-            d = _slope(u, v, end)
+            stiff = ll < lo or in_foot
+            end = 0 if stiff else n_use - 1
+            d = _slope(us, vs, end)
             out_slope[q] = d
-            out_x[q] = v[end] + d * (ll - u[end]) if extrapolate else math.nan
+            beyond = extrapolate and not (stiff and foot)  # never beyond a foot
+            out_x[q] = vs[end] + d * (ll - us[end]) if beyond else math.nan

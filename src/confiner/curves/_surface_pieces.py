@@ -60,7 +60,7 @@ def hermite_slope(
 
 def node_slope(
     p: np.ndarray,
-    n: int,
+    n: int | np.ndarray,
     la: np.ndarray,
     lb: np.ndarray,
     lc: np.ndarray,
@@ -76,7 +76,8 @@ def node_slope(
     k-1, k, k+1, k+2 (``a, b, c, d``); ``p`` is k (``left``) or k+1.
 
     PCHIP's slopes do not depend on the direction the nodes are listed in, so the
-    nodes are taken in ratio order (lambda_d decreasing, negative spacings).
+    nodes are taken in ratio order (lambda_d decreasing, negative spacings). ``n`` is
+    the number of nodes, one for all queries or one per query.
     """
     if left:  # neighbours of k: a (p-1), b (p), c (p+1), d (p+2)
         lm, l0, l1, xm, x0, x1 = la, lb, lc, xa, xb, xc
@@ -84,17 +85,20 @@ def node_slope(
     else:  # neighbours of k+1: b (p-1), c (p), d (p+1); a is p-2
         lm, l0, l1, xm, x0, x1 = lb, lc, ld, xb, xc, xd
         l2, x2 = la, xa
+    if isinstance(n, int | np.integer) and n == 2:
+        return (xc - xb) / (lc - lb)
     hl, hr = l0 - lm, l1 - l0
     ml, mr = (x0 - xm) / hl, (x1 - x0) / hr
-    if n == 2:
-        return (xc - xb) / (lc - lb)
     w1, w2 = 2.0 * hr + hl, hr + 2.0 * hl
     flat = (np.sign(mr) != np.sign(ml)) | (mr == 0.0) | (ml == 0.0)
     interior = np.where(flat, 0.0, (w1 + w2) / (w1 / ml + w2 / mr))
     if left:  # node 0: the left edge, from nodes 0, 1, 2 = b, c, d
         h2 = l2 - l1
         edge = edge_slopes(hr, h2, mr, (x2 - x1) / h2)
-        return np.where(p == 0, edge, interior)
-    h2 = lm - l2  # node n-1: the right edge, from nodes n-1, n-2, n-3 = c, b, a
-    edge = edge_slopes(hl, h2, ml, (xm - x2) / h2)
-    return np.where(p == n - 1, edge, interior)
+        out = np.where(p == 0, edge, interior)
+    else:
+        h2 = lm - l2  # node n-1: the right edge, from nodes n-1, n-2, n-3 = c, b, a
+        edge = edge_slopes(hl, h2, ml, (xm - x2) / h2)
+        out = np.where(p == n - 1, edge, interior)
+    # Two nodes (a query whose usable nodes end at a foot, see SurfaceCore): the secant.
+    return np.where(n == 2, (xc - xb) / (lc - lb), out)

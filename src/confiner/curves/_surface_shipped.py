@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import cache
 from importlib import resources
 
@@ -11,14 +12,27 @@ from confiner.curves._surface_table import MasterSurface
 
 _PACKAGE = "confiner.data.surfaces"
 
+TIED_KEYS: dict[str, tuple[str, ...]] = {"geometry.cell_height": ("load.displacement",)}
+"""Keys a shipped surface over an axis sets equal to it at every point: a cap of
+height h0 is pressed by h0, until the far-field gel reaches the glass (the
+hemisphere's 0.5 D0)."""
 
-def surface_key(config: Config, axis: str) -> str:
+
+def surface_key(config: Config, axis: str, tied: Sequence[str] | None = None) -> str:
     """The key a surface is looked up by: :func:`curve_key` of ``config`` with the
-    swept ``axis`` at its default (its value in ``config`` is not the surface's), and
-    the axis."""
-    section, _, name = axis.partition(".")
-    default = getattr(getattr(Config(), section), name)
-    return f"{axis}:{curve_key(config.with_updates({axis: default}))}"
+    swept ``axis`` and the keys ``tied`` to it at their defaults (their values in
+    ``config`` are not the surface's), and the axis.
+
+    ``tied`` defaults to :data:`TIED_KEYS` of the axis: the keys a shipped surface
+    over that axis ties to it.
+    """
+    tied = TIED_KEYS.get(axis, ()) if tied is None else tied
+    defaults = Config()
+    updates = {}
+    for key in (axis, *tied):
+        section, _, name = key.partition(".")
+        updates[key] = getattr(getattr(defaults, section), name)
+    return f"{axis}:{curve_key(config.with_updates(updates))}"
 
 
 @cache
@@ -29,7 +43,8 @@ def shipped_surfaces() -> dict[str, MasterSurface]:
         if entry.name.endswith(".tsv"):
             surface = MasterSurface.from_text(entry.read_text(encoding="utf-8"), entry.name)
             config = Config.from_dict(surface.metadata["config"])
-            out[surface_key(config, surface.axis)] = surface
+            tied = surface.metadata.get("tied_keys", [])
+            out[surface_key(config, surface.axis, tied)] = surface
     return out
 
 

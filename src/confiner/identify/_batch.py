@@ -1,7 +1,7 @@
 """Batch identification: a measurement table in, the same table with moduli out.
 
 Input: CSV, TSV or Excel with the columns ``cell_id, d0_um, df_um, e_gel_kpa``
-and optionally ``pressure_kpa, group, dish, sigma_d_um, sigma_e_gel_rel``; other
+and optionally ``pressure_kpa, h0_um, group, dish, sigma_d_um, sigma_e_gel_rel``; other
 columns are carried through unchanged. A column mapping renames a lab's own
 columns onto these names; a Fiji/ImageJ Results export (one row per object per
 frame) is paired into cells (see :mod:`confiner.identify._fiji`). Every row is
@@ -38,7 +38,7 @@ from confiner.identify._results_file import check_results_path, write_results
 LOG = logging.getLogger("confiner.identify")
 
 REQUIRED = ("d0_um", "df_um", "e_gel_kpa")
-OPTIONAL = ("cell_id", "pressure_kpa", "group", "sigma_d_um", "sigma_e_gel_rel")
+OPTIONAL = ("cell_id", "pressure_kpa", "h0_um", "group", "sigma_d_um", "sigma_e_gel_rel")
 OUTPUT = ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", "note")
 
 IMAGEJ_MAPPING: dict[str, str] = {"Label": "cell_id", "Feret_0": "d0_um", "Feret_f": "df_um"}
@@ -206,6 +206,7 @@ def identify_frame(
     sigma_d_um: float | None = None,
     sigma_e_gel_rel: float | None = None,
     pressure_kpa: float | None = None,
+    h0_um: float | None = None,
     **options: Any,
 ) -> pd.DataFrame:
     """Identify every row of a measurement frame (see :func:`identify_cells` for options).
@@ -217,12 +218,12 @@ def identify_frame(
     curve : MasterCurve, CurveInterpolant, MasterSurface or SurfaceInterpolant, optional
         Default: the shipped curve of the default configuration. A master surface
         takes each row's second input from its column (``pressure_kpa`` for a surface
-        over P/E_gel, see :data:`confiner.identify.AXIS_INPUTS`).
+        over P/E_gel, ``h0_um`` over h0/D0, see :data:`confiner.identify.AXIS_INPUTS`).
     pixel_size_um : float, optional
         The diameter columns hold pixels of this size (µm). They are kept as
         ``d0_px``/``df_px`` and ``d0_um``/``df_um`` hold µm; ``sigma_d_um`` is in
         µm already and is not scaled. ``diameter_scale`` is the older name.
-    e_gel_kpa, sigma_d_um, sigma_e_gel_rel, pressure_kpa : float, optional
+    e_gel_kpa, sigma_d_um, sigma_e_gel_rel, pressure_kpa, h0_um : float, optional
         One value for the whole table, where the table has no such column.
     **options
         ``method``, ``confidence``, ``n_samples``, ``extrapolate``, ...
@@ -256,6 +257,7 @@ def identify_frame(
             work.insert(position, f"{name}_px", px)
             work.insert(position + 1, f"{name}_um", _numeric(work, f"{name}_px", np.nan) * scale)
     work = _fill(work, "pressure_kpa", pressure_kpa, "--pressure-kpa")
+    work = _fill(work, "h0_um", h0_um, "--h0-um")
     ident: Any
     if _is_surface(curve):
         ident = _identify_on_surface(work, curve, **options)
@@ -388,6 +390,7 @@ def identify_file(
         "sigma_d_um_option": options.get("sigma_d_um"),
         "sigma_e_gel_rel_option": options.get("sigma_e_gel_rel"),
         "pressure_kpa_option": options.get("pressure_kpa"),
+        "h0_um_option": options.get("h0_um"),
         **result.attrs.get("identification", {}),
         "counts": counts,
         "statuses": {
@@ -419,6 +422,10 @@ def identify_file(
     ):
         provenance["pressure_kpa"] = (
             "carried through, not used: the table is for a fixed piston travel"
+        )
+    if "h0_um" in result.columns and getattr(curve, "axis", None) != "geometry.cell_height":
+        provenance["h0_um"] = (
+            "carried through, not used: the table is not over the cell height h0/D0"
         )
     report = BatchReport(len(result), counts, None, provenance, result.attrs.get("renamed", {}))
     LOG.info("%s: %d cells identified with %s: %s", path, len(result), curve.table_id, counts)

@@ -62,6 +62,7 @@ def identify_cells(
     seed: int | None = 0,
     extrapolate: bool = False,
     pressure_kpa: Any = None,
+    h0_um: Any = None,
 ) -> Identification:
     """Identify cell moduli from measured diameters by master-curve look-up.
 
@@ -94,6 +95,9 @@ def identify_cells(
     pressure_kpa : array_like, optional
         Pressure applied on the piston (kPa): the second input of a master surface
         over P/E_gel (P/E_gel = pressure_kpa / e_gel_kpa); a master curve ignores it.
+    h0_um : array_like, optional
+        Initial cell height (µm): the second input of a master surface over h0/D0
+        (h0/D0 = h0_um / d0_um); a master curve ignores it.
 
     Returns
     -------
@@ -112,7 +116,7 @@ def identify_cells(
             d0_um,
             df_um,
             e_gel_kpa,
-            pressure_kpa,
+            {"pressure_kpa": pressure_kpa, "h0_um": h0_um},
             curve,
             sigma_d_um=sigma_d_um,
             sigma_e_gel_rel=sigma_e_gel_rel,
@@ -202,21 +206,26 @@ def _is_surface(curve: Any) -> bool:
     return type(curve).__name__ in ("MasterSurface", "SurfaceInterpolant")
 
 
+_WHAT = {"pressure_kpa": "the pressure applied, kPa", "h0_um": "the initial cell height, µm"}
+
+
 def _on_surface(
-    d0_um: Any, df_um: Any, e_gel_kpa: Any, pressure_kpa: Any, surface: Any, **options: Any
+    d0_um: Any,
+    df_um: Any,
+    e_gel_kpa: Any,
+    second: dict[str, Any],
+    surface: Any,
+    **options: Any,
 ) -> Identification:
-    """:func:`identify_cells` on a master surface: the pressure is its second input."""
+    """:func:`identify_cells` on a master surface: ``second`` holds the second inputs
+    by column name (``pressure_kpa``, ``h0_um``); the surface's axis picks one."""
     from confiner.identify._surface_lookup import axis_input, identify_on_surface
 
     spec = axis_input(surface)
-    if spec.column != "pressure_kpa":
+    values = second.get(spec.column)
+    if values is None:
         raise UsageError(
-            f"master surface {surface.table_id!r} needs {spec.column} (its second axis is "
-            f"{spec.axis}); call identify_on_surface(..., axis_values={spec.column})"
+            f"master surface {surface.table_id!r} is over {spec.symbol}: give "
+            f"{spec.column} ({_WHAT.get(spec.column, spec.column)}), or use a master curve"
         )
-    if pressure_kpa is None:
-        raise UsageError(
-            f"master surface {surface.table_id!r} is over P/E_gel: give pressure_kpa "
-            "(the pressure applied, kPa), or use a master curve"
-        )
-    return identify_on_surface(d0_um, df_um, e_gel_kpa, pressure_kpa, surface=surface, **options)
+    return identify_on_surface(d0_um, df_um, e_gel_kpa, values, surface=surface, **options)

@@ -208,6 +208,13 @@ def identify_on_surface(
                     f"{spec.symbol} = {coord[i]:.4g} ({spec.column} / {spec.per}) outside the "
                     f"surface's {ax_lo:g}..{ax_hi:g}"
                 )
+            elif inv["no_widening"][i]:
+                text[i] = (
+                    f"no visible widening (lambda_d {lam[i]:.6g}) at {spec.symbol} = "
+                    f"{coord[i]:.4g}: such a cell's outline does not widen when it is "
+                    f"stiffer than about E_cell/E_gel = {_widening_limit(interp, coord[i]):.3g}, "
+                    "so its modulus cannot be read from its diameter (only that lower bound)"
+                )
             elif lam[i] < inv["lam_lo"][i]:
                 text[i] = (
                     f"lambda_d below {inv['lam_lo'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
@@ -218,7 +225,7 @@ def identify_on_surface(
                     f"lambda_d above {inv['lam_hi'][i]:.5g} at {spec.symbol} = {coord[i]:.4g}: "
                     f"softer than E_cell/E_gel = {r_lo:g}"
                 )
-            if extrapolate and y_in[i]:
+            if extrapolate and y_in[i] and not inv["no_widening"][i]:
                 text[i] += (
                     f"; more than {MAX_EXTRAPOLATION_DECADES:g} decade beyond the table: "
                     "not extrapolated"
@@ -249,6 +256,17 @@ def identify_on_surface(
             **method_metadata(method, confidence, n_samples, extrapolate),
         },
     )
+
+
+def _widening_limit(interp: SurfaceInterpolant, coord: float) -> float:
+    """The stiffest grid ratio whose cell still widens at second-axis value ``coord``
+    (the node before the foot; a lower bound on a cell that did not widen)."""
+    from confiner.curves._surface_interpolate import foot_nodes
+
+    core = interp.core
+    rows = core.rows(np.atleast_1d(core.to_y(coord)))
+    _, n_use = foot_nodes(rows)
+    return float(10.0 ** core.x[max(int(n_use[0]) - 2, 0)])
 
 
 def _axis_reasons(reasons: np.ndarray, values: np.ndarray, spec: AxisInput) -> np.ndarray:

@@ -135,15 +135,7 @@ class Grid:
     def from_toml(cls, path: str | os.PathLike[str]) -> Grid:
         """Read a grid spec (the TOML form in the module docstring)."""
         path = Path(path)
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise ConfigError(f"grid spec {str(path)!r} not found") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"cannot read grid spec {str(path)!r}: {exc}") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"grid spec {str(path)!r} is not valid TOML: {exc}") from None
-        return cls.from_dict(data, root=path.parent)
+        return cls.from_dict(read_grid_toml(path), root=path.parent)
 
     def updates(self) -> list[dict[str, Any]]:
         """The swept settings of every point, in grid order."""
@@ -160,3 +152,17 @@ class Grid:
 
     def __len__(self) -> int:
         return len(self.updates())
+
+
+def read_grid_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The tables of a grid spec file (a :class:`ConfigError` naming the file when it
+    cannot be read)."""
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"grid spec {str(path)!r} not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"cannot read grid spec {str(path)!r}: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"grid spec {str(path)!r} is not valid TOML: {exc}") from None
