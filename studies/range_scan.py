@@ -9,7 +9,8 @@ Usage:
   cell shapes, both bases);
 - ``--model default`` runs those cases on the default model instead;
 - ``--select TEXT`` runs only the cases whose overrides contain TEXT (e.g.
-  ``--select cell_height``: the spherical caps);
+  ``--select cell_height``: the spherical caps; ``--select cell_spacing``: the unit
+  cell of a culture, on the default mesh whatever ``--model`` says);
 - ``--workers N`` solves N cases at a time (processes);
 - ``--table FILE.jsonl`` prints the markdown table of docs/data/range.md from the rows
   of an earlier scan instead of solving;
@@ -33,6 +34,7 @@ MODELS = {"small": SMALL, "default": "mesh.preset=default"}
 SPHERE = "geometry.cell_shape=suspended_sphere"
 PLANE = "model.kinematics=plane_strain"
 MIXED = "cell.formulation=mixed,gel.formulation=mixed,cell.nu=0.499,gel.nu=0.499"
+UNIT_CELL = "mesh.preset=default,load.mode=pressure"
 DEFAULT_CASES = [
     *(f"{SMALL},cell.modulus_ratio={r}" for r in (100, 10, 1, 0.3, 0.1, 0.03, 0.01)),
     *(f"{SMALL},{PLANE},cell.modulus_ratio={r}" for r in (100, 1, 0.1, 0.01)),
@@ -51,6 +53,15 @@ DEFAULT_CASES = [
     f"{SMALL},{MIXED},{PLANE},cell.modulus_ratio=0.01",
     f"{SMALL},{MIXED},{SPHERE},cell.modulus_ratio=0.01",
     f"{SMALL},{MIXED},geometry.cell_base=sliding,cell.modulus_ratio=0.01",
+    # The unit cell of a culture (issue 20, geometry.cell_spacing): the default mesh in
+    # the pressure mode, spacing x P/E_gel x ratio (the culture's range in
+    # docs/culture.md and the pressure surfaces' P/E_gel range).
+    *(
+        f"{UNIT_CELL},geometry.cell_spacing={s},load.pressure_ratio={p},cell.modulus_ratio={r}"
+        for s in (1.5, 3, 5)
+        for p in (0.005, 0.1)
+        for r in (100, 1, 0.1)
+    ),
     # Spherical caps (issue 20): h0/D0 x ratio x kinematics x base, at the default travel.
     *(
         f"{SMALL},geometry.cell_height={h},{kin}geometry.cell_base={base},cell.modulus_ratio={r}"

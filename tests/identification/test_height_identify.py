@@ -53,9 +53,7 @@ def test_the_height_picks_the_column_and_the_foot_gives_no_number(surface):
     assert ident.status[4] == "out_of_range" and "no visible widening" not in ident.note[4]
     # Extrapolation never goes past a foot.
     with pytest.warns(ExtrapolationWarning):
-        again = identify_on_surface(
-            d0, df, np.full(5, 2.0), h0, surface=surface, extrapolate=True
-        )
+        again = identify_on_surface(d0, df, np.full(5, 2.0), h0, surface=surface, extrapolate=True)
     assert again.status[3] == "out_of_range" and "decade" not in again.note[3]
     assert again.status[4] == "extrapolated"
 
@@ -124,3 +122,40 @@ def test_an_h0_column_is_never_silently_ignored(tmp_path, capsys):
     both = _cells(tmp_path, pressure_kpa=[0.1, 0.1, 0.1, 0.1])
     assert main(["identify", str(both)]) == 2
     assert "no shipped table runs over both" in capsys.readouterr().err
+
+
+def test_the_height_uncertainty_widens_the_interval_by_both_methods():
+    surface = MasterSurface.from_grid(  # smooth in both axes: the delta method applies
+        "geometry.cell_height",
+        [10.0, 3.0, 1.0, 0.3, 0.1],
+        [0.2, 0.3, 0.4, 0.5],
+        [
+            [1.002, 1.004, 1.006, 1.008],
+            [1.01, 1.02, 1.03, 1.04],
+            [1.04, 1.06, 1.08, 1.10],
+            [1.10, 1.14, 1.18, 1.22],
+            [1.20, 1.26, 1.32, 1.38],
+        ],
+        metadata={"table_id": "smooth"},
+    )
+    args = ([15.0], [15.0 * 1.14], [2.0])
+    common = {"curve": surface, "h0_um": [4.5], "sigma_d_um": 0.05}
+    sharp = identify_cells(*args, **common)
+    delta = identify_cells(*args, **common, sigma_h0_um=0.3)
+    mc = identify_cells(*args, **common, sigma_h0_um=0.3, method="monte_carlo", n_samples=20000)
+    assert sharp.status[0] == delta.status[0] == mc.status[0] == "ok"
+    width = np.log(delta.e_cell_high_pa[0] / delta.e_cell_low_pa[0])
+    sharp_width = np.log(sharp.e_cell_high_pa[0] / sharp.e_cell_low_pa[0])
+    # The height's share of the log-width, from the identified E at h0 +- 1e-4 um.
+    up, down = (identify_cells(*args, curve=surface, h0_um=[4.5 + e]) for e in (1e-4, -1e-4))
+    slope = (np.log(up.e_cell_pa[0]) - np.log(down.e_cell_pa[0])) / 2e-4
+    z = 1.959963984540054
+    expected = np.hypot(sharp_width, 2 * z * slope * 0.3)
+    assert width == pytest.approx(expected, rel=1e-5)
+    assert width > 1.5 * sharp_width
+    # The sampled interval agrees with the linearised one (the surface is nearly linear
+    # over +- 2 sigma here): 10 % of the log-width.
+    mc_width = np.log(mc.e_cell_high_pa[0] / mc.e_cell_low_pa[0])
+    assert mc_width == pytest.approx(width, rel=0.1)
+    bad = identify_cells(*args, **common, sigma_h0_um=-1.0)
+    assert bad.status[0] == "invalid_input: sigma_h0_um negative or not a number"

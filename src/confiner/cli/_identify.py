@@ -88,6 +88,12 @@ def add_parser(subparsers: Any) -> None:
         "master surface over h0/D0",
     )
     one.add_argument(
+        "--sigma-h0-um",
+        type=non_negative_float,
+        help="height uncertainty (µm) with --h0-um or an h0_um column without sigma_h0_um "
+        "(default 0)",
+    )
+    one.add_argument(
         "--sigma-e-gel-rel",
         type=non_negative_float,
         help="relative gel-modulus uncertainty, e.g. 0.1 (default 0)",
@@ -312,6 +318,7 @@ def table_options(args: argparse.Namespace) -> dict[str, Any]:
         "curve": curve,
         "pressure_kpa": getattr(args, "pressure_kpa", None),
         "h0_um": getattr(args, "h0_um", None),
+        "sigma_h0_um": getattr(args, "sigma_h0_um", None),
         "column_map": _column_map(args),
         "sheet": sheet,
         "fiji": _fiji(args),
@@ -471,6 +478,7 @@ def _run_single(args: argparse.Namespace) -> int:
                 curve=curve,
                 pressure_kpa=args.pressure_kpa,
                 h0_um=args.h0_um,
+                sigma_h0_um=args.sigma_h0_um or 0.0,
                 **_options(args),
             )
     data = _single_columns(ident, curve)
@@ -498,6 +506,7 @@ def _write_single(args: argparse.Namespace, data: dict[str, Any], curve: Any) ->
         "sigma_e_gel_rel": args.sigma_e_gel_rel or 0.0,
         **({"pressure_kpa": args.pressure_kpa} if args.pressure_kpa is not None else {}),
         **({"h0_um": args.h0_um} if args.h0_um is not None else {}),
+        **({"sigma_h0_um": args.sigma_h0_um} if args.sigma_h0_um is not None else {}),
         **{k: data[k] for k in data if k not in ("modulus_ratio", "table_id")},
     }
     provenance = {

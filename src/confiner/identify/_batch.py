@@ -38,7 +38,16 @@ from confiner.identify._results_file import check_results_path, write_results
 LOG = logging.getLogger("confiner.identify")
 
 REQUIRED = ("d0_um", "df_um", "e_gel_kpa")
-OPTIONAL = ("cell_id", "pressure_kpa", "h0_um", "group", "sigma_d_um", "sigma_e_gel_rel")
+OPTIONAL = (
+    "cell_id",
+    "pressure_kpa",
+    "h0_um",
+    "group",
+    "sigma_d_um",
+    "sigma_e_gel_rel",
+    "sigma_h0_um",
+    "sigma_pressure_kpa",
+)
 OUTPUT = ("lambda_d", "e_cell_pa", "e_cell_low_pa", "e_cell_high_pa", "status", "note")
 
 IMAGEJ_MAPPING: dict[str, str] = {"Label": "cell_id", "Feret_0": "d0_um", "Feret_f": "df_um"}
@@ -207,6 +216,7 @@ def identify_frame(
     sigma_e_gel_rel: float | None = None,
     pressure_kpa: float | None = None,
     h0_um: float | None = None,
+    sigma_h0_um: float | None = None,
     **options: Any,
 ) -> pd.DataFrame:
     """Identify every row of a measurement frame (see :func:`identify_cells` for options).
@@ -223,7 +233,7 @@ def identify_frame(
         The diameter columns hold pixels of this size (µm). They are kept as
         ``d0_px``/``df_px`` and ``d0_um``/``df_um`` hold µm; ``sigma_d_um`` is in
         µm already and is not scaled. ``diameter_scale`` is the older name.
-    e_gel_kpa, sigma_d_um, sigma_e_gel_rel, pressure_kpa, h0_um : float, optional
+    e_gel_kpa, sigma_d_um, sigma_e_gel_rel, pressure_kpa, h0_um, sigma_h0_um : float, optional
         One value for the whole table, where the table has no such column.
     **options
         ``method``, ``confidence``, ``n_samples``, ``extrapolate``, ...
@@ -258,6 +268,7 @@ def identify_frame(
             work.insert(position + 1, f"{name}_um", _numeric(work, f"{name}_px", np.nan) * scale)
     work = _fill(work, "pressure_kpa", pressure_kpa, "--pressure-kpa")
     work = _fill(work, "h0_um", h0_um, "--h0-um")
+    work = _fill(work, "sigma_h0_um", sigma_h0_um, "--sigma-h0-um")
     ident: Any
     if _is_surface(curve):
         ident = _identify_on_surface(work, curve, **options)
@@ -312,6 +323,7 @@ def _identify_on_surface(work: pd.DataFrame, surface: Any, **options: Any) -> An
         surface=surface,
         sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
         sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
+        sigma_axis=_numeric(work, spec.sigma_column, 0.0),
         **options,
     )
 
@@ -391,6 +403,7 @@ def identify_file(
         "sigma_e_gel_rel_option": options.get("sigma_e_gel_rel"),
         "pressure_kpa_option": options.get("pressure_kpa"),
         "h0_um_option": options.get("h0_um"),
+        "sigma_h0_um_option": options.get("sigma_h0_um"),
         **result.attrs.get("identification", {}),
         "counts": counts,
         "statuses": {

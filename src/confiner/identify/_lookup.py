@@ -63,6 +63,7 @@ def identify_cells(
     extrapolate: bool = False,
     pressure_kpa: Any = None,
     h0_um: Any = None,
+    sigma_h0_um: Any = 0.0,
 ) -> Identification:
     """Identify cell moduli from measured diameters by master-curve look-up.
 
@@ -98,6 +99,8 @@ def identify_cells(
     h0_um : array_like, optional
         Initial cell height (µm): the second input of a master surface over h0/D0
         (h0/D0 = h0_um / d0_um); a master curve ignores it.
+    sigma_h0_um : array_like
+        Standard uncertainty of ``h0_um`` (µm) for a surface over h0/D0.
 
     Returns
     -------
@@ -116,7 +119,7 @@ def identify_cells(
             d0_um,
             df_um,
             e_gel_kpa,
-            {"pressure_kpa": pressure_kpa, "h0_um": h0_um},
+            {"pressure_kpa": (pressure_kpa, 0.0), "h0_um": (h0_um, sigma_h0_um)},
             curve,
             sigma_d_um=sigma_d_um,
             sigma_e_gel_rel=sigma_e_gel_rel,
@@ -218,14 +221,17 @@ def _on_surface(
     **options: Any,
 ) -> Identification:
     """:func:`identify_cells` on a master surface: ``second`` holds the second inputs
-    by column name (``pressure_kpa``, ``h0_um``); the surface's axis picks one."""
+    and their uncertainties by column name (``pressure_kpa``, ``h0_um``); the surface's
+    axis picks one."""
     from confiner.identify._surface_lookup import axis_input, identify_on_surface
 
     spec = axis_input(surface)
-    values = second.get(spec.column)
+    values, sigma = second.get(spec.column, (None, 0.0))
     if values is None:
         raise UsageError(
             f"master surface {surface.table_id!r} is over {spec.symbol}: give "
             f"{spec.column} ({_WHAT.get(spec.column, spec.column)}), or use a master curve"
         )
-    return identify_on_surface(d0_um, df_um, e_gel_kpa, values, surface=surface, **options)
+    return identify_on_surface(
+        d0_um, df_um, e_gel_kpa, values, surface=surface, sigma_axis=sigma, **options
+    )

@@ -63,6 +63,10 @@ class AxisInput:
         The coordinate in words, for notes.
     allow_zero : bool
         Whether 0 is a valid input.
+    sigma_column : str
+        The optional column of its standard uncertainty, in the input's unit.
+    beyond : str
+        What to do with a value above the surface's range (for the note), or "".
     """
 
     axis: str
@@ -70,14 +74,31 @@ class AxisInput:
     per: str
     symbol: str
     allow_zero: bool
+    sigma_column: str = ""
+    beyond: str = ""
 
 
 AXIS_INPUTS: dict[str, AxisInput] = {
     "load.pressure_ratio": AxisInput(
-        "load.pressure_ratio", "pressure_kpa", "e_gel_kpa", "P/E_gel", allow_zero=False
+        "load.pressure_ratio",
+        "pressure_kpa",
+        "e_gel_kpa",
+        "P/E_gel",
+        allow_zero=False,
+        sigma_column="sigma_pressure_kpa",
     ),
     "geometry.cell_height": AxisInput(
-        "geometry.cell_height", "h0_um", "d0_um", "h0/D0", allow_zero=False
+        "geometry.cell_height",
+        "h0_um",
+        "d0_um",
+        "h0/D0",
+        allow_zero=False,
+        sigma_column="sigma_h0_um",
+        beyond=(
+            "a cell taller than half its diameter is not a cap: analyse it as a hemisphere "
+            "(without h0_um) or as a suspended sphere (--set "
+            "geometry.cell_shape=suspended_sphere)"
+        ),
     ),
 }
 """Second axis -> the input column that gives each cell's coordinate on it."""
@@ -120,6 +141,7 @@ def identify_on_surface(
     surface: MasterSurface | SurfaceInterpolant,
     sigma_d_um: Any = 0.0,
     sigma_e_gel_rel: Any = 0.0,
+    sigma_axis: Any = 0.0,
     confidence: float = 0.95,
     method: str = "delta",
     n_samples: int = 2000,
@@ -139,6 +161,9 @@ def identify_on_surface(
         P/E_gel surface, the initial height h0 (µm) for an h0/D0 surface.
     surface : MasterSurface or SurfaceInterpolant
         The table.
+    sigma_axis : array_like
+        Standard uncertainty of ``axis_values``, in their unit (kPa, µm; default 0):
+        it enters the interval through the surface's slope along its second axis.
     sigma_d_um, sigma_e_gel_rel, confidence, method, n_samples, seed, extrapolate
         As :func:`confiner.identify.identify_cells`. Extrapolation is along
         E_cell/E_gel only: a second coordinate outside the surface is
@@ -160,12 +185,17 @@ def identify_on_surface(
     check_options(method, confidence, n_samples)
     interp = as_surface_interpolant(surface)
     spec = axis_input(interp)
-    d0, df, egel, av, sd, se = _broadcast(
-        d0_um, df_um, e_gel_kpa, axis_values, sigma_d_um, sigma_e_gel_rel
+    d0, df, egel, av, sd, se, sa = _broadcast(
+        d0_um, df_um, e_gel_kpa, axis_values, sigma_d_um, sigma_e_gel_rel, sigma_axis
     )
     inputs = d0, df, egel, sd, se
     n = len(d0)
     reasons = _axis_reasons(_invalid_reasons(*inputs), av, spec)
+    with np.errstate(invalid="ignore"):
+        bad_sigma = ~(sa >= 0)
+    sigma_name = spec.sigma_column or f"the uncertainty of {spec.column}"
+    for i in np.flatnonzero(bad_sigma & (reasons == "")):
+        reasons[i] = f"{sigma_name} negative or not a number"
     bad = reasons != ""
     per = egel if spec.per == "e_gel_kpa" else d0
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -184,14 +214,21 @@ def identify_on_surface(
             d_d0 = slope * (-lam / d0) + x_c * a_d / d0
             d_df = slope / d0
             d_e = 1.0 + x_c * a_e
-            return np.sqrt((d_d0 * sd) ** 2 + (d_df * sd) ** 2 + (d_e * se) ** 2)
+            d_axis = x_c / av  # d ln E / d(axis input)
+            return np.sqrt(
+                (d_d0 * sd) ** 2 + (d_df * sd) ** 2 + (d_e * se) ** 2 + (d_axis * sa) ** 2
+            )
+
+        axis_rng = np.random.default_rng(None if seed is None else seed + 1)
 
         def sample(
             idx: np.ndarray, d0_s: np.ndarray, df_s: np.ndarray, egel_s: np.ndarray
         ) -> tuple[np.ndarray, np.ndarray]:
-            # Each sample is inverted at its own second coordinate.
+            # Each sample is inverted at its own second coordinate (the second input
+            # sampled too where it has an uncertainty).
             per_s = egel_s if spec.per == "e_gel_kpa" else d0_s
-            out = interp.invert(df_s / d0_s, av[idx, None] / per_s, extrapolate=extrapolate)
+            av_s = av[idx, None] + sa[idx, None] * axis_rng.standard_normal(d0_s.shape)
+            out = interp.invert(df_s / d0_s, av_s / per_s, extrapolate=extrapolate)
             return 10.0 ** out["x"] * 1e3 * egel_s, out["inside"]
 
         found = Inversion(inputs, reasons, lam=lam, ok=ok, inside=inside, slope_ln=slope)
@@ -208,6 +245,8 @@ def identify_on_surface(
                     f"{spec.symbol} = {coord[i]:.4g} ({spec.column} / {spec.per}) outside the "
                     f"surface's {ax_lo:g}..{ax_hi:g}"
                 )
+                if spec.beyond and coord[i] > ax_hi:
+                    text[i] += f": {spec.beyond}"
             elif inv["no_widening"][i]:
                 text[i] = (
                     f"no visible widening (lambda_d {lam[i]:.6g}) at {spec.symbol} = "
