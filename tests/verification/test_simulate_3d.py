@@ -96,11 +96,30 @@ def test_the_solved_state_is_in_equilibrium_with_closed_gaps(solved) -> None:  #
     assert problem.max_complementarity(u) <= model.config.contact.gap_tolerance
 
 
+def test_pressure_mode_reaches_the_travel_of_the_same_force(solved) -> None:  # type: ignore[no-untyped-def]
+    """The pressure mode in 3D (the piston a rigid body loaded by P A, the quarter
+    model carrying a quarter of it): at the whole piston's pressure of the solved
+    displacement-driven quarter model it ends at that model's travel and widening.
+    Measured: travel 6.0e-10, lambda_d 1.6e-10 (the Newton tolerance; the half model
+    1.3e-9 and 7.9e-11, not run here)."""
+    _, travel_driven = solved["quarter"]
+    pressure = travel_driven.piston_pressure
+    assert pressure > 0
+    config = Config().with_updates(
+        {**SMALL, "load.mode": "pressure", "load.pressure_ratio": pressure}
+    )
+    result = solve(build_model(config))
+    assert result.steps, result.reason
+    assert result.displacement == pytest.approx(SMALL["load.displacement"], abs=1e-7)
+    assert result.lambda_d == pytest.approx(travel_driven.lambda_d, abs=1e-8)
+    assert result.piston_pressure == pytest.approx(pressure, rel=1e-7)
+    assert result.status == travel_driven.status  # the same (coarse, invalid) state
+
+
 def test_unsupported_settings_are_refused_with_the_key() -> None:
     """What the 3D model does not have yet is a ConfigError naming the key."""
     for key, value in (
         ("cell.model", "cortex_shell"),
-        ("load.mode", "pressure"),
         ("cell.formulation", "mixed"),
         ("geometry.cell_shape", "suspended_sphere"),
     ):

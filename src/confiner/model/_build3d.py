@@ -110,7 +110,6 @@ def _refuse_unsupported(config: Config) -> None:
         "cell.model": (config.cell.model, "homogeneous"),
         "cell.formulation": (config.cell.formulation, "displacement"),
         "gel.formulation": (config.gel.formulation, "displacement"),
-        "load.mode": (config.load.mode, "displacement"),
     }
     for key, (value, supported) in refused.items():
         if value != supported:

@@ -49,7 +49,8 @@ class PistonForceProblem(Problem):
     The unknowns are the base problem's free DOFs followed by w, the piston's
     vertical displacement / D0 (negative downwards). The load parameter is the
     piston force / (E_gel D0^2) (axisymmetric: total; plane strain: per unit depth
-    of the half model).
+    of the half model; 3D: the whole piston's, of which a quarter or half model
+    carries 1 / ``force_scale``).
     """
 
     def __init__(self, base: Problem) -> None:
@@ -77,6 +78,8 @@ class PistonForceProblem(Problem):
             extra_dofs=np.concatenate(zones) if zones else None,
         )
         self.force = 0.0
+        # A symmetry model (3D quarter, half) carries this share of the piston's force.
+        self.force_scale = base.force_scale
         #: The displacement-driven problem (same bodies, contacts and multipliers).
         self.base = base
 
@@ -111,9 +114,10 @@ class PistonForceProblem(Problem):
         return np.concatenate([q_base, [-travel]])
 
     def energy(self, u: Array) -> EnergyParts:
-        """Strain energy plus the dead load's potential F w, and the contact energy."""
+        """Strain energy plus the dead load's potential F w, and the contact energy (of
+        the modelled part: a symmetry model carries F / ``force_scale``)."""
         parts = super().energy(u)
-        load_potential = self.force * float(u[self.loaded_dofs[0]])
+        load_potential = self.force / self.force_scale * float(u[self.loaded_dofs[0]])
         return EnergyParts(parts.elastic + load_potential, parts.contact, parts.terms)
 
     def gradient(self, u: Array) -> tuple[Array, Array]:
@@ -122,5 +126,5 @@ class PistonForceProblem(Problem):
         total = add_term_gradients(f_int + self.contact_force(u), self.terms, u)
         out = np.empty(self.n_free)
         out[:-1] = total[self.free_dofs]
-        out[-1] = float(total[self.loaded_dofs].sum()) + self.force
+        out[-1] = float(total[self.loaded_dofs].sum()) + self.force / self.force_scale
         return out, f_int
