@@ -94,7 +94,8 @@ def test_shipped_surface_reproduces_fresh_solves_between_points(key):
     interp = SurfaceInterpolant(surface)
     config = Config.from_dict(surface.metadata["config"])
     ratios, values, _, _ = surface.grid()
-    i, j = len(ratios) // 2, len(values) // 2
+    ratios, values = ratios[interp.rows_used], values[interp.cols_used]  # the valid block
+    i, j = len(ratios) // 2, (len(values) - 1) // 2
     ratio = float(np.sqrt(ratios[i] * ratios[i + 1]))
     value = float(np.sqrt(values[j] * values[j + 1]))
     tied = surface.metadata.get("tied_keys", [])
