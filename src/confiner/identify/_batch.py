@@ -30,6 +30,7 @@ import pandas as pd
 from confiner._errors import MeasurementTableError, UsageError
 from confiner._version import __version__
 from confiner.curves import CurveInterpolant, MasterCurve, MasterSurface, SurfaceInterpolant
+from confiner.identify._elongated import area_equivalent_columns, has_axes
 from confiner.identify._fiji import fiji_measurements, is_fiji_results
 from confiner.identify._lookup import _is_surface, identify_cells
 from confiner.identify._read import empty_cells, numeric_column, read_table
@@ -171,6 +172,8 @@ def read_measurements(
         except MeasurementTableError as exc:
             raise MeasurementTableError(f"{path}: {exc}") from None
     missing = [c for c in REQUIRED if c not in frame.columns and c not in supplied]
+    if {"d0_um", "df_um"} <= set(missing) and has_axes(frame.columns):
+        missing = [c for c in missing if c not in ("d0_um", "df_um")]  # an elongated cell's
     if missing:
         raise MeasurementTableError(
             f"{path}: required column(s) {', '.join(missing)} missing; the file has "
@@ -269,6 +272,9 @@ def identify_frame(
     work = _fill(work, "pressure_kpa", pressure_kpa, "--pressure-kpa")
     work = _fill(work, "h0_um", h0_um, "--h0-um")
     work = _fill(work, "sigma_h0_um", sigma_h0_um, "--sigma-h0-um")
+    elongated = None
+    if "d0_um" not in work.columns and "df_um" not in work.columns and has_axes(work.columns):
+        work, elongated = area_equivalent_columns(work, curve)
     ident: Any
     if _is_surface(curve):
         ident = _identify_on_surface(work, curve, **options)
@@ -285,11 +291,15 @@ def identify_frame(
             **options,
         )
     else:
+        df = _numeric(work, "df_um", np.nan)
+        sigma_d = _numeric(work, "sigma_d_um", 0.0)
+        if elongated is not None:  # the round-equivalent widening, the area's sigma
+            df, sigma_d = elongated.df_lookup, sigma_d * elongated.sigma_scale
         ident = identify_cells(
             _numeric(work, "d0_um", np.nan),
-            _numeric(work, "df_um", np.nan),
+            df,
             _numeric(work, "e_gel_kpa", np.nan),
-            sigma_d_um=_numeric(work, "sigma_d_um", 0.0),
+            sigma_d_um=sigma_d,
             sigma_e_gel_rel=_numeric(work, "sigma_e_gel_rel", 0.0),
             curve=curve,
             **options,
@@ -297,6 +307,8 @@ def identify_frame(
     out = work.copy()
     for name, values in ident.columns().items():
         out[name] = values
+    if elongated is not None:
+        out = elongated.finish(out)
     out.attrs["identification"] = ident.metadata
     out.attrs["renamed"] = renamed
     return out
@@ -436,6 +448,17 @@ def identify_file(
         provenance["pressure_kpa"] = (
             "carried through, not used: the table is for a fixed piston travel"
         )
+    if "elongation_factor" in result.columns:
+        from confiner.identify._elongated import MAX_ASPECT, elongation_table
+
+        provenance["elongated_cells"] = {
+            "inputs": "d0_major_um, d0_minor_um, df_major_um, df_minor_um",
+            "diameters": "area-equivalent, sqrt(major x minor): the added d0_um, df_um",
+            "correction": "lambda_d - 1 divided by elongation_factor k(aspect, ratio) "
+            "before the round curve is read",
+            "max_aspect": MAX_ASPECT,
+            "table": elongation_table().source,
+        }
     if "h0_um" in result.columns and getattr(curve, "axis", None) != "geometry.cell_height":
         provenance["h0_um"] = (
             "carried through, not used: the table is not over the cell height h0/D0"
