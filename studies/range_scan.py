@@ -123,7 +123,7 @@ def surfaces_section() -> str:
     from confiner.curves import shipped_surfaces
 
     out = []
-    for surface in shipped_surfaces().values():
+    for surface in sorted(shipped_surfaces().values(), key=lambda s: str(s.metadata.get("label"))):
         pts = surface.points
         ok = pts["status"] == "converged"
         values = np.unique(pts[surface.axis])
