@@ -72,7 +72,7 @@ tables: $(STAMP)  ## rebuild the shipped master curves (~7 min on 2 cores; resum
 
 SURFACES := src/confiner/data/surfaces
 
-surfaces: $(STAMP)  ## build the master surfaces over P/E_gel from data/surfaces/*.toml (98 solves each: the hemisphere 12-25 min on 2 cores, soft points the longest; resumes from data/surfaces/*.jsonl)
+surfaces: $(STAMP)  ## build the master surfaces (over P/E_gel, over h0/D0) from data/surfaces/*.toml (98 solves each: 10-25 min on 2 cores, the sphere 70 min on one; resumes from data/surfaces/*.jsonl)
 	-for spec in data/surfaces/*.toml; do name=$$(basename $$spec .toml); \
 		$(BIN)/confiner surface build $$spec --workers 2 --checkpoint data/surfaces/$$name.jsonl \
 			--out $(SURFACES)/$$name.tsv --force; done
