@@ -94,8 +94,8 @@ def test_region_and_dof_map_in_3d() -> None:
     body = SolidBody(region, ThreeD(), NeoHooke.from_youngs(1.0, 0.3))
     assert np.array_equal(body.dofs, DofMap(len(points), 3).element_dofs(cells))
     assert not body.compiled  # the compiled kernels are quad9's
-    with pytest.raises(ValueError, match="not available in 3D"):
-        SolidBody(region, ThreeD(), NeoHooke.from_youngs(1.0, 0.3), formulation="mixed")
+    mixed = SolidBody(region, ThreeD(), NeoHooke.from_youngs(1.0, 0.3), formulation="mixed")
+    assert mixed.formulation == "mixed"  # Q27/P4-disc (tests/verification/test_mixed_3d.py)
     with pytest.raises(ValueError, match="cannot take"):
         SolidBody(region, KINEMATICS["axisymmetric"](), NeoHooke.from_youngs(1.0, 0.3))
 

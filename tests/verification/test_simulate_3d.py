@@ -120,7 +120,6 @@ def test_unsupported_settings_are_refused_with_the_key() -> None:
     """What the 3D model does not have yet is a ConfigError naming the key."""
     for key, value in (
         ("cell.model", "cortex_shell"),
-        ("cell.formulation", "mixed"),
         ("geometry.cell_shape", "suspended_sphere"),
     ):
         with pytest.raises(ConfigError, match=key.replace(".", r"\.")):

@@ -11,7 +11,12 @@ from confiner.fem._compiled import CompiledBody
 from confiner.fem._dofs import DofMap
 from confiner.fem._kernels import compiled_body
 from confiner.fem._kinematics import Kinematics
-from confiner.fem._mixed import MIXED_STABILIZATION, ProjectedVolumetric, projection_matrices
+from confiner.fem._mixed import (
+    MIXED_STABILIZATION,
+    ProjectedVolumetric,
+    ProjectedVolumetric3D,
+    projection_matrices,
+)
 from confiner.fem._psd import project_psd
 from confiner.fem._region import Region
 from confiner.fem._solid3d import Gradient3D, nodal_gradients, volume_ratio_at
@@ -81,11 +86,6 @@ class SolidBody:
         if region.dim != kinematics.dim:
             raise ValueError(
                 f"{region.name}: a {region.dim}D region cannot take {kinematics.name} kinematics"
-            )
-        if kinematics.dim == 3 and formulation != "displacement":
-            raise ValueError(
-                f"{region.name}: formulation {formulation!r} is not available in 3D yet; "
-                "use 'displacement'"
             )
         self.region = region
         self.name = region.name if name is None else name
@@ -159,8 +159,11 @@ class SolidBody:
             self._law, volumetric = material.split_volumetric(self.mixed_stabilization)
             qp = self._qp
             P = projection_matrices(qp, self.dV)
-            comps = self.kinematics.components
-            self._volumetric = ProjectedVolumetric(volumetric, self.B, comps, P, self.dV)
+            if self._grad3d is not None:
+                self._volumetric = ProjectedVolumetric3D(volumetric, self._dNdX, P, self.dV)
+            else:
+                comps = self.kinematics.components
+                self._volumetric = ProjectedVolumetric(volumetric, self.B, comps, P, self.dV)
             element = self.region.element
             linear = element.linear_basis  # type: ignore[attr-defined]
             # A linear field's node values from its Gauss-point values (exact for P1).
@@ -295,7 +298,10 @@ class SolidBody:
             return forces
         F = self.deformation_gradient(u)
         if self._grad3d is not None:
-            return self._grad3d.forces(self._law.stress(F) * self.dV[:, :, None, None])
+            forces = self._grad3d.forces(self._law.stress(F) * self.dV[:, :, None, None])
+            if self._volumetric is not None:
+                forces += self._volumetric.element_forces(F)
+            return forces
         P = self._law.stress(F)[:, :, self._ci, self._cj] * self.dV[:, :, None]
         forces = np.matmul(self._Bt_flat, P.reshape(len(P), -1, 1))[:, :, 0]
         if self._volumetric is not None:
@@ -337,7 +343,10 @@ class SolidBody:
             Ac = (V * np.maximum(w, 0.0)[..., None, :]) @ np.swapaxes(V, -1, -2)
         Ac = Ac * self.dV[:, :, None, None]
         if self._grad3d is not None:
-            return self._grad3d.stiffness(Ac)
+            K3 = self._grad3d.stiffness(Ac)
+            if self._volumetric is not None:
+                K3 += self._volumetric.element_stiffness(F)
+            return K3
         # K_e = sum_q B_q^T A_q B_q: (A B) per Gauss point, then one product over
         # (q, component) with the stored B^T (no transposed copy of a big array).
         n_elem = len(self.cells)

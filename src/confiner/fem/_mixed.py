@@ -38,12 +38,13 @@ MIXED_STABILIZATION = 49.0
 
 
 def projection_matrices(qp: Array, dV: Array) -> Array:
-    """Per-element L2(dV) projection onto {1, xi, eta} at the quadrature points.
+    """Per-element L2(dV) projection onto {1, xi, eta} ({1, xi, eta, zeta} in 3D) at
+    the quadrature points.
 
     Parameters
     ----------
-    qp : ndarray, shape (Q, 2)
-        Quadrature points in the parent square.
+    qp : ndarray, shape (Q, 2) or (Q, 3)
+        Quadrature points in the parent square (cube).
     dV : ndarray, shape (E, Q)
         Volume weights (reference).
 
@@ -52,7 +53,7 @@ def projection_matrices(qp: Array, dV: Array) -> Array:
     ndarray, shape (E, Q, Q)
         P with (P f)_q = value at point q of the projection of the point values f.
     """
-    phi = np.column_stack([np.ones(len(qp)), qp[:, 0], qp[:, 1]])  # (Q, 3)
+    phi = np.column_stack([np.ones(len(qp)), qp])  # (Q, 1 + dim): 1, xi, eta (, zeta)
     mass = np.einsum("qk,eq,ql->ekl", phi, dV, phi)
     rhs = np.einsum("ql,eq->elq", phi, dV)  # (E, 3, Q)
     coeff = np.linalg.solve(mass, rhs)  # (E, 3, Q)
@@ -137,3 +138,60 @@ class ProjectedVolumetric:
         """Volumetric stress U'(J_bar) at the quadrature points (Kirchhoff-type / J)."""
         _, dU, _ = self.volumetric.values(self.projected(F))
         return dU
+
+
+class ProjectedVolumetric3D(ProjectedVolumetric):
+    """:class:`ProjectedVolumetric` of a 3D body, on dN/dX instead of a dense B.
+
+    The Q27/P4-disc element (J projected onto {1, xi, eta, zeta} per element). With
+    G = dN/dX F^-1 (E, Q, n, 3), dJ/du_ai = J G_ai and
+    d2J/du_ai du_bk = J (G_ai G_bk - G_ak G_bi), node-major DOFs 3 a + i as in
+    :class:`confiner.fem._solid3d.Gradient3D`.
+
+    Parameters
+    ----------
+    volumetric : Volumetric
+        U(J).
+    dNdX : ndarray, shape (E, Q, n, 3)
+        Shape-function gradients with respect to the reference coordinates.
+    P : ndarray, shape (E, Q, Q)
+        Projection matrices (:func:`projection_matrices`).
+    dV : ndarray, shape (E, Q)
+        Volume weights.
+    """
+
+    def __init__(self, volumetric: Volumetric, dNdX: Array, P: Array, dV: Array) -> None:
+        self.volumetric = volumetric
+        self.dNdX = dNdX
+        self.P = P
+        self.dV = dV
+
+    def _gradients(self, F: Array) -> tuple[Array, Array, Array]:
+        Finv, J = inv3(F)
+        G = np.matmul(self.dNdX, Finv)  # (E, Q, n, 3): dN_a/dX_J Finv_Ji
+        dJdu = (J[..., None, None] * G).reshape(*J.shape, -1)  # (E, Q, 3 n)
+        return J, G, dJdu
+
+    def element_forces(self, F: Array) -> Array:
+        """Element force vectors, shape (E, 3 n)."""
+        J, _, dJdu = self._gradients(F)
+        _, dU, _ = self.volumetric.values(np.einsum("eqp,ep->eq", self.P, J))
+        g = np.einsum("eq,eqp->ep", self.dV * dU, self.P)
+        return np.einsum("ep,epd->ed", g, dJdu)
+
+    def element_stiffness(self, F: Array) -> Array:
+        """Element Hessians, shape (E, 3 n, 3 n)."""
+        J, G, dJdu = self._gradients(F)
+        _, dU, d2U = self.volumetric.values(np.einsum("eqp,ep->eq", self.P, J))
+        g = np.einsum("eq,eqp->ep", self.dV * dU, self.P)
+        dJbar = np.einsum("eqp,epd->eqd", self.P, dJdu)
+        K = np.matmul(np.swapaxes(dJbar * (self.dV * d2U)[..., None], 1, 2), dJbar)
+        n_elem, n_qp, n, _ = G.shape
+        # sum_q g_q J_q G_ai G_bk (E, 3n, 3n), then its (i, k)-swapped twin.
+        WG = (g * J)[..., None, None] * G
+        T1 = np.matmul(
+            np.swapaxes(WG.reshape(n_elem, n_qp, -1), 1, 2), G.reshape(n_elem, n_qp, -1)
+        )
+        T1 = T1.reshape(n_elem, n, 3, n, 3)
+        K += (T1 - T1.transpose(0, 1, 4, 3, 2)).reshape(n_elem, 3 * n, 3 * n)
+        return K

@@ -108,8 +108,6 @@ def _refuse_unsupported(config: Config) -> None:
     """A clear error for what the 3D model does not do yet."""
     refused = {
         "cell.model": (config.cell.model, "homogeneous"),
-        "cell.formulation": (config.cell.formulation, "displacement"),
-        "gel.formulation": (config.gel.formulation, "displacement"),
     }
     for key, (value, supported) in refused.items():
         if value != supported:
@@ -153,11 +151,13 @@ def build_model_3d(config: Config) -> Model:
             Region(mesh.points, mesh.regions["cell"], HEX27, name="cell"),
             kin,
             law_from_settings(config.modulus_ratio, config.cell),
+            formulation=config.cell.formulation,
         ),
         "gel": SolidBody(
             Region(mesh.points, mesh.regions["gel"], HEX27, name="gel"),
             kin,
             law_from_settings(1.0, config.gel),
+            formulation=config.gel.formulation,
         ),
     }
     contacts = confiner_contacts_3d(mesh, config.contact.penalty, max(config.modulus_ratio, 1.0))
