@@ -13,7 +13,8 @@ from confiner.materials import NeoHooke
 from confiner.model import build_model, solve
 
 from ..unit.test_hex27 import distorted_cube
-from .test_patch_3d import _on_boundary, _solve  # noqa: F401 (the same patch driver)
+from .test_patch_3d import _on_boundary, _solve
+from .test_simulate_3d import SMALL
 
 LAW = NeoHooke.from_youngs(1.0, 0.499)  # lambda / mu = 998: the mixed part matters
 
@@ -88,24 +89,10 @@ def test_homogeneous_deformation_is_reproduced_exactly() -> None:
     points, cells = distorted_cube(n=2, seed=7)
     G = np.array([[0.15, 0.1, -0.05], [0.05, -0.1, 0.12], [-0.08, 0.04, 0.1]])
     exact = (points @ G.T).ravel()
-    body = SolidBody(Region(points, cells, HEX27), ThreeD(), LAW, formulation="mixed")
-    from confiner.model import Problem
-    from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver, ramp
-
     prescribed = np.repeat(_on_boundary(points), 3)
-    problem = Problem(points, [body], [], prescribed, exact, loaded_dofs=np.array([], dtype=int))
-    result = ramp(
-        problem,
-        1.0,
-        make_linear_solver("superlu"),
-        NewtonSettings(residual_rtol=1e-12, residual_atol=1e-13, increment_atol=1e-12),
-        SteppingSettings(initial_step=0.25, max_step=0.25),
-    )
-    assert result.converged, result.reason
-    u = problem.displacement(result.q, 1.0)
+    u, body = _solve(points, cells, LAW, prescribed, exact, formulation="mixed")
     assert np.abs(u - exact).max() < 1e-8
-    F0 = np.eye(3) + G
-    assert body.energy(u) == pytest.approx(float(LAW.energy(F0)) * 1.0, rel=1e-8)
+    assert body.energy(u) == pytest.approx(float(LAW.energy(np.eye(3) + G)), rel=1e-8)
 
 
 def test_with_all_of_lambda_at_the_gauss_points_it_is_the_displacement_formulation() -> None:
@@ -126,16 +113,7 @@ def test_a_3d_confiner_solve_with_the_mixed_formulation() -> None:
     """The small 3D model at nu = 0.499 in both formulations: both converge, the cell's
     volume is kept to 1e-3 either way, and the mixed cell widens more (the displacement
     element locks): measured lambda_d - 1 ratio mixed/displacement > 1."""
-    base = {
-        "model.kinematics": "3d",
-        "mesh.preset": "coarse",
-        "mesh.refinement": 0.5,
-        "geometry.gel_height": 2.0,
-        "geometry.gel_radius": 2.0,
-        "load.displacement": 0.2,
-        "cell.nu": 0.499,
-        "gel.nu": 0.499,
-    }
+    base = {**SMALL, "cell.nu": 0.499, "gel.nu": 0.499}
     out = {}
     for formulation in ("displacement", "mixed"):
         config = Config().with_updates(

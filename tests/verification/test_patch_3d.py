@@ -27,8 +27,9 @@ def _solve(
     law: Hyperelastic,
     prescribed: np.ndarray,
     values: np.ndarray,
+    formulation: str = "displacement",
 ) -> tuple[np.ndarray, SolidBody]:
-    body = SolidBody(Region(points, cells, HEX27), ThreeD(), law)
+    body = SolidBody(Region(points, cells, HEX27), ThreeD(), law, formulation=formulation)
     problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
     result = ramp(
         problem,
