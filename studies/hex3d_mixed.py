@@ -1,0 +1,54 @@
+"""The mixed formulation in 3D against the axisymmetric one (issue 17).
+
+Usage: ``python studies/hex3d_mixed.py > docs/data/hex3d_mixed.jsonl``. The attached
+bonded hemisphere at E_cell/E_gel = 1, nu = 0.499 in cell and gel, under a gel 3 D0
+thick (axisymmetric radius / 3D box half-width 10 D0) pressed by 0.5 D0: the
+axisymmetric model (default mesh) and the 3D quarter model (coarse mesh), each with the
+mixed and the displacement formulation. One JSON line per solve.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+
+from confiner import Config, simulate
+
+base = {
+    "cell.modulus_ratio": 1.0,
+    "geometry.gel_height": 3.0,
+    "geometry.gel_radius": 10.0,
+    "cell.nu": 0.499,
+    "gel.nu": 0.499,
+}
+for kin, preset in (("axisymmetric", "default"), ("3d", "coarse")):
+    for fm in ("mixed", "displacement"):
+        t = time.time()
+        r = simulate(
+            Config().with_updates(
+                {
+                    **base,
+                    "model.kinematics": kin,
+                    "mesh.preset": preset,
+                    "cell.formulation": fm,
+                    "gel.formulation": fm,
+                }
+            )
+        )
+        print(
+            json.dumps(
+                {
+                    "kinematics": kin,
+                    "preset": preset,
+                    "formulation": fm,
+                    "status": r.status,
+                    "lambda_d": r.lambda_d,
+                    "height": r.height,
+                    "volume_ratio": r.volume_ratio,
+                    "newton": r.newton_iterations,
+                    "dofs": r.n_dofs,
+                    "wall_s": time.time() - t,
+                }
+            ),
+            flush=True,
+        )
