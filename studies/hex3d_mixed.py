@@ -14,41 +14,48 @@ import time
 
 from confiner import Config, simulate
 
-base = {
-    "cell.modulus_ratio": 1.0,
-    "geometry.gel_height": 3.0,
-    "geometry.gel_radius": 10.0,
-    "cell.nu": 0.499,
-    "gel.nu": 0.499,
-}
-for kin, preset in (("axisymmetric", "default"), ("3d", "coarse")):
-    for fm in ("mixed", "displacement"):
-        t = time.time()
-        r = simulate(
-            Config().with_updates(
-                {
-                    **base,
-                    "model.kinematics": kin,
-                    "mesh.preset": preset,
-                    "cell.formulation": fm,
-                    "gel.formulation": fm,
-                }
+
+def main() -> None:
+    """Solve the four cases, one JSON line each."""
+    base = {
+        "cell.modulus_ratio": 1.0,
+        "geometry.gel_height": 3.0,
+        "geometry.gel_radius": 10.0,
+        "cell.nu": 0.499,
+        "gel.nu": 0.499,
+    }
+    for kin, preset in (("axisymmetric", "default"), ("3d", "coarse")):
+        for fm in ("mixed", "displacement"):
+            t = time.time()
+            r = simulate(
+                Config().with_updates(
+                    {
+                        **base,
+                        "model.kinematics": kin,
+                        "mesh.preset": preset,
+                        "cell.formulation": fm,
+                        "gel.formulation": fm,
+                    }
+                )
             )
-        )
-        print(
-            json.dumps(
-                {
-                    "kinematics": kin,
-                    "preset": preset,
-                    "formulation": fm,
-                    "status": r.status,
-                    "lambda_d": r.lambda_d,
-                    "height": r.height,
-                    "volume_ratio": r.volume_ratio,
-                    "newton": r.newton_iterations,
-                    "dofs": r.n_dofs,
-                    "wall_s": time.time() - t,
-                }
-            ),
-            flush=True,
-        )
+            print(
+                json.dumps(
+                    {
+                        "kinematics": kin,
+                        "preset": preset,
+                        "formulation": fm,
+                        "status": r.status,
+                        "lambda_d": r.lambda_d,
+                        "height": r.height,
+                        "volume_ratio": r.volume_ratio,
+                        "newton": r.newton_iterations,
+                        "dofs": r.n_dofs,
+                        "wall_s": time.time() - t,
+                    }
+                ),
+                flush=True,
+            )
+
+
+if __name__ == "__main__":
+    main()
