@@ -72,8 +72,8 @@ def curve_from_args(
         if config.load.mode == "pressure" or pressure_driven:
             raise UsageError(
                 "the cells' heights (h0_um) and a pressure were both given: no shipped table "
-                "runs over both; give --surface FILE (a surface over one of them), or leave "
-                "out the h0_um column (--map h0_um=...) or the pressure"
+                "runs over both; give --surface FILE (a surface over one of them), or rename "
+                "the column that should not be used (e.g. --map h0_um=height_um)"
             )
         return height_surface(config)
     if config.load.mode == "pressure" or pressure_driven:
