@@ -104,6 +104,9 @@ def test_cli_picks_the_height_surface_from_an_h0_column(tmp_path, capsys):
     assert "bonded-cap" in ids["bonded"] and "sliding-cap" in ids["sliding"]
     # The bonded cap that kept its diameter is out of range; the sliding one widens always.
     assert pd.read_csv(tmp_path / "bonded.csv")["status"][1] == "out_of_range"
+    # A travel of one's own is not the tables' (each cap pressed by its height): refused.
+    assert main(["identify", str(cells), "--set", "load.displacement=0.3"]) == 2
+    assert "press each cap by its own height" in capsys.readouterr().err
     # A plane-strain model has no height surface: an error naming what is shipped.
     args = ["identify", str(cells), "--set", "model.kinematics=plane_strain"]
     assert main(args) == 2

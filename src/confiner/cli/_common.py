@@ -83,9 +83,21 @@ def curve_from_args(
 
 def height_surface(config: Any) -> Any:
     """The shipped master surface over the cell height h0/D0 for ``config`` (its cell
-    base picks the bonded or the sliding one); a :class:`LookupError` says which exist."""
+    base picks the bonded or the sliding one); a :class:`LookupError` says which exist.
+
+    The shipped ones press each cap by its own height: a travel set in ``config`` is
+    not theirs, and is refused rather than ignored.
+    """
+    from confiner.config import Config
     from confiner.curves import default_surface
 
+    if config.load.displacement != Config().load.displacement:
+        raise LookupError(
+            f"load.displacement = {config.load.displacement:g} was set, but the shipped "
+            "tables over h0/D0 press each cap by its own height (the far-field gel just "
+            "reaching the glass); build a surface at that travel with `confiner surface "
+            "build` and pass it with --surface, or leave load.displacement at its default"
+        )
     return default_surface(config, axis="geometry.cell_height")
 
 
