@@ -171,3 +171,49 @@ def test_cli_spec_needs_two_axes(tmp_path, capsys):
     spec.write_text('[axes]\n"cell.modulus_ratio" = [1.0, 0.3]\n')
     assert main(["surface", "build", str(spec), "--out", str(tmp_path / "s.tsv")]) == 2
     assert "exactly two [axes]" in capsys.readouterr().err
+
+
+def test_a_tied_key_follows_the_second_axis(tmp_path, monkeypatch, capsys):
+    """``[tied]`` sets a key equal to the second axis at every point (a cap pressed by
+    its height); the surface records it and is looked up whatever that key's value."""
+    seen: list[tuple[float, float, float]] = []
+
+    def solve_point(config_data: dict[str, Any], ratio: float) -> dict[str, Any]:
+        h = float(config_data["geometry"]["cell_height"])
+        seen.append((ratio, h, float(config_data["load"]["displacement"])))
+        return {"ratio": ratio, "status": "converged", "reason": "converged",
+                "lambda_d": 1.0 + 0.2 * h / ratio}  # fmt: skip
+
+    monkeypatch.setattr(build, "solve_point", solve_point)
+    spec = tmp_path / "caps.toml"
+    spec.write_text(
+        '[fixed]\n"mesh.preset" = "coarse"\n\n[tied]\n"load.displacement" = '
+        '"geometry.cell_height"\n\n[axes]\n"cell.modulus_ratio" = [10.0, 1.0, 0.1]\n'
+        '"geometry.cell_height" = [0.25, 0.35, 0.5]\n'
+    )
+    out = tmp_path / "caps.tsv"
+    assert main(["surface", "build", str(spec), "--out", str(out), "-q"]) == 0
+    assert len(seen) == 9 and all(travel == h for _, h, travel in seen)
+    surface = MasterSurface.load(out)
+    assert surface.metadata["tied_keys"] == ["load.displacement"]
+    assert surface.metadata["label"].endswith("-cap-dh0-cell_height")
+    from confiner.curves._surface_shipped import surface_key
+
+    config = Config.from_dict(surface.metadata["config"])
+    for travel in (0.2, 0.5):
+        assert surface_key(config.with_updates({"load.displacement": travel}), surface.axis) == (
+            surface_key(config, surface.axis, surface.metadata["tied_keys"])
+        )
+    # A [tied] value that is not the second axis, or a tied swept axis: errors.
+    bad = spec.read_text().replace(
+        '"load.displacement" = "geometry.cell_height"', '"load.displacement" = "cell.nu"'
+    )
+    spec.write_text(bad)
+    assert main(["surface", "build", str(spec), "--out", str(tmp_path / "x.tsv")]) == 2
+    assert "[tied] maps keys to the second axis" in capsys.readouterr().err
+    with pytest.raises(ConfigError, match="is a swept axis"):
+        build_surface(
+            Config(), "geometry.cell_height", [0.3, 0.5], [1.0], tied=["cell.modulus_ratio"]
+        )
+    with pytest.raises(ConfigError, match="not a numeric configuration key"):
+        build_surface(Config(), "geometry.cell_height", [0.3, 0.5], [1.0], tied=["load.mode"])
