@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
+
+from _hex3d_record import append_record, solve_record
 
 
 def main() -> None:
-    from confiner import Config, simulate
+    from confiner import Config
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--preset", default="coarse")
@@ -46,24 +47,8 @@ def main() -> None:
                 "geometry.cell_aspect": aspect,
             }
         )
-        start = time.perf_counter()
-        r = simulate(config)
-        rec = {
-            "aspect": aspect,
-            "ratio": ratio,
-            "preset": args.preset,
-            "status": r.status,
-            "lambda_d": r.lambda_d,
-            **r.footprint,
-            "height": r.height,
-            "max_penetration": r.max_penetration,
-            "newton_iterations": r.newton_iterations,
-            "n_dofs": r.n_dofs,
-            "wall_s": time.perf_counter() - start,
-        }
-        print(json.dumps(rec), flush=True)
-        with Path(args.out).open("a") as f:
-            f.write(json.dumps(rec) + "\n")
+        record = solve_record(config, aspect=aspect, ratio=ratio, preset=args.preset)
+        append_record(record, args.out)
 
 
 def write_table(runs: str, out: str) -> None:

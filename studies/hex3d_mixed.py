@@ -9,10 +9,9 @@ mixed and the displacement formulation. One JSON line per solve.
 
 from __future__ import annotations
 
-import json
-import time
+from _hex3d_record import append_record, solve_record
 
-from confiner import Config, simulate
+from confiner import Config
 
 
 def main() -> None:
@@ -26,35 +25,16 @@ def main() -> None:
     }
     for kin, preset in (("axisymmetric", "default"), ("3d", "coarse")):
         for fm in ("mixed", "displacement"):
-            t = time.time()
-            r = simulate(
-                Config().with_updates(
-                    {
-                        **base,
-                        "model.kinematics": kin,
-                        "mesh.preset": preset,
-                        "cell.formulation": fm,
-                        "gel.formulation": fm,
-                    }
-                )
+            config = Config().with_updates(
+                {
+                    **base,
+                    "model.kinematics": kin,
+                    "mesh.preset": preset,
+                    "cell.formulation": fm,
+                    "gel.formulation": fm,
+                }
             )
-            print(
-                json.dumps(
-                    {
-                        "kinematics": kin,
-                        "preset": preset,
-                        "formulation": fm,
-                        "status": r.status,
-                        "lambda_d": r.lambda_d,
-                        "height": r.height,
-                        "volume_ratio": r.volume_ratio,
-                        "newton": r.newton_iterations,
-                        "dofs": r.n_dofs,
-                        "wall_s": time.time() - t,
-                    }
-                ),
-                flush=True,
-            )
+            append_record(solve_record(config, kinematics=kin, preset=preset, formulation=fm), None)
 
 
 if __name__ == "__main__":

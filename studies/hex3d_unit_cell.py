@@ -12,15 +12,14 @@ hold), cells at centre distance ``spacing`` D0
 from __future__ import annotations
 
 import argparse
-import json
-import time
-from pathlib import Path
+
+from _hex3d_record import append_record, solve_record
 
 TRAVEL = 0.25
 
 
 def main() -> None:
-    from confiner import Config, simulate
+    from confiner import Config
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--spacings", type=float, nargs="+", default=[1.5, 2.0, 3.0, 5.0])
@@ -38,27 +37,10 @@ def main() -> None:
                     "load.displacement": TRAVEL,
                 }
             )
-            start = time.perf_counter()
-            r = simulate(config)
-            rec = {
-                "spacing": spacing,
-                "travel": TRAVEL,
-                "kinematics": kinematics,
-                "preset": preset,
-                "status": r.status,
-                "reason": r.reason,
-                "lambda_d": r.lambda_d,
-                **r.footprint,
-                "height": r.height,
-                "piston_pressure": r.piston_pressure,
-                "max_penetration": r.max_penetration,
-                "newton_iterations": r.newton_iterations,
-                "n_dofs": r.n_dofs,
-                "wall_s": time.perf_counter() - start,
-            }
-            print(json.dumps(rec), flush=True)
-            with Path(args.out).open("a") as f:
-                f.write(json.dumps(rec) + "\n")
+            record = solve_record(
+                config, spacing=spacing, travel=TRAVEL, kinematics=kinematics, preset=preset
+            )
+            append_record(record, args.out)
 
 
 if __name__ == "__main__":

@@ -13,14 +13,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
+
+from _hex3d_record import append_record, solve_record
 
 GEL_HEIGHT, HALF_WIDTH, AREA_RADIUS = 3.0, 10.0, 11.28
 
 
 def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str, object]:
-    from confiner import Config, simulate
+    from confiner import Config
 
     name, _, refinement = preset.partition("@")  # "coarse@0.5": a preset at a refinement
     config = Config().with_updates(
@@ -33,25 +34,9 @@ def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str,
             "geometry.gel_radius": radius,
         }
     )
-    start = time.perf_counter()
-    r = simulate(config)
-    return {
-        "kinematics": kinematics,
-        "modulus_ratio": ratio,
-        "preset": preset,
-        "gel_radius": radius,
-        "status": r.status,
-        "reason": r.reason,
-        "lambda_d": r.lambda_d,
-        "height": r.height,
-        "contact_radius": r.contact_radius,
-        "piston_force": r.piston_force,
-        "volume_ratio": r.volume_ratio,
-        "max_penetration": r.max_penetration,
-        "newton_iterations": r.newton_iterations,
-        "n_dofs": r.n_dofs,
-        "wall_s": time.perf_counter() - start,
-    }
+    return solve_record(
+        config, kinematics=kinematics, modulus_ratio=ratio, preset=preset, gel_radius=radius
+    )
 
 
 def table(records: list[dict[str, object]]) -> str:
@@ -108,10 +93,7 @@ def main() -> None:
     for key in todo:
         if key in done:
             continue
-        rec = case(*key)
-        print(json.dumps(rec), flush=True)
-        with out.open("a") as f:
-            f.write(json.dumps(rec) + "\n")
+        append_record(case(*key), out)
 
 
 if __name__ == "__main__":

@@ -53,9 +53,7 @@ def check_axis(config: Config, axis: str, values: Sequence[float]) -> list[float
             f"the second axis cannot be {axis} (the first axis is E_cell/E_gel); give "
             "another numeric key, e.g. load.pressure_ratio"
         )
-    section, _, name = axis.partition(".")
-    current = getattr(getattr(config, section, None), name, None) if name else None
-    if not isinstance(current, int | float) or isinstance(current, bool):
+    if not _is_numeric_key(config, axis):
         raise ConfigError(
             f"the second axis {axis!r} is not a numeric configuration key (e.g. "
             "load.pressure_ratio, geometry.gel_height)"
@@ -71,6 +69,13 @@ def check_axis(config: Config, axis: str, values: Sequence[float]) -> list[float
     return out
 
 
+def _is_numeric_key(config: Config, key: str) -> bool:
+    """Whether ``key`` (``section.name``) is a numeric setting of ``config``."""
+    section, _, name = key.partition(".")
+    current = getattr(getattr(config, section, None), name, None) if name else None
+    return isinstance(current, int | float) and not isinstance(current, bool)
+
+
 def check_tied(config: Config, axis: str, tied: Sequence[str]) -> list[str]:
     """The keys set equal to the second axis at every point (``[tied]`` in a spec),
     checked: numeric configuration keys other than the axis and the ratio.
@@ -84,9 +89,7 @@ def check_tied(config: Config, axis: str, tied: Sequence[str]) -> list[str]:
     for key in tied:
         if key in (axis, RATIO_KEY):
             raise ConfigError(f"[tied] {key} is a swept axis; a tied key follows {axis}")
-        section, _, name = key.partition(".")
-        current = getattr(getattr(config, section, None), name, None) if name else None
-        if not isinstance(current, int | float) or isinstance(current, bool):
+        if not _is_numeric_key(config, key):
             raise ConfigError(f"[tied] {key!r} is not a numeric configuration key")
         out.append(key)
     return out

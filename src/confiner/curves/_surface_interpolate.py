@@ -58,21 +58,19 @@ def foot_nodes(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return foot, np.clip(np.where(foot, widening + 1, n_x), 2, n_x)
 
 
-def _order_fault(values: np.ndarray) -> int | None:
-    """The first step of ``values`` (lambda_d at the ratio nodes, soft end first) that
-    breaks the ordering, or None: strictly decreasing down to the first foot node, then
-    every node in the foot."""
-    in_foot = values <= 1.0 + NO_WIDENING
-    if not in_foot.any():
-        steps = np.diff(values)
-        return None if np.all(steps < 0) else int(np.flatnonzero(~(steps < 0))[0])
-    first = int(np.argmax(in_foot))
-    steps = np.diff(values[: first + 1])
-    if not np.all(steps < 0):
-        return int(np.flatnonzero(~(steps < 0))[0])
-    if not np.all(in_foot[first:]):
-        return first + int(np.argmin(in_foot[first:])) - 1
-    return None
+def order_faults(rows: np.ndarray) -> np.ndarray:
+    """Per row of ``rows`` (n, n_ratio), lambda_d at the ratio nodes soft end first: the
+    first step that breaks the ordering, or -1. The ordering: strictly decreasing down to
+    the first foot node, then every node in the foot."""
+    rows = np.atleast_2d(rows)
+    in_foot = rows <= 1.0 + NO_WIDENING
+    n = rows.shape[1]
+    first = np.where(in_foot.any(axis=1), np.argmax(in_foot, axis=1), n - 1)[:, None]
+    step = np.arange(n - 1)[None, :]  # step k joins nodes k and k + 1
+    # Decreasing where the step ends at or before the first foot node; after it, in the
+    # foot (a step that leaves the foot is the fault).
+    ok = np.where(step < first, np.diff(rows, axis=1) < 0, in_foot[:, 1:])
+    return np.where(ok.all(axis=1), -1, np.argmin(ok, axis=1))
 
 
 def _compiled() -> bool:
@@ -142,8 +140,8 @@ class SurfaceCore:
         """Refuse a grid whose lambda_d is not strictly decreasing in the ratio (down to a
         foot, see the module docstring)."""
         for j, value in enumerate(self.axis_value(self.y)):
-            fault = _order_fault(self.lam[:, j])
-            if fault is not None:
+            fault = int(order_faults(self.lam[:, j])[0])
+            if fault >= 0:
                 i = fault
                 raise ValueError(
                     f"master surface {self.name!r}: lambda_d is not strictly decreasing in "
@@ -155,7 +153,7 @@ class SurfaceCore:
         t = np.linspace(0.0, 1.0, _DENSE + 1)[1:-1]
         yq = (self.y[:-1, None] + np.diff(self.y)[:, None] * t[None, :]).ravel()
         rows = self.rows(yq)
-        bad = np.array([_order_fault(row) is not None for row in rows], dtype=bool)
+        bad = order_faults(rows) >= 0
         if bad.any():
             raise ValueError(
                 f"master surface {self.name!r}: interpolated along the second axis, lambda_d "
