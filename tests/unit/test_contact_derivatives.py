@@ -31,17 +31,31 @@ def test_gap_gradient_and_hessian_match_finite_differences() -> None:
         if abs(res.gap[k]) > 0.15:
             continue
         d = rng.normal(size=x.shape)
-        plus = point_curve_gap(
-            x[slaves[k]][None] + eps * d[slaves[k]], slaves[k : k + 1], x + eps * d, curve
-        )
-        minus = point_curve_gap(
-            x[slaves[k]][None] - eps * d[slaves[k]], slaves[k : k + 1], x - eps * d, curve
-        )
-        if plus.segment[0] != res.segment[k] or minus.segment[0] != res.segment[k]:
+
+        def central(h: float, k: int = k, d=d):
+            plus = point_curve_gap(
+                x[slaves[k]][None] + h * d[slaves[k]], slaves[k : k + 1], x + h * d, curve
+            )
+            minus = point_curve_gap(
+                x[slaves[k]][None] - h * d[slaves[k]], slaves[k : k + 1], x - h * d, curve
+            )
+            same = plus.segment[0] == res.segment[k] == minus.segment[0]
+            return (
+                same,
+                (plus.gap[0] - minus.gap[0]) / (2 * h),
+                (plus.grad[0] - minus.grad[0]) / (2 * h),
+            )
+
+        same, dg, dgrad = central(eps)
+        same_half, dg_half, dgrad_half = central(eps / 2)
+        if not (same and same_half):
             continue
+        # Richardson: the central differences' h^2 error cancels. (It is ~1e-8 at
+        # h = 1e-6 near the axis end of the arc, where the corrections' w^2 term
+        # makes the gap's third derivative large; measured to fall as h^2.)
         dv = d[res.nodes[k]].ravel()
-        assert (plus.gap[0] - minus.gap[0]) / (2 * eps) == pytest.approx(res.grad[k] @ dv, abs=1e-8)
-        fd_h = (plus.grad[0] - minus.grad[0]) / (2 * eps)
+        assert (4 * dg_half - dg) / 3 == pytest.approx(res.grad[k] @ dv, abs=1e-8)
+        fd_h = (4 * dgrad_half - dgrad) / 3
         # the projection is iterated to ~1e-10, so second derivatives agree to ~1e-6
         assert np.abs(fd_h - res.hess[k] @ dv).max() < 1e-5
         checked += 1
@@ -95,3 +109,37 @@ def test_mortar_weights_integrate_the_surface(kin) -> None:
     exact = np.pi * 3.0**2 if kin.name == "axisymmetric" else 3.0
     assert surf.weight.sum() == pytest.approx(exact, rel=1e-12)
     assert np.allclose(surf.node_coef.sum(axis=1), 1.0, atol=1e-12)
+
+
+def test_master_edge_hands_a_linear_load_on_as_its_quadratic_edge() -> None:
+    # The tangent corrections are orthogonal to 1 and xi on the edge, so the weights of
+    # (A', M', A, M, B, M'', B'') integrate against 1 and xi as the quadratic edge's:
+    # a uniform pressure loads corners and mid nodes 1:4:1, and axisymmetry's 2 pi r
+    # puts nothing on a node on the axis. Before the fix the corrections 2 w (1 - xi)
+    # and 2 w xi integrated to +-1/60: corners took 0.467 of an edge's load instead of
+    # 1/3, which scalloped a soft master surface.
+    xi = np.linspace(0.0, 1.0, 4001)
+    one = np.ones_like(xi)
+    w, dw, _ = _edge_weights(xi, one, one)
+    integral = np.trapezoid(w, xi, axis=0)
+    assert np.allclose(integral, [0, 0, 1 / 6, 4 / 6, 1 / 6, 0, 0], atol=1e-7)
+    moment = np.trapezoid(w * xi[:, None], xi, axis=0)
+    assert np.allclose(moment, [0, 0, 0, 1 / 3, 1 / 6, 0, 0], atol=1e-7)
+    # ... while the curve still interpolates A, M, B and takes the averaged tangent at A, B.
+    ends = _edge_weights(np.array([0.0, 0.5, 1.0]), np.ones(3), np.ones(3))
+    assert np.allclose(ends[0][:, 2:5], np.eye(3), atol=1e-14)
+    assert np.allclose(ends[1][0], [0.5, -2.0, 0.0, 2.0, -0.5, 0.0, 0.0], atol=1e-14)
+    assert np.allclose(ends[1][2], [0.0, 0.0, 0.5, -2.0, 0.0, 2.0, -0.5], atol=1e-14)
+    assert np.allclose(dw[:, 0] * 0 + w.sum(axis=1), 1.0, atol=1e-12)  # partition of unity
+
+
+def test_compiled_master_weights_equal_the_reference() -> None:
+    from confiner.contact._compiled import _weights_at
+
+    for xi in (0.0, 0.13, 0.5, 0.77, 1.0):
+        for prev, nxt in ((1.0, 1.0), (0.0, 1.0), (1.0, 0.0)):
+            w, dw, d2w = np.empty(7), np.empty(7), np.empty(7)
+            _weights_at(xi, prev, nxt, w, dw, d2w)
+            ref = _edge_weights(np.array([xi]), np.array([prev]), np.array([nxt]))
+            for got, want in zip((w, dw, d2w), ref, strict=True):
+                assert np.allclose(got, want[0], atol=1e-13)

@@ -23,6 +23,38 @@ if TYPE_CHECKING:
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
+#: The tangent corrections' shapes phi_a = w g_a and phi_b = w g_b, w = xi (xi - 1/2)
+#: (xi - 1), with the cubics g_a = 2 - 16 xi + 28 xi^2 - 14 xi^3 and g_b(xi) = g_a(1 - xi)
+#: (coefficients of 1, xi, xi^2, xi^3). g_a(0) = 2 and g_a(1) = 0 make phi_a' 1 at A and
+#: 0 at B (the curve's tangent there is the corrected one), and the other two
+#: coefficients make each correction orthogonal to 1 and xi on the edge: a contact load
+#: that varies linearly along the edge (a uniform pressure, and the 2 pi r of
+#: axisymmetry) reaches A, M, B as on the quadratic edge, 1:4:1 for a uniform one and
+#: nothing on a node on the axis. With confiner <= 0.3's g_a = 2 (1 - xi) (the
+#: quartic) the corners took 0.467 of an edge's uniform load instead of 1/3 and the
+#: mid nodes 0.533 instead of 2/3: that self-equilibrated difference pressed the
+#: corners in and scalloped a soft master surface (11 degree slope kinks at every
+#: corner of the default cell at E_cell/E_gel = 1), and at E_cell/E_gel = 0.1 the
+#: scallops were a soft mode on which Newton stalled. (A zero mean alone left the node
+#: on the axis a pull of -1/40 of its edge's load: the pole stood 0.003 D0 proud.)
+#: This is the lowest degree with these properties; the price is a curve that bends
+#: more inside an edge where the corrections are large (a kinked, noisy mesh).
+CORRECTION_A = (2.0, -16.0, 28.0, -14.0)
+CORRECTION_B = (0.0, 2.0, -14.0, 14.0)
+
+#: Newton iterations of the closest-point projection onto an edge, from the chord's
+#: foot (numpy and compiled versions alike; converged to round-off on the FD test's
+#: points: the same xi after 6 or 30).
+PROJECTION_ITERATIONS = 6
+
+
+@jit
+def _cubic(c, xi):
+    """Value, 1st and 2nd derivative of c[0] + c[1] xi + c[2] xi^2 + c[3] xi^3."""
+    value = c[0] + xi * (c[1] + xi * (c[2] + xi * c[3]))
+    slope = c[1] + xi * (2.0 * c[2] + 3.0 * xi * c[3])
+    return value, slope, 2.0 * c[2] + 6.0 * xi * c[3]
+
 
 @jit
 def _weights_at(xi, has_prev, has_next, w, dw, d2w):
@@ -33,12 +65,14 @@ def _weights_at(xi, has_prev, has_next, w, dw, d2w):
     bub = xi * xi * xi - 1.5 * xi * xi + 0.5 * xi
     dbub = 3.0 * xi * xi - 3.0 * xi + 0.5
     d2bub = 6.0 * xi - 3.0
-    pa = 2.0 * bub * (1.0 - xi) * has_prev
-    dpa = 2.0 * (dbub * (1.0 - xi) - bub) * has_prev
-    d2pa = 2.0 * (d2bub * (1.0 - xi) - 2.0 * dbub) * has_prev
-    pb = 2.0 * bub * xi * has_next
-    dpb = 2.0 * (dbub * xi + bub) * has_next
-    d2pb = 2.0 * (d2bub * xi + 2.0 * dbub) * has_next
+    ga, dga, d2ga = _cubic(CORRECTION_A, xi)
+    gb, dgb, d2gb = _cubic(CORRECTION_B, xi)
+    pa = bub * ga * has_prev
+    dpa = (dbub * ga + bub * dga) * has_prev
+    d2pa = (d2bub * ga + 2.0 * dbub * dga + bub * d2ga) * has_prev
+    pb = bub * gb * has_next
+    dpb = (dbub * gb + bub * dgb) * has_next
+    d2pb = (d2bub * gb + 2.0 * dbub * dgb + bub * d2gb) * has_next
     _combine(L0, L1, L2, pa, pb, w)
     _combine(4.0 * xi - 3.0, -8.0 * xi + 4.0, 4.0 * xi - 1.0, dpa, dpb, dw)
     _combine(4.0, -8.0, 4.0, d2pa, d2pb, d2w)
@@ -116,7 +150,7 @@ def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
         for c in range(k):
             s = cand[c]
             xi = start[c]
-            for _ in range(6):
+            for _ in range(PROJECTION_ITERATIONS):
                 _weights_at(xi, has_prev[s], has_next[s], w, dw, d2w)
                 cx, cy, dcx, dcy, d2cx, d2cy = _curve_sums(P_all[s], w, dw, d2w)
                 rx = px - cx

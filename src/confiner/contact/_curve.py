@@ -27,7 +27,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner._jit import compiled_kernels_available
-from confiner.contact._compiled import curve_distance, project_points
+from confiner.contact._compiled import (
+    CORRECTION_A,
+    CORRECTION_B,
+    PROJECTION_ITERATIONS,
+    curve_distance,
+    project_points,
+)
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -38,6 +44,16 @@ _J = np.array([[0.0, 1.0], [-1.0, 0.0]])  # n = J c' / |c'|
 N_CONTROL = 7
 
 
+def _cubic_terms(c: tuple[float, ...], xi: Array) -> tuple[Array, Array, Array, float]:
+    """c[0] + c[1] xi + c[2] xi^2 + c[3] xi^3 and its 1st to 3rd derivatives."""
+    return (
+        c[0] + xi * (c[1] + xi * (c[2] + xi * c[3])),
+        c[1] + xi * (2 * c[2] + 3 * xi * c[3]),
+        2 * c[2] + 6 * xi * c[3],
+        6 * c[3],
+    )
+
+
 def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, Array, Array]:
     """Weights of (A', M', A, M, B, M'', B'') and their 1st/2nd xi-derivatives, (n, 7)."""
     L = [2 * (xi - 0.5) * (xi - 1), -4 * xi * (xi - 1), 2 * xi * (xi - 0.5)]
@@ -46,12 +62,14 @@ def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, A
     w = xi**3 - 1.5 * xi**2 + 0.5 * xi
     dw = 3 * xi**2 - 3 * xi + 0.5
     d2w = 6 * xi - 3
-    pa = 2 * w * (1 - xi) * has_prev
-    dpa = 2 * (dw * (1 - xi) - w) * has_prev
-    d2pa = 2 * (d2w * (1 - xi) - 2 * dw) * has_prev
-    pb = 2 * w * xi * has_next
-    dpb = 2 * (dw * xi + w) * has_next
-    d2pb = 2 * (d2w * xi + 2 * dw) * has_next
+    # The corrections w g_a and w g_b (see CORRECTION_A): g, g', g'' of each cubic.
+    ga, gb = (_cubic_terms(c, xi) for c in (CORRECTION_A, CORRECTION_B))
+    pa = w * ga[0] * has_prev
+    dpa = (dw * ga[0] + w * ga[1]) * has_prev
+    d2pa = (d2w * ga[0] + 2 * dw * ga[1] + w * ga[2]) * has_prev
+    pb = w * gb[0] * has_next
+    dpb = (dw * gb[0] + w * gb[1]) * has_next
+    d2pb = (d2w * gb[0] + 2 * dw * gb[1] + w * gb[2]) * has_next
 
     def combine(l0: Array, l1: Array, l2: Array, a: Array, b: Array) -> Array:
         return np.stack(
@@ -190,7 +208,7 @@ def project_curve(curve: SmoothMasterCurve, points: Array, x: Array) -> tuple[In
     pts = np.repeat(points, k, axis=0)
     xi = t[np.repeat(np.arange(n_p), k), seg]
     P = P_all[seg]
-    for _ in range(6):
+    for _ in range(PROJECTION_ITERATIONS):
         w, dw, d2w = _weights(curve, seg, xi)
         c = np.einsum("nk,nki->ni", w, P)
         dc = np.einsum("nk,nki->ni", dw, P)

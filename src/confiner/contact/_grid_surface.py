@@ -28,7 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from confiner.contact._curve import N_CONTROL, _edge_weights
+from confiner.contact._curve import (
+    CORRECTION_A,
+    CORRECTION_B,
+    N_CONTROL,
+    _cubic_terms,
+    _edge_weights,
+)
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -40,10 +46,17 @@ CANDIDATE_FACES = 4
 
 def _third_derivative(xi: Array, has_prev: Array, has_next: Array) -> Array:
     """d3/dxi3 of the 7 weights of :func:`confiner.contact._curve._edge_weights`."""
+    w = xi**3 - 1.5 * xi**2 + 0.5 * xi
+    dw = 3 * xi**2 - 3 * xi + 0.5
     d2w = 6 * xi - 3
     d3w = 6.0  # the quadratic part's third derivative is zero
-    a = 2 * (d3w * (1 - xi) - 3 * d2w) * has_prev
-    b = 2 * (d3w * xi + 3 * d2w) * has_next
+
+    def third(c: tuple[float, ...]) -> Array:  # (w g)''' for the cubic g of c
+        g, dg, d2g, d3g = _cubic_terms(c, xi)
+        return d3w * g + 3 * d2w * dg + 3 * dw * d2g + w * d3g
+
+    a = third(CORRECTION_A) * has_prev
+    b = third(CORRECTION_B) * has_next
     return np.stack([0.5 * a, -2.0 * a, 3.0 * a - 0.5 * b, -2.0 * a + 2.0 * b,
                      0.5 * a - 3.0 * b, 2.0 * b, -0.5 * b], axis=-1)  # fmt: skip
 
