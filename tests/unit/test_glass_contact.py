@@ -10,7 +10,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from confiner.contact import EdgePlaneContact, PlaneContact, edge_samples, surface_nodes
+from confiner.contact import (
+    EdgePlaneContact,
+    PlaneContact,
+    bernstein_samples,
+    edge_samples,
+    surface_nodes,
+)
 from confiner.fem import Axisymmetric, PlaneStrain
 from confiner.results import sample_edges
 from confiner.results._validity import MAX_PENETRATION, deepest_penetration, sampled_penetrations
@@ -59,6 +65,50 @@ def test_nodal_contact_misses_the_dip_that_the_edge_contact_sees() -> None:
     along = EdgePlaneContact("glass", samples, np.ones(len(samples)))
     assert nodal.gaps(points).min() == 0.0  # every node on or above the glass
     assert along.gaps(points).min() == pytest.approx(-rise / 8, rel=1e-12)  # s = -1/2 sampled
+
+
+@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
+def test_bernstein_points_load_the_nodes_as_the_quadratic_edges_do(kin) -> None:
+    # Equal multipliers p on every control point give each node p times its consistent
+    # area (the integral of its shape function over the chain), on a curved chain too.
+    points, edges = _chain(0.05 * np.sin(3 * _R))
+    samples = bernstein_samples(points, edges, kin)
+    assert len(samples) == 9  # 5 corners and 4 edge controls: one per node
+    nodal = np.zeros(9)
+    np.add.at(nodal, samples.point_nodes, samples.weight[:, None] * samples.point_shape)
+    fine = edge_samples(points, edges, kin, per_edge=64)  # hats integrate the edges finely
+    g = np.linspace(-1, 1, 2001)
+    from confiner.fem._quad9 import edge_shape_functions
+
+    N, dN = edge_shape_functions(g)
+    consistent = np.zeros(9)
+    for e in edges:
+        pos, tangent = N @ points[e], dN @ points[e]
+        dA = np.linalg.norm(tangent, axis=1) * kin.volume_factor(pos[:, 0])
+        consistent[e] += np.trapezoid(N * dA[:, None], g, axis=0)
+    assert np.allclose(nodal, consistent, rtol=1e-6)
+    assert samples.weight.sum() == pytest.approx(fine.weight.sum(), rel=1e-6)
+
+
+def test_bernstein_points_hold_the_whole_edge_above_the_glass() -> None:
+    # The dipping chain's edge 2 runs through z = 0, 0, rise: its Bernstein control is
+    # 2 * 0 - (0 + rise) / 2 = -rise / 2, so the dip between its nodes (-rise / 8) is a
+    # violated constraint; with every control >= 0 no point of an edge is below the
+    # glass (the convex hull property, checked on random edges).
+    rise = 0.02
+    points, edges = _dipping_chain(rise)
+    contact = EdgePlaneContact(
+        "glass", bernstein_samples(points, edges, Axisymmetric()), np.ones(9)
+    )
+    assert contact.gaps(points).min() == pytest.approx(-rise / 2, rel=1e-12)
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        z = np.abs(rng.normal(size=3)) * rng.uniform(0, 1, size=3)
+        b1 = rng.uniform(0.0, 1.0)
+        z[1] = (b1 + 0.5 * (z[0] + z[2])) / 2  # mid node from a control b1 >= 0
+        pts = np.column_stack([[0.2, 0.3, 0.4], z])
+        dense = sample_edges(pts, np.array([[0, 1, 2]]), per_edge=64)
+        assert dense[:, 1].min() >= -1e-15
 
 
 def test_validity_flags_an_edge_dipping_below_the_glass_between_nodes() -> None:

@@ -9,7 +9,12 @@ from confiner.contact._curve import (
 from confiner.contact._mortar import MortarContact, MortarSurface, mortar_surface
 from confiner.contact._pairs import ContactSet, PlaneContact
 from confiner.contact._plane3d import PlaneContact3D, face_points
-from confiner.contact._plane_edges import EdgePlaneContact, EdgeSamples, edge_samples
+from confiner.contact._plane_edges import (
+    EdgePlaneContact,
+    EdgeSamples,
+    bernstein_samples,
+    edge_samples,
+)
 from confiner.contact._surface import SurfacePoints, surface_nodes
 from confiner.contact._terms import ContactContribution
 
@@ -25,6 +30,7 @@ __all__ = [
     "PlaneContact3D",
     "SmoothMasterCurve",
     "SurfacePoints",
+    "bernstein_samples",
     "edge_samples",
     "face_points",
     "mortar_surface",

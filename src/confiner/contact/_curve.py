@@ -5,14 +5,16 @@ a frictionless slave node then catches on the facets and Newton stalls (the seed
 thesis used cubic B-splines on the master for this reason). A spline through all
 nodes (Catmull-Rom) fixes that but hands the contact force to corner and mid
 nodes alike, while a quadratic edge needs them as 1:4:1: the surface then
-buckles into a zig-zag. Here each master edge (A, M, B) becomes the quartic that
+buckles into a zig-zag. Here each master edge (A, M, B) becomes the curve that
 interpolates A, M, B and, at A and B, the average of the two adjacent quadratic
 edges' tangents:
 
     c(xi) = q(xi) + phi_a(xi) D_A + phi_b(xi) D_B,
 
-with q the edge's own quadratic, phi_a = 2 w (1 - xi), phi_b = 2 w xi,
-w = xi (xi - 1/2)(xi - 1) and D the tangent corrections. The curve is C1, equals
+with q the edge's own quadratic, phi_a = w g_a, phi_b = w g_b, w = xi (xi - 1/2)
+(xi - 1), g_a and g_b cubics (``CORRECTION_A``, ``CORRECTION_B``) that make each
+correction orthogonal to 1 and xi (a linear load reaches A, M, B as on the quadratic
+edge), and D the tangent corrections. The curve is C1, equals
 the quadratic edge wherever the mesh is smooth, and is linear in the 7 nodes
 (A', M', A, M, B, M'', B'') of the edge and its neighbours, so gap derivatives
 are exact and cheap. Orientation: body on the left, outward normal

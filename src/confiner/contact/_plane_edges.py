@@ -135,6 +135,68 @@ def edge_samples(
     )
 
 
+def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) -> EdgeSamples:
+    """The Bernstein control points of a chain of 3-node edges, as constrained points.
+
+    An edge's quadratic z(t) = b0 (1 - t)^2 + 2 b1 t (1 - t) + b2 t^2 lies above the
+    plane wherever its Bernstein coefficients do (the convex hull property): b0 and b2
+    are the corner nodes' values and b1 = 2 z_M - (z_A + z_B) / 2. One constraint per
+    corner node and one per edge, as many as the chain's nodes: no two are redundant
+    on a flat contact zone (points along the edges are, and their Uzawa loop can
+    stall), and no point of an edge can cross the plane between them. Each point's
+    weight is its Bernstein function's integral (axisymmetric: times 2 pi r); with
+    every multiplier equal to a pressure p the nodal forces are the quadratic edge's
+    consistent ones, p L (1/6, 4/6, 1/6) on a straight edge. The price: an edge
+    that touches the plane between its nodes (a tangent parabola, b1 < 0) is held
+    off it, so the contact line moves to a node; at most one edge per contact line.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from confiner.fem import PlaneStrain
+    >>> pts = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0], [2.0, 0.0]])
+    >>> s = bernstein_samples(pts, np.array([[0, 1, 2], [2, 3, 4]]), PlaneStrain())
+    >>> s.weight.round(4).tolist(), s.node_point.tolist()
+    ([0.3333, 0.3333, 0.6667, 0.3333, 0.3333], [0, -1, 2, -1, 4])
+    """
+    edges = np.asarray(edges, dtype=np.int64)
+    m = len(edges)
+    n_chain = 2 * m + 1  # corner, control, corner, control, ..., corner
+    point_nodes = np.empty((n_chain, 3), dtype=np.int64)
+    point_nodes[0:-1:2] = edges
+    point_nodes[1::2] = edges
+    point_nodes[-1] = edges[-1]
+    point_shape = np.zeros((n_chain, 3))
+    point_shape[0:-1:2, 0] = 1.0
+    point_shape[1::2] = (-0.5, 2.0, -0.5)
+    point_shape[-1, 2] = 1.0
+    node_point = np.full(n_chain, -1, dtype=np.int64)
+    node_point[0:-1:2] = edges[:, 0]
+    node_point[-1] = edges[-1, 2]
+    g, gw = gauss_legendre_1d(4)
+    N, dN = edge_shape_functions(g)
+    X = points[edges]  # (m, 3, 2)
+    pos = np.einsum("gk,mki->mgi", N, X)
+    dS = np.linalg.norm(np.einsum("gk,mki->mgi", dN, X), axis=-1) * gw[None, :]
+    dA = dS * kinematics.volume_factor(pos[..., 0])
+    t = 0.5 * (g + 1.0)
+    bern = np.stack([(1 - t) ** 2, 2 * t * (1 - t), t**2], axis=1)  # (gauss, 3)
+    weight = np.zeros(n_chain)
+    size = np.zeros(n_chain)
+    first = 2 * np.arange(m)
+    for k in range(3):
+        np.add.at(weight, first + k, dA @ bern[:, k])
+        np.add.at(size, first + k, dS @ bern[:, k])
+    keep = weight > 1e-14 * weight.max()
+    return EdgeSamples(
+        point_nodes=point_nodes[keep],
+        point_shape=point_shape[keep],
+        weight=weight[keep],
+        size=size[keep],
+        node_point=node_point[keep],
+    )
+
+
 @dataclass
 class EdgePlaneContact:
     """Contact of sampled edge points with the rigid plane ``x[axis] >= level``.

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from confiner.contact import EdgePlaneContact, PlaneContact, edge_samples, surface_nodes
+from confiner.contact import (
+    EdgePlaneContact,
+    PlaneContact,
+    bernstein_samples,
+    edge_samples,
+    surface_nodes,
+)
 from confiner.fem._kinematics import Kinematics
 from confiner.mesh import ConfinerMesh
 
@@ -10,11 +16,15 @@ from confiner.mesh import ConfinerMesh
 #: <= 0.3; the baseline of the comparison in docs/model.md, Contact).
 GLASS_POINTS = ("edges", "nodes")
 
-#: Intervals per edge between the constrained points: the attached cell's surface at the
-#: validity check's 8 (held to the KKT tolerance there: lowest point -6.5e-10 D0 at
-#: E_cell/E_gel = 0.01, converged at 0.005 where 4 failed), the suspended sphere's and the
-#: gel's at 4 (with 8 the Uzawa loop stalled at 8e-6 D0 on the coarse sphere's pole).
-PER_EDGE = {"attached": 8, "suspended_sphere": 4, "gel": 4}
+#: Intervals per edge between the cell surface's constrained points: the attached
+#: cell's at the validity check's 8 (held to the KKT tolerance there: lowest point
+#: -6.5e-10 D0 at E_cell/E_gel = 0.01, converged at 0.005 where 4 failed), the
+#: suspended sphere's at 4 (with 8 the Uzawa loop stalled at 8e-6 D0 on the coarse
+#: sphere's pole). The gel's bottom is held at its edges' Bernstein control points
+#: (:func:`confiner.contact.bernstein_samples`): with 4 intervals its long far-field
+#: edges (3.25 D0 on the plane-strain gel) sagged 1.1-1.4e-3 D0 below the glass between
+#: the points as the gel landed under a pressure (issue 20).
+PER_EDGE = {"attached": 8, "suspended_sphere": 4}
 
 
 def glass_contacts(
@@ -36,7 +46,8 @@ def glass_contacts(
         Penalty scale (E_gel): each point's penalty is ``stiffness`` over its
         tributary length (D0).
     glass : {"edges", "nodes"}
-        Points along the edges (:data:`PER_EDGE`), or the surface nodes only.
+        Points along the edges (the cell's, :data:`PER_EDGE`; the gel's Bernstein
+        control points), or the surface nodes only.
     suspended : bool
         The cell is the resting sphere (its points per edge, :data:`PER_EDGE`).
 
@@ -54,7 +65,9 @@ def glass_contacts(
         cell, gel = (PlaneContact(k, s, stiffness / s.size) for k, s in nodal.items())
         return cell, gel
     cell_per = PER_EDGE["suspended_sphere" if suspended else "attached"]
-    per = {"cell-glass": cell_per, "gel-glass": PER_EDGE["gel"]}
-    samples = {k: edge_samples(mesh.points, e, kinematics, per[k]) for k, e in edges.items()}
+    samples = {
+        "cell-glass": edge_samples(mesh.points, edges["cell-glass"], kinematics, cell_per),
+        "gel-glass": bernstein_samples(mesh.points, edges["gel-glass"], kinematics),
+    }
     cell_pts, gel_pts = (EdgePlaneContact(k, s, stiffness / s.size) for k, s in samples.items())
     return cell_pts, gel_pts
