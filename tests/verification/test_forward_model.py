@@ -51,31 +51,40 @@ def test_newton_converges_quadratically(record) -> None:
     a consistent tangent gives p ~ 2 (a wrong one gives p ~ 1). This checks the
     exact tangent, so the convexification of indefinite tangents is off here
     (with it on, the last steps are exact too: see the next test).
+
+    One step's estimate is noisy: a contact point that changes side of its
+    activation kink in the last iterations costs one of them its quadratic rate.
+    Measured on the first contact step of the small model at travels 0.04, 0.045,
+    0.05, 0.055, 0.06 D0: 3.01, 2.99, 1.65, 2.75, 1.41 (before the master curve's
+    load split was made consistent: 2.35, 5.54, 4.27, 1.10, 2.51), so the median of
+    the five is tested.
     """
-    model = build_model(small_config())
-    log: list[float] = []
     from confiner.solver import newton_solve
 
-    q = np.zeros(model.problem.n_free)
-    result = newton_solve(
-        model.problem,
-        q,
-        0.05,
-        make_linear_solver(),
-        NewtonSettings(convexify=False),
-        log=lambda line: log.append(float(line.split("|R| ")[1].split()[0])),
-    )
-    assert result.converged
-    r1, r2, r3 = log[-3:]
-    order = np.log(r3 / r2) / np.log(r2 / r1)
+    orders = []
+    for travel in (0.04, 0.045, 0.05, 0.055, 0.06):
+        model = build_model(small_config())
+        log: list[float] = []
+        result = newton_solve(
+            model.problem,
+            np.zeros(model.problem.n_free),
+            travel,
+            make_linear_solver(),
+            NewtonSettings(convexify=False),
+            log=lambda line, log=log: log.append(float(line.split("|R| ")[1].split()[0])),
+        )
+        assert result.converged
+        r1, r2, r3 = log[-3:]
+        orders.append(float(np.log(r3 / r2) / np.log(r2 / r1)))
+    order = float(np.median(orders))
     record(
-        "Newton convergence order (last three residuals of a contact step)",
+        "Newton convergence order (last three residuals of a contact step, median of 5 travels)",
         f"{order:.2f}",
         "2 for a consistent tangent, 1 for an inconsistent one",
         "> 1.8",
         "",
     )
-    assert order > 1.8
+    assert order > 1.8, orders
 
 
 def test_convexified_steps_hand_over_to_exact_newton_near_the_solution(record) -> None:

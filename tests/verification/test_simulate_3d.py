@@ -34,15 +34,18 @@ SMALL = {
 def solved():  # type: ignore[no-untyped-def]
     out = {}
     for symmetry in ("quarter", "half"):
-        model = build_model(Config().with_updates({**SMALL, "geometry.symmetry": symmetry}))
+        # Gaps closed to 1e-9 D0: the symmetry comparison below is then not limited by
+        # the default 1e-7 (at which the heights differed by 1.1e-7 D0, 2.6e-7 of it).
+        updates = {**SMALL, "geometry.symmetry": symmetry, "contact.gap_tolerance": 1e-9}
+        model = build_model(Config().with_updates(updates))
         out[symmetry] = (model, solve(model))
     return out
 
 
 def test_quarter_and_half_models_agree(solved) -> None:  # type: ignore[no-untyped-def]
     """The quarter model (two symmetry planes) and the half model (one) give the same
-    answer to the Newton tolerance (solver.residual_rtol 1e-9 of the forces): measured
-    1.2e-11 in lambda_d, 2.5e-9 in the height and 1.3e-8 in the piston force."""
+    answer to the solver's tolerances (forces to 1e-9, gaps to 1e-9 D0 here): measured
+    3.5e-11 in lambda_d, 3.7e-9 in the height and 5.0e-10 in the piston force."""
     (_, q), (_, h) = solved["quarter"], solved["half"]
     assert q.newton_iterations > 0 and h.newton_iterations > 0
     for key in ("lambda_d", "height", "piston_force", "volume_ratio", "contact_radius"):

@@ -16,6 +16,11 @@ from confiner.solver._protocol import NonlinearProblem
 Array = NDArray[np.float64]
 
 
+#: Relative size of an energy change the energy's evaluation still resolves: a step
+#: whose predicted decrease is below it is judged by the residual instead.
+ENERGY_RESOLUTION = 1e-10
+
+
 @dataclass(frozen=True)
 class NewtonSettings:
     """Convergence criteria and limits of one Newton solve.
@@ -227,6 +232,14 @@ def newton_solve(
                     break
                 R_try, _ = problem.gradient(u_try)
                 if np.linalg.norm(R_try) < 0.5 * res_norm and e_try <= energy + roundoff:
+                    accepted = True
+                    break
+                # The predicted decrease is below what the energy resolves (its sum over
+                # the elements carries ~1e-12 of round-off): the residual is the merit.
+                # The absolute floor of ``roundoff`` hides this at the model's own scale;
+                # the same model in um (lengths x 15, energy x 3375) rejected exact
+                # Newton steps at |R| 2e-5 down to alpha 6e-5 and cut the load step back.
+                if -slope <= ENERGY_RESOLUTION * abs(energy) and np.linalg.norm(R_try) < res_norm:
                     accepted = True
                     break
             alpha *= 0.5
