@@ -51,7 +51,7 @@ def test_simulate_json_plot_and_vtu(capsys, tmp_path) -> None:
     ):
         assert key in data
     assert data["converged"] is True
-    assert data["lambda_d"] == pytest.approx(1.0943306252, rel=1e-6)
+    assert data["lambda_d"] == pytest.approx(1.0938931289, rel=1e-6)
     assert (tmp_path / "p.png").stat().st_size > 10_000
     pvd = (tmp_path / "s.pvd").read_text()
     assert pvd.count("<DataSet") == len(data["history"])

@@ -9,8 +9,8 @@ from tests.conftest import small_config, solved
 # Small model (coarse mesh, 10 x 10 D0 gel), E_cell/E_gel = 1, nu = 0.49, delta = 0.5.
 # Deterministic computation; Newton tolerance 1e-9 -> reproducible to ~1e-9 (rel 1e-6 here
 # to absorb BLAS/LAPACK differences between machines).
-GOLDEN_LAMBDA_D = 1.0943306252
-GOLDEN_HEIGHT = 0.3897068290
+GOLDEN_LAMBDA_D = 1.0938931289
+GOLDEN_HEIGHT = 0.3899317997
 
 
 def test_golden_small_model(small_result) -> None:

@@ -4,6 +4,12 @@ import numpy as np
 import pytest
 
 from confiner.contact import mortar_surface, point_curve_gap, smooth_master_curve
+from confiner.contact._compiled import (
+    AXIS_CORRECTION_A,
+    AXIS_CORRECTION_B,
+    CORRECTION_A,
+    CORRECTION_B,
+)
 from confiner.contact._curve import _edge_weights, point_curve_distance
 from confiner.fem import Axisymmetric, PlaneStrain
 
@@ -17,13 +23,14 @@ def _arc_master(seed: int = 3):
     return V, edges
 
 
-def test_gap_gradient_and_hessian_match_finite_differences() -> None:
+@pytest.mark.parametrize("consistent", [False, True], ids=["quartic", "consistent"])
+def test_gap_gradient_and_hessian_match_finite_differences(consistent) -> None:
     V, edges = _arc_master()
     rng = np.random.default_rng(1)
     P = rng.uniform(0.0, 0.7, size=(40, 2))
     x = np.vstack([V, P])
     slaves = np.arange(len(V), len(x))
-    curve = smooth_master_curve(edges)
+    curve = smooth_master_curve(edges, consistent=consistent)
     res = point_curve_gap(x[slaves], slaves, x, curve)
     eps = 1e-6
     checked = 0
@@ -62,9 +69,10 @@ def test_gap_gradient_and_hessian_match_finite_differences() -> None:
     assert checked > 10
 
 
-def test_gap_is_distance_to_the_curve() -> None:
+@pytest.mark.parametrize("consistent", [False, True], ids=["quartic", "consistent"])
+def test_gap_is_distance_to_the_curve(consistent) -> None:
     V, edges = _arc_master()
-    curve = smooth_master_curve(edges)
+    curve = smooth_master_curve(edges, consistent=consistent)
     P = np.random.default_rng(2).uniform(0.1, 0.6, size=(30, 2))
     x = np.vstack([V, P])
     slaves = np.arange(len(V), len(x))
@@ -73,7 +81,11 @@ def test_gap_is_distance_to_the_curve() -> None:
     best = np.full(len(P), np.inf)
     for s in range(curve.n_segments):
         w = _edge_weights(
-            xs, np.full_like(xs, curve.has_prev[s]), np.full_like(xs, curve.has_next[s])
+            xs,
+            np.full_like(xs, curve.has_prev[s]),
+            np.full_like(xs, curve.has_next[s]),
+            curve.shape_a[s],
+            curve.shape_b[s],
         )[0]
         c = w @ np.einsum("kij,kj->ki", curve.maps[s], x[curve.ids[s]])
         best = np.minimum(best, np.linalg.norm(P[:, None] - c[None], axis=2).min(axis=1))
@@ -111,35 +123,65 @@ def test_mortar_weights_integrate_the_surface(kin) -> None:
     assert np.allclose(surf.node_coef.sum(axis=1), 1.0, atol=1e-12)
 
 
-def test_master_edge_hands_a_linear_load_on_as_its_quadratic_edge() -> None:
-    # The tangent corrections are orthogonal to 1 and xi on the edge, so the weights of
-    # (A', M', A, M, B, M'', B'') integrate against 1 and xi as the quadratic edge's:
-    # a uniform pressure loads corners and mid nodes 1:4:1, and axisymmetry's 2 pi r
-    # puts nothing on a node on the axis. Before the fix the corrections 2 w (1 - xi)
-    # and 2 w xi integrated to +-1/60: corners took 0.467 of an edge's load instead of
-    # 1/3, which scalloped a soft master surface.
+AXIS = (AXIS_CORRECTION_A, AXIS_CORRECTION_B)
+
+
+def test_quartic_master_edge_gives_the_corners_too_much_of_a_uniform_load() -> None:
+    # contact.master_curve = "quartic" (the default, confiner <= 0.3): corners 0.225 +
+    # 0.225 + 2 / 120 = 0.467 of an edge's uniform load along a chain, mid nodes 0.533.
     xi = np.linspace(0.0, 1.0, 4001)
     one = np.ones_like(xi)
-    w, dw, _ = _edge_weights(xi, one, one)
-    integral = np.trapezoid(w, xi, axis=0)
-    assert np.allclose(integral, [0, 0, 1 / 6, 4 / 6, 1 / 6, 0, 0], atol=1e-7)
-    moment = np.trapezoid(w * xi[:, None], xi, axis=0)
-    assert np.allclose(moment, [0, 0, 0, 1 / 3, 1 / 6, 0, 0], atol=1e-7)
-    # ... while the curve still interpolates A, M, B and takes the averaged tangent at A, B.
-    ends = _edge_weights(np.array([0.0, 0.5, 1.0]), np.ones(3), np.ones(3))
-    assert np.allclose(ends[0][:, 2:5], np.eye(3), atol=1e-14)
-    assert np.allclose(ends[1][0], [0.5, -2.0, 0.0, 2.0, -0.5, 0.0, 0.0], atol=1e-14)
-    assert np.allclose(ends[1][2], [0.0, 0.0, 0.5, -2.0, 0.0, 2.0, -0.5], atol=1e-14)
-    assert np.allclose(dw[:, 0] * 0 + w.sum(axis=1), 1.0, atol=1e-12)  # partition of unity
+    integral = np.trapezoid(_edge_weights(xi, one, one)[0], xi, axis=0)
+    assert np.allclose(integral, [1 / 120, -1 / 30, 0.225, 0.6, 0.225, -1 / 30, 1 / 120], atol=1e-7)
+
+
+def test_master_edge_hands_a_uniform_load_on_as_its_quadratic_edge() -> None:
+    # The tangent corrections integrate to zero over the edge, so the weights of
+    # (A', M', A, M, B, M'', B'') integrate to the quadratic edge's (0, 0, 1/6, 4/6,
+    # 1/6, 0, 0): a uniform pressure loads corners and mid nodes 1:4:1. On the edge
+    # ending on the axis (moment = 1) they are also orthogonal to xi, so axisymmetry's
+    # 2 pi r (a load growing linearly from the axis) puts nothing on the node on the
+    # axis. Before the fix the corrections 2 w (1 - xi) and 2 w xi integrated to
+    # +-1/60: corners took 0.467 of an edge's load instead of 1/3.
+    xi = np.linspace(0.0, 1.0, 4001)
+    one = np.ones_like(xi)
+    quadratic_moment = [0, 0, 0, 1 / 3, 1 / 6, 0, 0]
+    for moment, shapes in ((0, (CORRECTION_A, CORRECTION_B)), (1, AXIS)):
+        w, _, _ = _edge_weights(xi, one, one, *shapes)
+        integral = np.trapezoid(w, xi, axis=0)
+        assert np.allclose(integral, [0, 0, 1 / 6, 4 / 6, 1 / 6, 0, 0], atol=1e-7)
+        first = np.trapezoid(w * xi[:, None], xi, axis=0)
+        assert np.allclose(first, quadratic_moment, atol=1e-7) == (moment == 1)
+        assert np.allclose(w.sum(axis=1), 1.0, atol=1e-12)  # partition of unity
+        # ... while the curve interpolates A, M, B and takes the averaged tangent at A, B.
+        ends = _edge_weights(np.array([0.0, 0.5, 1.0]), np.ones(3), np.ones(3), *shapes)
+        assert np.allclose(ends[0][:, 2:5], np.eye(3), atol=1e-14)
+        assert np.allclose(ends[1][0], [0.5, -2.0, 0.0, 2.0, -0.5, 0.0, 0.0], atol=1e-14)
+        assert np.allclose(ends[1][2], [0.0, 0.0, 0.5, -2.0, 0.0, 2.0, -0.5], atol=1e-14)
+
+
+def test_axis_edge_puts_no_axisymmetric_load_on_the_axis_node() -> None:
+    # r = 1 - xi on the edge ending on the axis (B at r = 0): the weight of B, and of the
+    # mirrored controls, against r is the quadratic edge's: zero for B.
+    xi = np.linspace(0.0, 1.0, 4001)
+    one = np.ones_like(xi)
+    w, _, _ = _edge_weights(xi, one, one, *AXIS)
+    against_r = np.trapezoid(w * (1 - xi)[:, None], xi, axis=0)
+    assert np.allclose(against_r, [0, 0, 1 / 6, 1 / 3, 0, 0, 0], atol=1e-7)
+    w0, _, _ = _edge_weights(xi, one, one, CORRECTION_A, CORRECTION_B)
+    pulled = np.trapezoid(w0[:, 4] * (1 - xi), xi)
+    assert pulled == pytest.approx(-1 / 48, abs=1e-7)  # what the zero-mean shapes give
 
 
 def test_compiled_master_weights_equal_the_reference() -> None:
-    from confiner.contact._compiled import _weights_at
+    from confiner.contact._compiled import QUARTIC_A, QUARTIC_B, _weights_at
 
+    shapes = ((QUARTIC_A, QUARTIC_B), (CORRECTION_A, CORRECTION_B), AXIS)
     for xi in (0.0, 0.13, 0.5, 0.77, 1.0):
         for prev, nxt in ((1.0, 1.0), (0.0, 1.0), (1.0, 0.0)):
-            w, dw, d2w = np.empty(7), np.empty(7), np.empty(7)
-            _weights_at(xi, prev, nxt, w, dw, d2w)
-            ref = _edge_weights(np.array([xi]), np.array([prev]), np.array([nxt]))
-            for got, want in zip((w, dw, d2w), ref, strict=True):
-                assert np.allclose(got, want[0], atol=1e-13)
+            for sa, sb in shapes:
+                w, dw, d2w = np.empty(7), np.empty(7), np.empty(7)
+                _weights_at(xi, prev, nxt, np.array(sa), np.array(sb), w, dw, d2w)
+                ref = _edge_weights(np.array([xi]), np.array([prev]), np.array([nxt]), sa, sb)
+                for got, want in zip((w, dw, d2w), ref, strict=True):
+                    assert np.allclose(got, want[0], atol=1e-13)

@@ -6,8 +6,7 @@ height (max - min z) 0.08433 against a highest point of 0.08082 D0. The glass
 contact now holds the attached cell's surface at the 8 points per edge the validity
 check samples, and the height is the highest point above the glass. Measured
 (default model, 0.01): lowest sampled point -6.5e-10 D0, height 0.080974, lambda_d
-2.168988 (node-to-plane: 2.166912); with the gel-cell master's consistent load split
-(confiner 0.4) height 0.080638, lambda_d 2.166728.
+2.168988 (node-to-plane: 2.166912, the shipped table's value).
 """
 
 from __future__ import annotations
@@ -58,5 +57,5 @@ def test_height_is_the_highest_point_above_the_glass(soft, soft_solved) -> None:
     assert soft.height == top
     assert soft.history[-1]["height"] == pytest.approx(soft.height, abs=1e-9)
     # The old measure (max - min z) added the 3.5e-3 D0 dip: 0.08433 (issue 20's table).
-    assert soft.height == pytest.approx(0.080638, abs=2e-5)  # the bulge's shape, not the dip
-    assert soft.lambda_d == pytest.approx(2.166728, abs=2e-5)  # reruns agree to ~1e-6
+    assert soft.height == pytest.approx(0.080974, abs=2e-5)  # the bulge's shape, not the dip
+    assert soft.lambda_d == pytest.approx(2.168988, abs=2e-5)  # reruns agree to ~1e-6

@@ -358,9 +358,15 @@ class ContactConfig:
     penalty throughout.
     ``glass`` chooses where the glass holds the cell surface and the gel bottom:
     ``"edges"`` at points along each quadratic edge (the attached cell 8
-    intervals, the sphere and the gel 4), ``"nodes"`` at the nodes only (confiner
-    <= 0.3: a soft cell's edges dipped up to 3.5e-3 D0 into the glass between
-    them; docs/model.md, Contact).
+    intervals, the sphere 4; the gel at its edges' Bernstein control points),
+    ``"nodes"`` at the nodes only (confiner <= 0.3: a soft cell's edges dipped up
+    to 3.5e-3 D0 into the glass between them; docs/model.md, Contact).
+    ``master_curve`` chooses the gel-cell master curve's tangent corrections:
+    ``"quartic"`` (confiner <= 0.3, the shipped tables' model) hands a uniform
+    contact load to an edge's corners and mid node as 0.467 : 0.533 instead of the
+    quadratic edge's 1/3 : 2/3, which scallops the cell surface (12-14 degree slope
+    kinks at its nodes on the small model) and stalls the pressure mode on soft
+    cells; ``"consistent"`` hands it on 1:4:1 (docs/model.md, Contact).
     """
 
     penalty: float = 10.0
@@ -368,6 +374,7 @@ class ContactConfig:
     max_augmentations: int = 30
     ramp_penalty: float = 0.3
     glass: str = "edges"
+    master_curve: str = "quartic"
 
     def __post_init__(self) -> None:
         _check_range("contact.penalty", self.penalty, 0.0, 1e6, open_low=True)
@@ -375,6 +382,7 @@ class ContactConfig:
         _check_range("contact.gap_tolerance", self.gap_tolerance, 0.0, 1e-2, open_low=True)
         _check_range("contact.max_augmentations", self.max_augmentations, 1, 1000)
         _check_choice("contact.glass", self.glass, ("edges", "nodes"))
+        _check_choice("contact.master_curve", self.master_curve, ("quartic", "consistent"))
 
 
 @dataclass(frozen=True)
@@ -433,6 +441,7 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "cell_height"),
     ("geometry", "cell_aspect"),
     ("contact", "glass"),
+    ("contact", "master_curve"),
     *(("load", key) for key in ("program", "speed", "hold", "release", "rest", "time_scale_s")),
     ("solver", "max_time_step"),
     *(

@@ -106,6 +106,10 @@ KEY_NOTES: dict[str, str] = {
         "edges | nodes (the glass holds points along the quadratic edges, or the nodes "
         "only as in confiner <= 0.3)"
     ),
+    "contact.master_curve": (
+        "quartic | consistent (the gel-cell master curve: confiner <= 0.3's, which the "
+        "shipped tables use, or one that loads corners and mid nodes 1:4:1)"
+    ),
     "solver.linear_solver": "auto | superlu | pardiso (auto: PARDISO if installed)",
     "solver.residual_rtol": "Newton: residual / internal-force norm, (0, 1e-3]",
     "solver.increment_atol": "Newton: last increment / D0, (0, 1e-2]",

@@ -24,23 +24,31 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 #: The tangent corrections' shapes phi_a = w g_a and phi_b = w g_b, w = xi (xi - 1/2)
-#: (xi - 1), with the cubics g_a = 2 - 16 xi + 28 xi^2 - 14 xi^3 and g_b(xi) = g_a(1 - xi)
-#: (coefficients of 1, xi, xi^2, xi^3). g_a(0) = 2 and g_a(1) = 0 make phi_a' 1 at A and
-#: 0 at B (the curve's tangent there is the corrected one), and the other two
-#: coefficients make each correction orthogonal to 1 and xi on the edge: a contact load
-#: that varies linearly along the edge (a uniform pressure, and the 2 pi r of
-#: axisymmetry) reaches A, M, B as on the quadratic edge, 1:4:1 for a uniform one and
-#: nothing on a node on the axis. With confiner <= 0.3's g_a = 2 (1 - xi) (the
-#: quartic) the corners took 0.467 of an edge's uniform load instead of 1/3 and the
-#: mid nodes 0.533 instead of 2/3: that self-equilibrated difference pressed the
-#: corners in and scalloped a soft master surface (11 degree slope kinks at every
-#: corner of the default cell at E_cell/E_gel = 1), and at E_cell/E_gel = 0.1 the
-#: scallops were a soft mode on which Newton stalled. (A zero mean alone left the node
-#: on the axis a pull of -1/40 of its edge's load: the pole stood 0.003 D0 proud.)
-#: This is the lowest degree with these properties; the price is a curve that bends
-#: more inside an edge where the corrections are large (a kinked, noisy mesh).
-CORRECTION_A = (2.0, -16.0, 28.0, -14.0)
-CORRECTION_B = (0.0, 2.0, -14.0, 14.0)
+#: (``contact.master_curve``: ``QUARTIC_*`` by default, ``CORRECTION_*`` if "consistent")
+#: (xi - 1), with cubics g (coefficients of 1, xi, xi^2, xi^3; g_b(xi) = g_a(1 - xi)).
+#: g_a(0) = 2 and g_a(1) = 0 make phi_a' 1 at A and 0 at B (the curve's tangent there
+#: is the corrected one); the rest makes each correction integrate to zero over the
+#: edge, so a uniform contact load reaches A, M, B as on the quadratic edge, 1:4:1
+#: (of the one-parameter family, the member with the least integral of phi''^2: no
+#: more sign changes than the quartic). With confiner <= 0.3's g_a = 2 (1 - xi) (the
+#: quartic) the corners took 0.467 of an edge's uniform load instead of 1/3 and the mid
+#: nodes 0.533 instead of 2/3: that self-equilibrated difference pressed the corners in
+#: and scalloped a soft master surface (12-14 degree slope kinks at every corner of the
+#: small model's cell at E_cell/E_gel = 1), and at E_cell/E_gel = 0.1 the scallops were
+#: a soft mode on which Newton stalled.
+QUARTIC_A = (2.0, -2.0, 0.0, 0.0)
+QUARTIC_B = (0.0, 2.0, 0.0, 0.0)
+CORRECTION_A = (2.0, -9.0, 21.0, -14.0)
+CORRECTION_B = (0.0, 9.0, -21.0, 14.0)
+#: On the edge that ends on the axis (consistent curves) the corrections are
+#: also orthogonal to xi: axisymmetry's 2 pi r makes the load there vary linearly from
+#: zero, and the zero-mean shapes alone pulled the node on the axis outwards with 1/24
+#: of the edge's load (the pole stood 0.003 D0 proud). Not everywhere: these bend more
+#: inside an edge (4 sign changes, twice the integral of phi''^2), and at the rim of a
+#: very soft cell, where the corrections are large, the cell's corner then poked 1.7e-3
+#: D0 into the gel (E_cell/E_gel = 0.0147).
+AXIS_CORRECTION_A = (2.0, -16.0, 28.0, -14.0)
+AXIS_CORRECTION_B = (0.0, 2.0, -14.0, 14.0)
 
 #: Newton iterations of the closest-point projection onto an edge, from the chord's
 #: foot (numpy and compiled versions alike; converged to round-off on the FD test's
@@ -57,7 +65,7 @@ def _cubic(c, xi):
 
 
 @jit
-def _weights_at(xi, has_prev, has_next, w, dw, d2w):
+def _weights_at(xi, has_prev, has_next, shape_a, shape_b, w, dw, d2w):
     """Weights of the 7 control nodes at xi and their xi-derivatives (see _edge_weights)."""
     L0 = 2.0 * (xi - 0.5) * (xi - 1.0)
     L1 = -4.0 * xi * (xi - 1.0)
@@ -65,8 +73,8 @@ def _weights_at(xi, has_prev, has_next, w, dw, d2w):
     bub = xi * xi * xi - 1.5 * xi * xi + 0.5 * xi
     dbub = 3.0 * xi * xi - 3.0 * xi + 0.5
     d2bub = 6.0 * xi - 3.0
-    ga, dga, d2ga = _cubic(CORRECTION_A, xi)
-    gb, dgb, d2gb = _cubic(CORRECTION_B, xi)
+    ga, dga, d2ga = _cubic(shape_a, xi)
+    gb, dgb, d2gb = _cubic(shape_b, xi)
     pa = bub * ga * has_prev
     dpa = (dbub * ga + bub * dga) * has_prev
     d2pa = (d2bub * ga + 2.0 * dbub * dga + bub * d2ga) * has_prev
@@ -119,7 +127,7 @@ def _chord_parameter(px, py, ax, ay, ex, ey):
 
 
 @jit
-def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
+def _project_points(points, P_all, has_prev, has_next, shape_a, shape_b, seg_out, xi_out):
     n_s = P_all.shape[0]
     k = min(2, n_s)
     w = np.empty(7)
@@ -151,7 +159,7 @@ def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
             s = cand[c]
             xi = start[c]
             for _ in range(PROJECTION_ITERATIONS):
-                _weights_at(xi, has_prev[s], has_next[s], w, dw, d2w)
+                _weights_at(xi, has_prev[s], has_next[s], shape_a[s], shape_b[s], w, dw, d2w)
                 cx, cy, dcx, dcy, d2cx, d2cy = _curve_sums(P_all[s], w, dw, d2w)
                 rx = px - cx
                 ry = py - cy
@@ -161,7 +169,7 @@ def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
                 if not dphi < 0.0:
                     dphi = -speed2
                 xi = min(max(xi - phi / dphi, 0.0), 1.0)
-            _weights_at(xi, has_prev[s], has_next[s], w, dw, d2w)
+            _weights_at(xi, has_prev[s], has_next[s], shape_a[s], shape_b[s], w, dw, d2w)
             cx = 0.0
             cy = 0.0
             for j in range(7):
@@ -175,7 +183,7 @@ def _project_points(points, P_all, has_prev, has_next, seg_out, xi_out):
 
 
 def project_points(
-    points: Array, P_all: Array, has_prev: Array, has_next: Array
+    points: Array, P_all: Array, has_prev: Array, has_next: Array, shape_a: Array, shape_b: Array
 ) -> tuple[IntArray, Array]:
     """Closest segment and parameter of every point on the curve with control points ``P_all``.
 
@@ -186,6 +194,8 @@ def project_points(
         Control points (mapped) of every segment.
     has_prev, has_next : ndarray, shape (m,)
         Whether each segment has a neighbour at its ends.
+    shape_a, shape_b : ndarray, shape (m, 4)
+        The cubic coefficients of each segment's tangent corrections.
     """
     seg = np.zeros(len(points), dtype=np.int64)
     xi = np.zeros(len(points))
@@ -194,6 +204,8 @@ def project_points(
         np.ascontiguousarray(P_all, dtype=float),
         np.ascontiguousarray(has_prev, dtype=float),
         np.ascontiguousarray(has_next, dtype=float),
+        np.ascontiguousarray(shape_a, dtype=float),
+        np.ascontiguousarray(shape_b, dtype=float),
         seg,
         xi,
     )
@@ -225,7 +237,7 @@ def polyline_distance(points: Array, chain: Array) -> Array:
 
 
 @jit
-def _frame_at(px, py, s, t, x, ids, maps, has_prev, has_next, b, db, d2b, P):
+def _frame_at(px, py, s, t, x, ids, maps, has_prev, has_next, shape_a, shape_b, b, db, d2b, P):
     """The curve at (segment s, parameter t) seen from the point (px, py).
 
     Fills the weights b, db, d2b and the control points P (7, 2); returns
@@ -233,7 +245,7 @@ def _frame_at(px, py, s, t, x, ids, maps, has_prev, has_next, b, db, d2b, P):
     normal, ``end`` whether the point lies beyond an end of the curve. One routine for
     the gap and the distance kernels, so that their gaps agree bitwise.
     """
-    _weights_at(t, has_prev[s], has_next[s], b, db, d2b)
+    _weights_at(t, has_prev[s], has_next[s], shape_a[s], shape_b[s], b, db, d2b)
     for k in range(7):
         node = ids[s, k]
         X = x[node, 0]
@@ -252,8 +264,8 @@ def _frame_at(px, py, s, t, x, ids, maps, has_prev, has_next, b, db, d2b, P):
 
 
 @jit
-def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next, gap, grad,
-                       hess):  # fmt: skip
+def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next, shape_a,
+                       shape_b, gap, grad, hess):  # fmt: skip
     """Signed gap of each quadrature point to the curve, with its exact gradient and
     Hessian in the point's 20-DOF stencil (3 slave edge nodes, 7 control nodes).
 
@@ -274,8 +286,8 @@ def _mortar_point_gaps(points, shape, seg, xi, x, ids, maps, has_prev, has_next,
     for i in range(points.shape[0]):
         s = seg[i]
         rx, ry, dcx, dcy, d2cx, d2cy, speed2, speed, nx, ny, line_gap, end = _frame_at(
-            points[i, 0], points[i, 1], s, xi[i], x, ids, maps, has_prev, has_next, b, db,
-            d2b, P,
+            points[i, 0], points[i, 1], s, xi[i], x, ids, maps, has_prev, has_next, shape_a,
+            shape_b, b, db, d2b, P,
         )  # fmt: skip
         # N = [I, -b_k M_k], its xi-derivative, and d c' / d y (2 x 16 each).
         N[0, 0] = 1.0
@@ -376,15 +388,15 @@ def mortar_point_gaps(
     gap = np.empty(k)
     grad = np.empty((k, 20))
     hess = np.empty((k, 20, 20))
-    p, seg_c, xi_c, x_c, ids, maps, prev, nxt = _curve_args(points, seg, xi, x, curve)
+    p, seg_c, xi_c, x_c, ids, maps, prev, nxt, sa, sb = _curve_args(points, seg, xi, x, curve)
     shape = np.ascontiguousarray(shape, dtype=float)
-    _mortar_point_gaps(p, shape, seg_c, xi_c, x_c, ids, maps, prev, nxt, gap, grad, hess)
+    _mortar_point_gaps(p, shape, seg_c, xi_c, x_c, ids, maps, prev, nxt, sa, sb, gap, grad, hess)
     return gap, grad, hess
 
 
 def _curve_args(
     points: Array, seg: IntArray, xi: Array, x: Array, curve: SmoothMasterCurve
-) -> tuple[Array, IntArray, Array, Array, IntArray, Array, Array, Array]:
+) -> tuple[Array, IntArray, Array, Array, IntArray, Array, Array, Array, Array, Array]:
     """The curve kernels' inputs as contiguous arrays of their dtypes."""
 
     def real(a: Array) -> Array:
@@ -394,11 +406,12 @@ def _curve_args(
         return np.ascontiguousarray(a, dtype=np.int64)
 
     return (real(points), index(seg), real(xi), real(x), index(curve.ids), real(curve.maps),
-            real(curve.has_prev), real(curve.has_next))  # fmt: skip
+            real(curve.has_prev), real(curve.has_next), real(curve.shape_a),
+            real(curve.shape_b))  # fmt: skip
 
 
 @jit
-def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, out):
+def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, shape_a, shape_b, out):
     """Signed gap of each point to the curve at its closest (seg, xi); beyond an end of the
     curve, the signed distance to the end node (as ``point_curve_distance``)."""
     b = np.empty(7)
@@ -407,8 +420,8 @@ def _curve_distance(points, seg, xi, x, ids, maps, has_prev, has_next, out):
     P = np.empty((7, 2))
     for i in range(points.shape[0]):
         rx, ry, _, _, _, _, _, _, _, _, line_gap, end = _frame_at(
-            points[i, 0], points[i, 1], seg[i], xi[i], x, ids, maps, has_prev, has_next, b,
-            db, d2b, P,
+            points[i, 0], points[i, 1], seg[i], xi[i], x, ids, maps, has_prev, has_next, shape_a,
+            shape_b, b, db, d2b, P,
         )  # fmt: skip
         if end:
             sign = 1.0 if line_gap >= 0.0 else -1.0

@@ -30,9 +30,13 @@ from numpy.typing import NDArray
 
 from confiner._jit import compiled_kernels_available
 from confiner.contact._compiled import (
+    AXIS_CORRECTION_A,
+    AXIS_CORRECTION_B,
     CORRECTION_A,
     CORRECTION_B,
     PROJECTION_ITERATIONS,
+    QUARTIC_A,
+    QUARTIC_B,
     curve_distance,
     project_points,
 )
@@ -46,8 +50,10 @@ _J = np.array([[0.0, 1.0], [-1.0, 0.0]])  # n = J c' / |c'|
 N_CONTROL = 7
 
 
-def _cubic_terms(c: tuple[float, ...], xi: Array) -> tuple[Array, Array, Array, float]:
-    """c[0] + c[1] xi + c[2] xi^2 + c[3] xi^3 and its 1st to 3rd derivatives."""
+def _cubic_terms(c: Array | tuple[float, ...], xi: Array) -> tuple[Array, Array, Array, Array]:
+    """c[0] + c[1] xi + c[2] xi^2 + c[3] xi^3 and its 1st to 3rd derivatives (``c`` of
+    shape (4,), or (n, 4): one cubic per entry of ``xi``)."""
+    c = np.moveaxis(np.asarray(c, dtype=float), -1, 0)
     return (
         c[0] + xi * (c[1] + xi * (c[2] + xi * c[3])),
         c[1] + xi * (2 * c[2] + 3 * xi * c[3]),
@@ -56,8 +62,15 @@ def _cubic_terms(c: tuple[float, ...], xi: Array) -> tuple[Array, Array, Array, 
     )
 
 
-def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, Array, Array]:
-    """Weights of (A', M', A, M, B, M'', B'') and their 1st/2nd xi-derivatives, (n, 7)."""
+def _edge_weights(
+    xi: Array,
+    has_prev: Array,
+    has_next: Array,
+    shape_a: Array | tuple[float, ...] = QUARTIC_A,
+    shape_b: Array | tuple[float, ...] = QUARTIC_B,
+) -> tuple[Array, Array, Array]:
+    """Weights of (A', M', A, M, B, M'', B'') and their 1st/2nd xi-derivatives, (n, 7);
+    ``shape_a``, ``shape_b`` the cubics of the corrections, (4,) or one row per point."""
     L = [2 * (xi - 0.5) * (xi - 1), -4 * xi * (xi - 1), 2 * xi * (xi - 0.5)]
     dL = [4 * xi - 3, -8 * xi + 4, 4 * xi - 1]
     d2L = [np.full_like(xi, 4.0), np.full_like(xi, -8.0), np.full_like(xi, 4.0)]
@@ -65,7 +78,7 @@ def _edge_weights(xi: Array, has_prev: Array, has_next: Array) -> tuple[Array, A
     dw = 3 * xi**2 - 3 * xi + 0.5
     d2w = 6 * xi - 3
     # The corrections w g_a and w g_b (see CORRECTION_A): g, g', g'' of each cubic.
-    ga, gb = (_cubic_terms(c, xi) for c in (CORRECTION_A, CORRECTION_B))
+    ga, gb = _cubic_terms(shape_a, xi), _cubic_terms(shape_b, xi)
     pa = w * ga[0] * has_prev
     dpa = (dw * ga[0] + w * ga[1]) * has_prev
     d2pa = (d2w * ga[0] + 2 * dw * ga[1] + w * ga[2]) * has_prev
@@ -108,12 +121,17 @@ class SmoothMasterCurve:
     has_prev, has_next : ndarray, shape (m,)
         1 where the edge has a neighbour (real or mirrored) at that end, else 0
         (the end keeps the quadratic edge's own tangent).
+    shape_a, shape_b : ndarray, shape (m, 4)
+        The cubics g of each edge's tangent corrections w g (see
+        :data:`~confiner.contact._compiled.CORRECTION_A`).
     """
 
     ids: IntArray
     maps: Array
     has_prev: Array
     has_next: Array
+    shape_a: Array
+    shape_b: Array
 
     @property
     def n_segments(self) -> int:
@@ -121,7 +139,9 @@ class SmoothMasterCurve:
         return len(self.ids)
 
 
-def smooth_master_curve(edges: IntArray, mirror_end: bool = True) -> SmoothMasterCurve:
+def smooth_master_curve(
+    edges: IntArray, mirror_end: bool = True, consistent: bool = False
+) -> SmoothMasterCurve:
     """Build the curve on ordered quadratic edges (body on the left).
 
     Parameters
@@ -132,6 +152,10 @@ def smooth_master_curve(edges: IntArray, mirror_end: bool = True) -> SmoothMaste
         The last node lies on the symmetry axis x = 0: the edge beyond it is the
         last edge mirrored in the axis, so the surface meets the axis at a right
         angle. Otherwise that end keeps its quadratic tangent.
+    consistent : bool
+        ``contact.master_curve = "consistent"``: tangent corrections that hand a
+        uniform load on as the quadratic edge does (and, on the edge ending on the
+        axis, a linearly varying one); otherwise the quartic of confiner <= 0.3.
     """
     edges = np.asarray(edges, dtype=np.int64)
     m = len(edges)
@@ -144,6 +168,10 @@ def smooth_master_curve(edges: IntArray, mirror_end: bool = True) -> SmoothMaste
     has_prev = np.ones(m)
     has_next = np.ones(m)
     has_prev[0] = 0.0
+    shape_a = np.tile(CORRECTION_A if consistent else QUARTIC_A, (m, 1))
+    shape_b = np.tile(CORRECTION_B if consistent else QUARTIC_B, (m, 1))
+    if mirror_end and consistent:
+        shape_a[-1], shape_b[-1] = AXIS_CORRECTION_A, AXIS_CORRECTION_B
     if mirror_end:
         # Ghost edge beyond the axis node B: (B, mirror(M), mirror(A)).
         ids[-1, 5] = edges[-1, 1]
@@ -151,7 +179,14 @@ def smooth_master_curve(edges: IntArray, mirror_end: bool = True) -> SmoothMaste
         maps[-1, 5] = maps[-1, 6] = np.diag([-1.0, 1.0])
     else:
         has_next[-1] = 0.0
-    return SmoothMasterCurve(ids=ids, maps=maps, has_prev=has_prev, has_next=has_next)
+    return SmoothMasterCurve(
+        ids=ids,
+        maps=maps,
+        has_prev=has_prev,
+        has_next=has_next,
+        shape_a=shape_a,
+        shape_b=shape_b,
+    )
 
 
 @dataclass(frozen=True)
@@ -179,7 +214,9 @@ class CurveGap:
 
 
 def _weights(curve: SmoothMasterCurve, seg: IntArray, xi: Array) -> tuple[Array, Array, Array]:
-    return _edge_weights(xi, curve.has_prev[seg], curve.has_next[seg])
+    return _edge_weights(
+        xi, curve.has_prev[seg], curve.has_next[seg], curve.shape_a[seg], curve.shape_b[seg]
+    )
 
 
 def project_curve(curve: SmoothMasterCurve, points: Array, x: Array) -> tuple[IntArray, Array]:
@@ -191,7 +228,9 @@ def project_curve(curve: SmoothMasterCurve, points: Array, x: Array) -> tuple[In
     n_p, n_s = len(points), curve.n_segments
     P_all = np.einsum("skij,skj->ski", curve.maps, x[curve.ids])
     if compiled_kernels_available():
-        return project_points(points, P_all, curve.has_prev, curve.has_next)
+        return project_points(
+            points, P_all, curve.has_prev, curve.has_next, curve.shape_a, curve.shape_b
+        )
     a, e = P_all[:, 2], P_all[:, 4] - P_all[:, 2]
     rel = points[:, None, :] - a[None]
     t = np.clip(

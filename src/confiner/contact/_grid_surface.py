@@ -29,9 +29,9 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from confiner.contact._curve import (
-    CORRECTION_A,
-    CORRECTION_B,
     N_CONTROL,
+    QUARTIC_A,
+    QUARTIC_B,
     _cubic_terms,
     _edge_weights,
 )
@@ -55,8 +55,8 @@ def _third_derivative(xi: Array, has_prev: Array, has_next: Array) -> Array:
         g, dg, d2g, d3g = _cubic_terms(c, xi)
         return d3w * g + 3 * d2w * dg + 3 * dw * d2g + w * d3g
 
-    a = third(CORRECTION_A) * has_prev
-    b = third(CORRECTION_B) * has_next
+    a = third(QUARTIC_A) * has_prev
+    b = third(QUARTIC_B) * has_next
     return np.stack([0.5 * a, -2.0 * a, 3.0 * a - 0.5 * b, -2.0 * a + 2.0 * b,
                      0.5 * a - 3.0 * b, 2.0 * b, -0.5 * b], axis=-1)  # fmt: skip
 

@@ -168,6 +168,9 @@ class MortarContact:
         Augmented-Lagrangian penalty per slave node (pressure per length).
     near : float
         Distance (D0) beyond which a point is treated as certainly separated.
+    consistent : bool
+        The master curve's tangent corrections hand a uniform load on as the quadratic
+        edges do (``contact.master_curve = "consistent"``, :func:`smooth_master_curve`).
     """
 
     name: str
@@ -175,13 +178,14 @@ class MortarContact:
     master: IntArray
     penalty: Array
     near: float = 0.25
+    consistent: bool = False
     multiplier: Array = field(init=False)
     curve: SmoothMasterCurve = field(init=False)
     _cache: tuple[Array, _PointGaps] | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
         self.multiplier = np.zeros(len(self.surface))
-        self.curve = smooth_master_curve(self.master, mirror_end=True)
+        self.curve = smooth_master_curve(self.master, mirror_end=True, consistent=self.consistent)
 
     def coupled_dofs(self) -> IntArray:
         """Every DOF this contact can couple (slave and master nodes)."""

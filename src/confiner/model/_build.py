@@ -81,6 +81,7 @@ def confiner_contacts(
     length_scale: float = 1.0,
     glass: str = "edges",
     suspended: bool = False,
+    master_curve: str = "quartic",
 ) -> dict[str, ContactSet]:
     """The confiner's three frictionless contact pairs, by name.
 
@@ -106,6 +107,8 @@ def confiner_contacts(
     suspended : bool
         The cell is the resting sphere (fewer glass points per edge, see
         :data:`confiner.model._glass.PER_EDGE`).
+    master_curve : {"quartic", "consistent"}
+        ``contact.master_curve``: the gel-cell master curve's tangent corrections.
     """
     cell_glass, gel_glass = glass_contacts(mesh, kinematics, penalty * stiffness, glass, suspended)
     gel_mortar = mortar_surface(mesh.points, mesh.gel_bottom_edges, kinematics)
@@ -117,6 +120,7 @@ def confiner_contacts(
             mesh.cell_surface_edges,
             kappa / gel_mortar.size,
             near=0.25 * length_scale,
+            consistent=master_curve == "consistent",
         ),
         "cell-glass": cell_glass,
         "gel-glass": gel_glass,
@@ -195,6 +199,7 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         length_scale,
         glass=config.contact.glass,
         suspended=config.geometry.cell_shape == "suspended_sphere",
+        master_curve=config.contact.master_curve,
     )
     supports = confiner_supports(mesh, config.geometry.cell_base, lateral_boundary(config))
     terms = [*volume_penalty_terms(config, mesh, kin), *cortex_terms(config, mesh, kin)]
