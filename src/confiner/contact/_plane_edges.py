@@ -76,6 +76,18 @@ class EdgeSamples:
         return len(self.weight)
 
 
+def _weighted(samples: EdgeSamples) -> EdgeSamples:
+    """``samples`` without its points of zero weight (none on the confiner's chains)."""
+    keep = samples.weight > 1e-14 * samples.weight.max()
+    return EdgeSamples(
+        point_nodes=samples.point_nodes[keep],
+        point_shape=samples.point_shape[keep],
+        weight=samples.weight[keep],
+        size=samples.size[keep],
+        node_point=samples.node_point[keep],
+    )
+
+
 def edge_samples(
     points: Array, edges: IntArray, kinematics: Kinematics, per_edge: int = GLASS_POINTS_PER_EDGE
 ) -> EdgeSamples:
@@ -125,14 +137,7 @@ def edge_samples(
     for hat, offset in ((1.0 - frac, 0), (frac, 1)):
         np.add.at(weight, left + offset, dA @ hat)
         np.add.at(size, left + offset, dS @ hat)
-    keep = weight > 1e-14 * weight.max()
-    return EdgeSamples(
-        point_nodes=point_nodes[keep],
-        point_shape=point_shape[keep],
-        weight=weight[keep],
-        size=size[keep],
-        node_point=node_point[keep],
-    )
+    return _weighted(EdgeSamples(point_nodes, point_shape, weight, size, node_point))
 
 
 def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) -> EdgeSamples:
@@ -187,14 +192,7 @@ def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) ->
     for k in range(3):
         np.add.at(weight, first + k, dA @ bern[:, k])
         np.add.at(size, first + k, dS @ bern[:, k])
-    keep = weight > 1e-14 * weight.max()
-    return EdgeSamples(
-        point_nodes=point_nodes[keep],
-        point_shape=point_shape[keep],
-        weight=weight[keep],
-        size=size[keep],
-        node_point=node_point[keep],
-    )
+    return _weighted(EdgeSamples(point_nodes, point_shape, weight, size, node_point))
 
 
 @dataclass
