@@ -55,9 +55,9 @@ def test_newton_converges_quadratically(record) -> None:
     One step's estimate is noisy: a contact point that changes side of its
     activation kink in the last iterations costs one of them its quadratic rate.
     Measured on the first contact step of the small model at travels 0.04, 0.045,
-    0.05, 0.055, 0.06 D0: 3.01, 2.99, 1.65, 2.75, 1.41 (before the master curve's
-    load split was made consistent: 2.35, 5.54, 4.27, 1.10, 2.51), so the median of
-    the five is tested.
+    0.05, 0.055, 0.06 D0: 2.35, 5.54, 4.27, 1.10, 2.51 (the default quartic master
+    curve; with a consistent one: 3.01, 2.99, 1.65, 2.75, 1.41), so the median of the
+    five is tested.
     """
     from confiner.solver import newton_solve
 

@@ -35,7 +35,8 @@ def solved():  # type: ignore[no-untyped-def]
     out = {}
     for symmetry in ("quarter", "half"):
         # Gaps closed to 1e-9 D0: the symmetry comparison below is then not limited by
-        # the default 1e-7 (at which the heights differed by 1.1e-7 D0, 2.6e-7 of it).
+        # the default 1e-7, within which the heights may differ (1.1e-7 D0 measured
+        # with another choice of the master surface's corrections).
         updates = {**SMALL, "geometry.symmetry": symmetry, "contact.gap_tolerance": 1e-9}
         model = build_model(Config().with_updates(updates))
         out[symmetry] = (model, solve(model))
