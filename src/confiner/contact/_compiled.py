@@ -24,11 +24,12 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 #: The tangent corrections' shapes phi_a = w g_a and phi_b = w g_b, w = xi (xi - 1/2)
-#: (``contact.master_curve``: ``QUARTIC_*`` by default, ``CORRECTION_*`` if "consistent")
-#: (xi - 1), with cubics g (coefficients of 1, xi, xi^2, xi^3; g_b(xi) = g_a(1 - xi)).
-#: g_a(0) = 2 and g_a(1) = 0 make phi_a' 1 at A and 0 at B (the curve's tangent there
-#: is the corrected one); the rest makes each correction integrate to zero over the
-#: edge, so a uniform contact load reaches A, M, B as on the quadratic edge, 1:4:1
+#: (xi - 1), with cubics g (coefficients of 1, xi, xi^2, xi^3; g_b(xi) = g_a(1 - xi)):
+#: ``QUARTIC_*`` by default, ``CORRECTION_*`` with ``contact.master_curve =
+#: "consistent"``. g_a(0) = 2 and g_a(1) = 0 make phi_a' 1 at A and 0 at B (the curve's
+#: tangent there is the corrected one); for ``CORRECTION_*`` the rest makes each
+#: correction integrate to zero over the edge, so a uniform contact load reaches A, M, B
+#: as on the quadratic edge, 1:4:1
 #: (of the one-parameter family, the member with the least integral of phi''^2: no
 #: more sign changes than the quartic). With confiner <= 0.3's g_a = 2 (1 - xi) (the
 #: quartic) the corners took 0.467 of an edge's uniform load instead of 1/3 and the mid
