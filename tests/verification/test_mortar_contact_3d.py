@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from confiner.contact._curve import N_CONTROL
 from confiner.contact._grid_surface import grid_surface
 from confiner.contact._mortar3d import (
     FaceSurface,
@@ -179,13 +180,17 @@ def _wavy(x: np.ndarray, gel: np.ndarray) -> np.ndarray:
     return out
 
 
-def test_grid_surface_is_c1_and_meets_the_symmetry_planes_at_right_angles() -> None:
+MASTER_CURVES = pytest.mark.parametrize("consistent", [True, False], ids=["consistent", "quartic"])
+
+
+@MASTER_CURVES
+def test_grid_surface_is_c1_and_meets_the_symmetry_planes_at_right_angles(consistent) -> None:
     """On a bent gel bottom: position and both tangents agree across every shared face
     edge (C1), and the normal has no component across the symmetry planes there."""
     mesh = _quarter_mesh()
     gel = np.arange(mesh.n_points) >= mesh.regions["gel"].min()
     x = _wavy(mesh.points, gel)
-    surf = grid_surface(mesh.points, mesh.faces["gel_bottom"])
+    surf = grid_surface(mesh.points, mesh.faces["gel_bottom"], consistent=consistent)
     s = np.linspace(0.0, 1.0, 7)
     worst_c0 = worst_c1 = 0.0
     compared = 0
@@ -229,13 +234,43 @@ def test_grid_surface_is_c1_and_meets_the_symmetry_planes_at_right_angles() -> N
     assert np.all(normal[:, 2] < 0.0)  # outward from the gel: down
 
 
-def test_grid_master_contact_derivatives_match_finite_differences() -> None:
+@pytest.mark.parametrize(
+    ("consistent", "middle"), [(True, 2.0 / 3.0), (False, 8.0 / 15.0)], ids=["consistent", "quartic"]
+)
+def test_grid_surface_hands_a_uniform_load_on_as_a_quad9_face(consistent, middle) -> None:
+    """Each interior face's 49 weights integrate over (u, v) to the tensor product of one
+    line's: 1/6, 2/3, 1/6 on the face's own nodes and 0 on the neighbours' with the
+    consistent corrections (a quad9 face's split of a uniform load); with the quartic's
+    the mid nodes (the face's own, 0.6, and its neighbours', -1/30 each) take 8/15
+    instead of 2/3, the 2D curve's 0.533."""
+    mesh = _quarter_mesh()
+    surf = grid_surface(mesh.points, mesh.faces["gel_bottom"], consistent=consistent)
+    interior = np.flatnonzero((surf.has_prev.min(axis=1) > 0) & (surf.has_next.min(axis=1) > 0))
+    assert len(interior) >= 4
+    g, gw = np.polynomial.legendre.leggauss(6)  # the weights are of degree 6 per direction
+    g, gw = 0.5 * (g + 1.0), 0.5 * gw
+    uv = np.array([(a, b) for a in g for b in g])
+    wq = np.outer(gw, gw).ravel()
+    line = np.zeros(N_CONTROL)
+    for f in interior:
+        N = surf.jets(np.full(len(uv), f), uv, order=1)[0]
+        integral = (wq @ N).reshape(N_CONTROL, N_CONTROL)
+        u_line = integral.sum(axis=1)
+        np.testing.assert_allclose(integral, np.outer(u_line, u_line), atol=1e-15)
+        line = u_line
+    assert line[[1, 3, 5]].sum() == pytest.approx(middle, abs=1e-14)
+    if consistent:
+        np.testing.assert_allclose(line, [0, 0, 1 / 6, 2 / 3, 1 / 6, 0, 0], atol=1e-15)
+
+
+@MASTER_CURVES
+def test_grid_master_contact_derivatives_match_finite_differences(consistent) -> None:
     """The model's pair (the cell's surface on the C1 gel surface, mirrored controls at
     the symmetry planes): energy gradient and tangent against central differences."""
     mesh = _quarter_mesh()
     gel = np.arange(mesh.n_points) >= mesh.regions["gel"].min()
     surface = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
-    master = grid_surface(mesh.points, mesh.faces["gel_bottom"])
+    master = grid_surface(mesh.points, mesh.faces["gel_bottom"], consistent=consistent)
     pair = MortarContact3D("gel-cell", surface, master, np.full(len(surface), 50.0), near=0.25)
     rng = np.random.default_rng(5)
     x = _wavy(mesh.points, gel) + 0.002 * rng.standard_normal(mesh.points.shape)

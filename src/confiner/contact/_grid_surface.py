@@ -3,9 +3,14 @@
 The 3D counterpart of :mod:`confiner.contact._curve`. The gel's bottom is a tensor
 grid of quad9 faces (x along the columns, y along the rows). Each face becomes the
 tensor product of the 2D construction in both directions: along a grid line, each
-quadratic edge (A, M, B) is the quartic that interpolates A, M, B and, at A and B,
+quadratic edge (A, M, B) is corrected to interpolate A, M, B and, at A and B,
 the average of the two adjacent edges' tangents, linear in the 7 nodes (A', M', A,
-M, B, M'', B''). The face is then
+M, B, M'', B''): the quartic of confiner <= 0.3, or (``contact.master_curve =
+"consistent"``, the default) with corrections of least curvature that integrate to
+zero, so that each factor integrates like the quadratic's 1 : 4 : 1 and a uniform
+load reaches a face's nine nodes as it does a quad9 face's (there is no axis in 3D:
+the symmetry planes are mirrors, so no edge needs the 2D axis edge's first moment).
+The face is then
 
     S(u, v) = sum_ab W_a(u) W_b(v) X_(row a, column b),     u, v in [0, 1],
 
@@ -29,6 +34,8 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from confiner.contact._curve import (
+    CORRECTION_A,
+    CORRECTION_B,
     N_CONTROL,
     QUARTIC_A,
     QUARTIC_B,
@@ -44,7 +51,10 @@ IntArray = NDArray[np.int64]
 CANDIDATE_FACES = 4
 
 
-def _third_derivative(xi: Array, has_prev: Array, has_next: Array) -> Array:
+Shapes = tuple[tuple[float, ...], tuple[float, ...]]
+
+
+def _third_derivative(xi: Array, has_prev: Array, has_next: Array, shapes: Shapes) -> Array:
     """d3/dxi3 of the 7 weights of :func:`confiner.contact._curve._edge_weights`."""
     w = xi**3 - 1.5 * xi**2 + 0.5 * xi
     dw = 3 * xi**2 - 3 * xi + 0.5
@@ -55,17 +65,19 @@ def _third_derivative(xi: Array, has_prev: Array, has_next: Array) -> Array:
         g, dg, d2g, d3g = _cubic_terms(c, xi)
         return d3w * g + 3 * d2w * dg + 3 * dw * d2g + w * d3g
 
-    a = third(QUARTIC_A) * has_prev
-    b = third(QUARTIC_B) * has_next
+    a = third(shapes[0]) * has_prev
+    b = third(shapes[1]) * has_next
     return np.stack([0.5 * a, -2.0 * a, 3.0 * a - 0.5 * b, -2.0 * a + 2.0 * b,
                      0.5 * a - 3.0 * b, 2.0 * b, -0.5 * b], axis=-1)  # fmt: skip
 
 
-def _line_weights(xi: Array, has_prev: Array, has_next: Array, order: int) -> tuple[Array, ...]:
-    w, dw, d2w = _edge_weights(xi, has_prev, has_next)
+def _line_weights(
+    xi: Array, has_prev: Array, has_next: Array, order: int, shapes: Shapes
+) -> tuple[Array, ...]:
+    w, dw, d2w = _edge_weights(xi, has_prev, has_next, *shapes)
     if order < 3:
         return w, dw, d2w
-    return w, dw, d2w, _third_derivative(xi, has_prev, has_next)
+    return w, dw, d2w, _third_derivative(xi, has_prev, has_next, shapes)
 
 
 @dataclass(frozen=True)
@@ -85,6 +97,9 @@ class GridSurface:
         parameter (u along y, v along x); 0 keeps the quadratic's own tangent.
     centres : ndarray of int, shape (F,)
         The centre node of each face (the candidate search).
+    shapes : tuple of two tuples
+        The cubics of the tangent corrections at a line's start and end (the
+        consistent ones, or the quartic's: :func:`grid_surface`).
     """
 
     ids: IntArray
@@ -92,6 +107,7 @@ class GridSurface:
     has_prev: Array
     has_next: Array
     centres: IntArray
+    shapes: Shapes = (CORRECTION_A, CORRECTION_B)
 
     #: The parameter range of every face.
     box = (0.0, 1.0)
@@ -106,8 +122,12 @@ class GridSurface:
     def jets(self, faces: IntArray, uv: Array, order: int = 3) -> tuple[Array, Array, Array, Array]:
         """The basis (k, 49) and its derivatives up to ``order`` (<= 3; higher ones are
         returned as empty arrays) at ``uv`` (k, 2)."""
-        wu = _line_weights(uv[:, 0], self.has_prev[faces, 0], self.has_next[faces, 0], order)
-        wv = _line_weights(uv[:, 1], self.has_prev[faces, 1], self.has_next[faces, 1], order)
+        wu = _line_weights(
+            uv[:, 0], self.has_prev[faces, 0], self.has_next[faces, 0], order, self.shapes
+        )
+        wv = _line_weights(
+            uv[:, 1], self.has_prev[faces, 1], self.has_next[faces, 1], order, self.shapes
+        )
         k = len(faces)
         empty = np.empty((0,))
 
@@ -140,10 +160,15 @@ class GridSurface:
         return np.asarray(cand, dtype=np.int64).reshape(len(p), k)
 
 
-def grid_surface(points: Array, faces: IntArray, tol: float = 1e-9) -> GridSurface:
+def grid_surface(
+    points: Array, faces: IntArray, tol: float = 1e-9, consistent: bool = True
+) -> GridSurface:
     """Build the C1 surface on the structured grid of quad9 ``faces`` (a plane z = const
     in the reference state; x and y grid lines; a grid edge at x = 0 or y = 0 is a
     symmetry plane).
+
+    ``consistent`` (``contact.master_curve = "consistent"``) takes the tangent
+    corrections that integrate to zero along each line; otherwise the quartic's.
 
     Raises
     ------
@@ -200,4 +225,5 @@ def grid_surface(points: Array, faces: IntArray, tol: float = 1e-9) -> GridSurfa
         has_prev=has_prev,
         has_next=has_next,
         centres=centres,
+        shapes=(CORRECTION_A, CORRECTION_B) if consistent else (QUARTIC_A, QUARTIC_B),
     )

@@ -71,7 +71,7 @@ def confiner_supports_3d(
 
 
 def confiner_contacts_3d(
-    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0
+    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0, master_curve: str = "consistent"
 ) -> dict[str, ContactSet]:
     """The three frictionless pairs of the 3D model, by name (see the module).
 
@@ -84,10 +84,15 @@ def confiner_contacts_3d(
         not depend on it).
     stiffness : float
         The stiffer modulus of the pair / E_gel.
+    master_curve : {"consistent", "quartic"}
+        ``contact.master_curve``: the gel surface's tangent corrections
+        (:func:`confiner.contact._grid_surface.grid_surface`).
     """
     kappa = penalty * stiffness
     slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
-    master = grid_surface(mesh.points, mesh.faces["gel_bottom"])
+    master = grid_surface(
+        mesh.points, mesh.faces["gel_bottom"], consistent=master_curve == "consistent"
+    )
     cell_glass = face_points(mesh.points, mesh.faces["cell_surface"])
     gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
     return {
@@ -160,7 +165,9 @@ def build_model_3d(config: Config) -> Model:
             formulation=config.gel.formulation,
         ),
     }
-    contacts = confiner_contacts_3d(mesh, config.contact.penalty, max(config.modulus_ratio, 1.0))
+    contacts = confiner_contacts_3d(
+        mesh, config.contact.penalty, max(config.modulus_ratio, 1.0), config.contact.master_curve
+    )
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
     model = Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)
     model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]

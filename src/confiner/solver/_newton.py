@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,7 +50,14 @@ class NewtonSettings:
     convexify : bool
         Where the tangent is indefinite, take the Newton step with its
         convexified form instead (every element and contact block projected onto
-        the PSD cone, see :meth:`NonlinearProblem.tangent`).
+        the PSD cone, see :meth:`NonlinearProblem.tangent`) ...
+    crawl_steps : int
+        ... unless that many convexified steps in a row have each cut the residual
+        by less than ``crawl_ratio``: then the exact tangent is shifted just enough
+        to be positive definite (:func:`_shifted_exact_step`) until a step is taken
+        whose tangent is positive definite (0: never).
+    crawl_ratio : float
+        See ``crawl_steps``.
     """
 
     residual_rtol: float = 1e-9
@@ -61,6 +69,12 @@ class NewtonSettings:
     max_chord_steps: int = 10
     chord_contraction: float = 0.1
     convexify: bool = True
+    crawl_steps: int = 5
+    crawl_ratio: float = 0.5
+
+
+#: Shifts tried by :func:`_shifted_exact_step`, as multiples of diag(|K|).
+SHIFTS = tuple(10.0**k for k in range(-8, 1))
 
 
 @dataclass
@@ -107,6 +121,30 @@ def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
     return negative > 0
 
 
+def _shifted_exact_step(
+    linear_solver: LinearSolver, K: Any, R: Array, start: int
+) -> tuple[Array, float, int]:
+    """The step of the exact tangent shifted by the smallest ``SHIFTS[k] diag(|K|)``,
+    ``k >= start``, whose factorisation has no negative eigenvalue (a
+    Levenberg-Marquardt step): (step, slope R.dq, k), or the last one tried.
+
+    Where the convexified tangent is much stiffer than the exact one along a soft
+    mode (projected Newton then crawls: on a very soft cell pinched at its rim,
+    637 of 734 iterations lowered the energy by ~1e-8 each), the shifted exact
+    tangent keeps that mode soft and its step follows it.
+    """
+    diag = np.abs(K.diagonal()) + 1e-300
+    k = start
+    while True:
+        dq = -linear_solver.solve(shift_diagonal(K, SHIFTS[k] * diag), R)
+        slope = float(R @ dq)
+        negative = linear_solver.negative_eigenvalues
+        definite = negative == 0 if negative is not None else slope < 0.0
+        if (definite and np.isfinite(slope) and slope < 0.0) or k == len(SHIFTS) - 1:
+            return dq, slope, k
+        k += 1
+
+
 def newton_solve(
     problem: NonlinearProblem,
     q0: Array,
@@ -150,8 +188,11 @@ def newton_solve(
     chord_steps = 0
     convexified = 0
     chord_ok = chord
+    crawling = 0  # convexified steps in a row that barely cut the residual
+    shift = 0  # where the next shifted exact step starts in SHIFTS
     while True:
         convexified_now = False
+        shifted_now = False
         use_chord = chord_ok and chord_steps < settings.max_chord_steps
         if use_chord:
             t0 = time.perf_counter()
@@ -179,7 +220,12 @@ def newton_solve(
             try:
                 dq = -linear_solver.solve(K, R)
                 slope = float(R @ dq)
-                if settings.convexify and _indefinite(linear_solver, slope):
+                crawl = 0 < settings.crawl_steps <= crawling
+                if settings.convexify and crawl and _indefinite(linear_solver, slope):
+                    dq, slope, k = _shifted_exact_step(linear_solver, K, R, shift)
+                    shift = max(k - 1, 0)
+                    shifted_now = True
+                elif settings.convexify and _indefinite(linear_solver, slope):
                     t1 = time.perf_counter()
                     K = problem.tangent(u, geometric=True, convex=True)
                     convex_assembly = time.perf_counter() - t1
@@ -245,7 +291,8 @@ def newton_solve(
             alpha *= 0.5
         timings.line_search += time.perf_counter() - t0
         if log is not None:
-            kind = "chord" if use_chord else ("convexified" if convexified_now else "newton")
+            kind = "chord" if use_chord else "newton"
+            kind = "convexified" if convexified_now else "shifted" if shifted_now else kind
             log(
                 f"{kind} {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
                 f"alpha {alpha:.3g} accepted {accepted} energy {energy:.12e}"
@@ -273,6 +320,10 @@ def newton_solve(
         res_norm = float(np.linalg.norm(R))
         if use_chord and res_norm > settings.chord_contraction * previous:
             chord_ok = False  # contracting too slowly: back to full Newton steps
+        if convexified_now:
+            crawling = crawling + 1 if res_norm > settings.crawl_ratio * previous else 0
+        elif not (use_chord or shifted_now):
+            crawling = 0  # a positive definite tangent: projected Newton again
         scale = max(float(np.linalg.norm(f_int)), 1e-14)
         step = alpha * float(np.abs(dq).max())
         # Above round-off: 100 x eps x |sum of absolute element forces| (big far-field
