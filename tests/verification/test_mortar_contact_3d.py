@@ -235,7 +235,9 @@ def test_grid_surface_is_c1_and_meets_the_symmetry_planes_at_right_angles(consis
 
 
 @pytest.mark.parametrize(
-    ("consistent", "middle"), [(True, 2.0 / 3.0), (False, 8.0 / 15.0)], ids=["consistent", "quartic"]
+    ("consistent", "middle"),
+    [(True, 2.0 / 3.0), (False, 8.0 / 15.0)],
+    ids=["consistent", "quartic"],
 )
 def test_grid_surface_hands_a_uniform_load_on_as_a_quad9_face(consistent, middle) -> None:
     """Each interior face's 49 weights integrate over (u, v) to the tensor product of one

@@ -5,12 +5,12 @@ grid of quad9 faces (x along the columns, y along the rows). Each face becomes t
 tensor product of the 2D construction in both directions: along a grid line, each
 quadratic edge (A, M, B) is corrected to interpolate A, M, B and, at A and B,
 the average of the two adjacent edges' tangents, linear in the 7 nodes (A', M', A,
-M, B, M'', B''): the quartic of confiner <= 0.3, or (``contact.master_curve =
-"consistent"``, the default) with corrections of least curvature that integrate to
-zero, so that each factor integrates like the quadratic's 1 : 4 : 1 and a uniform
-load reaches a face's nine nodes as it does a quad9 face's (there is no axis in 3D:
-the symmetry planes are mirrors, so no edge needs the 2D axis edge's first moment).
-The face is then
+M, B, M'', B''): the quartic (the default), or (``contact.master_curve =
+"consistent"``) with corrections of least curvature that integrate to zero, so
+that each factor integrates like the quadratic's 1 : 4 : 1 and a uniform load
+reaches a face's nine nodes as it does a quad9 face's (there is no axis in 3D: the
+symmetry planes are mirrors, so no edge needs the 2D axis edge's first moment). The
+face is then
 
     S(u, v) = sum_ab W_a(u) W_b(v) X_(row a, column b),     u, v in [0, 1],
 
@@ -107,7 +107,7 @@ class GridSurface:
     has_prev: Array
     has_next: Array
     centres: IntArray
-    shapes: Shapes = (CORRECTION_A, CORRECTION_B)
+    shapes: Shapes = (QUARTIC_A, QUARTIC_B)
 
     #: The parameter range of every face.
     box = (0.0, 1.0)
@@ -161,7 +161,7 @@ class GridSurface:
 
 
 def grid_surface(
-    points: Array, faces: IntArray, tol: float = 1e-9, consistent: bool = True
+    points: Array, faces: IntArray, tol: float = 1e-9, consistent: bool = False
 ) -> GridSurface:
     """Build the C1 surface on the structured grid of quad9 ``faces`` (a plane z = const
     in the reference state; x and y grid lines; a grid edge at x = 0 or y = 0 is a

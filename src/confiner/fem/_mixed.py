@@ -189,9 +189,7 @@ class ProjectedVolumetric3D(ProjectedVolumetric):
         n_elem, n_qp, n, _ = G.shape
         # sum_q g_q J_q G_ai G_bk (E, 3n, 3n), then its (i, k)-swapped twin.
         WG = (g * J)[..., None, None] * G
-        T1 = np.matmul(
-            np.swapaxes(WG.reshape(n_elem, n_qp, -1), 1, 2), G.reshape(n_elem, n_qp, -1)
-        )
+        T1 = np.matmul(np.swapaxes(WG.reshape(n_elem, n_qp, -1), 1, 2), G.reshape(n_elem, n_qp, -1))
         T1 = T1.reshape(n_elem, n, 3, n, 3)
         K += (T1 - T1.transpose(0, 1, 4, 3, 2)).reshape(n_elem, 3 * n, 3 * n)
         return K

@@ -71,7 +71,7 @@ def confiner_supports_3d(
 
 
 def confiner_contacts_3d(
-    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0, master_curve: str = "consistent"
+    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0, master_curve: str = "quartic"
 ) -> dict[str, ContactSet]:
     """The three frictionless pairs of the 3D model, by name (see the module).
 
@@ -84,7 +84,7 @@ def confiner_contacts_3d(
         not depend on it).
     stiffness : float
         The stiffer modulus of the pair / E_gel.
-    master_curve : {"consistent", "quartic"}
+    master_curve : {"quartic", "consistent"}
         ``contact.master_curve``: the gel surface's tangent corrections
         (:func:`confiner.contact._grid_surface.grid_surface`).
     """
