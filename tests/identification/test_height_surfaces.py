@@ -1,6 +1,7 @@
-"""The shipped master surfaces over the cell height h0/D0 (bonded and sliding base,
-each cap pressed by its own height): the hemisphere's column is the 1D table, the
-bonded flat caps' foot, and `confiner identify` picking them from an h0_um column."""
+"""The shipped master surfaces over the cell height h0/D0 (axisymmetric and plane
+strain, bonded and sliding base, each cap pressed by its own height): the hemisphere's
+column is the 1D table, the bonded flat caps' foot, and `confiner identify` picking
+them from an h0_um column."""
 
 from __future__ import annotations
 
@@ -18,10 +19,18 @@ from confiner.identify import identify_cells
 AXIS = "geometry.cell_height"
 
 
-@pytest.fixture(scope="module", params=["bonded", "sliding"])
+KINEMATICS = ("axisymmetric", "plane_strain")
+
+
+@pytest.fixture(
+    scope="module",
+    params=[(k, b) for k in KINEMATICS for b in ("bonded", "sliding")],
+    ids=lambda p: "-".join(p),
+)
 def base_surface(request):
-    config = Config().with_updates({"geometry.cell_base": request.param})
-    return request.param, default_surface(config, axis=AXIS)
+    kinematics, base = request.param
+    config = Config().with_updates({"model.kinematics": kinematics, "geometry.cell_base": base})
+    return base, default_surface(config, axis=AXIS)
 
 
 def test_both_surfaces_are_shipped_and_tie_the_travel_to_the_height(base_surface):
@@ -34,11 +43,13 @@ def test_both_surfaces_are_shipped_and_tie_the_travel_to_the_height(base_surface
     SurfaceInterpolant(surface)  # monotone, down to the foot
 
 
-def test_the_bonded_hemisphere_column_is_the_shipped_1d_table():
+@pytest.mark.parametrize("kinematics", KINEMATICS)
+def test_the_bonded_hemisphere_column_is_the_shipped_1d_table(kinematics):
     """h0/D0 = 0.5 pressed by 0.5 D0 is the 1D table's configuration: the same solves."""
-    surface = default_surface(Config(), axis=AXIS)
+    config = Config().with_updates({"model.kinematics": kinematics})
+    surface = default_surface(config, axis=AXIS)
     ratios, heights, lam, _ = surface.grid()
-    curve = default_curve()
+    curve = default_curve(config)
     table = dict(zip(np.round(curve.ratio, 6), curve.lambda_d, strict=True))
     column = lam[:, list(heights).index(0.5)]
     for ratio, value in zip(ratios, column, strict=True):
@@ -107,7 +118,18 @@ def test_cli_picks_the_height_surface_from_an_h0_column(tmp_path, capsys):
     # A travel of one's own is not the tables' (each cap pressed by its height): refused.
     assert main(["identify", str(cells), "--set", "load.displacement=0.3"]) == 2
     assert "press each cap by its own height" in capsys.readouterr().err
-    # A plane-strain model has no height surface: an error naming what is shipped.
-    args = ["identify", str(cells), "--set", "model.kinematics=plane_strain"]
-    assert main(args) == 2
-    assert "no shipped master surface over geometry.cell_height" in capsys.readouterr().err
+    # A plane-strain model (a cylindrical cell) reads the plane-strain cap surface.
+    pd.DataFrame(
+        {"d0_um": [15.0], "df_um": [16.0], "e_gel_kpa": [5.0], "h0_um": [5.0]}
+    ).to_csv(cells, index=False)
+    out = tmp_path / "plane.csv"
+    args = ["identify", str(cells), "--out", str(out), "--json"]
+    assert main([*args, "--set", "model.kinematics=plane_strain"]) == 0
+    assert "plane_strain-bonded-cap" in json.loads(capsys.readouterr().out)["table_id"]
+    plane = pd.read_csv(out)
+    assert plane["status"][0] == "ok"
+    # A cylinder widens less than a round cap of the same stiffness (the 1D tables at
+    # E_cell/E_gel = 1: 1.041 against 1.092), so the same widening means a softer cell.
+    assert main([*args, "--force"]) == 0
+    capsys.readouterr()
+    assert pd.read_csv(out)["e_cell_pa"][0] > 1.5 * plane["e_cell_pa"][0]

@@ -60,7 +60,7 @@ def test_the_tension_grid_and_the_tasks(tmp_path) -> None:
     assert curve_hash(SHELL, TENSION) != curve_base_config(SHELL, TENSION).digest()
     # The modulus curve's keys and hashes are today's.
     assert curve_hash(Config()) == Config().with_updates({"cell.modulus_ratio": None}).digest()
-    assert curve_hash(Config()) == "e31da04840b6f4d9"
+    assert curve_hash(Config()) == "96275f7f5926e7d2"
 
 
 def test_a_build_resumes_from_its_checkpoint(tmp_path, monkeypatch) -> None:

@@ -166,6 +166,6 @@ def test_cell_height_errors():
 
 
 def test_cell_height_keeps_the_default_digest():
-    assert Config().digest() == "e31da04840b6f4d9"
-    assert Config().with_updates({"geometry.cell_height": 0.5}).digest() == "e31da04840b6f4d9"
-    assert Config().with_updates({"geometry.cell_height": 0.3}).digest() != "e31da04840b6f4d9"
+    assert Config().digest() == "96275f7f5926e7d2"
+    assert Config().with_updates({"geometry.cell_height": 0.5}).digest() == "96275f7f5926e7d2"
+    assert Config().with_updates({"geometry.cell_height": 0.3}).digest() != "96275f7f5926e7d2"

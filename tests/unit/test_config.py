@@ -73,14 +73,10 @@ def test_toml_and_assignments(tmp_path) -> None:
 
 
 def test_digest_is_stable_when_keys_are_added() -> None:
-    # The default configuration's digest (in the shipped tables' ids and the curve
-    # checkpoints): keys added since then, at their defaults, leave it unchanged; set
-    # to another value, they change it. confiner 0.3's model is the default with the
-    # quartic master curve, whose default changed: it keeps 0.3's digest, so points
-    # stored under it are never taken for today's default.
-    assert Config().digest() == "e31da04840b6f4d9"
-    quartic = Config().with_updates({"contact.master_curve": "quartic"})
-    assert quartic.digest() == "96275f7f5926e7d2"
+    # The default configuration's digest of confiner 0.3 (in the shipped tables' ids,
+    # the curve checkpoints and the verification runs): keys added since then, at
+    # their defaults, leave it unchanged; set to another value, they change it.
+    assert Config().digest() == "96275f7f5926e7d2"
     ogden = Config().with_updates({"cell.material": "ogden", "cell.ogden_alpha": [5.0]})
     assert ogden.digest() != Config().digest()
     assert Config.from_dict(ogden.to_dict()) == ogden

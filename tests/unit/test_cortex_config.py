@@ -14,9 +14,9 @@ from tests.conftest import small_config
 def test_the_defaults_are_the_homogeneous_cell_with_todays_digest() -> None:
     config = Config()
     assert config.cell.model == "homogeneous"
-    assert config.digest() == "e31da04840b6f4d9"
-    assert Config().with_updates({"cell.cortex_tension": 0.0}).digest() == "e31da04840b6f4d9"
-    assert Config().with_updates({"cell.model": "cortex_shell"}).digest() != "e31da04840b6f4d9"
+    assert config.digest() == "96275f7f5926e7d2"
+    assert Config().with_updates({"cell.cortex_tension": 0.0}).digest() == "96275f7f5926e7d2"
+    assert Config().with_updates({"cell.model": "cortex_shell"}).digest() != "96275f7f5926e7d2"
 
 
 @pytest.mark.parametrize(

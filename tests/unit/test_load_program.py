@@ -22,7 +22,7 @@ def _load(**updates: object) -> Config:
 def test_the_default_is_todays_ramp_and_keeps_its_digest() -> None:
     config = Config()
     assert piston_program(config) == PistonProgram.ramp(0.5)
-    assert config.digest() == "e31da04840b6f4d9"
+    assert config.digest() == "96275f7f5926e7d2"
     pressure = Config().with_updates({"load.mode": "pressure"})
     assert piston_program(pressure) == PistonProgram.ramp(0.05, kind="pressure")
 

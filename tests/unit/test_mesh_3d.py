@@ -134,4 +134,4 @@ def test_the_configuration_describes_the_3d_mesh() -> None:
         base.with_updates({"geometry.gel_radius": 50.0, "geometry.cell_spacing": 4.0})
     )
     assert np.isclose(np.abs(unit.points[:, :2]).max(), 2.0)
-    assert Config().digest() == "e31da04840b6f4d9"  # the new key at its default
+    assert Config().digest() == "96275f7f5926e7d2"  # the new key at its default

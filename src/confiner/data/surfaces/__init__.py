@@ -1,1 +1,1 @@
-"""Master surfaces shipped with confiner (built by ``make surfaces``; none yet)."""
+"""Master surfaces shipped with confiner (built by ``make surfaces`` from data/surfaces/*.toml)."""
