@@ -119,9 +119,9 @@ def test_cli_picks_the_height_surface_from_an_h0_column(tmp_path, capsys):
     assert main(["identify", str(cells), "--set", "load.displacement=0.3"]) == 2
     assert "press each cap by its own height" in capsys.readouterr().err
     # A plane-strain model (a cylindrical cell) reads the plane-strain cap surface.
-    pd.DataFrame(
-        {"d0_um": [15.0], "df_um": [16.0], "e_gel_kpa": [5.0], "h0_um": [5.0]}
-    ).to_csv(cells, index=False)
+    pd.DataFrame({"d0_um": [15.0], "df_um": [16.0], "e_gel_kpa": [5.0], "h0_um": [5.0]}).to_csv(
+        cells, index=False
+    )
     out = tmp_path / "plane.csv"
     args = ["identify", str(cells), "--out", str(out), "--json"]
     assert main([*args, "--set", "model.kinematics=plane_strain"]) == 0
