@@ -82,7 +82,9 @@ def test_the_solved_state_is_in_equilibrium_with_closed_gaps(solved) -> None:  #
     assert abs(gel_cell[:, 2].sum()) < 1e-10 * scale
     gel_nodes = np.unique(model.mesh.regions["gel"])
     cell_nodes = np.unique(model.mesh.regions["cell"])
-    total = (f_int.reshape(-1, 3) + gel_cell + cell_glass + gel_glass)[:, 2]
+    # The gel's hanging nodes hand their forces on to the nodes they follow (P^T).
+    nodal = f_int + (gel_cell + cell_glass + gel_glass).ravel()
+    total = problem.handed_on(nodal).reshape(-1, 3)[:, 2]
     # The z-reactions: the piston (gel top) and the base (cell), and free DOFs ~0.
     tol = 1e-6 * scale
     on_gel = gel_cell[gel_nodes, 2].sum()

@@ -21,8 +21,10 @@ from confiner.mesh._confiner_mesh import (
     register_cell_shape,
 )
 from confiner.mesh._confiner_mesh3d import (
+    GEL_LAYOUTS_3D,
     MESH_PRESETS_3D,
     SYMMETRIES,
+    TENSOR_PRESETS_3D,
     ConfinerMesh3D,
     MeshSpec3D,
     build_confiner_mesh_3d,
@@ -33,10 +35,12 @@ __all__ = [
     "BOUNDARIES",
     "CELL_RADIUS",
     "CELL_SHAPES",
+    "GEL_LAYOUTS_3D",
     "MESH_PRESETS",
     "MESH_PRESETS_3D",
     "MIN_CORTEX_LAYERS",
     "SYMMETRIES",
+    "TENSOR_PRESETS_3D",
     "Block",
     "CellMesh",
     "CellShapeBuilder",

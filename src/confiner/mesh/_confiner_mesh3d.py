@@ -3,12 +3,20 @@
 Lengths in D0. The cell is the hemisphere of radius 0.5 on the glass z = 0
 (:mod:`confiner.mesh._hemisphere`); the gel the box above it, z in [h, h + H]
 with h the cell's top, x and y in [0, L] (quarter), [-L, L] x [0, L] (half) or
-[-L, L]^2 (none). The gel is a graded tensor grid: uniform elements of
-``gel_size`` over the cell (out to ``gel_near_radius`` and down to
-``gel_near_depth``), then growing by ``gel_growth`` up to ``gel_max_size`` (the 2D
-model's transition layers are not built in 3D yet). A half or full model is the
-quarter mirrored about x = 0 and then y = 0, so the three describe the same
-discretisation of a symmetric problem.
+[-L, L]^2 (none). The gel's layout (``gel_layout``):
+
+- ``"transition"`` (default): nested levels, uniform elements of ``gel_size`` over
+  the cell (out to ``gel_near_radius``, down to ``gel_near_depth``), each level
+  around it twice the size and ``gel_layers`` elements thick, the nodes of a fine
+  level on a coarse face hanging (:mod:`confiner.mesh._nested_gel`); the 2D model's
+  transition layers do the same job with 3:1 templates;
+- ``"tensor"``: a graded tensor grid, uniform ``gel_size`` over the cell, then
+  growing by ``gel_growth`` up to ``gel_max_size`` (its fine columns run through the
+  whole slab: several times the elements). A gel box too narrow for the transition's
+  fine box (a dense culture's unit cell) gets the tensor grid.
+
+A half or full model is the quarter mirrored about x = 0 and then y = 0, so the three
+describe the same discretisation of a symmetric problem.
 """
 
 from __future__ import annotations
@@ -23,13 +31,17 @@ from confiner.fem._element import HEX27
 from confiner.mesh._confiner_mesh import CELL_RADIUS
 from confiner.mesh._grading import uniform_then_geometric, with_midpoints
 from confiner.mesh._hemisphere import hemisphere_octant_grids
-from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored
+from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored_with_map
+from confiner.mesh._nested_gel import HangingNodes, nested_boxes, nested_gel
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 #: The symmetry of a 3D model: which planes bound it.
 SYMMETRIES = ("quarter", "half", "none")
+
+#: The 3D gel's layouts (``mesh.gel_layout``).
+GEL_LAYOUTS_3D = ("transition", "tensor")
 
 
 @dataclass(frozen=True)
@@ -46,14 +58,22 @@ class MeshSpec3D:
         Side of the core cube as a fraction of the cell radius.
     shell_ratio : float
         Growth of the shell's element sizes outwards (< 1: finer at the surface).
+    cell_grading : float
+        Growth of the cell's element sizes away from the axis and the base (> 1:
+        finer at the pole and the base's rim; 1: uniform, the presets).
     gel_size : float
         Gel element size over the cell.
     gel_near_radius, gel_near_depth : float
         Extent (x and y) and depth of the uniformly fine gel region.
     gel_growth : float
-        Growth factor of gel elements beyond it.
+        Growth factor of gel elements beyond it (tensor layout; the transition's
+        outer level beyond its last box).
     gel_max_size : float
         Largest gel element.
+    gel_layout : {"transition", "tensor"}
+        Nested levels with hanging nodes, or the graded tensor grid (module).
+    gel_layers : int
+        Elements of each transition level beyond the level inside it.
     """
 
     cell_core: int = 4
@@ -65,8 +85,15 @@ class MeshSpec3D:
     gel_near_depth: float = 0.5
     gel_growth: float = 1.6
     gel_max_size: float = 10.0
+    gel_layout: str = "tensor"
+    gel_layers: int = 2
+    cell_grading: float = 1.0
 
     def __post_init__(self) -> None:
+        if self.gel_layout not in GEL_LAYOUTS_3D:
+            raise ValueError(f"gel_layout must be one of {GEL_LAYOUTS_3D}, got {self.gel_layout!r}")
+        if self.gel_layers < 1:
+            raise ValueError(f"gel_layers must be >= 1, got {self.gel_layers}")
         if self.cell_core < 1 or self.cell_shell < 1:
             raise ValueError(
                 f"cell_core and cell_shell must be >= 1, got {self.cell_core}, {self.cell_shell}"
@@ -86,11 +113,26 @@ class MeshSpec3D:
             gel_near_depth=self.gel_near_depth,
             gel_growth=self.gel_growth ** (1.0 / factor),
             gel_max_size=self.gel_max_size / factor,
+            gel_layout=self.gel_layout,
+            gel_layers=self.gel_layers,
+            cell_grading=self.cell_grading ** (1.0 / factor),
         )
 
 
-#: 3D resolutions by name; each refinement halves every element size.
+#: 3D resolutions by name (the transition layout); each refinement halves every
+#: element size. The gel's fine box over the cell is 2 elements deep: the levels
+#: below it carry the depth.
 MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
+    "coarse": MeshSpec3D(
+        cell_core=2, cell_shell=2, gel_size=0.125, gel_near_depth=0.25, gel_layout="transition"
+    ),
+    "default": MeshSpec3D(gel_size=0.0625, gel_near_depth=0.125, gel_layout="transition"),
+}
+MESH_PRESETS_3D["fine"] = MESH_PRESETS_3D["default"].refined(2.0)
+
+#: The tensor layout's resolutions (``mesh.gel_layout = "tensor"``; the 3D results of
+#: confiner 0.3's first 3D tables).
+TENSOR_PRESETS_3D: dict[str, MeshSpec3D] = {
     "coarse": MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.25),
     "default": MeshSpec3D(),
     "fine": MeshSpec3D().refined(2.0),
@@ -114,9 +156,15 @@ class ConfinerMesh3D:
         ``cell_symmetry_y`` / ``gel_symmetry_y`` (y = 0).
     faces : mapping of str to ndarray
         Quad9 faces (outward node lists, shape (F, 9)) of ``cell_surface``,
-        ``cell_base``, ``gel_bottom`` and ``gel_top``: the future contact surfaces.
+        ``cell_base``, ``gel_bottom`` and ``gel_top``, and ``gel_contact``: the part
+        of the gel's bottom that is one structured grid (the transition layout's
+        fine box; the tensor layout's whole bottom), the gel-cell pair's master.
     symmetry : str
         ``"quarter"``, ``"half"`` or ``"none"``.
+    hanging : HangingNodes or None
+        The gel's hanging nodes (transition layout), or None.
+    gel_layout : str
+        The layout the gel was built with.
     """
 
     points: Array
@@ -124,6 +172,8 @@ class ConfinerMesh3D:
     boundaries: Mapping[str, IntArray]
     faces: Mapping[str, IntArray]
     symmetry: str
+    hanging: HangingNodes | None = None
+    gel_layout: str = "tensor"
 
     @property
     def n_points(self) -> int:
@@ -161,12 +211,29 @@ def _gel_grid(spec: MeshSpec3D, bottom: float, height: float, half_width: float)
     return np.stack([gx, gy, gz], axis=-1)
 
 
-def _symmetric(points: Array, cells: IntArray, symmetry: str) -> tuple[Array, IntArray]:
-    if symmetry in ("half", "none"):
-        points, cells = mirrored(points, cells, axis=0)
-    if symmetry == "none":
-        points, cells = mirrored(points, cells, axis=1)
-    return points, cells
+def _symmetric(
+    points: Array, cells: IntArray, symmetry: str, hanging: HangingNodes | None = None
+) -> tuple[Array, IntArray, HangingNodes | None]:
+    axes = {"quarter": (), "half": (0,), "none": (0, 1)}[symmetry]
+    for axis in axes:
+        n = len(points)
+        points, cells, node_id = mirrored_with_map(points, cells, axis=axis)
+        if hanging is not None:
+            hanging = HangingNodes.join(
+                [hanging.renumbered(node_id[:n]), hanging.renumbered(node_id[n:])]
+            )
+    return points, cells, hanging
+
+
+def _nested_fits(spec: MeshSpec3D, gel_height: float, gel_half_width: float) -> bool:
+    try:
+        nested_boxes(
+            gel_half_width, gel_height, spec.gel_size, spec.gel_near_radius,
+            spec.gel_near_depth, spec.gel_layers, spec.gel_max_size,
+        )  # fmt: skip
+    except ValueError:
+        return False
+    return True
 
 
 def build_confiner_mesh_3d(
@@ -213,18 +280,34 @@ def build_confiner_mesh_3d(
     if gel_half_width <= R:
         raise ValueError(f"gel_half_width must exceed the cell radius {R}, got {gel_half_width}")
     cell_grids = hemisphere_octant_grids(
-        R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio
-    )
-    cell_pts, cell_cells = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
+        R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio,
+        spec.cell_grading,
+    )  # fmt: skip
+    cell_pts, cell_cells, _ = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
     stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
     cell_pts = cell_pts * stretch
     bottom = R + initial_gap
-    gel_pts, gel_cells = _symmetric(
-        *merge_hex_blocks([_gel_grid(spec, bottom, gel_height, gel_half_width)]), symmetry
-    )
+    layout = spec.gel_layout
+    if layout == "transition" and not _nested_fits(spec, gel_height, gel_half_width):
+        layout = "tensor"  # a narrow box (a culture's unit cell): no room for the levels
+    hanging: HangingNodes | None = None
+    if layout == "transition":
+        gel = nested_gel(
+            bottom, gel_height, gel_half_width, spec.gel_size, spec.gel_near_radius,
+            spec.gel_near_depth, spec.gel_layers, spec.gel_growth, spec.gel_max_size,
+        )  # fmt: skip
+        gel_pts, gel_cells, hanging = _symmetric(gel.points, gel.cells, symmetry, gel.hanging)
+        fine_level = np.tile(gel.level == 0, len(gel_cells) // len(gel.cells))
+    else:
+        gel_pts, gel_cells, _ = _symmetric(
+            *merge_hex_blocks([_gel_grid(spec, bottom, gel_height, gel_half_width)]), symmetry
+        )
+        fine_level = np.ones(len(gel_cells), dtype=bool)
     offset = len(cell_pts)
     points = np.concatenate([cell_pts, gel_pts])
     gel_cells = gel_cells + offset
+    if hanging is not None:
+        hanging = HangingNodes(hanging.nodes + offset, hanging.masters + offset, hanging.weights)
     tol = 1e-9
     x, y, z = points.T
     is_cell = np.arange(len(points)) < offset
@@ -246,6 +329,7 @@ def build_confiner_mesh_3d(
         "cell_base": boundary_faces(cell_cells, sets["cell_base"]),
         "gel_bottom": boundary_faces(gel_cells, sets["gel_bottom"]),
         "gel_top": boundary_faces(gel_cells, sets["gel_top"]),
+        "gel_contact": boundary_faces(gel_cells[fine_level], sets["gel_bottom"]),
     }
     return ConfinerMesh3D(
         points=points,
@@ -253,4 +337,6 @@ def build_confiner_mesh_3d(
         boundaries={k: np.flatnonzero(v) for k, v in sets.items()},
         faces=faces,
         symmetry=symmetry,
+        hanging=hanging,
+        gel_layout=layout,
     )

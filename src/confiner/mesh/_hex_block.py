@@ -60,6 +60,15 @@ def mirrored(
     positively oriented when the mesh's element axis ``axis`` is along x_axis; any
     other element is checked by the region's Jacobian test.
     """
+    merged, cells_out, _ = mirrored_with_map(points, cells, axis, tol)
+    return merged, cells_out
+
+
+def mirrored_with_map(
+    points: Array, cells: IntArray, axis: int, tol: float = 1e-9
+) -> tuple[Array, IntArray, IntArray]:
+    """:func:`mirrored`, and the merged id of every node: ``node_id[i]`` of node i,
+    ``node_id[n + i]`` of its image (n = ``len(points)``)."""
     image = points.copy()
     image[:, axis] *= -1.0
     # Reflection reverses orientation: reorder each mirrored element along the local
@@ -70,7 +79,7 @@ def mirrored(
         sel = local == k
         flipped[sel] = cells[sel][:, mirror_permutation(k)]
     merged, node_id = merge_coincident(np.concatenate([points, image]), tol)
-    return merged, node_id[np.concatenate([cells, flipped + len(points)])]
+    return merged, node_id[np.concatenate([cells, flipped + len(points)])], node_id
 
 
 def _local_axis_along(points: Array, cells: IntArray, axis: int) -> IntArray:

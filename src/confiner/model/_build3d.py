@@ -3,9 +3,12 @@
 The 3D counterpart of :func:`confiner.model.build_model`: the same laws, supports and
 pairs on the hexahedron27 mesh of :func:`confiner.model.config_mesh_3d`. The quarter
 model (default) is held on its symmetry planes x = 0 and y = 0; the gel's top is the
-piston; the gel bottom is the weighted-gap slave on the cell's quad9 faces
-(:class:`~confiner.contact._mortar3d.MortarContact3D`); the cell surface and the gel
-bottom rest on the glass z = 0 (:class:`~confiner.contact.PlaneContact3D`, at nodes).
+piston; the cell's surface is the weighted-gap slave on the gel's C1 bottom
+(:class:`~confiner.contact._mortar3d.MortarContact3D`; the master is the structured
+grid of the gel's fine box over the cell, ``faces["gel_contact"]``); the gel's hanging
+nodes follow their coarse faces (:class:`~confiner.model._constraints.DofConstraints`);
+the cell surface and the gel bottom rest on the glass z = 0
+(:class:`~confiner.contact.PlaneContact3D`, at nodes).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh, ConfinerMesh3D
+from confiner.model._constraints import DofConstraints
 from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._model import Model, Supports
 from confiner.model._unit_cell import lateral_boundary
@@ -91,7 +95,7 @@ def confiner_contacts_3d(
     kappa = penalty * stiffness
     slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
     master = grid_surface(
-        mesh.points, mesh.faces["gel_bottom"], consistent=master_curve == "consistent"
+        mesh.points, mesh.faces["gel_contact"], consistent=master_curve == "consistent"
     )
     cell_glass = face_points(mesh.points, mesh.faces["cell_surface"])
     gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
@@ -169,6 +173,13 @@ def build_model_3d(config: Config) -> Model:
         mesh, config.contact.penalty, max(config.modulus_ratio, 1.0), config.contact.master_curve
     )
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
-    model = Model.assemble(config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports)
+    constraints = (
+        None
+        if mesh.hanging is None
+        else DofConstraints.from_hanging(mesh.hanging, 3, supports.prescribed)
+    )
+    model = Model.assemble(
+        config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports, constraints=constraints
+    )
     model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]
     return model

@@ -4,12 +4,19 @@ from __future__ import annotations
 
 from confiner._errors import ConfigError
 from confiner.config import Config
-from confiner.mesh import MESH_PRESETS_3D, ConfinerMesh3D, build_confiner_mesh_3d
+from confiner.mesh import (
+    MESH_PRESETS_3D,
+    TENSOR_PRESETS_3D,
+    ConfinerMesh3D,
+    build_confiner_mesh_3d,
+)
 
 
 def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     """The 3D mesh of ``config``: ``mesh.preset`` and ``mesh.refinement`` (3D
-    resolutions of the same names), ``geometry.symmetry``, ``geometry.gel_height``
+    resolutions of the same names), ``mesh.gel_layout`` (``"transition"``: nested
+    levels with hanging nodes; ``"tensor"``: the graded tensor grid and its presets,
+    :data:`~confiner.mesh.TENSOR_PRESETS_3D`), ``geometry.symmetry``, ``geometry.gel_height``
     and ``geometry.gel_radius`` (the gel box's half-width), all in D0.
 
     Raises
@@ -37,7 +44,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
             f"mesh.preset = {config.mesh.preset!r} has no 3D resolution; use one of "
             f"{', '.join(map(repr, MESH_PRESETS_3D))} (and mesh.refinement)"
         )
-    spec = MESH_PRESETS_3D[config.mesh.preset]
+    presets = TENSOR_PRESETS_3D if config.mesh.gel_layout == "tensor" else MESH_PRESETS_3D
+    spec = presets[config.mesh.preset]
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
     return build_confiner_mesh_3d(

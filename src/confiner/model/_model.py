@@ -18,6 +18,7 @@ from confiner.fem import SolidBody
 from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
 from confiner.mesh import ConfinerMesh
+from confiner.model._constraints import DofConstraints
 from confiner.model._problem import Problem
 
 Array = NDArray[np.float64]
@@ -86,11 +87,13 @@ class Model:
         contacts: Mapping[str, ContactSet],
         supports: Supports,
         terms: Sequence[GlobalTerm] = (),
+        constraints: DofConstraints | None = None,
     ) -> Model:
         """Join bodies, contact pairs, supports and global terms into a model.
 
         Every region of ``mesh`` needs a body of the same name. ``terms`` are
-        energies of many DOFs at once (the volume penalty of eq. 32-33).
+        energies of many DOFs at once (the volume penalty of eq. 32-33);
+        ``constraints`` DOFs that follow others (the 3D gel's hanging nodes).
         """
         missing = set(mesh.regions) - set(bodies)
         if missing:
@@ -103,6 +106,7 @@ class Model:
             supports.pattern,
             loaded_dofs=supports.loaded_dofs,
             terms=terms,
+            constraints=constraints,
         )
         return cls(config, mesh, kinematics, dict(bodies), dict(contacts), problem)
 

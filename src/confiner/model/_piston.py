@@ -28,7 +28,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem import ReducedAssembler
 from confiner.model._global_terms import add_term_gradients
 from confiner.model._problem import EnergyParts, Problem
 
@@ -66,17 +65,12 @@ class PistonForceProblem(Problem):
             np.zeros(base.n_dofs),
             loaded,
             terms=base.terms,
+            constraints=base.constraints,
         )
         # The base's free DOFs keep their numbers; the piston's DOFs share the last one.
         tied = self.reduced_index.copy()
         tied[loaded] = len(self.free_dofs)
-        self.reduced_index = tied
-        zones = [c.coupled_dofs() for c in self.contacts] + [t.dofs.ravel() for t in self.terms]
-        self.assembler = ReducedAssembler(
-            tied,
-            [b.dofs for b in self.bodies],
-            extra_dofs=np.concatenate(zones) if zones else None,
-        )
+        self._set_unknowns(tied)
         self.force = 0.0
         # A symmetry model (3D quarter, half) carries this share of the piston's force.
         self.force_scale = base.force_scale
@@ -94,11 +88,12 @@ class PistonForceProblem(Problem):
         u = np.zeros(self.n_dofs)
         u[self.free_dofs] = q[:-1]
         u[self.loaded_dofs] = q[-1]
-        return u
+        return self._constrained(u)
 
     def reduce_columns(self, full: Array) -> Array:
         """Rows of the unknowns of a (n_dofs, k) array: the free DOFs', and the sum of
         the piston DOFs' rows for the piston's displacement (they move as one)."""
+        full = self.handed_on(full)
         return np.vstack([full[self.free_dofs], full[self.loaded_dofs].sum(axis=0)])
 
     def travel(self, q: Array) -> float:
@@ -123,7 +118,7 @@ class PistonForceProblem(Problem):
     def gradient(self, u: Array) -> tuple[Array, Array]:
         """Gradient in the unknowns (last entry: reaction on the piston + F) and f_int."""
         f_int = self.internal_force(u)
-        total = add_term_gradients(f_int + self.contact_force(u), self.terms, u)
+        total = self.handed_on(add_term_gradients(f_int + self.contact_force(u), self.terms, u))
         out = np.empty(self.n_free)
         out[:-1] = total[self.free_dofs]
         out[-1] = float(total[self.loaded_dofs].sum()) + self.force / self.force_scale

@@ -14,6 +14,7 @@ from confiner.contact import ContactSet
 from confiner.contact._terms import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
 from confiner.fem._global_term import GlobalTerm
+from confiner.model._constraints import DofConstraints
 from confiner.model._global_terms import add_term_gradients, term_tangent
 from confiner.solver._low_rank import LowRankTangent
 
@@ -70,6 +71,10 @@ class Problem:
         Energy terms coupling many DOFs (volume penalties): added to the energy and
         gradient; with any, :meth:`tangent` returns a
         :class:`~confiner.solver._low_rank.LowRankTangent`.
+    constraints : DofConstraints, optional
+        DOFs that follow others (the 3D gel's hanging nodes): not unknowns; the
+        displacement fills them in, the gradient and tangent are P^T g and P^T K P
+        (:mod:`confiner.model._constraints`).
     """
 
     def __init__(
@@ -81,6 +86,7 @@ class Problem:
         load_pattern: Array,
         loaded_dofs: IntArray,
         terms: Sequence[GlobalTerm] = (),
+        constraints: DofConstraints | None = None,
     ) -> None:
         self.points = np.asarray(points, dtype=float)
         self.bodies = list(bodies)
@@ -92,10 +98,14 @@ class Problem:
         self.prescribed = np.asarray(prescribed, dtype=bool)
         self.load_pattern = np.where(self.prescribed, load_pattern, 0.0)
         self.loaded_dofs = np.asarray(loaded_dofs, dtype=np.int64)
+        self.constraints = constraints if constraints is not None and len(constraints) else None
+        if self.constraints is not None and terms:
+            raise ValueError("global terms with DOF constraints are not supported")
         reduced = np.full(self.n_dofs, -1, dtype=np.int64)
         free = ~self.prescribed
+        if self.constraints is not None:
+            free[self.constraints.slaves] = False
         reduced[free] = np.arange(int(free.sum()))
-        self.reduced_index = reduced
         self.free_dofs = np.flatnonzero(free)
         self.roundoff_floor = 0.0
         #: The whole piston's force over the modelled part's (4 for a 3D quarter model).
@@ -104,14 +114,48 @@ class Problem:
         #: convexified element tangents, summed over every call (profiling only).
         self.contact_time = 0.0
         self.projection_time = 0.0
-        # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
         self.terms = list(terms)
+        self._set_unknowns(reduced)
+
+    def _set_unknowns(self, reduced: IntArray) -> None:
+        """Adopt ``reduced`` (each DOF's unknown, -1 where prescribed or constrained):
+        the assembler works on the unknowns followed by the constrained DOFs, and the
+        prolongation P maps those onto the unknowns."""
+        self.reduced_index = reduced
+        extended = reduced.copy()
+        self._prolongation: sp.csr_matrix | None = None
+        if self.constraints is not None:
+            n_unknowns = int(reduced.max()) + 1
+            slaves = self.constraints.slaves
+            extended[slaves] = n_unknowns + np.arange(len(slaves))
+            self._prolongation = self.constraints.prolongation(reduced, n_unknowns)
+            self._restriction = self._prolongation.T.tocsr()
+        # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
         zones = [c.coupled_dofs() for c in self.contacts] + [t.dofs.ravel() for t in self.terms]
         self.assembler = ReducedAssembler(
-            reduced,
+            extended,
             [b.dofs for b in self.bodies],
             extra_dofs=np.concatenate(zones) if zones else None,
         )
+
+    def _constrained(self, u: Array) -> Array:
+        """``u`` with the constrained DOFs filled in from their masters (in place)."""
+        if self.constraints is not None:
+            self.constraints.apply(u)
+        return u
+
+    def handed_on(self, full: Array) -> Array:
+        """P^T of a global vector or (n_dofs, k) array: each constrained DOF's entry
+        handed on to its masters (their rows are then zero)."""
+        return full if self.constraints is None else self.constraints.transpose(full)
+
+    def _reduced_matrix(self, K: sp.csr_matrix) -> sp.csr_matrix:
+        """P^T K P: the assembled matrix on the unknowns."""
+        if self._prolongation is None:
+            return K
+        out = (self._restriction @ K @ self._prolongation).tocsr()
+        out.sort_indices()
+        return out
 
     @property
     def n_free(self) -> int:
@@ -122,7 +166,7 @@ class Problem:
         """Global displacement vector from free DOFs and load parameter."""
         u = self.load_pattern * load
         u[self.free_dofs] = q
-        return u
+        return self._constrained(u)
 
     def positions(self, u: Array) -> Array:
         """Current nodal positions, shape (n, dim)."""
@@ -165,7 +209,7 @@ class Problem:
         """Reduced gradient of the total energy and the full elastic force vector."""
         f_int = self.internal_force(u)
         total = add_term_gradients(f_int + self.contact_force(u), self.terms, u)
-        return total[self.free_dofs], f_int
+        return self.handed_on(total)[self.free_dofs], f_int
 
     def tangent(
         self, u: Array, geometric: bool = True, convex: bool = False
@@ -199,11 +243,11 @@ class Problem:
             return term_tangent(
                 self.assembler, self.reduce_columns, matrices, blocks, self.terms, u, convex
             )
-        return self.assembler.matrix(matrices, blocks=blocks)
+        return self._reduced_matrix(self.assembler.matrix(matrices, blocks=blocks))
 
     def reduce_columns(self, full: Array) -> Array:
         """Rows of the free DOFs of a (n_dofs, k) array (a low-rank factor)."""
-        return full[self.free_dofs]
+        return self.handed_on(full)[self.free_dofs]
 
     def min_jacobian(self, u: Array) -> float:
         """Smallest volume ratio J over nodes, a 5x5 grid and the Gauss points of every element."""
