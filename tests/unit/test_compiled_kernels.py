@@ -13,7 +13,7 @@ import pytest
 
 from confiner import Config
 from confiner.fem import ReducedAssembler, Region, SolidBody, _compiled
-from confiner.fem._compiled import compiled_kernels_available
+from confiner.fem._compiled import compiled_kernels_available, missing_block_entries
 from confiner.fem._kinematics import Axisymmetric, PlaneStrain
 from confiner.materials import NeoHooke
 from confiner.model import build_model, solve
@@ -171,9 +171,16 @@ def test_compiled_scatter_equals_bincount_assembly() -> None:
     assert np.array_equal(fast.data, slow.data)  # same summation order: bitwise equal
 
 
-def test_contact_blocks_scattered_straight_into_the_pattern() -> None:
+@pytest.mark.parametrize("large_zone", [False, True], ids=["summed-first", "grown-first"])
+def test_contact_blocks_scattered_straight_into_the_pattern(monkeypatch, large_zone) -> None:
     """The contact stencils of a real contact state: scattered by CSR position (compiled
-    path) or summed on the local index first (numpy path), the same matrix."""
+    path) or summed on the local index first (numpy path), the same matrix. New couplings
+    are summed on the local index first (a small zone) or grow the pattern entry by entry
+    (a zone above ``LOCAL_SUM_LIMIT``, the 3D gel-cell pair's): the same matrix too."""
+    import confiner.fem._assembly as assembly
+
+    if large_zone:
+        monkeypatch.setattr(assembly, "LOCAL_SUM_LIMIT", 0)
     config = Config().with_updates({"mesh.preset": "coarse", "load.displacement": 0.3})
     model = build_model(config)
     result = solve(model)
@@ -187,8 +194,11 @@ def test_contact_blocks_scattered_straight_into_the_pattern() -> None:
     blocks = [(d, h) for c in problem.contacts for d, _, h in c.contribution(x).blocks if len(d)]
     assert sum(len(d) for d, _ in blocks) > 20
     zero = [np.zeros((b.n_cells, 18, 18)) for b in problem.bodies]
-    first = assembler.matrix(zero, blocks=blocks)  # may grow the pattern (summing path)
-    assert assembler._block_positions(blocks) is not None  # now every entry is in it
+    first = assembler.matrix(zero, blocks=blocks)  # may grow the pattern
+    n1 = len(assembler._local_reduced) + 1
+    table = assembler._compiled_table()
+    for d, v in assembler._local_blocks(blocks):  # now every entry is in it
+        assert len(missing_block_entries(d, v, table, n1)) == 0
     direct = assembler.matrix(zero, blocks=blocks)
     scatter, assembler._scatter = assembler._scatter, None
     try:

@@ -261,10 +261,13 @@ def point_surface_gap(
     v_xixi[:, :3] = -np.moveaxis(tt, 3, 1)
     v_xixi[:, 3:6] = np.moveaxis(ttt[:, 0], 3, 1)
     v_xixi[:, 6:9] = np.moveaxis(ttt[:, 1], 3, 1)
-    G_w = np.einsum("kvw,kv->kw", L, f_v)
-    fL = np.einsum("kuv,kvw->kuw", f_vv, L)
-    G_ww = np.einsum("kuw,kuz->kwz", L, fL)
-    G_wxi = np.einsum("kuw,kub->kwb", fL, v_xi) + np.einsum("kvwb,kv->kwb", v_wxi, f_v)
+    # Batched matrix products (BLAS) for the (n_w x n_w) terms: einsum does these
+    # without BLAS, 4-5x slower.
+    G_w = np.matmul(f_v[:, None, :], L)[:, 0]
+    fL = np.matmul(f_vv, L)
+    Lt = np.swapaxes(L, 1, 2)
+    G_ww = np.matmul(Lt, fL)
+    G_wxi = np.matmul(np.swapaxes(fL, 1, 2), v_xi) + np.einsum("kvwb,kv->kwb", v_wxi, f_v)
     G_xixi = np.einsum("kub,kuv,kvc->kbc", v_xi, f_vv, v_xi) + np.einsum(
         "kv,kvbc->kbc", f_v, v_xixi
     )
@@ -275,10 +278,11 @@ def point_surface_gap(
     R_w = np.einsum("kav,kvw->kaw", R_v, L)
     R_xi = np.einsum("kav,kvb->kab", R_v, v_xi)
     xi_w = -np.linalg.solve(R_xi, R_w)  # (k, 2, n_w)
-    cross = np.einsum("kwb,kbz->kwz", G_wxi, xi_w)
-    hess = (
-        G_ww + cross + np.swapaxes(cross, 1, 2) + np.einsum("kbw,kbc,kcz->kwz", xi_w, G_xixi, xi_w)
-    )
+    cross = np.matmul(G_wxi, xi_w)
+    hess = G_ww
+    hess += cross
+    hess += np.swapaxes(cross, 1, 2)
+    hess += np.matmul(np.swapaxes(xi_w, 1, 2), np.matmul(G_xixi, xi_w))
     return g, G_w, hess
 
 

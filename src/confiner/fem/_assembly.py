@@ -8,10 +8,22 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from confiner.fem._compiled import compiled_kernels_available, scatter_add
+from confiner.fem._compiled import (
+    compiled_kernels_available,
+    local_position_table,
+    missing_block_entries,
+    scatter_add,
+    scatter_blocks,
+)
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+#: Largest (local DOFs + 1)^2 for which new contact couplings are summed on a dense
+#: local index before they join the pattern (the 2D contact zones). Above it (the 3D
+#: gel-cell zone: 5000+ local DOFs, a 28 M-entry sum per new coupling) the missing
+#: entries grow the pattern first and the blocks are scattered straight into it.
+LOCAL_SUM_LIMIT = 4_000_000
 
 
 class ReducedAssembler:
@@ -82,7 +94,7 @@ class ReducedAssembler:
             keys.append((red[:, None] * self.n_free + red[None, :]).ravel())
         self.pattern_changes = 0
         self._local_table: IntArray | None = None  # see _local_positions
-        self._block_table: IntArray | None = None  # see _block_positions
+        self._block_table: IntArray | None = None  # see _compiled_table
         self._scatter: list[IntArray] | None = None
         all_keys = np.sort(np.concatenate(keys))  # sort + neighbour test: 5x faster than unique
         self._set_pattern(all_keys[np.concatenate([[True], all_keys[1:] != all_keys[:-1]])])
@@ -148,41 +160,34 @@ class ReducedAssembler:
         A table of every local pair's position is kept per pattern: a gather
         instead of a search of the whole pattern per assembly.
         """
+        n = len(self._local_reduced)
+        if self._scatter is not None:  # compiled: the (n + 1)^2 table, one pass to build
+            return self._compiled_table()[(flat // n) * (n + 1) + flat % n]
         if self._local_table is None:
-            n = len(self._local_reduced)
             self._local_table = self._find(self._local_keys(np.arange(n * n)))
         return self._local_table[flat]
 
-    def _block_positions(
-        self, blocks: Sequence[tuple[IntArray, Array]]
-    ) -> list[tuple[IntArray, Array]] | None:
-        """CSR positions of every entry of the dense blocks, or None if one is missing.
-
-        Entries in a prescribed row or column get -2 (dropped by the scatter). A
-        table over the (n + 1)^2 local pairs (n: the local DOFs, plus the dummy
-        slot of the prescribed ones) is kept per pattern. Where every entry is in
-        the pattern (all but the assemblies that grow it), the blocks are then
-        scattered straight into the CSR data: no dense local sum.
-        """
+    def _compiled_table(self) -> IntArray:
+        """The CSR position of every pair of local DOFs, flat (n + 1)^2 (-1: not in the
+        pattern; -2: the prescribed DOFs' dummy slot), built per pattern in one compiled
+        pass over the local rows: a gather instead of a search per assembly."""
         assert self._local is not None
-        n = len(self._local_reduced)
         if self._block_table is None:
-            table = np.full((n + 1, n + 1), -2, dtype=np.int64)
-            table[:n, :n] = self._local_positions(np.arange(n * n)).reshape(n, n)
-            self._block_table = table.ravel()
+            self._block_table = local_position_table(
+                self.indptr, self.indices, self._local_reduced, self._local
+            )
+        return self._block_table
+
+    def _local_blocks(
+        self, blocks: Sequence[tuple[IntArray, Array]]
+    ) -> list[tuple[IntArray, Array]]:
+        """The blocks with their DOFs on the local index (the dummy slot for prescribed)."""
         out = []
         for dofs, values in blocks:
             local = self._local_global[dofs]
             if np.any(local < 0):
                 raise ValueError("extra matrix entries outside the declared extra_dofs")
-            positions = self._block_table[local[:, :, None] * (n + 1) + local[:, None, :]].ravel()
-            vals = np.ascontiguousarray(values, dtype=float).ravel()
-            missing = positions == -1
-            if np.any(missing):
-                if np.any(vals[missing] != 0.0):
-                    return None  # a new coupling: the summing path grows the pattern
-                positions[missing] = -2  # exact zeros outside the pattern: nothing to add
-            out.append((positions, vals))
+            out.append((np.ascontiguousarray(local), values))
         return out
 
     def _find(self, key: IntArray) -> IntArray:
@@ -263,12 +268,27 @@ class ReducedAssembler:
             parts.append(self._reduced_entries(*coo))
         blocks = [b for b in blocks if len(b[0])]
         local_sums: tuple[IntArray, Array] | None = None
-        direct: list[tuple[IntArray, Array]] | None = None
+        local_blocks: list[tuple[IntArray, Array]] = []
+        grow_local: IntArray | None = None
         if blocks and self._local is not None and self._scatter is not None:
-            direct = self._block_positions(blocks)
-        if blocks and self._local is not None:
-            if direct is None:
+            # Compiled: the blocks go straight into the CSR data through the local
+            # position table; new couplings are summed on the local index first (small
+            # zones), or grow the pattern entry by entry (large ones).
+            n1 = len(self._local_reduced) + 1
+            local_blocks = self._local_blocks(blocks)
+            table = self._compiled_table()
+            new = [missing_block_entries(d, v, table, n1) for d, v in local_blocks]
+            missing_local = np.concatenate(new) if new else np.zeros(0, np.int64)
+            if len(missing_local) and n1 * n1 <= LOCAL_SUM_LIMIT:
                 local_sums = self._sum_blocks_on_local(blocks)
+                local_blocks = []
+            elif len(missing_local):
+                pairs = np.unique(missing_local)
+                grow_local = (
+                    self._local_reduced[pairs // n1] * self.n_free + self._local_reduced[pairs % n1]
+                )
+        elif blocks and self._local is not None:
+            local_sums = self._sum_blocks_on_local(blocks)
         elif blocks:
             parts += [
                 self._reduced_entries(
@@ -286,6 +306,8 @@ class ReducedAssembler:
         if local_sums is not None:
             flat = local_sums[0]
             missing.append(self._local_keys(flat[self._local_positions(flat) < 0]))
+        if grow_local is not None:
+            missing.append(grow_local)
         if missing:
             self._grow(np.concatenate(missing))
         extra: list[tuple[IntArray, Array]] = []
@@ -298,8 +320,11 @@ class ReducedAssembler:
             data = np.zeros(self.nnz)
             for k, pos in zip(element_matrices, self._scatter, strict=True):
                 scatter_add(pos, np.ascontiguousarray(k).reshape(-1), data)
-            for positions, vals in direct or ():
-                scatter_add(positions, vals, data)
+            if local_blocks:
+                table = self._compiled_table()  # rebuilt if the pattern grew
+                n1 = len(self._local_reduced) + 1
+                for local, vals in local_blocks:
+                    scatter_blocks(local, vals, table, n1, data)
         else:
             values = np.concatenate(
                 [k[m] for k, m in zip(element_matrices, self._masks, strict=True)]

@@ -407,6 +407,86 @@ def scatter_add(positions: NDArray[np.int64], values: Array, data: Array) -> Non
     _scatter_add(positions, values, data)
 
 
+@jit
+def _fill_local_table(indptr, indices, local_reduced, local_of, n1, table):
+    """table[i * n1 + j] = CSR position of (local i, local j), for every pattern entry
+    among the local DOFs (the rest of the table is left as it is)."""
+    for i in range(local_reduced.shape[0]):
+        r = local_reduced[i]
+        for p in range(indptr[r], indptr[r + 1]):
+            j = local_of[indices[p]]
+            if j >= 0:
+                table[i * n1 + j] = p
+
+
+def local_position_table(
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    local_reduced: NDArray[np.int64],
+    local_of: NDArray[np.int64],
+) -> NDArray[np.int64]:
+    """The CSR position of every pair of local DOFs, flat (n + 1)^2 with n local DOFs:
+    -1 where the pattern has no entry, -2 in the last row and column (the prescribed
+    DOFs' dummy slot). One pass over the local rows of the pattern."""
+    n = len(local_reduced)
+    n1 = n + 1
+    table = np.full((n1, n1), -1, dtype=np.int64)
+    table[n, :] = -2
+    table[:, n] = -2
+    flat = table.ravel()
+    _fill_local_table(indptr, indices, local_reduced, local_of, n1, flat)
+    return flat
+
+
+@jit
+def _missing_block_entries(local, values, table, n1, out):
+    """Flat local pairs i * n1 + j of the nonzero block entries outside the pattern,
+    written to ``out`` (as many as fit); returns how many there are."""
+    count = 0
+    for b in range(local.shape[0]):
+        for i in range(local.shape[1]):
+            row = local[b, i] * n1
+            for j in range(local.shape[1]):
+                if table[row + local[b, j]] == -1 and values[b, i, j] != 0.0:
+                    if count < out.shape[0]:
+                        out[count] = row + local[b, j]
+                    count += 1
+    return count
+
+
+def missing_block_entries(
+    local: NDArray[np.int64], values: Array, table: NDArray[np.int64], n1: int
+) -> NDArray[np.int64]:
+    """The flat local pairs of the nonzero entries of dense blocks (local DOFs (k, m),
+    values (k, m, m)) that the pattern lacks (with repeats)."""
+    out = np.empty(1024, dtype=np.int64)
+    count = _missing_block_entries(local, values, table, n1, out)
+    if count > len(out):
+        out = np.empty(count, dtype=np.int64)
+        _missing_block_entries(local, values, table, n1, out)
+    return out[:count]
+
+
+@jit
+def _scatter_blocks(local, values, table, n1, data):
+    for b in range(local.shape[0]):
+        for i in range(local.shape[1]):
+            row = local[b, i] * n1
+            for j in range(local.shape[1]):
+                pos = table[row + local[b, j]]
+                if pos >= 0:
+                    data[pos] += values[b, i, j]
+
+
+def scatter_blocks(
+    local: NDArray[np.int64], values: Array, table: NDArray[np.int64], n1: int, data: Array
+) -> None:
+    """Add dense blocks (local DOFs (k, m), values (k, m, m)) into CSR ``data`` through
+    the local position table, entry by entry in order (bitwise the sum of
+    :func:`scatter_add` over the blocks' positions); entries at -1 or -2 are skipped."""
+    _scatter_blocks(local, np.ascontiguousarray(values, dtype=float), table, n1, data)
+
+
 class CompiledBody:
     """Energy, element forces, element tangents and the J check of one body, compiled.
 
