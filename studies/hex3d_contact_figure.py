@@ -66,6 +66,7 @@ def main() -> None:
         {
             "model.kinematics": "3d",
             "mesh.preset": args.preset,
+            "mesh.gel_layout": "tensor",  # the layout of its records
             "mesh.refinement": args.refinement,
             "cell.modulus_ratio": 1.0,
             "geometry.gel_height": 3.0,

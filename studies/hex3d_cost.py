@@ -38,7 +38,9 @@ def run_case(preset: str, refinement: float, newton: bool) -> dict[str, object]:
 
     out: dict[str, object] = {"preset": preset, "refinement": refinement}
     t0 = time.perf_counter()
-    config = Config().with_updates({"mesh.preset": preset, "mesh.refinement": refinement})
+    config = Config().with_updates(  # the tensor layout: no hanging nodes here
+        {"mesh.preset": preset, "mesh.refinement": refinement, "mesh.gel_layout": "tensor"}
+    )
     mesh = config_mesh_3d(config)
     out["mesh_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()

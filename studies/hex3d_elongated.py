@@ -41,6 +41,7 @@ def main() -> None:
             {
                 "model.kinematics": "3d",
                 "mesh.preset": args.preset,
+                "mesh.gel_layout": "tensor",  # the layout of its records
                 "cell.modulus_ratio": ratio,
                 "geometry.gel_height": 3.0,
                 "geometry.gel_radius": 10.0,

@@ -30,6 +30,7 @@ def main() -> None:
                     **base,
                     "model.kinematics": kin,
                     "mesh.preset": preset,
+                    "mesh.gel_layout": "tensor",  # the layout of its records
                     "cell.formulation": fm,
                     "gel.formulation": fm,
                 }

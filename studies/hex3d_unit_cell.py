@@ -31,6 +31,7 @@ def main() -> None:
                 {
                     "model.kinematics": kinematics,
                     "mesh.preset": preset,
+                    "mesh.gel_layout": "tensor",  # the layout of its records
                     "cell.modulus_ratio": 1.0,
                     "geometry.gel_height": 3.0,
                     "geometry.cell_spacing": spacing,

@@ -1,8 +1,10 @@
 """The 3D quarter model against the axisymmetric model (issue 17, the seed's question).
 
 Usage: ``python studies/hex3d_vs_axisym.py [--ratios 1 10 0.3 0.1] [--presets coarse
-default] [--out docs/data/hex3d_vs_axisym.jsonl]`` (a preset ``name@r`` is that preset
-at ``mesh.refinement = r``, e.g. ``coarse@0.5``). The attached bonded hemisphere
+default] [--layout transition] [--out docs/data/hex3d_vs_axisym.jsonl]`` (a preset
+``name@r`` is that preset at ``mesh.refinement = r``, e.g. ``coarse@0.5``; ``--layout``
+the 3D gel's ``mesh.gel_layout``, recorded as ``gel_layout``: records without it are
+the tensor layout's, confiner 0.3's first 3D table). The attached bonded hemisphere
 under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel box of
 half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
 box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
@@ -20,7 +22,9 @@ from _hex3d_record import append_record, solve_record
 GEL_HEIGHT, HALF_WIDTH, AREA_RADIUS = 3.0, 10.0, 11.28
 
 
-def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str, object]:
+def case(
+    kinematics: str, ratio: float, preset: str, radius: float, layout: str = "transition"
+) -> dict[str, object]:
     from confiner import Config
 
     name, _, refinement = preset.partition("@")  # "coarse@0.5": a preset at a refinement
@@ -32,19 +36,26 @@ def case(kinematics: str, ratio: float, preset: str, radius: float) -> dict[str,
             "mesh.refinement": float(refinement or 1.0),
             "geometry.gel_height": GEL_HEIGHT,
             "geometry.gel_radius": radius,
+            "mesh.gel_layout": layout,
         }
     )
-    return solve_record(
-        config, kinematics=kinematics, modulus_ratio=ratio, preset=preset, gel_radius=radius
-    )
+    fields = {"kinematics": kinematics, "modulus_ratio": ratio, "preset": preset}
+    fields["gel_radius"] = radius
+    if kinematics == "3d":
+        fields["gel_layout"] = layout
+    return solve_record(config, **fields)
+
+
+def _layout(record: dict[str, object]) -> str:
+    return str(record.get("gel_layout", "tensor"))
 
 
 def table(records: list[dict[str, object]]) -> str:
     """The comparison as a markdown table: per ratio the 2D band and each 3D mesh."""
     rows = [
-        "| E_cell/E_gel | 2D lambda_d (R = 10 .. 11.28) | 3D mesh | DOF | 3D lambda_d | "
+        "| E_cell/E_gel | 2D lambda_d (R = 10 .. 11.28) | 3D gel | 3D mesh | DOF | 3D lambda_d | "
         "3D - 2D | (lambda_d - 1) 3D / 2D | 3D height (2D) | penetration | Newton | wall |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     ratios = sorted({float(r["modulus_ratio"]) for r in records}, reverse=True)  # type: ignore[arg-type]
     for ratio in ratios:
@@ -56,11 +67,12 @@ def table(records: list[dict[str, object]]) -> str:
         lo, hi = sorted(float(r["lambda_d"]) for r in ref)  # type: ignore[arg-type]
         h2 = float(ref[0]["height"])  # type: ignore[arg-type]
         three = [r for r in records if r["kinematics"] == "3d" and r["modulus_ratio"] == ratio]
-        for r in sorted(three, key=lambda rec: int(rec["n_dofs"])):  # type: ignore[call-overload]
+        for r in sorted(three, key=lambda rec: (_layout(rec), int(rec["n_dofs"]))):  # type: ignore[call-overload]
             lam = float(r["lambda_d"])  # type: ignore[arg-type]
             mid = 0.5 * (lo + hi)
             rows.append(
-                f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {r['preset']} | {r['n_dofs']} | "
+                f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | {r['preset']} | "
+                f"{r['n_dofs']} | "
                 f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {(lam - 1) / (mid - 1):.3f} | "
                 f"{float(r['height']):.4f} "  # type: ignore[arg-type]
                 f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['newton_iterations']} | "  # type: ignore[arg-type]
@@ -74,6 +86,7 @@ def main() -> None:
     parser.add_argument("--ratios", type=float, nargs="+", default=[1.0, 10.0, 0.3, 0.1])
     parser.add_argument("--presets", nargs="+", default=["coarse", "default"])
     parser.add_argument("--out", default="docs/data/hex3d_vs_axisym.jsonl")
+    parser.add_argument("--layout", default="transition", choices=["transition", "tensor"])
     parser.add_argument("--table", action="store_true", help="print the markdown table only")
     args = parser.parse_args()
     out = Path(args.out)
@@ -84,12 +97,15 @@ def main() -> None:
     if out.exists():
         for line in out.read_text().splitlines():
             rec = json.loads(line)
-            done.add((rec["kinematics"], rec["modulus_ratio"], rec["preset"], rec["gel_radius"]))
+            layout = _layout(rec) if rec["kinematics"] == "3d" else "transition"
+            done.add(
+                (rec["kinematics"], rec["modulus_ratio"], rec["preset"], rec["gel_radius"], layout)
+            )
     todo = []
     for ratio in args.ratios:
-        todo += [("axisymmetric", ratio, "default", HALF_WIDTH)]
-        todo += [("axisymmetric", ratio, "default", AREA_RADIUS)]
-        todo += [("3d", ratio, preset, HALF_WIDTH) for preset in args.presets]
+        todo += [("axisymmetric", ratio, "default", HALF_WIDTH, "transition")]
+        todo += [("axisymmetric", ratio, "default", AREA_RADIUS, "transition")]
+        todo += [("3d", ratio, preset, HALF_WIDTH, args.layout) for preset in args.presets]
     for key in todo:
         if key in done:
             continue

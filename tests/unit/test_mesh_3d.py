@@ -135,3 +135,22 @@ def test_the_configuration_describes_the_3d_mesh() -> None:
     )
     assert np.isclose(np.abs(unit.points[:, :2]).max(), 2.0)
     assert Config().digest() == "96275f7f5926e7d2"  # the new key at its default
+
+
+def test_a_graded_cell_is_finer_at_the_pole_and_still_a_hemisphere() -> None:
+    """``cell_grading`` > 1 (the 3D Hertz study's mesh): conforming, positive
+    Jacobians, the surface on the sphere, the volume as accurate, the pole's elements
+    several times smaller than the uniform mesh's."""
+    exact = 2.0 * np.pi / 3.0 * R**3 / 4.0
+    sizes = {}
+    for grading in (1.0, 1.5):
+        spec = MeshSpec3D(cell_core=6, cell_shell=3, gel_size=0.5, cell_grading=grading)
+        mesh = build_confiner_mesh_3d(spec, **SMALL_GEL)
+        region = Region(mesh.points, mesh.regions["cell"], HEX27)  # raises on a bad Jacobian
+        assert abs(np.sum(region.det * region.weights) / exact - 1.0) < 1e-4
+        surface = mesh.points[mesh.boundaries["cell_surface"]]
+        assert np.allclose(np.linalg.norm(surface, axis=1), R)
+        near_pole = surface[surface[:, 2] > 0.0]
+        radial = np.sort(np.hypot(near_pole[:, 0], near_pole[:, 1]))
+        sizes[grading] = radial[radial > 1e-12][0]  # the first node off the axis
+    assert sizes[1.5] < 0.4 * sizes[1.0]

@@ -241,3 +241,54 @@ def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
         errors.append(r.lambda_d / reference.lambda_d - 1.0)
     assert errors[0] < errors[1] < 0.0
     assert abs(errors[1]) < 0.007
+
+
+def test_a_neighbouring_cell_shields_its_side() -> None:
+    """geometry.neighbour_distance: the half model with the mid-plane x = distance / 2 a
+    symmetry plane. The gel runs from x = -L to the mid-plane, whose nodes are held in
+    x; the cell is no longer symmetric about x = 0 (it reaches differently towards and
+    away from its neighbour). How much a neighbour changes the widening is the
+    study's (studies/hex3d_neighbours.py, docs/3d.md): this one-element cell is far
+    too coarse for it. The limit is exact: with the neighbour at twice the box's
+    half-width and roller sides, the mid-plane is the box's side and the model is the
+    isolated cell's (the same mesh, mirrored), to the solver's tolerance."""
+    config = Config().with_updates(
+        SMALL | {"geometry.symmetry": "half", "geometry.neighbour_distance": 1.5}
+    )
+    model = build_model(config)
+    points = model.mesh.points
+    assert points[:, 0].min() == pytest.approx(-2.0) and points[:, 0].max() == pytest.approx(0.75)
+    plane = model.mesh.boundaries["gel_neighbour_plane"]
+    assert len(plane) and np.allclose(points[plane, 0], 0.75)
+    dofs = np.arange(points.size).reshape(-1, 3)
+    assert model.problem.prescribed[dofs[plane, 0]].all()
+    result = solve(model)
+    assert result.steps, result.reason
+    fp = result.footprint
+    assert fp["lambda_plus_x"] > 1.0 and fp["lambda_minus_x"] > 1.0
+    assert abs(fp["lambda_plus_x"] - fp["lambda_minus_x"]) > 1e-5
+    rollers = SMALL | {"geometry.lateral": "roller", "mesh.gel_layout": "tensor"}
+    far = solve(
+        build_model(
+            Config().with_updates(
+                rollers | {"geometry.symmetry": "half", "geometry.neighbour_distance": 4.0}
+            )
+        )
+    )
+    alone = solve(build_model(Config().with_updates(rollers)))
+    assert far.steps and alone.steps
+    for key in ("lambda_plus_x", "lambda_minus_x"):
+        assert far.footprint[key] == pytest.approx(alone.footprint["lambda_x"], rel=1e-7)
+    assert far.footprint["lambda_y"] == pytest.approx(alone.footprint["lambda_y"], rel=1e-7)
+    assert far.piston_force == pytest.approx(alone.piston_force, rel=1e-6)
+
+
+def test_a_neighbour_needs_the_half_model_and_3d() -> None:
+    with pytest.raises(ConfigError, match=r"geometry\.symmetry = 'half'"):
+        Config().with_updates({"geometry.neighbour_distance": 2.0})
+    with pytest.raises(ConfigError, match=r"model\.kinematics = '3d'"):
+        build_model(
+            Config().with_updates({"geometry.symmetry": "half", "geometry.neighbour_distance": 2.0})
+        )
+    with pytest.raises(ConfigError, match="outside"):
+        Config().with_updates({"geometry.symmetry": "half", "geometry.neighbour_distance": 1.0})

@@ -125,6 +125,8 @@ SYMMETRY_CHOICES = ("quarter", "half", "none")
 MIN_CELL_SPACING = 1.0
 #: Largest footprint aspect ratio of the elongated 3D cell (``geometry.cell_aspect``).
 MAX_CELL_ASPECT = 3.0
+#: Range of the neighbouring cell's centre distance / D0 (``geometry.neighbour_distance``).
+NEIGHBOUR_DISTANCE_RANGE = (1.2, 20.0)
 #: Largest cell spacing / D0 (beyond it, use ``lateral = "roller"`` with ``gel_radius``).
 MAX_CELL_SPACING = 2000.0
 _DEFAULT_GEL_RADIUS = 50.0
@@ -152,6 +154,10 @@ class GeometryConfig:
     minor axis: 1 the hemisphere, above it a half-ellipsoid of the same height whose
     footprint has the area of a D0 disc (axes D0 sqrt(aspect) along x and
     D0 / sqrt(aspect) along y).
+    ``neighbour_distance`` (3D only, with ``symmetry = "half"``) puts an identical
+    cell at that centre distance along +x (in D0): the plane halfway between the two
+    is a symmetry plane, so the model is the cell and its half of the gel towards the
+    neighbour, the whole gel on its other side (``confiner.mesh.build_confiner_mesh_3d``).
     """
 
     cell_shape: str = "attached_hemisphere"
@@ -163,9 +169,24 @@ class GeometryConfig:
     cell_height: float = 0.5
     symmetry: str = "quarter"
     cell_aspect: float = 1.0
+    neighbour_distance: float | None = None
 
     def __post_init__(self) -> None:
         _check_choice("geometry.symmetry", self.symmetry, SYMMETRY_CHOICES)
+        if self.neighbour_distance is not None:
+            _check_range("geometry.neighbour_distance", self.neighbour_distance,
+                         *NEIGHBOUR_DISTANCE_RANGE)  # fmt: skip
+            if self.symmetry != "half":
+                raise ConfigError(
+                    f"geometry.neighbour_distance needs geometry.symmetry = 'half' (got "
+                    f"{self.symmetry!r}): a neighbour along x leaves only the plane y = 0 "
+                    "as a symmetry plane"
+                )
+            if self.cell_spacing is not None:
+                raise ConfigError(
+                    "geometry.neighbour_distance (one neighbour) and geometry.cell_spacing "
+                    "(a square array) describe different cultures; give one or the other"
+                )
         _check_range("geometry.cell_aspect", self.cell_aspect, 1.0, MAX_CELL_ASPECT)
         _check_choice(
             "geometry.cell_shape", self.cell_shape, ("attached_hemisphere", "suspended_sphere")
@@ -440,6 +461,7 @@ ADDED_KEYS: tuple[tuple[str, str], ...] = (
     ("geometry", "cell_spacing"),
     ("geometry", "cell_height"),
     ("geometry", "cell_aspect"),
+    ("geometry", "neighbour_distance"),
     ("contact", "glass"),
     ("contact", "master_curve"),
     *(("load", key) for key in ("program", "speed", "hold", "release", "rest", "time_scale_s")),

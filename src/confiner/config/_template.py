@@ -45,6 +45,10 @@ KEY_NOTES: dict[str, str] = {
         "3D only: the attached cell's footprint aspect ratio, 1-3 (1: hemisphere; above: a "
         "half-ellipsoid, footprint area that of a D0 disc, long axis along x)"
     ),
+    "geometry.neighbour_distance": (
+        "3D only, with symmetry = half: centre distance / D0 of one neighbouring cell along "
+        "+x, 1.2-20 (unset: an isolated cell)"
+    ),
     "cell.modulus_ratio": "E_cell / E_gel, > 0 (unset: 1, or cell.E_pa / gel.E_pa)",
     "cell.nu": "Poisson's ratio, [0, 0.5)",
     "cell.E_pa": "physical cell modulus in Pa (give gel.E_pa too), > 0",

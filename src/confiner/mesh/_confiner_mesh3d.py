@@ -211,6 +211,29 @@ def _gel_grid(spec: MeshSpec3D, bottom: float, height: float, half_width: float)
     return np.stack([gx, gy, gz], axis=-1)
 
 
+def _neighbour_gel_grid(
+    spec: MeshSpec3D, bottom: float, height: float, half_width: float, plane: float
+) -> Array:
+    """The half model's gel with a neighbour along +x: x from -L to the mid-plane
+    ``plane``, y from 0 to L (one tensor block, the cell's side graded as the
+    quarter's)."""
+    far = uniform_then_geometric(
+        half_width, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
+    )
+    near = uniform_then_geometric(
+        plane, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
+    )
+    x = with_midpoints(np.concatenate([-far[::-1], near[1:]]))
+    y = with_midpoints(far)
+    z = bottom + with_midpoints(
+        uniform_then_geometric(
+            height, spec.gel_near_depth, spec.gel_size, spec.gel_growth, spec.gel_max_size
+        )
+    )
+    gx, gy, gz = np.meshgrid(x, y, z, indexing="ij")
+    return np.stack([gx, gy, gz], axis=-1)
+
+
 def _symmetric(
     points: Array, cells: IntArray, symmetry: str, hanging: HangingNodes | None = None
 ) -> tuple[Array, IntArray, HangingNodes | None]:
@@ -243,6 +266,7 @@ def build_confiner_mesh_3d(
     gel_half_width: float = 50.0,
     initial_gap: float = 0.0,
     cell_aspect: float = 1.0,
+    neighbour_distance: float | None = None,
 ) -> ConfinerMesh3D:
     """Mesh the hemispherical cell and the gel box in 3D.
 
@@ -262,6 +286,11 @@ def build_confiner_mesh_3d(
     cell_aspect : float
         Footprint aspect ratio: the hemisphere stretched by sqrt(aspect) along x and
         shrunk by it along y (a half-ellipsoid of the same height and footprint area).
+    neighbour_distance : float, optional
+        Centre distance (D0) of an identical cell along +x (``symmetry = "half"``): the
+        gel ends at the mid-plane x = distance / 2, a symmetry plane (boundary
+        ``gel_neighbour_plane``), and runs to x = -L on the other side; the gel is then
+        the tensor grid.
 
     Examples
     --------
@@ -291,7 +320,18 @@ def build_confiner_mesh_3d(
     if layout == "transition" and not _nested_fits(spec, gel_height, gel_half_width):
         layout = "tensor"  # a narrow box (a culture's unit cell): no room for the levels
     hanging: HangingNodes | None = None
-    if layout == "transition":
+    plane = None if neighbour_distance is None else 0.5 * neighbour_distance
+    if plane is not None:
+        if symmetry != "half":
+            raise ValueError(f"a neighbour needs symmetry 'half', got {symmetry!r}")
+        if plane <= R * np.sqrt(cell_aspect):
+            raise ValueError(f"neighbour_distance {neighbour_distance} overlaps the cells")
+        layout = "tensor"
+        gel_pts, gel_cells = merge_hex_blocks(
+            [_neighbour_gel_grid(spec, bottom, gel_height, gel_half_width, plane)]
+        )
+        fine_level = np.ones(len(gel_cells), dtype=bool)
+    elif layout == "transition":
         gel = nested_gel(
             bottom, gel_height, gel_half_width, spec.gel_size, spec.gel_near_radius,
             spec.gel_near_depth, spec.gel_layers, spec.gel_growth, spec.gel_max_size,
@@ -319,6 +359,8 @@ def build_confiner_mesh_3d(
         "gel_outer": ~is_cell
         & ((np.abs(np.abs(x) - gel_half_width) < tol) | (np.abs(np.abs(y) - gel_half_width) < tol)),
     }
+    if plane is not None:
+        sets["gel_neighbour_plane"] = ~is_cell & (np.abs(x - plane) < tol)
     planes = {"quarter": ("x", "y"), "half": ("y",), "none": ()}[symmetry]
     for name in planes:
         on_plane = np.abs(points[:, "xyz".index(name)]) < tol

@@ -25,7 +25,12 @@ def _sphere_patch(u: Array, v: Array, radius: float) -> Array:
 
 
 def hemisphere_octant_grids(
-    radius: float, core: int, shell: int, core_fraction: float, shell_ratio: float = 1.0
+    radius: float,
+    core: int,
+    shell: int,
+    core_fraction: float,
+    shell_ratio: float = 1.0,
+    core_grading: float = 1.0,
 ) -> list[Array]:
     """Node grids (mid-nodes included) of the octant's four hexahedron27 blocks.
 
@@ -43,6 +48,10 @@ def hemisphere_octant_grids(
     shell_ratio : float
         Growth of the shell's element sizes from the core outwards (< 1: finer at
         the surface).
+    core_grading : float
+        Growth of the element sizes along the core's edges from the symmetry planes
+        and the base outwards (> 1: finer at the axis, so at the pole, and at the
+        base; the shells' patches take the same lines, so the blocks stay conforming).
 
     Returns
     -------
@@ -51,7 +60,7 @@ def hemisphere_octant_grids(
         right-handed frame.
     """
     a = core_fraction * radius
-    s = with_midpoints(geometric(core, 1.0))
+    s = with_midpoints(geometric(core, core_grading))
     rho = with_midpoints(geometric(shell, shell_ratio))
     gx, gy, gz = np.meshgrid(s, s, s, indexing="ij")
     core_grid = a * np.stack([gx, gy, gz], axis=-1)

@@ -164,6 +164,12 @@ def build_model(config: Config, length_scale: float = 1.0) -> Model:
         if length_scale != 1.0:
             raise ValueError("length_scale is a check of the 2D models only")
         return build_model_3d(config)
+    if config.geometry.neighbour_distance is not None:
+        raise ConfigError(
+            "geometry.neighbour_distance: a single neighbour needs model.kinematics = '3d' "
+            "(the 2D models' neighbours are rings or rows: geometry.cell_spacing); leave it "
+            "unset or set model.kinematics = 3d"
+        )
     if config.geometry.cell_aspect != 1.0:
         raise ConfigError(
             f"geometry.cell_aspect = {config.geometry.cell_aspect!r}: an elongated cell needs "

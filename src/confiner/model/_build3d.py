@@ -58,6 +58,9 @@ def confiner_supports_3d(
             nodes = mesh.boundaries.get(f"{body}_symmetry_{name}")
             if nodes is not None:
                 prescribed[dofs.node_dofs(nodes, axis)] = True
+    neighbour = mesh.boundaries.get("gel_neighbour_plane")
+    if neighbour is not None:  # the mid-plane towards a neighbouring cell
+        prescribed[dofs.node_dofs(neighbour, 0)] = True
     base = mesh.boundaries["cell_base"]
     prescribed[dofs.node_dofs(base, 2)] = True
     if cell_base == "bonded":

@@ -96,7 +96,9 @@ def footprint_3d(x: Array, reference: Array, faces: IntArray, symmetry: str) -> 
         ``lambda_x``, ``lambda_y``: the diameters along x (the long axis) and y over
         their initial values; ``area_ratio``: the projected area over the initial
         one; ``lambda_area``: its square root, the change of the area-equivalent
-        diameter.
+        diameter. A half or whole model (a cell that need not be symmetric about
+        x = 0: a neighbour along +x) adds ``lambda_plus_x`` and ``lambda_minus_x``,
+        the outline's reach along +x and -x over its initial one.
     """
     from scipy.spatial import ConvexHull
 
@@ -111,9 +113,13 @@ def footprint_3d(x: Array, reference: Array, faces: IntArray, symmetry: str) -> 
     now, before = outline(x), outline(reference)
     ratio = float(ConvexHull(now).volume / ConvexHull(before).volume)  # 2D: areas
     extent = np.abs(now).max(axis=0) / np.abs(before).max(axis=0)
-    return {
+    out = {
         "lambda_x": float(extent[0]),
         "lambda_y": float(extent[1]),
         "area_ratio": ratio,
         "lambda_area": float(np.sqrt(ratio)),
     }
+    if symmetry != "quarter":
+        out["lambda_plus_x"] = float(now[:, 0].max() / before[:, 0].max())
+        out["lambda_minus_x"] = float(now[:, 0].min() / before[:, 0].min())
+    return out

@@ -56,4 +56,5 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
             geometry.gel_radius if geometry.cell_spacing is None else 0.5 * geometry.cell_spacing
         ),
         cell_aspect=geometry.cell_aspect,
+        neighbour_distance=geometry.neighbour_distance,
     )
