@@ -41,18 +41,18 @@ def case(distance: float | None, travel: float) -> dict[str, object]:
 
 def table(records: list[dict[str, object]]) -> str:
     """Each distance against the cell alone: widening towards and away from the
-    neighbour, across, and of the area-equivalent diameter."""
+    neighbour, across, and of the area-equivalent diameter (the piston forces are of
+    gel boxes of different areas, so they are not compared)."""
     alone = [r for r in records if r["distance"] is None]
     if not alone:
         return "(no isolated cell on file)"
     ref = alone[0]
     rows = [
         "| distance / D0 | lambda towards | lambda away | lambda across (y) | lambda_area | "
-        "(lambda_area - 1) / alone | piston force / alone | penetration | Newton | wall |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "(lambda_area - 1) / alone | penetration | Newton | wall |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     la = float(ref["lambda_area"])  # type: ignore[arg-type]
-    force = float(ref["piston_force"])  # type: ignore[arg-type]
     for r in sorted(
         (r for r in records if r["distance"] is not None),
         key=lambda rec: float(rec["distance"]),  # type: ignore[arg-type]
@@ -62,13 +62,12 @@ def table(records: list[dict[str, object]]) -> str:
             f"{float(r['lambda_minus_x']):.4f} | {float(r['lambda_y']):.4f} | "  # type: ignore[arg-type]
             f"{float(r['lambda_area']):.4f} | "  # type: ignore[arg-type]
             f"{(float(r['lambda_area']) - 1) / (la - 1):.3f} | "  # type: ignore[arg-type]
-            f"{float(r['piston_force']) / force:.3f} | "  # type: ignore[arg-type]
             f"{float(r['max_penetration']):.1e} | {r['newton_iterations']} | "  # type: ignore[arg-type]
             f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
         )
     rows.append(
         f"| alone | {float(ref['lambda_x']):.4f} | {float(ref['lambda_x']):.4f} | "  # type: ignore[arg-type]
-        f"{float(ref['lambda_y']):.4f} | {la:.4f} | 1 | 1 | "
+        f"{float(ref['lambda_y']):.4f} | {la:.4f} | 1 | "
         f"{float(ref['max_penetration']):.1e} | {ref['newton_iterations']} | "  # type: ignore[arg-type]
         f"{float(ref['wall_s']):.0f} s |"  # type: ignore[arg-type]
     )

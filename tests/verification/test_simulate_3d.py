@@ -215,13 +215,37 @@ def test_unit_cell_of_a_square_array_in_3d() -> None:
     assert result.lambda_d > fp["lambda_x"] > 1.0
 
 
+def test_coarse_3d_is_within_its_mesh_error_of_the_axisymmetric_model(record) -> None:
+    """The fast check of 3D against axisymmetric (the full one is the slow test below
+    and the study): E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a
+    cylinder of radius 10 D0. On the coarse 3D mesh at half resolution (2,100
+    unknowns) lambda_d lies 1.84 % below (measured; -0.57 % on the coarse mesh, -0.27 %
+    on 6 core elements, docs/3d.md: 3D approaches from below as the mesh is refined),
+    so it must lie between -2.5 % and 0."""
+    base = {"cell.modulus_ratio": 1.0, "geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    r = simulate(
+        Config().with_updates(
+            base | {"model.kinematics": "3d", "mesh.preset": "coarse", "mesh.refinement": 0.5}
+        )
+    )
+    assert r.steps and r.newton_iterations > 0, r.reason
+    error = r.lambda_d / reference.lambda_d - 1.0
+    record("3D (coarse, half resolution) against axisymmetric, E_cell/E_gel = 1",
+           f"{100 * error:+.2f} %", "axisymmetric default mesh", "-2.5 % .. 0",
+           "the coarse 3D mesh's error, which shrinks under refinement (docs/3d.md)")  # fmt: skip
+    assert -0.025 < error < 0.0
+
+
 @pytest.mark.slow
 def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
     """E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a cylinder of
     radius 10 D0 (11.28 D0, the box's area, changes 2D lambda_d by 1e-4): the 3D
-    lambda_d rises towards the 2D one as both element sizes halve (measured -2.52 % at
-    refinement 0.5, -0.56 % on the coarse mesh, -0.34 % on the default one, docs/3d.md;
-    the default mesh is a 15-min solve, left to the study)."""
+    lambda_d rises towards the 2D one as both element sizes halve (measured with the
+    transition layout -1.84 % at refinement 0.5, -0.57 % on the coarse mesh; the tensor
+    layout's -2.52 %, -0.56 %, -0.34 % on the default mesh, docs/3d.md; the default mesh
+    is a 10-min solve, left to the study)."""
     base = {
         "cell.modulus_ratio": 1.0,
         "geometry.gel_height": 3.0,
