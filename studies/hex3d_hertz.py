@@ -26,7 +26,12 @@ R, NU, RATIO = 0.5, 0.49, 1e-3
 
 
 def case(
-    depth: float, core: int, shell: int, grading: float, formulation: str = "displacement"
+    depth: float,
+    core: int,
+    shell: int,
+    grading: float,
+    formulation: str = "displacement",
+    nu: float = NU,
 ) -> dict[str, object]:
     import confiner.model._mesh3d as mesh3d
     from confiner import Config, simulate
@@ -46,6 +51,7 @@ def case(
             "load.displacement": depth,
             "solver.initial_step": 0.25,
             "cell.formulation": formulation,
+            "cell.nu": nu,
         }
     )
     presets = dict(mesh3d.MESH_PRESETS_3D)
@@ -57,13 +63,14 @@ def case(
     finally:
         mesh3d.MESH_PRESETS_3D.clear()
         mesh3d.MESH_PRESETS_3D.update(presets)
-    hertz = 4.0 / 3.0 * RATIO / (1 - NU**2) * np.sqrt(R) * depth**1.5
+    hertz = 4.0 / 3.0 * RATIO / (1 - nu**2) * np.sqrt(R) * depth**1.5
     return {
         "depth": depth,
         "core": core,
         "shell": shell,
         "grading": grading,
         "formulation": formulation,
+        "nu": nu,
         "status": r.status,
         "reason": r.reason,
         "piston_force": r.piston_force,
@@ -85,6 +92,7 @@ def main() -> None:
     parser.add_argument("--shell", type=int, default=4)
     parser.add_argument("--grading", type=float, default=1.5)
     parser.add_argument("--formulation", default="displacement", choices=["displacement", "mixed"])
+    parser.add_argument("--nu", type=float, default=NU, help="the cell's Poisson ratio")
     parser.add_argument("--out", default="docs/data/hex3d_hertz.jsonl")
     args = parser.parse_args()
     out = Path(args.out)
@@ -94,13 +102,13 @@ def main() -> None:
             rec = json.loads(line)
             done.add(
                 (rec["depth"], rec["core"], rec["shell"], rec["grading"],
-                 rec.get("formulation", "displacement"))
+                 rec.get("formulation", "displacement"), rec.get("nu", NU))
             )  # fmt: skip
     for depth in args.depths:
-        key = (depth, args.core, args.shell, args.grading, args.formulation)
+        key = (depth, args.core, args.shell, args.grading, args.formulation, args.nu)
         if key in done:
             continue
-        record = case(depth, args.core, args.shell, args.grading, args.formulation)
+        record = case(depth, args.core, args.shell, args.grading, args.formulation, args.nu)
         line = json.dumps(record)
         print(line, flush=True)
         with out.open("a") as f:

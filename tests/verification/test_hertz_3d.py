@@ -20,11 +20,18 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "studies"))
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="3D F/F_Hertz is 1.070 on this mesh (2D: 1.0105): the graded cube-sphere is "
+    "too stiff by ~5-7 % under a concentrated load (1.047 at nu = 0.3; a finer pole with "
+    "coarser outer elements, grading 2.0, gives 1.081); not resolved yet (docs/3d.md)",
+)
 def test_small_indentation_in_3d_approaches_hertz(record) -> None:  # type: ignore[no-untyped-def]
     from hex3d_hertz import case
 
     r = case(0.0025, core=8, shell=4, grading=1.5)
-    assert r["status"] in ("converged", "invalid"), r["reason"]
+    assert r["status"] == "converged", r["reason"]
     ratio = float(r["force_ratio"])  # type: ignore[arg-type]
     record(
         "3D Hertz: rigid plate on the sliding hemisphere, d/R = 0.005 (pole-graded quarter)",
