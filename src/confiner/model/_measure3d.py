@@ -9,6 +9,7 @@ between its nodes is seen).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -71,6 +72,24 @@ def deepest_penetration_3d(
         depths["cell nodes inside the gel"] = max(0.0, -float(gap.min()))
     site = max(depths, key=lambda k: depths[k])
     return Penetration(depths[site], site)
+
+
+def beyond_the_master(x: Array, pair: Any) -> float:
+    """How far (D0) the gel-cell contact reaches beyond the gel's master surface.
+
+    The master is one structured grid (the nested gel's fine box, out to
+    ``gel_near_radius``); a cell node that carries contact pressure outside its
+    current lateral extent would meet an extrapolated edge face. Returns the largest
+    such distance in x or y, 0 when the contact stays on the master.
+    """
+    master_nodes = np.unique(pair.master.ids)
+    xy = x[master_nodes, :2]
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    pressed = pair.pressure(x) > 0.0
+    if not np.any(pressed):
+        return 0.0
+    p = pair.positions(x)[pressed, :2]
+    return float(max(0.0, (p - hi).max(), (lo - p).max()))
 
 
 def footprint_3d(x: Array, reference: Array, faces: IntArray, symmetry: str) -> dict[str, float]:

@@ -16,6 +16,7 @@ from confiner.model._build3d import model_mesh_3d
 from confiner.model._cortex import interior_pressure
 from confiner.model._history import StepColumns, history_rows, with_columns
 from confiner.model._measure3d import (
+    beyond_the_master,
     cell_height_3d,
     deepest_penetration_3d,
     footprint_3d,
@@ -170,6 +171,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
         "self_intersections": 0,
         "interior_pressure": float("nan"),
         "footprint": footprint_3d(x, problem.points, faces, mesh.symmetry),
+        "beyond_the_master": beyond_the_master(x, gc),
     }, penetration
 
 
@@ -184,6 +186,13 @@ def _validity(
     crossing = beyond_the_side(config, measured["lambda_d"])
     if crossing is not None:
         return STATUS_INVALID, crossing
+    if measured.get("beyond_the_master", 0.0) > 0.0:
+        return STATUS_INVALID, (
+            f"the gel-cell contact reaches {measured['beyond_the_master']:.3g} D0 beyond the "
+            "gel's fine box, where its contact surface ends (3D, mesh.gel_layout = "
+            "'transition'): this cell widens too far for the mesh; try mesh.gel_layout = "
+            "'tensor'"
+        )
     if measured["self_intersections"]:
         return STATUS_INVALID, (
             f"the cell surface crosses itself ({measured['self_intersections']} crossings): "
@@ -276,10 +285,12 @@ def solve(
         "projection_s": model.problem.projection_time,
     }
     measured, penetration = _measure(model, ramp_result)
+    # A validity measure of the 3D contact, not a result field.
+    checks = {"beyond_the_master": measured.pop("beyond_the_master", 0.0)}
     status = STATUS_CONVERGED if ramp_result.converged else STATUS_FAILED
     reason = ramp_result.reason
     if ramp_result.converged:
-        status, reason = _validity(config, measured, penetration) or (status, reason)
+        status, reason = _validity(config, measured | checks, penetration) or (status, reason)
     wall_time = time.perf_counter() - start
     timings["total_s"] = wall_time
     result = Result(
