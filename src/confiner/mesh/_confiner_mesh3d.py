@@ -200,19 +200,20 @@ class ConfinerMesh3D:
         return HEX27.name
 
 
-def _gel_grid(spec: MeshSpec3D, bottom: float, height: float, half_width: float) -> Array:
-    xy = with_midpoints(
-        uniform_then_geometric(
-            half_width, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
-        )
-    )
-    z = bottom + with_midpoints(
-        uniform_then_geometric(
-            height, spec.gel_near_depth, spec.gel_size, spec.gel_growth, spec.gel_max_size
-        )
-    )
-    gx, gy, gz = np.meshgrid(xy, xy, z, indexing="ij")
+def _graded(spec: MeshSpec3D, length: float, near: float) -> Array:
+    """Element boundaries on [0, length]: uniform ``gel_size`` over ``near``, then growing."""
+    return uniform_then_geometric(length, near, spec.gel_size, spec.gel_growth, spec.gel_max_size)
+
+
+def _tensor_block(x: Array, y: Array, z: Array) -> Array:
+    """The node grid (mid-nodes included) of the element boundaries x, y, z."""
+    gx, gy, gz = np.meshgrid(with_midpoints(x), with_midpoints(y), with_midpoints(z), indexing="ij")
     return np.stack([gx, gy, gz], axis=-1)
+
+
+def _gel_grid(spec: MeshSpec3D, bottom: float, height: float, half_width: float) -> Array:
+    xy = _graded(spec, half_width, spec.gel_near_radius)
+    return _tensor_block(xy, xy, bottom + _graded(spec, height, spec.gel_near_depth))
 
 
 def _neighbour_gel_grid(
@@ -221,21 +222,10 @@ def _neighbour_gel_grid(
     """The half model's gel with a neighbour along +x: x from -L to the mid-plane
     ``plane``, y from 0 to L (one tensor block, the cell's side graded as the
     quarter's)."""
-    far = uniform_then_geometric(
-        half_width, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
-    )
-    near = uniform_then_geometric(
-        plane, spec.gel_near_radius, spec.gel_size, spec.gel_growth, spec.gel_max_size
-    )
-    x = with_midpoints(np.concatenate([-far[::-1], near[1:]]))
-    y = with_midpoints(far)
-    z = bottom + with_midpoints(
-        uniform_then_geometric(
-            height, spec.gel_near_depth, spec.gel_size, spec.gel_growth, spec.gel_max_size
-        )
-    )
-    gx, gy, gz = np.meshgrid(x, y, z, indexing="ij")
-    return np.stack([gx, gy, gz], axis=-1)
+    far = _graded(spec, half_width, spec.gel_near_radius)
+    near = _graded(spec, plane, spec.gel_near_radius)
+    x = np.concatenate([-far[::-1], near[1:]])
+    return _tensor_block(x, far, bottom + _graded(spec, height, spec.gel_near_depth))
 
 
 def _symmetric(
