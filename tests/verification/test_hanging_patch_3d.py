@@ -18,7 +18,8 @@ from confiner.materials import NeoHooke
 from confiner.mesh._nested_gel import nested_gel
 from confiner.model import Problem
 from confiner.model._constraints import DofConstraints
-from confiner.solver import NewtonSettings, SteppingSettings, make_linear_solver, ramp
+
+from .test_patch_3d import solve_tightly
 
 TOL = 1e-8
 BOTTOM, HEIGHT, WIDTH = 0.0, 1.5, 1.5
@@ -64,15 +65,7 @@ def test_a_homogeneous_deformation_passes_the_hanging_nodes_exactly(scale: float
     assert len(problem.constraints) > 0
     hanging_inside = ~np.isin(gel.hanging.nodes, _outer(gel.points))
     assert hanging_inside.sum() > 50  # most hanging nodes are interior unknowns' followers
-    result = ramp(
-        problem,
-        1.0,
-        make_linear_solver("superlu"),
-        NewtonSettings(residual_rtol=1e-12, residual_atol=1e-13, increment_atol=1e-12),
-        SteppingSettings(initial_step=1.0, max_step=1.0),
-    )
-    assert result.converged, result.reason
-    u = problem.displacement(result.q, 1.0)
+    u = solve_tightly(problem)
     exact = values(gel.points)
     error = float(np.abs(u - exact).max() / np.abs(exact).max())
     hanging_dofs = (3 * gel.hanging.nodes[:, None] + np.arange(3)).ravel()

@@ -31,6 +31,11 @@ def _solve(
 ) -> tuple[np.ndarray, SolidBody]:
     body = SolidBody(Region(points, cells, HEX27), ThreeD(), law, formulation=formulation)
     problem = Problem(points, [body], [], prescribed, values, loaded_dofs=np.array([], dtype=int))
+    return solve_tightly(problem), body
+
+
+def solve_tightly(problem: Problem) -> np.ndarray:
+    """The displacement at load 1, one step, Newton to round-off (the patch tests')."""
     result = ramp(
         problem,
         1.0,
@@ -39,7 +44,7 @@ def _solve(
         SteppingSettings(initial_step=1.0, max_step=1.0),
     )
     assert result.converged, result.reason
-    return problem.displacement(result.q, 1.0), body
+    return problem.displacement(result.q, 1.0)
 
 
 def _on_boundary(points: np.ndarray) -> np.ndarray:

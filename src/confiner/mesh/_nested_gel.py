@@ -90,7 +90,7 @@ class HangingNodes:
 
 @dataclass(frozen=True)
 class NestedGel:
-    """The nested gel's nodes, hexahedra, hanging nodes and level-0 box.
+    """The nested gel's nodes, hexahedra, hanging nodes and levels.
 
     Attributes
     ----------
@@ -98,8 +98,6 @@ class NestedGel:
     cells : ndarray of int, shape (E, 27)
         Hexahedron27 connectivity (VTK order).
     hanging : HangingNodes
-    fine_box : tuple of float
-        (a_0, d_0): the level-0 box [0, a_0]^2 x [b, b + d_0], uniform at ``sizes[0]``.
     sizes : tuple of float
         The element size of each level, the outer level's near size last.
     level : ndarray of int, shape (E,)
@@ -109,7 +107,6 @@ class NestedGel:
     points: Array
     cells: IntArray
     hanging: HangingNodes
-    fine_box: tuple[float, float]
     sizes: tuple[float, ...]
     level: IntArray
 
@@ -331,7 +328,6 @@ def nested_gel(
         points=points,
         cells=cells_all,
         hanging=hanging,
-        fine_box=(boxes[0][1], boxes[0][2]),
         sizes=(*tuple(h for h, _, _ in boxes), h_out),
         level=level,
     )
