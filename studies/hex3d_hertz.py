@@ -1,9 +1,10 @@
 """The 3D Hertz check: the sliding-base hemisphere under a (nearly rigid) gel.
 
-Usage: ``python studies/hex3d_hertz.py [--depths 0.0025 0.005] [--core 8] [--grading 1.5]
-[--out docs/data/hex3d_hertz.jsonl]``. The 2D check's setup (tests/verification/
-test_hertz.py) in 3D: the hemisphere on a frictionless base is half of a sphere between
-two plates, so each contact is Hertzian for a small indentation d,
+Usage: ``python studies/hex3d_hertz.py [--depths 0.0025 0.005] [--core 8] [--shell 4]
+[--grading 1.5] [--shell-ratio 0.8] [--out docs/data/hex3d_hertz.jsonl]``. The 2D
+check's setup (tests/verification/test_hertz.py) in 3D: the hemisphere on a
+frictionless base is half of a sphere between two plates, so each contact is Hertzian
+for a small indentation d,
 F = 4/3 E* sqrt(R) d^(3/2), E* = E_cell / (1 - nu^2); the gel is 1000 times stiffer
 than the cell (a plate to 1e-3). The quarter model's cell is graded towards the pole
 (``cell_grading``: element sizes growing by that factor from the axis), so the contact
@@ -32,13 +33,18 @@ def case(
     grading: float,
     formulation: str = "displacement",
     nu: float = NU,
+    shell_ratio: float = 0.8,
 ) -> dict[str, object]:
     import confiner.model._mesh3d as mesh3d
     from confiner import Config, simulate
     from confiner.mesh import MESH_PRESETS_3D
 
     spec = dataclasses.replace(
-        MESH_PRESETS_3D["coarse"], cell_core=core, cell_shell=shell, cell_grading=grading
+        MESH_PRESETS_3D["coarse"],
+        cell_core=core,
+        cell_shell=shell,
+        cell_grading=grading,
+        shell_ratio=shell_ratio,
     )
     config = Config().with_updates(
         {
@@ -69,6 +75,7 @@ def case(
         "core": core,
         "shell": shell,
         "grading": grading,
+        "shell_ratio": shell_ratio,
         "formulation": formulation,
         "nu": nu,
         "status": r.status,
@@ -91,6 +98,9 @@ def main() -> None:
     parser.add_argument("--core", type=int, default=8)
     parser.add_argument("--shell", type=int, default=4)
     parser.add_argument("--grading", type=float, default=1.5)
+    parser.add_argument(
+        "--shell-ratio", type=float, default=0.8, help="growth of the shell's layers outwards"
+    )
     parser.add_argument("--formulation", default="displacement", choices=["displacement", "mixed"])
     parser.add_argument("--nu", type=float, default=NU, help="the cell's Poisson ratio")
     parser.add_argument("--out", default="docs/data/hex3d_hertz.jsonl")
@@ -102,13 +112,18 @@ def main() -> None:
             rec = json.loads(line)
             done.add(
                 (rec["depth"], rec["core"], rec["shell"], rec["grading"],
-                 rec.get("formulation", "displacement"), rec.get("nu", NU))
+                 rec.get("formulation", "displacement"), rec.get("nu", NU),
+                 rec.get("shell_ratio", 0.8))
             )  # fmt: skip
     for depth in args.depths:
-        key = (depth, args.core, args.shell, args.grading, args.formulation, args.nu)
+        key = (depth, args.core, args.shell, args.grading, args.formulation, args.nu,
+               args.shell_ratio)  # fmt: skip
         if key in done:
             continue
-        record = case(depth, args.core, args.shell, args.grading, args.formulation, args.nu)
+        record = case(
+            depth, args.core, args.shell, args.grading, args.formulation, args.nu,
+            args.shell_ratio,
+        )  # fmt: skip
         line = json.dumps(record)
         print(line, flush=True)
         with out.open("a") as f:

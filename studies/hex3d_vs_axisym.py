@@ -4,7 +4,9 @@ Usage: ``python studies/hex3d_vs_axisym.py [--ratios 1 10 0.3 0.1] [--presets co
 default] [--layout transition] [--out docs/data/hex3d_vs_axisym.jsonl]`` (a preset
 ``name@r`` is that preset at ``mesh.refinement = r``, e.g. ``coarse@0.5``; ``--layout``
 the 3D gel's ``mesh.gel_layout``, recorded as ``gel_layout``: records without it are
-the tensor layout's, confiner 0.3's first 3D table). The attached bonded hemisphere
+the tensor layout's, confiner 0.3's first 3D table; ``cell`` and ``gel_size`` the 3D
+mesh the preset stood for, as the presets change: a rerun solves a preset again when
+its mesh has changed). The attached bonded hemisphere
 under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel box of
 half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
 box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
@@ -43,7 +45,19 @@ def case(
     fields["gel_radius"] = radius
     if kinematics == "3d":
         fields["gel_layout"] = layout
+        fields["cell"], fields["gel_size"] = mesh_of(preset, layout)
     return solve_record(config, **fields)
+
+
+def mesh_of(preset: str, layout: str) -> tuple[str, float]:
+    """The 3D mesh a preset (``name@r``) stands for now: "core/shell" and the gel's
+    element size at the cell (recorded, as the presets change between versions)."""
+    from confiner.mesh import MESH_PRESETS_3D, TENSOR_PRESETS_3D
+
+    name, _, refinement = preset.partition("@")
+    spec = (TENSOR_PRESETS_3D if layout == "tensor" else MESH_PRESETS_3D)[name]
+    spec = spec.refined(float(refinement or 1.0))
+    return f"{spec.cell_core}/{spec.cell_shell}", spec.gel_size
 
 
 def _layout(record: dict[str, object]) -> str:
@@ -54,8 +68,9 @@ def table(records: list[dict[str, object]]) -> str:
     """The comparison as a markdown table: per ratio the 2D band and each 3D mesh."""
     rows = [
         "| E_cell/E_gel | 2D lambda_d (R = 10 .. 11.28) | 3D gel | 3D mesh | DOF | 3D lambda_d | "
-        "3D - 2D | (lambda_d - 1) 3D / 2D | 3D height (2D) | penetration | Newton | wall |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "3D - 2D | (lambda_d - 1) 3D / 2D | 3D height (2D) | penetration | status | Newton | "
+        "wall |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     ratios = sorted({float(r["modulus_ratio"]) for r in records}, reverse=True)  # type: ignore[arg-type]
     for ratio in ratios:
@@ -71,11 +86,13 @@ def table(records: list[dict[str, object]]) -> str:
             lam = float(r["lambda_d"])  # type: ignore[arg-type]
             mid = 0.5 * (lo + hi)
             rows.append(
-                f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | {r['preset']} | "
+                f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | "
+                f"{r['preset']} ({r['cell']}, {r['gel_size']:g}) | "
                 f"{r['n_dofs']} | "
                 f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {(lam - 1) / (mid - 1):.3f} | "
                 f"{float(r['height']):.4f} "  # type: ignore[arg-type]
-                f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['newton_iterations']} | "  # type: ignore[arg-type]
+                f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['status']} | "  # type: ignore[arg-type]
+                f"{r['newton_iterations']} | "
                 f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
             )
     return "\n".join(rows)
@@ -98,16 +115,19 @@ def main() -> None:
         for line in out.read_text().splitlines():
             rec = json.loads(line)
             layout = _layout(rec) if rec["kinematics"] == "3d" else "transition"
+            mesh = (rec["cell"], rec["gel_size"]) if rec["kinematics"] == "3d" else None
             done.add(
-                (rec["kinematics"], rec["modulus_ratio"], rec["preset"], rec["gel_radius"], layout)
-            )
+                (rec["kinematics"], rec["modulus_ratio"], rec["preset"], rec["gel_radius"], layout,
+                 mesh)
+            )  # fmt: skip
     todo = []
     for ratio in args.ratios:
         todo += [("axisymmetric", ratio, "default", HALF_WIDTH, "transition")]
         todo += [("axisymmetric", ratio, "default", AREA_RADIUS, "transition")]
         todo += [("3d", ratio, preset, HALF_WIDTH, args.layout) for preset in args.presets]
     for key in todo:
-        if key in done:
+        mesh = mesh_of(key[2], key[4]) if key[0] == "3d" else None
+        if (*key, mesh) in done:
             continue
         append_record(case(*key), out)
 

@@ -121,15 +121,16 @@ class MeshSpec3D:
 
 #: 3D resolutions by name (the transition layout); each refinement halves every
 #: element size. The gel's fine box over the cell is 2 elements deep: the levels
-#: below it carry the depth. The default cell has 6 core elements (surface elements
-#: of ~0.065 D0, as the 2D default's), finer than the gel's 0.0625 D0 at the cell: the
-#: weighted gaps' slave finer than their master (docs/3d.md, the contact).
+#: below it carry the depth. The default cell has 8 core elements (surface elements
+#: of ~0.05 D0), finer than the gel's 0.0625 D0 at the cell: the weighted gaps' slave
+#: finer than their master, which the penetration checks need (the coarsest cell whose
+#: result on the seed's gel passes them at E_cell/E_gel = 1; docs/3d.md, the contact).
 MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
     "coarse": MeshSpec3D(
         cell_core=2, cell_shell=2, gel_size=0.125, gel_near_depth=0.25, gel_layout="transition"
     ),
     "default": MeshSpec3D(
-        cell_core=6, cell_shell=3, gel_size=0.0625, gel_near_depth=0.125, gel_layout="transition"
+        cell_core=8, cell_shell=4, gel_size=0.0625, gel_near_depth=0.125, gel_layout="transition"
     ),
 }
 MESH_PRESETS_3D["fine"] = MESH_PRESETS_3D["default"].refined(2.0)

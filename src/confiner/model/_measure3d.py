@@ -50,13 +50,40 @@ def lowest_point_3d(x: Array, faces: IntArray) -> float:
 
 
 def deepest_penetration_3d(
-    x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D
+    x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D, pair: Any = None
 ) -> Penetration:
     """The deepest penetration of a 3D state and where it is (the 2D checks' 3D form).
 
-    The contact points' gaps of every pair; the sampled cell surface and gel bottom
-    against the glass; the cell surface's nodes near the gel against the gel's bottom
-    faces (signed distance along their outward normal).
+    Parameters
+    ----------
+    x : ndarray, shape (n, 3)
+        Current nodal positions (D0).
+    contacts : sequence
+        Contact sets (``name``, ``point_gaps(x)``): the depth below zero of their
+        contact points' gaps.
+    mesh : ConfinerMesh3D
+        The model's mesh (its cell surface and gel bottom faces).
+    pair : MortarContact3D, optional
+        The gel-cell pair (the cell's weighted gaps on the gel's C1 master): its
+        slave's nodes are checked against the master surface it holds them on.
+
+    Returns
+    -------
+    Penetration
+        The deepest of the checks (validity) and, in ``unchecked``, the measure that
+        is reported but not checked.
+
+    Notes
+    -----
+    The checks, as in 2D (:func:`confiner.results._validity.deepest_penetration`):
+    the contact points' gaps of every pair; the sampled cell surface and gel bottom
+    against the glass; the master's nodes (the gel bottom's) against the slave's
+    faces (the cell's quad9 surface); and, in 3D also, the slave's nodes against the
+    master's C1 surface. The slave's nodes against the master's own quad9 faces are
+    measured and reported, not checked, as in 2D the slave's points against the
+    master's quadratic edges are not: the contact holds the cell on the gel's C1
+    surface, which departs from its quad9 faces by the surface's discretisation error
+    where the gel folds round the cell (docs/3d.md, the contact).
     """
     depths = {
         f"the {c.name} contact points": max(0.0, -float(np.min(c.point_gaps(x)))) for c in contacts
@@ -64,14 +91,39 @@ def deepest_penetration_3d(
     cell_faces, gel_faces = mesh.faces["cell_surface"], mesh.faces["gel_bottom"]
     depths["the cell surface below the glass"] = max(0.0, -lowest_point_3d(x, cell_faces))
     depths["the gel surface below the glass"] = max(0.0, -lowest_point_3d(x, gel_faces))
-    nodes = np.unique(cell_faces)
-    top = x[nodes]
-    near = top[top[:, 2] > x[np.unique(gel_faces), 2].min() - 0.05]
-    if len(near):
-        _, _, gap = surface_projection(near, x, FaceSurface(gel_faces))
-        depths["cell nodes inside the gel"] = max(0.0, -float(gap.min()))
+    cell_nodes, gel_nodes = np.unique(cell_faces), np.unique(gel_faces)
+    near_gel = cell_nodes[x[cell_nodes, 2] > x[gel_nodes, 2].min() - NEAR]
+    near_cell = gel_nodes[x[gel_nodes, 2] < x[cell_nodes, 2].max() + NEAR]
+    near_cell = near_cell[np.hypot(*x[near_cell, :2].T) < np.hypot(*x[cell_nodes, :2].T).max()]
+    depths["gel nodes inside the cell"] = _depth_below(x[near_cell], x, FaceSurface(cell_faces))
+    unchecked: dict[str, float] = {}
+    if len(near_gel):
+        unchecked["cell nodes inside the gel's quad9 faces"] = _depth_below(
+            x[near_gel], x, FaceSurface(gel_faces)
+        )
+        if pair is not None:
+            depths["cell nodes inside the gel's contact surface"] = _depth_below(
+                x[near_gel], x, pair.master
+            )
     site = max(depths, key=lambda k: depths[k])
-    return Penetration(depths[site], site)
+    return Penetration(depths[site], site, unchecked, depths)
+
+
+#: How far (D0) from the other body's extent in z a node is checked against its faces.
+NEAR = 0.05
+
+
+def _depth_below(p: Array, x: Array, surface: Any) -> float:
+    """The deepest of points ``p`` below ``surface`` (>= 0): the signed gaps along its
+    outward normal, of the points whose projection lies on a patch (not beyond the
+    surface's edge, where the gap of an extrapolated patch means nothing)."""
+    if not len(p):
+        return 0.0
+    _, xi, gap = surface_projection(p, x, surface)
+    lo, hi = surface.box
+    tol = 1e-6 * (hi - lo)
+    on = np.all((xi >= lo - tol) & (xi <= hi + tol), axis=1)
+    return max(0.0, -float(gap[on].min())) if np.any(on) else 0.0
 
 
 def beyond_the_master(x: Array, pair: Any) -> float:

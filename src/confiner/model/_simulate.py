@@ -155,7 +155,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
     piston_force = problem.piston_force(f_int)  # the whole piston's (problem.force_scale)
     pos = gc.positions(x)
     radial = np.column_stack([np.hypot(pos[:, 0], pos[:, 1]), pos[:, 2]])
-    penetration = deepest_penetration_3d(x, problem.contacts, mesh)
+    penetration = deepest_penetration_3d(x, problem.contacts, mesh, gc)
     return {
         "lambda_d": lateral_diameter_3d(x, faces),
         "height": cell_height_3d(x, faces),
@@ -298,6 +298,7 @@ def solve(
         status=status,
         reason=reason,
         **measured,
+        penetrations=penetration.report(),
         newton_iterations=ramp_result.newton_iterations,
         chord_steps=ramp_result.chord_steps,
         convexified_steps=ramp_result.convexified_steps,

@@ -106,6 +106,10 @@ class Result:
         3D models: the outline seen from above against the initial footprint
         (``lambda_x``, ``lambda_y``, ``area_ratio``, ``lambda_area``;
         :func:`confiner.model._measure3d.footprint_3d`); empty for the 2D models.
+    penetrations : mapping
+        Every penetration check's depth by site / D0 (``max_penetration`` is the
+        largest), and the measures reported but not checked, marked "(not checked)"
+        (:class:`~confiner.results._validity.Penetration`).
     self_intersections : int
         Crossings of the deformed cell surface with itself (0 when valid: the
         model has no cell self-contact, so a folded surface is reported invalid).
@@ -140,6 +144,7 @@ class Result:
     self_intersections: int = 0
     interior_pressure: float = float("nan")
     footprint: Mapping[str, float] = field(default_factory=dict)
+    penetrations: Mapping[str, float] = field(default_factory=dict)
     newton_iterations: int = 0
     chord_steps: int = 0
     convexified_steps: int = 0
@@ -182,6 +187,8 @@ class Result:
             out["interior_pressure"] = self.interior_pressure
         if self.footprint:
             out["footprint"] = dict(self.footprint)
+        if self.penetrations:
+            out["penetrations"] = dict(self.penetrations)
         out["converged"] = self.converged
         out["modulus_ratio"] = self.config.modulus_ratio
         out["timings"] = dict(self.timings)

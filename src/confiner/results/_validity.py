@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -93,10 +93,21 @@ class Penetration:
         Penetration / D0 (>= 0).
     site : str
         Where, in words (which surface into what).
+    unchecked : mapping of str to float
+        Depths that are measured and reported but not part of validity, by site
+        (3D: the slave's nodes against the master's own faces).
+    depths : mapping of str to float
+        Every checked depth by site (``depth`` is the largest).
     """
 
     depth: float
     site: str
+    unchecked: Mapping[str, float] = field(default_factory=dict)
+    depths: Mapping[str, float] = field(default_factory=dict)
+
+    def report(self) -> dict[str, float]:
+        """Every depth by site (D0), the unchecked ones marked so."""
+        return dict(self.depths) | {f"{k} (not checked)": v for k, v in self.unchecked.items()}
 
     def reason(self) -> str:
         """The result's ``reason`` when the depth exceeds :data:`MAX_PENETRATION`."""
@@ -198,4 +209,4 @@ def deepest_penetration(
     # on the coarse small model at E_cell/E_gel = 0.5 (docs/model.md, Contact).
     depths.update(sampled_penetrations(cell, gel, x[np.unique(cell_edges)]))
     site = max(depths, key=lambda k: depths[k])
-    return Penetration(depths[site], site)
+    return Penetration(depths[site], site, depths=depths)
