@@ -77,7 +77,7 @@ surfaces: $(STAMP)  ## build the master surfaces (over P/E_gel, over h0/D0) from
 		$(BIN)/confiner surface build $$spec --workers 2 --checkpoint data/surfaces/$$name.jsonl \
 			--out $(SURFACES)/$$name.tsv --force; done
 
-verify: $(STAMP)  ## tests + studies -> docs/verification.md (~15 min on 2 cores; CalculiX if installed)
+verify: $(STAMP)  ## tests + studies -> docs/verification.md (~35 min on 2 cores, ~20 of it the 3D acceptance solve; CalculiX if installed)
 	@command -v ccx >/dev/null || (command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ] \
 		&& apt-get install -y -q calculix-ccx >/dev/null) || echo "ccx not available: CalculiX check skipped"
 	$(BIN)/python -m confiner.verify --workers 2

@@ -267,6 +267,24 @@ def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
     assert abs(errors[1]) < 0.007
 
 
+@pytest.mark.slow
+def test_the_acceptance_command_is_valid_and_within_the_axisymmetric_model(record) -> None:  # type: ignore[no-untyped-def]
+    """Issue 17's acceptance: ``confiner simulate --set model.kinematics=3d --set
+    cell.modulus_ratio=1`` (the seed's gel, the default 3D mesh, 70,904 unknowns; ~20
+    min, 6.6 GB) converges, passes every validity check and lies within 0.3 % of the
+    axisymmetric default. Measured: -0.196 %, deepest penetration 9.49e-4 D0 (bound
+    1e-3: the margin is 5 %, docs/3d.md)."""
+    reference = simulate(Config().with_updates({"cell.modulus_ratio": 1.0}))
+    assert reference.converged
+    r = simulate(Config().with_updates({"model.kinematics": "3d", "cell.modulus_ratio": 1.0}))
+    assert r.converged, r.reason
+    error = r.lambda_d / reference.lambda_d - 1.0
+    record("3D acceptance: the default 3D mesh on the seed's gel against axisymmetric, ratio 1",
+           f"{100 * error:+.3f} % (penetration {r.max_penetration:.2e} D0)",
+           "axisymmetric default mesh", "0.3 %", "the 3D mesh's error, from below")  # fmt: skip
+    assert abs(error) < 0.003
+
+
 def test_a_neighbouring_cell_shields_its_side() -> None:
     """geometry.neighbour_distance: the half model with the mid-plane x = distance / 2 a
     symmetry plane. The gel runs from x = -L to the mid-plane, whose nodes are held in
