@@ -49,6 +49,10 @@ def lowest_point_3d(x: Array, faces: IntArray) -> float:
     return float(sample_faces(x, faces)[:, 2].min())
 
 
+#: How far (D0) from the other body's extent in z a node is checked against its faces.
+NEAR = 0.05
+
+
 def deepest_penetration_3d(
     x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D, pair: Any = None
 ) -> Penetration:
@@ -107,10 +111,6 @@ def deepest_penetration_3d(
             )
     site = max(depths, key=lambda k: depths[k])
     return Penetration(depths[site], site, unchecked, depths)
-
-
-#: How far (D0) from the other body's extent in z a node is checked against its faces.
-NEAR = 0.05
 
 
 def _depth_below(p: Array, x: Array, surface: Any) -> float:
