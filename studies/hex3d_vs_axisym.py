@@ -85,6 +85,14 @@ def table(records: list[dict[str, object]]) -> str:
         for r in sorted(three, key=lambda rec: (_layout(rec), int(rec["n_dofs"]))):  # type: ignore[call-overload]
             lam = float(r["lambda_d"])  # type: ignore[arg-type]
             mid = 0.5 * (lo + hi)
+            if r["status"] == "failed":  # its last state is not the full travel's
+                rows.append(
+                    f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | "
+                    f"{r['preset']} ({r['cell']}, {r['gel_size']:g}) | {r['n_dofs']} | "
+                    f"- | - | - | - | - | failed: {r['reason']} | {r['newton_iterations']} | "
+                    f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
+                )
+                continue
             rows.append(
                 f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | "
                 f"{r['preset']} ({r['cell']}, {r['gel_size']:g}) | "
