@@ -123,8 +123,8 @@ class MeshSpec3D:
 #: element size. The gel's fine box over the cell is 2 elements deep: the levels
 #: below it carry the depth. The default cell has 8 core elements (surface elements
 #: of ~0.05 D0), finer than the gel's 0.0625 D0 at the cell: the weighted gaps' slave
-#: finer than their master, which the penetration checks need (the coarsest cell whose
-#: result on the seed's gel passes them at E_cell/E_gel = 1; docs/3d.md, the contact).
+#: finer than their master, which the penetration checks need (its result on the
+#: seed's gel at E_cell/E_gel = 1 passes them, 6 / 3's does not; docs/3d.md, the contact).
 MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
     "coarse": MeshSpec3D(
         cell_core=2, cell_shell=2, gel_size=0.125, gel_near_depth=0.25, gel_layout="transition"
