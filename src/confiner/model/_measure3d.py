@@ -54,7 +54,7 @@ NEAR = 0.05
 
 
 def deepest_penetration_3d(
-    x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D, pair: Any = None
+    x: Array, contacts: Sequence[_ContactPoints], mesh: ConfinerMesh3D, pair: Any
 ) -> Penetration:
     """The deepest penetration of a 3D state and where it is (the 2D checks' 3D form).
 
@@ -67,7 +67,7 @@ def deepest_penetration_3d(
         contact points' gaps.
     mesh : ConfinerMesh3D
         The model's mesh (its cell surface and gel bottom faces).
-    pair : MortarContact3D, optional
+    pair : MortarContact3D
         The gel-cell pair (the cell's weighted gaps on the gel's C1 master): its
         slave's nodes are checked against the master surface it holds them on.
 
@@ -105,10 +105,9 @@ def deepest_penetration_3d(
         unchecked["cell nodes inside the gel's quad9 faces"] = _depth_below(
             x[near_gel], x, FaceSurface(gel_faces)
         )
-        if pair is not None:
-            depths["cell nodes inside the gel's contact surface"] = _depth_below(
-                x[near_gel], x, pair.master
-            )
+        depths["cell nodes inside the gel's contact surface"] = _depth_below(
+            x[near_gel], x, pair.master
+        )
     site = max(depths, key=lambda k: depths[k])
     return Penetration(depths[site], site, unchecked, depths)
 
