@@ -79,3 +79,60 @@ def test_chord_steps_stop_when_they_contract_slowly() -> None:
     assert chord.chord_steps <= 2
     R, _ = changed.gradient(chord.q)
     assert np.linalg.norm(R) < 1e-10
+
+
+def test_tail_chord_steps_reach_the_same_minimiser_with_fewer_tangents() -> None:
+    """``tail_chord``: after an exact step that contracted strongly, the next steps reuse
+    its factorisation while they contract; same minimiser, fewer tangents."""
+    plain = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10)
+    tail = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10, tail_chord=True)
+    a, b = _QuarticProblem(50, 2.0), _QuarticProblem(50, 2.0)
+    newton = newton_solve(a, np.zeros(50), 1.0, make_linear_solver("superlu"), plain)  # type: ignore[arg-type]
+    chord = newton_solve(b, np.zeros(50), 1.0, make_linear_solver("superlu"), tail)  # type: ignore[arg-type]
+    assert newton.converged and chord.converged
+    assert newton.chord_steps == 0 and chord.chord_steps >= 1
+    assert b.tangents == chord.iterations < a.tangents == newton.iterations
+    assert np.allclose(chord.q, newton.q, rtol=0, atol=1e-10)
+    R, _ = b.gradient(chord.q)
+    assert np.linalg.norm(R) <= 1e-12
+
+
+class _DoubleWell(_QuarticProblem):
+    """E = sum(c q^4 / 4 - q^2 / 2) - b.q + chain: indefinite at q = 0."""
+
+    def __init__(self) -> None:
+        super().__init__(20, 0.3)
+        self.L = 0.1 * self.L
+        self.requests: list[bool] = []
+
+    def energy(self, u: np.ndarray) -> _Energy:
+        e = 0.5 * u @ (self.L @ u) + np.sum(self.c * u**4 / 4 - u**2 / 2) - self.b @ u
+        return _Energy(float(e))
+
+    def gradient(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        f = self.L @ u + self.c * u**3 - u
+        return f - self.b, f
+
+    def tangent(self, u: np.ndarray, geometric: bool = True, convex: bool = False):  # type: ignore[override]
+        self.requests.append(convex)
+        d = 3.0 * self.c * u**2 - 1.0
+        return (self.L + sp.diags(np.maximum(d, 0.0) if convex else d)).tocsr()
+
+
+def test_convex_first_skips_the_exact_tangent_of_the_first_iteration() -> None:
+    """``convex_first``: the first iteration asks for the convexified tangent only (no
+    exact factorisation to find it indefinite), the rest as usual; the same minimiser.
+    Without it the first iteration factorises the exact tangent, finds it indefinite
+    (PARDISO's inertia) and reports that."""
+    settings = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10)
+    q0 = np.full(20, 0.05)
+    usual, predicted = _DoubleWell(), _DoubleWell()
+    first = newton_solve(usual, q0, 1.0, make_linear_solver("auto"), settings)  # type: ignore[arg-type]
+    second = newton_solve(
+        predicted, q0, 1.0, make_linear_solver("auto"), settings, convex_first=True
+    )  # type: ignore[arg-type]
+    assert first.converged and second.converged
+    assert usual.requests[:2] == [False, True] and first.first_indefinite
+    assert predicted.requests[0] is True and second.convexified >= 1
+    assert len(predicted.requests) < len(usual.requests)
+    assert np.allclose(first.q, second.q, rtol=0, atol=1e-9)

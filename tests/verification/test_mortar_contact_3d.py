@@ -279,3 +279,35 @@ def test_grid_master_contact_derivatives_match_finite_differences(consistent) ->
     x[~gel, 2] *= 1.0 - 0.04 * x[~gel, 2]
     pair.multiplier = 0.5 * rng.random(len(surface)) * (pair.weighted_gaps(x) < 0.05)
     _check_pair_derivatives(pair, x, n_sample=30)
+
+
+def test_convexified_pair_is_the_sum_of_each_points_psd_projection() -> None:
+    """The convexified tangent (each point's Hessian projected onto the PSD cone in the
+    span of its rank-13 factor, then summed per shared stencil) equals the projection
+    of each point's full Hessian, summed over the points; the exact tangent likewise
+    equals the sum of the full Hessians, and the grouped blocks lose no point."""
+    from confiner.fem._psd import project_psd
+
+    mesh = _quarter_mesh()
+    gel = np.arange(mesh.n_points) >= mesh.regions["gel"].min()
+    surface = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
+    master = grid_surface(mesh.points, mesh.faces["gel_bottom"])
+    pair = MortarContact3D("gel-cell", surface, master, np.full(len(surface), 50.0), near=0.25)
+    rng = np.random.default_rng(5)
+    x = _wavy(mesh.points, gel) + 0.002 * rng.standard_normal(mesh.points.shape)
+    pair.multiplier = 20.0 * rng.random(len(surface))  # most points pushed
+    n = x.size
+    pg = pair._point_gaps(x, hessian=True)
+    _, _, _, _, a = pair._point_terms(x)
+    rows = pair._near_rows(pg, a)
+    weight = a[np.flatnonzero(pg.slot >= 0)[rows]]
+    full = weight[:, None, None] * pg.hess[rows]
+    negative = np.count_nonzero(np.linalg.eigvalsh(full)[:, 0] < -1e-8 * np.abs(full).max())
+    assert len(rows) >= 30 and negative >= 10
+    dofs = (3 * pg.nodes[rows][:, :, None] + np.arange(3)).reshape(len(rows), -1)
+    for convex, blocks in ((False, full), (True, project_psd(full))):
+        want = _global([(dofs, weight[:, None] * pg.grad[rows], blocks)], n, hessian=True)
+        point_block = pair.contribution(x, convex=convex).blocks[:1]
+        assert len(point_block[0][0]) < len(rows)  # points that share a stencil are summed
+        got = _global(point_block, n, hessian=True)
+        assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()

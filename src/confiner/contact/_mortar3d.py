@@ -37,7 +37,6 @@ from scipy.spatial import cKDTree
 
 from confiner.contact._mortar import MortarContact, MortarSurface
 from confiner.contact._terms import ContactContribution, stencil_dofs
-from confiner.fem._psd import project_psd
 from confiner.fem._quad9 import NODE_XI, _lagrange_1d, gauss_legendre_2d
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
 
@@ -195,6 +194,46 @@ def point_surface_gap(
     grad : ndarray, shape (k, 3 + 3 K)
         With respect to (p, x_1 .. x_K), three components each.
     hess : ndarray, shape (k, 3 + 3 K, 3 + 3 K), or None without ``hessian``
+        Assembled from the factors of :func:`point_surface_gap_factored`.
+    """
+    if not hessian:
+        g, grad, _ = point_surface_gap_factored(p, xm, jets, hessian=False)
+        return g, grad, None
+    g, grad, factors = point_surface_gap_factored(p, xm, jets)
+    assert factors is not None
+    Z, C = factors
+    return g, grad, np.matmul(np.swapaxes(Z, 1, 2), np.matmul(C, Z))
+
+
+#: Rank of the gap's Hessian factors: v = (p - c, c_,1, c_,2) (9), xi_w (2) and the
+#: basis' mixed derivatives weighted by G_v (2).
+HESSIAN_RANK = 13
+
+
+def point_surface_gap_factored(
+    p: Array, xm: Array, jets: Jets, hessian: bool = True
+) -> tuple[Array, Array, tuple[Array, Array] | None]:
+    """The gap, its gradient and its Hessian as factors: d2g/dw2 = Z^T C Z.
+
+    The gap depends on w = (p, x_1 .. x_K) only through v = (p - c, c_,1, c_,2) at
+    the projection xi*(w): with L = dv/dw, G_wxi = L^T f_vv v_xi + E (E the basis'
+    mixed derivatives weighted by f_v),
+
+        d2g/dw2 = L^T f_vv L + G_wxi xi_w + xi_w^T G_wxi^T + xi_w^T G_xixi xi_w
+                = Z^T C Z,   Z = [L; xi_w; E^T]  (13 x (3 + 3 K)),
+
+        C = [[f_vv,            f_vv v_xi, 0],
+             [v_xi^T f_vv,     G_xixi,    I],
+             [0,               I,         0]].
+
+    So the Hessian of each point has rank 13 at most, whatever the patch's size:
+    it is summed, scattered and projected onto the PSD cone in that form.
+
+    Returns
+    -------
+    gap : ndarray, shape (k,)
+    grad : ndarray, shape (k, 3 + 3 K)
+    factors : (Z (k, 13, 3 + 3 K), C (k, 13, 13)), or None without ``hessian``
     """
     k = len(p)
     N, dN, d2N, d3N = jets
@@ -212,14 +251,16 @@ def point_surface_gap(
     # Derivatives of G = r . n(t1 x t2) in v = (r, t1, t2).
     Ja = np.concatenate([-_skew(t[:, 1]), _skew(t[:, 0])], axis=2)  # (k, 3, 6) = da/dt
     f_v = np.concatenate([n, np.cross(t[:, 1], q), np.cross(q, t[:, 0])], axis=1)
-    if not hessian:  # G_w = L^T f_v, L = dv/dw
-        grad = np.empty((k, n_w))
-        grad[:, :3] = f_v[:, :3]
-        grad[:, 3:] = (
-            -N[:, :, None] * f_v[:, None, :3]
-            + dN[:, :, 0, None] * f_v[:, None, 3:6]
-            + dN[:, :, 1, None] * f_v[:, None, 6:9]
-        ).reshape(k, n_w - 3)
+    # G_w = L^T f_v, L = dv/dw: v's rows are (p - c, c_,1, c_,2) = (p, 0, 0) plus the
+    # basis (-N, dN_1, dN_2) times the controls.
+    grad = np.empty((k, n_w))
+    grad[:, :3] = f_v[:, :3]
+    grad[:, 3:] = (
+        -N[:, :, None] * f_v[:, None, :3]
+        + dN[:, :, 0, None] * f_v[:, None, 3:6]
+        + dN[:, :, 1, None] * f_v[:, None, 6:9]
+    ).reshape(k, n_w - 3)
+    if not hessian:
         return g, grad, None
     tt = np.matmul(np.swapaxes(d2N.reshape(k, -1, 4), 1, 2), xm).reshape(k, 2, 2, 3)
     ttt = np.matmul(np.swapaxes(d3N.reshape(k, -1, 8), 1, 2), xm).reshape(k, 2, 2, 2, 3)
@@ -241,7 +282,6 @@ def point_surface_gap(
     G_tt[:, 3:, :3] += np.swapaxes(M, 1, 2)
     f_vv[:, 3:, 3:] = G_tt
 
-    # v as a function of w = (p, x_1..x_K) and xi.
     def spread(coef: Array) -> Array:  # (k, K) -> (k, 3, 3 K): coef_a * I
         return (coef[:, None, :, None] * eye[None, :, None, :]).reshape(k, 3, n_w - 3)
 
@@ -254,22 +294,19 @@ def point_surface_gap(
     v_xi[:, :3, :] = -np.swapaxes(t, 1, 2)
     v_xi[:, 3:6, :] = np.swapaxes(tt[:, 0], 1, 2)
     v_xi[:, 6:9, :] = np.swapaxes(tt[:, 1], 1, 2)
-    v_wxi = np.zeros((k, 9, n_w, 2))
-    for be in range(2):
-        v_wxi[:, :3, 3:, be] = -spread(dN[:, :, be])
-        for al in range(2):
-            v_wxi[:, 3 + 3 * al : 6 + 3 * al, 3:, be] = spread(d2N[:, :, al, be])
     v_xixi = np.zeros((k, 9, 2, 2))
     v_xixi[:, :3] = -np.moveaxis(tt, 3, 1)
     v_xixi[:, 3:6] = np.moveaxis(ttt[:, 0], 3, 1)
     v_xixi[:, 6:9] = np.moveaxis(ttt[:, 1], 3, 1)
-    # Batched matrix products (BLAS) for the (n_w x n_w) terms: einsum does these
-    # without BLAS, 4-5x slower.
-    G_w = np.matmul(f_v[:, None, :], L)[:, 0]
-    fL = np.matmul(f_vv, L)
-    Lt = np.swapaxes(L, 1, 2)
-    G_ww = np.matmul(Lt, fL)
-    G_wxi = np.matmul(np.swapaxes(fL, 1, 2), v_xi) + np.einsum("kvwb,kv->kwb", v_wxi, f_v)
+    # E^T (k, 2, n_w) = (f_v . dv_w/dxi_b): zero in p; for control a, component i,
+    # -dN_a,b f_r,i + d2N_a,1b f_t1,i + d2N_a,2b f_t2,i.
+    Et = np.zeros((k, 2, n_w))
+    for be in range(2):
+        Et[:, be, 3:] = (
+            -dN[:, :, be, None] * f_v[:, None, :3]
+            + d2N[:, :, 0, be, None] * f_v[:, None, 3:6]
+            + d2N[:, :, 1, be, None] * f_v[:, None, 6:9]
+        ).reshape(k, n_w - 3)
     G_xixi = np.einsum("kub,kuv,kvc->kbc", v_xi, f_vv, v_xi) + np.einsum(
         "kv,kvbc->kbc", f_v, v_xixi
     )
@@ -277,15 +314,17 @@ def point_surface_gap(
     R_v = np.zeros((k, 2, 9))
     R_v[:, 0, :3], R_v[:, 1, :3] = t[:, 0], t[:, 1]
     R_v[:, 0, 3:6], R_v[:, 1, 6:9] = r, r
-    R_w = np.einsum("kav,kvw->kaw", R_v, L)
-    R_xi = np.einsum("kav,kvb->kab", R_v, v_xi)
+    R_w = np.matmul(R_v, L)
+    R_xi = np.matmul(R_v, v_xi)
     xi_w = -np.linalg.solve(R_xi, R_w)  # (k, 2, n_w)
-    cross = np.matmul(G_wxi, xi_w)
-    hess = G_ww
-    hess += cross
-    hess += np.swapaxes(cross, 1, 2)
-    hess += np.matmul(np.swapaxes(xi_w, 1, 2), np.matmul(G_xixi, xi_w))
-    return g, G_w, hess
+    Z = np.concatenate([L, xi_w, Et], axis=1)
+    C = np.zeros((k, HESSIAN_RANK, HESSIAN_RANK))
+    C[:, :9, :9] = f_vv
+    C[:, :9, 9:11] = np.matmul(f_vv, v_xi)
+    C[:, 9:11, :9] = np.swapaxes(C[:, :9, 9:11], 1, 2)
+    C[:, 9:11, 9:11] = G_xixi
+    C[:, 9, 11] = C[:, 10, 12] = C[:, 11, 9] = C[:, 12, 10] = 1.0
+    return g, grad, (Z, C)
 
 
 def mortar_surface_3d(points: Array, faces: IntArray) -> MortarSurface:
@@ -457,7 +496,17 @@ class _NearGaps:
     nodes: IntArray  # (k, 9 + K)
     signs: Array  # (k, 3 (9 + K)): +1, or -1 on a mirrored control's component
     grad: Array  # (k, 3 (9 + K))
-    hess: Array | None  # (k, 3 (9 + K), 3 (9 + K)), None on the residual path
+    #: The Hessians' factors in the stencil's DOFs, d2g = Z^T C Z: Z (k, 13, 3 (9 + K))
+    #: and C (k, 13, 13) (:func:`point_surface_gap_factored`); None on the residual path.
+    factors: tuple[Array, Array] | None
+
+    @property
+    def hess(self) -> Array | None:
+        """The Hessians themselves, (k, 3 (9 + K), 3 (9 + K)) (for checks)."""
+        if self.factors is None:
+            return None
+        Z, C = self.factors
+        return np.matmul(np.swapaxes(Z, 1, 2), np.matmul(C, Z))
 
 
 @dataclass
@@ -521,7 +570,7 @@ class MortarContact3D(MortarContact):
         if self._cache is not None and np.array_equal(self._cache[0], x):
             cached = self._cache[1]
             assert isinstance(cached, _NearGaps)
-            if cached.hess is not None or not hessian:
+            if cached.factors is not None or not hessian:
                 return cached
         result = self._compute_point_gaps(x, hessian)
         self._cache = (x.copy(), result)  # type: ignore[assignment]
@@ -542,10 +591,10 @@ class MortarContact3D(MortarContact):
         nodes = np.zeros((k, n_s + n_m), dtype=np.int64)
         signs = np.ones((k, width))
         grad = np.zeros((k, width))
-        hess = np.zeros((k, width, width)) if hessian else None
+        factors = None
         if k:
             face, xi, _ = self._project(p[idx], x, idx)
-            g, g_w, h_w = point_surface_gap(
+            g, g_w, f_w = point_surface_gap_factored(
                 p[idx],
                 self.master.controls(x, face),
                 self.master.jets(face, xi, 3 if hessian else 1),
@@ -560,19 +609,21 @@ class MortarContact3D(MortarContact):
             ns3 = 3 * n_s
             grad[:, :ns3] = (Ns[:, :, None] * g_w[:, None, :3]).reshape(k, ns3)
             grad[:, ns3:] = s_m * g_w[:, 3:]
-        if k and hess is not None and h_w is not None:
-            s_m = signs[:, 3 * n_s :]
-            Ns = surf.point_shape[idx]
-            ns3 = 3 * n_s
-            hess[:, :ns3, :ns3] = (
-                Ns[:, :, None, None, None] * Ns[:, None, None, :, None] * h_w[:, None, :3, None, :3]
-            ).reshape(k, ns3, ns3)
-            hess[:, :ns3, ns3:] = (Ns[:, :, None, None] * h_w[:, None, :3, 3:]).reshape(
-                k, ns3, width - ns3
-            ) * s_m[:, None, :]
-            hess[:, ns3:, :ns3] = np.swapaxes(hess[:, :ns3, ns3:], 1, 2)
-            hess[:, ns3:, ns3:] = s_m[:, :, None] * h_w[:, 3:, 3:] * s_m[:, None, :]
-        return _NearGaps(gap, slot, nodes, signs, grad, hess)
+            if f_w is not None:
+                # The chain rule to the stencil's DOFs acts on the factor Z only.
+                Zw, C = f_w
+                Z = np.empty((k, HESSIAN_RANK, width))
+                Z[:, :, :ns3] = (Ns[:, None, :, None] * Zw[:, :, None, :3]).reshape(
+                    k, HESSIAN_RANK, ns3
+                )
+                Z[:, :, ns3:] = Zw[:, :, 3:] * s_m[:, None, :]
+                factors = (Z, C)
+        elif hessian:
+            factors = (
+                np.zeros((0, HESSIAN_RANK, width)),
+                np.zeros((0, HESSIAN_RANK, HESSIAN_RANK)),
+            )
+        return _NearGaps(gap, slot, nodes, signs, grad, factors)
 
     def _near_rows(self, pg: _NearGaps, a: Array) -> IntArray:
         """Rows (in the near arrays) of the points that carry a force."""
@@ -582,21 +633,23 @@ class MortarContact3D(MortarContact):
     def contribution(
         self, x: Array, geometric: bool = True, convex: bool = False
     ) -> ContactContribution:
-        """Energy and derivatives at nodal positions ``x`` (see the 2D pair)."""
+        """Energy and derivatives at nodal positions ``x`` (see the 2D pair).
+
+        The points that share a stencil (one slave face, one master patch) are
+        summed into one block: their Hessians a_p Z_p^T C_p Z_p as one product of
+        the stacked factors. With ``convex`` each point's Hessian is projected onto
+        the PSD cone first, exactly, in the span of its factor (13 columns).
+        """
         pg = self._point_gaps(x, hessian=True)
         _, energy, d2_gap, active, a = self._point_terms(x)
-        assert pg.hess is not None
+        assert pg.factors is not None
         rows = self._near_rows(pg, a)
         pts = np.flatnonzero(pg.slot >= 0)[rows]
         weight = a[pts]
-        point_hess = (
-            weight[:, None, None] * pg.hess[rows]
-            if geometric
-            else np.zeros((len(rows), *pg.hess.shape[1:]))
-        )
+        Z, C = pg.factors[0][rows], weight[:, None, None] * pg.factors[1][rows]
         if convex and geometric:
-            point_hess = project_psd(point_hess)
-        blocks = [(stencil_dofs(pg.nodes[rows], 3), weight[:, None] * pg.grad[rows], point_hess)]
+            Z, C = _psd_factors(Z, C)
+        blocks = [_stencil_blocks(pg.nodes[rows], weight[:, None] * pg.grad[rows], Z, C, geometric)]
         blocks += self._node_blocks(pg, np.flatnonzero(active), d2_gap)
         return ContactContribution(float(energy.sum()), blocks)
 
@@ -631,12 +684,64 @@ class MortarContact3D(MortarContact):
         return blocks
 
 
+def _psd_factors(Z: Array, C: Array) -> tuple[Array, Array]:
+    """Factors of the PSD parts of the Hessians Z_p^T C_p Z_p.
+
+    With Z^T = Q R (thin QR), Z^T C Z = Q (R C R^T) Q^T and Q's columns are
+    orthonormal, so the eigenpairs of the 13 x 13 matrix R C R^T are the nonzero
+    ones of the Hessian: its projection onto the PSD cone (negative eigenvalues set
+    to zero, as :func:`~confiner.fem._psd.project_psd` does to the full matrix) is
+    F^T F with F = sqrt(max(w, 0)) V^T Q^T. Returns (F, I).
+    """
+    if not len(Z):
+        return Z, C
+    Q, R = np.linalg.qr(np.swapaxes(Z, 1, 2))
+    S = np.matmul(R, np.matmul(0.5 * (C + np.swapaxes(C, 1, 2)), np.swapaxes(R, 1, 2)))
+    w, V = np.linalg.eigh(S)
+    F = np.sqrt(np.maximum(w, 0.0))[:, :, None] * np.matmul(
+        np.swapaxes(V, 1, 2), np.swapaxes(Q, 1, 2)
+    )
+    eye = np.broadcast_to(np.eye(F.shape[1]), (len(F), F.shape[1], F.shape[1]))
+    return F, eye
+
+
+def _stencil_blocks(
+    nodes: IntArray, grad: Array, Z: Array, C: Array, geometric: bool
+) -> tuple[IntArray, Array, Array]:
+    """The points' gradients and Hessians (Z^T C Z) summed over the points that share a
+    stencil: (dofs (m, w), grad (m, w), hess (m, w, w)), one row per distinct stencil."""
+    width = grad.shape[1]
+    if not len(nodes):
+        return stencil_dofs(nodes, 3), grad, np.zeros((0, width, width))
+    stencils, group = np.unique(nodes, axis=0, return_inverse=True)
+    group = group.ravel()
+    m = len(stencils)
+    summed = np.zeros((m, width))
+    np.add.at(summed, group, grad)
+    hess = np.zeros((m, width, width))
+    if geometric:
+        order = np.argsort(group, kind="stable")
+        bounds = np.searchsorted(group[order], np.arange(m + 1))
+        CZ = np.matmul(C, Z)
+        rank = Z.shape[1]
+        for j in range(m):
+            members = order[bounds[j] : bounds[j + 1]]
+            # One BLAS product per stencil: sum_p Z_p^T (C Z)_p.
+            np.matmul(
+                Z[members].reshape(-1, width).T,
+                CZ[members].reshape(len(members) * rank, width),
+                out=hess[j],
+            )
+    return stencil_dofs(stencils, 3), summed, hess
+
+
 __all__ = [
     "FaceSurface",
     "MortarContact3D",
     "mortar_surface_3d",
     "point_face_gap",
     "point_surface_gap",
+    "point_surface_gap_factored",
     "project_on_faces",
     "project_on_surface",
     "surface_projection",

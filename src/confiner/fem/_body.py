@@ -339,8 +339,10 @@ class SolidBody:
             A = self._law.tangent(F)
             Ac = A[:, :, ci[:, None], cj[:, None], ci[None, :], cj[None, :]]
         if convex:
-            w, V = np.linalg.eigh(0.5 * (Ac + np.swapaxes(Ac, -1, -2)))
-            Ac = (V * np.maximum(w, 0.0)[..., None, :]) @ np.swapaxes(V, -1, -2)
+            # Only the Gauss points whose tangent is indefinite are decomposed (the
+            # LDL^T screen of project_psd): a 3D solve's convexified tangent spent
+            # 1.8 s in 49k batched 9 x 9 eigh calls, most of them on PSD tangents.
+            Ac = project_psd(Ac.reshape(-1, *Ac.shape[-2:])).reshape(Ac.shape)
         Ac = Ac * self.dV[:, :, None, None]
         if self._grad3d is not None:
             K3 = self._grad3d.stiffness(Ac)

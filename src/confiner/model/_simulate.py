@@ -81,10 +81,15 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
     (the benchmarks' baselines do: exact Newton steps, full re-solves).
     """
     sc, cc = config.solver, config.contact
+    # In 3D a factorisation costs more than everything else in a Newton step: reuse
+    # it in the quadratic tail, and skip the exact one where it is predictably
+    # indefinite (docs/3d.md, cost).
+    three_d = config.model.kinematics == "3d"
     newton = NewtonSettings(
         residual_rtol=sc.residual_rtol,
         increment_atol=sc.increment_atol,
         max_iterations=sc.max_iterations,
+        tail_chord=three_d,
     )
     stepping = SteppingSettings(
         initial_step=sc.initial_step,
@@ -95,6 +100,7 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         ramp_penalty=cc.ramp_penalty,
         max_time_step=float("inf") if sc.max_time_step is None else sc.max_time_step,
         engaged_stiffness=ENGAGED_SHARE * piston_area(config) / config.geometry.gel_height,
+        predict_indefinite=three_d,
     )
     return newton, stepping
 

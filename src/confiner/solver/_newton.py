@@ -58,6 +58,13 @@ class NewtonSettings:
         whose tangent is positive definite (0: never).
     crawl_ratio : float
         See ``crawl_steps``.
+    tail_chord : bool
+        After an exact Newton step that cut the residual by ``chord_contraction``
+        or more (the quadratic tail), try chord steps with its factorisation
+        before the next tangent: a back-substitution each instead of a tangent and
+        a factorisation, for as long as each cuts the residual by
+        ``chord_contraction``. The 3D models turn it on (a factorisation costs
+        more there than the residuals and line search of a step).
     """
 
     residual_rtol: float = 1e-9
@@ -71,6 +78,7 @@ class NewtonSettings:
     convexify: bool = True
     crawl_steps: int = 5
     crawl_ratio: float = 0.5
+    tail_chord: bool = False
 
 
 #: Shifts tried by :func:`_shifted_exact_step`, as multiples of diag(|K|).
@@ -107,6 +115,9 @@ class NewtonResult:
     chord_steps: int = 0
     #: Iterations whose step came from the convexified tangent.
     convexified: int = 0
+    #: Whether the first iteration's tangent was indefinite (so convexified); None
+    #: where the first step was a chord step.
+    first_indefinite: bool | None = None
 
 
 def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
@@ -153,6 +164,7 @@ def newton_solve(
     settings: NewtonSettings,
     log: Callable[[str], None] | None = None,
     chord: bool = False,
+    convex_first: bool = False,
 ) -> NewtonResult:
     """Minimise the total energy at fixed load from the start point ``q0``.
 
@@ -163,6 +175,11 @@ def newton_solve(
     Meant for re-solves after a small change of the problem (a multiplier
     update) from an equilibrium whose tangent was just factorised. The
     convergence test is the same either way.
+
+    With ``convex_first`` the first iteration takes the convexified tangent
+    straight away, without factorising the exact one to find it indefinite (for
+    a load step whose predecessor's first tangent was indefinite: the result's
+    ``first_indefinite``).
 
     Where the tangent is indefinite (``settings.convexify``; PARDISO's inertia
     shows negative eigenvalues), the step is taken with the convexified
@@ -190,6 +207,7 @@ def newton_solve(
     chord_ok = chord
     crawling = 0  # convexified steps in a row that barely cut the residual
     shift = 0  # where the next shifted exact step starts in SHIFTS
+    first_indefinite: bool | None = None
     while True:
         convexified_now = False
         shifted_now = False
@@ -212,8 +230,13 @@ def newton_solve(
                     convexified,
                 )  # fmt: skip
             iteration += 1
+            predicted = convex_first and settings.convexify and iteration == 1
             t0 = time.perf_counter()
-            K = problem.tangent(u, geometric=True)
+            K = (
+                problem.tangent(u, geometric=True, convex=True)
+                if predicted
+                else problem.tangent(u, geometric=True)
+            )
             timings.assembly += time.perf_counter() - t0
             t0 = time.perf_counter()
             convex_assembly = 0.0
@@ -221,7 +244,10 @@ def newton_solve(
                 dq = -linear_solver.solve(K, R)
                 slope = float(R @ dq)
                 crawl = 0 < settings.crawl_steps <= crawling
-                if settings.convexify and crawl and _indefinite(linear_solver, slope):
+                if predicted:
+                    convexified += 1
+                    convexified_now = True
+                elif settings.convexify and crawl and _indefinite(linear_solver, slope):
                     dq, slope, k = _shifted_exact_step(linear_solver, K, R, shift)
                     shift = max(k - 1, 0)
                     shifted_now = True
@@ -249,6 +275,8 @@ def newton_solve(
                     chord_steps, convexified,
                 )  # fmt: skip
             timings.solve += time.perf_counter() - t0 - convex_assembly
+            if iteration == 1 and first_indefinite is None:
+                first_indefinite = convexified_now or shifted_now
             if not np.isfinite(slope) or slope >= 0.0:
                 return NewtonResult(
                     q, False, iteration, res_norm, "no descent direction", timings, chord_steps,
@@ -320,6 +348,13 @@ def newton_solve(
         res_norm = float(np.linalg.norm(R))
         if use_chord and res_norm > settings.chord_contraction * previous:
             chord_ok = False  # contracting too slowly: back to full Newton steps
+        elif (
+            settings.tail_chord
+            and not (use_chord or convexified_now or shifted_now)
+            and alpha == 1.0
+            and res_norm <= settings.chord_contraction * previous
+        ):
+            chord_ok = True  # the quadratic tail: its factorisation will do for a while
         if convexified_now:
             crawling = crawling + 1 if res_norm > settings.crawl_ratio * previous else 0
         elif not (use_chord or shifted_now):
@@ -347,6 +382,7 @@ def newton_solve(
                 timings,
                 chord_steps,
                 convexified,
+                first_indefinite,
             )
         if not np.isfinite(res_norm):
             return NewtonResult(

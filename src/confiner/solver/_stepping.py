@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -16,6 +17,9 @@ from confiner.solver._protocol import NonlinearProblem
 from confiner.solver._time_steps import step_bounds
 
 Array = NDArray[np.float64]
+
+#: Each Newton iteration is logged at DEBUG level (``confiner simulate -vv``).
+_LOG = logging.getLogger("confiner.solver")
 
 
 @dataclass(frozen=True)
@@ -77,6 +81,10 @@ class SteppingSettings:
         history-dependent law commits its state from one: the outputs over time
         (:func:`confiner.solver._time_steps.program_stepping` sets it for a program
         in time). Otherwise only the final state is.
+    predict_indefinite : bool
+        Take a load step's first Newton step with the convexified tangent straight
+        away where the last step's first tangent was indefinite (saves the exact
+        tangent's factorisation; the 3D models turn it on).
     """
 
     initial_step: float = 0.1
@@ -97,6 +105,7 @@ class SteppingSettings:
     penalty_growth: float = 4.0
     max_time_step: float = float("inf")
     equilibrate_each_step: bool = False
+    predict_indefinite: bool = False
 
 
 @dataclass(frozen=True)
@@ -170,11 +179,29 @@ class _Solver:
     steps: list[StepRecord] = field(default_factory=list)
     #: Multipliers before the last Uzawa update (for a damped re-solve).
     before_update: list[Array] | None = None
+    #: Whether the last solve from a fresh tangent found its first tangent indefinite.
+    first_indefinite: bool = False
 
     def solve(self, start: Array, load: float, chord: bool = False):
+        log = _LOG.debug if _LOG.isEnabledFor(logging.DEBUG) else None
+        if log is not None:
+            log(f"load {load:.6g}: Newton from {'the last factorisation' if chord else 'start'}")
+        # A load step's first tangent is indefinite where its predecessor's was (a soft
+        # cell's surface under the gel): with ``predict_indefinite`` it is convexified
+        # without factorising the exact one first.
+        convex_first = self.stepping.predict_indefinite and self.first_indefinite and not chord
         result = newton_solve(
-            self.problem, start, load, self.linear_solver, self.newton, chord=chord
+            self.problem,
+            start,
+            load,
+            self.linear_solver,
+            self.newton,
+            log=log,
+            chord=chord,
+            convex_first=convex_first,
         )
+        if result.converged and result.first_indefinite is not None:
+            self.first_indefinite = result.first_indefinite
         self.iterations += result.iterations
         self.chord_steps += result.chord_steps
         self.convexified_steps += result.convexified
