@@ -535,13 +535,22 @@ class MortarContact3D(MortarContact):
         # The last projection of every point: the start of the next (Newton iterates
         # and line-search trials move the points little).
         self._hint = (np.full(n_q, -1, dtype=np.int64), np.zeros((n_q, 2)))
+        self._last_projection: tuple[Array, IntArray, IntArray, Array, Array] | None = None
 
     def _project(self, p: Array, x: Array, idx: IntArray) -> tuple[IntArray, Array, Array]:
-        """Projections of the points ``idx`` (positions ``p``), started from the last."""
+        """Projections of the points ``idx`` (positions ``p``), started from the last.
+
+        The last call's are kept: a line search's accepted trial is projected for its
+        energy, then again for its gradient at the same positions.
+        """
+        last = self._last_projection
+        if last is not None and np.array_equal(last[1], idx) and np.array_equal(last[0], x):
+            return last[2], last[3], last[4]
         face, xi, gap = surface_projection(
             p, x, self.master, (self._hint[0][idx], self._hint[1][idx])
         )
         self._hint[0][idx], self._hint[1][idx] = face, xi
+        self._last_projection = (x.copy(), idx.copy(), face, xi, gap)
         return face, xi, gap
 
     def coupled_dofs(self) -> IntArray:

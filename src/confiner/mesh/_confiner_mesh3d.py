@@ -21,6 +21,7 @@ describe the same discretisation of a symmetric problem.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -133,7 +134,14 @@ MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
         cell_core=8, cell_shell=4, gel_size=0.0625, gel_near_depth=0.125, gel_layout="transition"
     ),
 }
-MESH_PRESETS_3D["fine"] = MESH_PRESETS_3D["default"].refined(2.0)
+#: The fine cell (10 core / 5 shell elements) under the default's gel: 100,692 unknowns
+#: on the seed's gel, valid there at E_cell/E_gel = 1 with a third of the penetration
+#: bound to spare (6.7e-4 D0) against the default's 5 % (17 min, 6.2 GB; docs/3d.md).
+#: (The default refined twice over, 16 / 8 under a 0.03125 gel, would have ~8x the
+#: default's unknowns: beyond 2 cores and 8 GB.)
+MESH_PRESETS_3D["fine"] = dataclasses.replace(
+    MESH_PRESETS_3D["default"], cell_core=10, cell_shell=5
+)
 
 #: The tensor layout's resolutions (``mesh.gel_layout = "tensor"``; the 3D results of
 #: confiner 0.3's first 3D tables).

@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from confiner.contact import ContactSet
 from confiner.contact._terms import kkt_residual
 from confiner.fem import ReducedAssembler, SolidBody
+from confiner.fem._constrained_matrix import ConstrainedMatrix
 from confiner.fem._global_term import GlobalTerm
 from confiner.model._constraints import DofConstraints
 from confiner.model._global_terms import add_term_gradients, term_tangent
@@ -123,13 +124,14 @@ class Problem:
         prolongation P maps those onto the unknowns."""
         self.reduced_index = reduced
         extended = reduced.copy()
-        self._prolongation: sp.csr_matrix | None = None
+        self._constrained_matrix: ConstrainedMatrix | None = None
         if self.constraints is not None:
             n_unknowns = int(reduced.max()) + 1
             slaves = self.constraints.slaves
             extended[slaves] = n_unknowns + np.arange(len(slaves))
-            self._prolongation = self.constraints.prolongation(reduced, n_unknowns)
-            self._restriction = self._prolongation.T.tocsr()
+            self._constrained_matrix = ConstrainedMatrix(
+                self.constraints.prolongation(reduced, n_unknowns)
+            )
         # The contact couplings join the matrix pattern as they appear (see ReducedAssembler).
         zones = [c.coupled_dofs() for c in self.contacts] + [t.dofs.ravel() for t in self.terms]
         self.assembler = ReducedAssembler(
@@ -150,12 +152,10 @@ class Problem:
         return full if self.constraints is None else self.constraints.transpose(full)
 
     def _reduced_matrix(self, K: sp.csr_matrix) -> sp.csr_matrix:
-        """P^T K P: the assembled matrix on the unknowns."""
-        if self._prolongation is None:
+        """P^T K P: the assembled matrix on the unknowns (its pattern fixed by K's)."""
+        if self._constrained_matrix is None:
             return K
-        out = (self._restriction @ K @ self._prolongation).tocsr()
-        out.sort_indices()
-        return out
+        return self._constrained_matrix(K)
 
     @property
     def n_free(self) -> int:
