@@ -11,7 +11,9 @@ exact Newton steps on indefinite tangents instead of projected Newton (at
 ratios 1 and 0.3), the tensor-product gel grid of confiner <= 0.2 instead of the
 transition layout (at ratios 1 and 0.3), and on both meshes: the PSD projection of
 whole element matrices (confiner <= 0.2) instead of the Gauss-point projection, and
-serial instead of parallel element kernels.
+serial instead of parallel element kernels; the 3D quarter model on its coarse mesh,
+and the same solve with confiner 0.3's Newton (no chord steps in the quadratic tail,
+no predicted convexification of a load step's first tangent).
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -30,6 +32,10 @@ from confiner.model import build_model, solve, solver_settings
 from confiner.results import Result
 from confiner.solver import PardisoSolver
 
+#: The 3D quarter model on its coarse mesh (11,452 unknowns; invalid by the penetration
+#: check, 5.6e-3 D0, but a full solve with contact: ~1 min).
+THREE_D_COARSE = {"model.kinematics": "3d", "mesh.preset": "coarse"}
+
 CASES = [
     ("default mesh, ratio 1", {"mesh.preset": "default"}),
     (
@@ -38,6 +44,7 @@ CASES = [
     ),
     ("seed-sized mesh, ratio 1", {"mesh.preset": "seed"}),
     ("default mesh, ratio 0.3", {"mesh.preset": "default", "cell.modulus_ratio": 0.3}),
+    ("3D coarse mesh, ratio 1", THREE_D_COARSE),
 ]
 BASELINE_TENSOR = "default mesh, ratio 1, tensor gel grid (confiner <= 0.2)"
 BASELINE_TENSOR_SOFT = "default mesh, ratio 0.3, tensor gel grid (confiner <= 0.2)"
@@ -62,6 +69,9 @@ BASELINE_CHORD = "default mesh, ratio 1, Uzawa re-solves without chord steps"
 BASELINE_NUMBA = "default mesh, ratio 1, numpy element and contact routines (no numba)"
 BASELINE_EXACT = "default mesh, ratio 1, exact Newton on indefinite tangents (no projection)"
 BASELINE_EXACT_SOFT = "default mesh, ratio 0.3, exact Newton on indefinite tangents (no projection)"
+BASELINE_3D_NEWTON = (
+    "3D coarse mesh, ratio 1, no tail chord steps, no predicted convexification (confiner 0.3)"
+)
 
 
 def _element_projection(config: Config) -> Result:
@@ -100,6 +110,9 @@ BASELINES_SETTINGS = [
     (BASELINE_EXACT, lambda: _with_settings(Config(), newton={"convexify": False})),
     (BASELINE_EXACT_SOFT, lambda: _with_settings(
         Config().with_updates({"cell.modulus_ratio": 0.3}), newton={"convexify": False})),
+    (BASELINE_3D_NEWTON, lambda: _with_settings(
+        Config().with_updates(THREE_D_COARSE), newton={"tail_chord": False},
+        stepping={"predict_indefinite": False})),
 ]  # fmt: skip
 
 
@@ -210,7 +223,9 @@ def main() -> None:
         (BASELINE_EXACT_SOFT, soft, "exact / projected Newton on indefinite tangents"),
         (BASELINE_TENSOR, fast, "tensor / transition gel layout"),
         (BASELINE_TENSOR_SOFT, soft, "tensor / transition gel layout"),
-    ):
+        (BASELINE_3D_NEWTON, base["3D coarse mesh, ratio 1"],
+         "Newton without / with tail chord steps and predicted convexification"),
+    ):  # fmt: skip
         other = base[case]
         print(
             f"{row['case']}, {what}: wall "
