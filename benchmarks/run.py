@@ -13,7 +13,8 @@ transition layout (at ratios 1 and 0.3), and on both meshes: the PSD projection 
 whole element matrices (confiner <= 0.2) instead of the Gauss-point projection, and
 serial instead of parallel element kernels; the 3D quarter model on its coarse mesh,
 and the same solve with confiner 0.3's Newton (no chord steps in the quadratic tail,
-no predicted convexification of a load step's first tangent).
+no conjugate-gradient steps on the last factorisation, no predicted convexification
+of a load step's first tangent).
 Results go to stdout and ``benchmarks/results/latest.json``.
 """
 
@@ -70,7 +71,7 @@ BASELINE_NUMBA = "default mesh, ratio 1, numpy element and contact routines (no 
 BASELINE_EXACT = "default mesh, ratio 1, exact Newton on indefinite tangents (no projection)"
 BASELINE_EXACT_SOFT = "default mesh, ratio 0.3, exact Newton on indefinite tangents (no projection)"
 BASELINE_3D_NEWTON = (
-    "3D coarse mesh, ratio 1, no tail chord steps, no predicted convexification (confiner 0.3)"
+    "3D coarse mesh, ratio 1, confiner 0.3's Newton (no tail chords, Krylov steps, prediction)"
 )
 
 
@@ -111,7 +112,7 @@ BASELINES_SETTINGS = [
     (BASELINE_EXACT_SOFT, lambda: _with_settings(
         Config().with_updates({"cell.modulus_ratio": 0.3}), newton={"convexify": False})),
     (BASELINE_3D_NEWTON, lambda: _with_settings(
-        Config().with_updates(THREE_D_COARSE), newton={"tail_chord": False},
+        Config().with_updates(THREE_D_COARSE), newton={"tail_chord": False, "krylov_steps": 0},
         stepping={"predict_indefinite": False})),
 ]  # fmt: skip
 
@@ -224,7 +225,7 @@ def main() -> None:
         (BASELINE_TENSOR, fast, "tensor / transition gel layout"),
         (BASELINE_TENSOR_SOFT, soft, "tensor / transition gel layout"),
         (BASELINE_3D_NEWTON, base["3D coarse mesh, ratio 1"],
-         "Newton without / with tail chord steps and predicted convexification"),
+         "Newton without / with tail chords, Krylov steps and predicted convexification"),
     ):  # fmt: skip
         other = base[case]
         print(

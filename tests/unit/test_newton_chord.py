@@ -136,3 +136,76 @@ def test_convex_first_skips_the_exact_tangent_of_the_first_iteration() -> None:
     assert predicted.requests[0] is True and second.convexified >= 1
     assert len(predicted.requests) < len(usual.requests)
     assert np.allclose(first.q, second.q, rtol=0, atol=1e-9)
+
+
+class _CountingSolver:
+    """A linear solver that counts its factorisations."""
+
+    def __init__(self, name: str) -> None:
+        self.inner = make_linear_solver(name)
+        self.name = self.inner.name
+        self.factorisations = 0
+
+    @property
+    def negative_eigenvalues(self):  # type: ignore[no-untyped-def]
+        return self.inner.negative_eigenvalues
+
+    def solve(self, K, b):  # type: ignore[no-untyped-def]
+        self.factorisations += 1
+        return self.inner.solve(K, b)
+
+    def solve_again(self, b):  # type: ignore[no-untyped-def]
+        return self.inner.solve_again(b)
+
+
+@pytest.mark.parametrize("problem", ["convex", "double well"])
+def test_krylov_steps_take_the_newton_step_without_a_factorisation(problem: str) -> None:
+    """``krylov_steps``: after the first iteration, conjugate gradients preconditioned by
+    the last factorisation give the Newton step of the new tangent (a direction of
+    negative curvature sends the step to the convexified tangent instead); the same
+    minimiser with fewer factorisations."""
+    plain = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10)
+    krylov = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10, krylov_steps=20)
+    results = []
+    for settings in (plain, krylov):
+        p = _QuarticProblem(50, 2.0) if problem == "convex" else _DoubleWell()
+        q0 = np.zeros(50) if problem == "convex" else np.full(20, 0.05)
+        solver = _CountingSolver("auto")
+        result = newton_solve(p, q0, 1.0, solver, settings)  # type: ignore[arg-type]
+        assert result.converged
+        R, _ = p.gradient(result.q)
+        assert np.linalg.norm(R) <= 1e-12
+        results.append((result, solver.factorisations))
+    (first, n_plain), (second, n_krylov) = results
+    assert first.krylov == 0 and second.krylov >= 1
+    assert n_krylov < n_plain
+    assert np.allclose(first.q, second.q, rtol=0, atol=1e-9)
+
+
+def test_krylov_step_that_meets_negative_curvature_convexifies_without_factorising() -> None:
+    """Conjugate gradients on an indefinite tangent meet p^T K p <= 0, which proves it
+    indefinite: the step is taken on the convexified tangent, and the exact one is
+    never factorised."""
+    settings = NewtonSettings(residual_atol=1e-12, increment_atol=1e-10, krylov_steps=20)
+    solver = _CountingSolver("auto")
+    well = _DoubleWell()
+    settled = newton_solve(well, np.full(20, 0.05), 1.0, solver, settings)  # type: ignore[arg-type]
+    assert settled.converged  # its last factorisation: a positive definite tangent
+    well.requests.clear()
+    before = solver.factorisations
+    log: list[str] = []
+    # From the indefinite start again, re-solving on the last factorisation (as an Uzawa
+    # re-solve does).
+    again = newton_solve(well, np.full(20, 0.05), 1.0, solver, settings, log=log.append, chord=True)  # type: ignore[arg-type]
+    # A minimum (of the double well's many: the path differs from the first solve's).
+    assert again.converged
+    R, _ = well.gradient(again.q)
+    assert np.linalg.norm(R) <= 1e-12
+    assert np.linalg.eigvalsh(well.tangent(again.q).toarray()).min() > 0.0
+    first = next(line for line in log if not line.startswith("chord"))
+    assert first.startswith(("convexified 1", "krylov 1"))
+    # The first iteration's exact tangent was assembled, found indefinite by the
+    # iterations, and not factorised: the convexified one was taken instead.
+    assert well.requests[:2] == [False, True]
+    assert again.convexified >= 1 and again.krylov >= 1
+    assert solver.factorisations - before < again.iterations

@@ -74,6 +74,14 @@ def piston_area(config: Config) -> float:
 ENGAGED_SHARE = 0.1
 
 
+#: Preconditioned conjugate-gradient iterations a 3D Newton step may take on the last
+#: factorisation before it factorises its own tangent (``NewtonSettings.krylov_steps``).
+#: Off: on the acceptance solve (70,904 unknowns) 20 of them took 63 Newton iterations
+#: instead of 42 (43 without a factorisation), the inexact steps contracting less than
+#: the exact ones, for no measured gain (docs/3d.md, cost).
+KRYLOV_STEPS_3D = 0
+
+
 def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
     """The Newton and load-stepping settings that ``config`` describes.
 
@@ -90,6 +98,7 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         increment_atol=sc.increment_atol,
         max_iterations=sc.max_iterations,
         tail_chord=three_d,
+        krylov_steps=KRYLOV_STEPS_3D if three_d else 0,
     )
     stepping = SteppingSettings(
         initial_step=sc.initial_step,

@@ -65,6 +65,15 @@ class NewtonSettings:
         a factorisation, for as long as each cuts the residual by
         ``chord_contraction``. The 3D models turn it on (a factorisation costs
         more there than the residuals and line search of a step).
+    krylov_steps : int
+        Where an exact tangent would be factorised after the first iteration, first
+        try conjugate gradients on it, preconditioned by the last factorisation, for
+        at most this many iterations (0: never): the exact Newton step without a
+        factorisation where the tangent changed little. A direction of non-positive
+        curvature, or no convergence to ``krylov_rtol``, falls back to the
+        factorisation (and its inertia, and the convexified tangent).
+    krylov_rtol : float
+        The preconditioned step's relative residual.
     """
 
     residual_rtol: float = 1e-9
@@ -79,6 +88,8 @@ class NewtonSettings:
     crawl_steps: int = 5
     crawl_ratio: float = 0.5
     tail_chord: bool = False
+    krylov_steps: int = 0
+    krylov_rtol: float = 1e-3
 
 
 #: Shifts tried by :func:`_shifted_exact_step`, as multiples of diag(|K|).
@@ -115,6 +126,9 @@ class NewtonResult:
     chord_steps: int = 0
     #: Iterations whose step came from the convexified tangent.
     convexified: int = 0
+    #: Iterations whose step came from preconditioned conjugate gradients (no
+    #: factorisation, see ``NewtonSettings.krylov_steps``).
+    krylov: int = 0
     #: Whether the first iteration's tangent was indefinite (so convexified); None
     #: where the first step was a chord step.
     first_indefinite: bool | None = None
@@ -130,6 +144,48 @@ def _indefinite(linear_solver: LinearSolver, slope: float) -> bool:
     if negative is None:
         return not (np.isfinite(slope) and slope < 0.0)
     return negative > 0
+
+
+def _preconditioned_step(
+    linear_solver: LinearSolver, K: Any, R: Array, rtol: float, max_iterations: int
+) -> tuple[Array | None, bool]:
+    """Conjugate gradients on K dq = -R preconditioned by the last factorisation.
+
+    Returns (dq, indefinite): dq None where the residual stays above ``rtol`` |R|
+    after ``max_iterations`` or a direction of non-positive curvature appears; then
+    ``indefinite`` says whether it did (p^T K p <= 0 proves K is not positive
+    definite).
+    """
+    r = -R.copy()
+    z = linear_solver.solve_again(r)
+    if z is None:
+        return None, False
+    x = np.zeros_like(R)
+    p = z.copy()
+    rz = float(r @ z)
+    if not (np.isfinite(rz) and rz > 0.0):
+        return None, False  # the preconditioner itself is not positive definite
+    target = rtol * float(np.linalg.norm(R))
+    for _ in range(max_iterations):
+        Kp = K @ p
+        curvature = float(p @ Kp)
+        if not np.isfinite(curvature):
+            return None, False
+        if curvature <= 0.0:
+            return None, True
+        step = rz / curvature
+        x += step * p
+        r -= step * Kp
+        if float(np.linalg.norm(r)) <= target:
+            return x, False
+        z = linear_solver.solve_again(r)
+        assert z is not None
+        rz_new = float(r @ z)
+        if not (np.isfinite(rz_new) and rz_new > 0.0):
+            return None, False
+        p = z + (rz_new / rz) * p
+        rz = rz_new
+    return None, False
 
 
 def _shifted_exact_step(
@@ -208,9 +264,13 @@ def newton_solve(
     crawling = 0  # convexified steps in a row that barely cut the residual
     shift = 0  # where the next shifted exact step starts in SHIFTS
     first_indefinite: bool | None = None
+    krylov = 0
+    # The last factorisation can precondition the exact tangent (see krylov_steps).
+    krylov_ok = chord
     while True:
         convexified_now = False
         shifted_now = False
+        krylov_now = False
         use_chord = chord_ok and chord_steps < settings.max_chord_steps
         if use_chord:
             t0 = time.perf_counter()
@@ -240,13 +300,37 @@ def newton_solve(
             timings.assembly += time.perf_counter() - t0
             t0 = time.perf_counter()
             convex_assembly = 0.0
+            if settings.krylov_steps and krylov_ok and not predicted and (iteration > 1 or chord):
+                step_k, indefinite = _preconditioned_step(
+                    linear_solver, K, R, settings.krylov_rtol, settings.krylov_steps
+                )
+                if indefinite and settings.convexify:
+                    # Proven indefinite: convexify without factorising the exact tangent
+                    # (the iterations on the convexified one, which is positive
+                    # semi-definite, cannot meet negative curvature).
+                    t1 = time.perf_counter()
+                    K = problem.tangent(u, geometric=True, convex=True)
+                    convex_assembly = time.perf_counter() - t1
+                    timings.assembly += convex_assembly
+                    predicted = True  # taken as a convexified step below
+                    step_k, _ = _preconditioned_step(
+                        linear_solver, K, R, settings.krylov_rtol, settings.krylov_steps
+                    )
+                if step_k is not None and float(R @ step_k) < 0.0:
+                    dq, slope, krylov_now = step_k, float(R @ step_k), True
+                    krylov += 1
+                else:
+                    krylov_ok = False  # until the next positive definite factorisation
             try:
-                dq = -linear_solver.solve(K, R)
-                slope = float(R @ dq)
+                if not krylov_now:
+                    dq = -linear_solver.solve(K, R)
+                    slope = float(R @ dq)
                 crawl = 0 < settings.crawl_steps <= crawling
                 if predicted:
                     convexified += 1
                     convexified_now = True
+                elif krylov_now:
+                    pass  # positive curvature throughout: the exact step
                 elif settings.convexify and crawl and _indefinite(linear_solver, slope):
                     dq, slope, k = _shifted_exact_step(linear_solver, K, R, shift)
                     shift = max(k - 1, 0)
@@ -277,6 +361,8 @@ def newton_solve(
             timings.solve += time.perf_counter() - t0 - convex_assembly
             if iteration == 1 and first_indefinite is None:
                 first_indefinite = convexified_now or shifted_now
+            if not (krylov_now or convexified_now or shifted_now):
+                krylov_ok = True  # an exact, positive definite factorisation
             if not np.isfinite(slope) or slope >= 0.0:
                 return NewtonResult(
                     q, False, iteration, res_norm, "no descent direction", timings, chord_steps,
@@ -321,6 +407,7 @@ def newton_solve(
         if log is not None:
             kind = "chord" if use_chord else "newton"
             kind = "convexified" if convexified_now else "shifted" if shifted_now else kind
+            kind = "krylov" if not use_chord and krylov_now else kind
             log(
                 f"{kind} {iteration}: |R| {res_norm:.3e} slope {slope:.3e} "
                 f"alpha {alpha:.3g} accepted {accepted} energy {energy:.12e}"
@@ -382,7 +469,8 @@ def newton_solve(
                 timings,
                 chord_steps,
                 convexified,
-                first_indefinite,
+                krylov=krylov,
+                first_indefinite=first_indefinite,
             )
         if not np.isfinite(res_norm):
             return NewtonResult(
