@@ -657,8 +657,12 @@ class MortarContact3D(MortarContact):
         weight = a[pts]
         Z, C = pg.factors[0][rows], weight[:, None, None] * pg.factors[1][rows]
         if convex and geometric:
-            Z, C = _psd_factors(Z, C)
-        blocks = [_stencil_blocks(pg.nodes[rows], weight[:, None] * pg.grad[rows], Z, C, geometric)]
+            Z = _psd_factor(Z, C)  # the Hessians F^T F
+            CZ = Z
+        else:
+            CZ = np.matmul(C, Z)
+        grad = weight[:, None] * pg.grad[rows]
+        blocks = [_stencil_blocks(pg.nodes[rows], grad, Z, CZ, geometric)]
         blocks += self._node_blocks(pg, np.flatnonzero(active), d2_gap)
         return ContactContribution(float(energy.sum()), blocks)
 
@@ -693,31 +697,30 @@ class MortarContact3D(MortarContact):
         return blocks
 
 
-def _psd_factors(Z: Array, C: Array) -> tuple[Array, Array]:
-    """Factors of the PSD parts of the Hessians Z_p^T C_p Z_p.
+def _psd_factor(Z: Array, C: Array) -> Array:
+    """The factor F of the PSD parts F_p^T F_p of the Hessians Z_p^T C_p Z_p.
 
     With Z^T = Q R (thin QR), Z^T C Z = Q (R C R^T) Q^T and Q's columns are
     orthonormal, so the eigenpairs of the 13 x 13 matrix R C R^T are the nonzero
     ones of the Hessian: its projection onto the PSD cone (negative eigenvalues set
     to zero, as :func:`~confiner.fem._psd.project_psd` does to the full matrix) is
-    F^T F with F = sqrt(max(w, 0)) V^T Q^T. Returns (F, I).
+    F^T F with F = sqrt(max(w, 0)) V^T Q^T.
     """
     if not len(Z):
-        return Z, C
+        return Z
     Q, R = np.linalg.qr(np.swapaxes(Z, 1, 2))
     S = np.matmul(R, np.matmul(0.5 * (C + np.swapaxes(C, 1, 2)), np.swapaxes(R, 1, 2)))
     w, V = np.linalg.eigh(S)
     F = np.sqrt(np.maximum(w, 0.0))[:, :, None] * np.matmul(
         np.swapaxes(V, 1, 2), np.swapaxes(Q, 1, 2)
     )
-    eye = np.broadcast_to(np.eye(F.shape[1]), (len(F), F.shape[1], F.shape[1]))
-    return F, eye
+    return np.asarray(F)
 
 
 def _stencil_blocks(
-    nodes: IntArray, grad: Array, Z: Array, C: Array, geometric: bool
+    nodes: IntArray, grad: Array, Z: Array, CZ: Array, geometric: bool
 ) -> tuple[IntArray, Array, Array]:
-    """The points' gradients and Hessians (Z^T C Z) summed over the points that share a
+    """The points' gradients and Hessians Z^T (C Z) summed over the points that share a
     stencil: (dofs (m, w), grad (m, w), hess (m, w, w)), one row per distinct stencil."""
     width = grad.shape[1]
     if not len(nodes):
@@ -731,7 +734,6 @@ def _stencil_blocks(
     if geometric:
         order = np.argsort(group, kind="stable")
         bounds = np.searchsorted(group[order], np.arange(m + 1))
-        CZ = np.matmul(C, Z)
         rank = Z.shape[1]
         for j in range(m):
             members = order[bounds[j] : bounds[j + 1]]
