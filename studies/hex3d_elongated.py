@@ -1,8 +1,10 @@
 """The elongated cell in 3D: the footprint a microscope sees (issue 17).
 
-Usage: ``python studies/hex3d_elongated.py [--preset coarse] [--aspects 1.5 2]
-[--ratios 1] [--out docs/data/hex3d_elongated.jsonl]``. The attached bonded
-half-ellipsoid (``geometry.cell_aspect``; 1 is the round cell) under the gel of
+Usage: ``python studies/hex3d_elongated.py [--preset coarse] [--layout tensor]
+[--aspects 1.5 2] [--ratios 1] [--out docs/data/hex3d_elongated.jsonl]``
+(``--layout``: the gel's ``mesh.gel_layout``, recorded as ``gel_layout`` with the cell
+and gel sizes the preset stands for; records without it are the tensor layout's).
+The attached bonded half-ellipsoid (``geometry.cell_aspect``; 1 is the round cell) under the gel of
 ``studies/hex3d_vs_axisym.py`` (3 D0 thick, a quarter box of half-width 10 D0), at each
 E_cell/E_gel of ``--ratios``, pressed by 0.5 D0; one JSON line per solve with the
 footprint (``Result.footprint``).
@@ -15,6 +17,7 @@ import json
 from pathlib import Path
 
 from _hex3d_record import append_record, solve_record
+from hex3d_vs_axisym import mesh_of
 
 
 def main() -> None:
@@ -22,6 +25,7 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--preset", default="coarse")
+    parser.add_argument("--layout", default="tensor", choices=["tensor", "transition"])
     parser.add_argument("--aspects", type=float, nargs="+", default=[1.5, 2.0])
     parser.add_argument("--ratios", type=float, nargs="+", default=[1.0])
     parser.add_argument("--out", default="docs/data/hex3d_elongated.jsonl")
@@ -41,14 +45,18 @@ def main() -> None:
             {
                 "model.kinematics": "3d",
                 "mesh.preset": args.preset,
-                "mesh.gel_layout": "tensor",  # the layout of its records
+                "mesh.gel_layout": args.layout,
                 "cell.modulus_ratio": ratio,
                 "geometry.gel_height": 3.0,
                 "geometry.gel_radius": 10.0,
                 "geometry.cell_aspect": aspect,
             }
         )
-        record = solve_record(config, aspect=aspect, ratio=ratio, preset=args.preset)
+        fields: dict[str, object] = {"aspect": aspect, "ratio": ratio, "preset": args.preset}
+        if args.layout != "tensor":
+            fields["gel_layout"] = args.layout
+            fields["cell"], fields["gel_size"] = mesh_of(args.preset, args.layout)
+        record = solve_record(config, **fields)
         append_record(record, args.out)
 
 

@@ -34,6 +34,8 @@ elements too, so the two agree to round-off; ``tests/unit/test_enclosed_volume.p
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -148,19 +150,36 @@ class EnclosedVolume(EdgeLoop):
         return H.reshape(-1, 6, 6)
 
 
+class BoundaryVolume(Protocol):
+    """What a volume term needs of an enclosed volume: :class:`EnclosedVolume` (2D,
+    per edge) and :class:`~confiner.fem._enclosed_volume_3d.EnclosedVolume3D` (per
+    quad9 face)."""
+
+    dofs: IntArray
+
+    @property
+    def n_dofs(self) -> int: ...
+
+    def volume(self, u: Array) -> float: ...
+
+    def gradient(self, u: Array) -> Array: ...
+
+    def edge_hessians(self, u: Array) -> Array: ...
+
+
 class VolumeTerm:
     """What a global term on an enclosed volume sets up: the volume, its reference
     value V0 and the DOFs of its edge blocks (the volume penalty, the cavity pressure).
 
     Parameters
     ----------
-    volume : EnclosedVolume
-        The volume the term acts on.
+    volume : BoundaryVolume
+        The volume the term acts on (2D edges or 3D faces).
     name : str
         Label used in messages.
     """
 
-    def __init__(self, volume: EnclosedVolume, name: str) -> None:
+    def __init__(self, volume: BoundaryVolume, name: str) -> None:
         self.volume = volume
         self.name = name
         #: V0, the volume at u = 0 (D0^3; plane strain: D0^2 per unit depth).

@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._enclosed_volume import EnclosedVolume, VolumeTerm
+from confiner.fem._enclosed_volume import BoundaryVolume, VolumeTerm
 from confiner.fem._global_term import TermHessian, psd_blocks
 
 Array = NDArray[np.float64]
@@ -40,8 +40,9 @@ class VolumePenalty(VolumeTerm):
 
     Parameters
     ----------
-    volume : EnclosedVolume
-        The body's enclosed volume (its edges and kinematics).
+    volume : BoundaryVolume
+        The body's enclosed volume (:class:`EnclosedVolume`: its edges and kinematics;
+        in 3D :class:`~confiner.fem._enclosed_volume_3d.EnclosedVolume3D`: its faces).
     penalty : float
         Dimensionless p >= 0 (0: no term).
     modulus : float
@@ -53,6 +54,7 @@ class VolumePenalty(VolumeTerm):
     --------
     >>> import numpy as np
     >>> from confiner.fem import PlaneStrain
+    >>> from confiner.fem._enclosed_volume import EnclosedVolume
     >>> pts = np.array([[0, 0], [.5, 0], [1, 0], [1, .5], [1, 1], [.5, 1], [0, 1], [0, .5]])
     >>> edges = np.array([[0, 1, 2], [2, 3, 4], [4, 5, 6], [6, 7, 0]])
     >>> term = VolumePenalty(EnclosedVolume(pts, edges, PlaneStrain()), 10.0, 2.0)
@@ -62,7 +64,7 @@ class VolumePenalty(VolumeTerm):
     """
 
     def __init__(
-        self, volume: EnclosedVolume, penalty: float, modulus: float, name: str = "body"
+        self, volume: BoundaryVolume, penalty: float, modulus: float, name: str = "body"
     ) -> None:
         if not penalty >= 0.0:
             raise ValueError(f"{name}: the volume penalty must be >= 0, got {penalty!r}")

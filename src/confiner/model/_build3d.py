@@ -28,6 +28,7 @@ from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh, ConfinerMesh3D
 from confiner.model._constraints import DofConstraints
+from confiner.model._global_terms import volume_penalty_terms_3d
 from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._model import Model, Supports
 from confiner.model._unit_cell import lateral_boundary
@@ -127,15 +128,6 @@ def _refuse_unsupported(config: Config) -> None:
                 f"{key} = {value!r} is not available with model.kinematics = '3d' yet; "
                 f"use {supported!r} (or an axisymmetric / plane-strain model)"
             )
-    for key, penalty in (
-        ("cell.volume_penalty", config.cell.volume_penalty),
-        ("gel.volume_penalty", config.gel.volume_penalty),
-    ):
-        if penalty:
-            raise ConfigError(
-                f"{key} is not available with model.kinematics = '3d' yet; leave it at 0 "
-                "(or use an axisymmetric / plane-strain model)"
-            )
 
 
 def build_model_3d(config: Config) -> Model:
@@ -182,7 +174,14 @@ def build_model_3d(config: Config) -> Model:
         else DofConstraints.from_hanging(mesh.hanging, 3, supports.prescribed)
     )
     model = Model.assemble(
-        config, cast(ConfinerMesh, mesh), kin, bodies, contacts, supports, constraints=constraints
+        config,
+        cast(ConfinerMesh, mesh),
+        kin,
+        bodies,
+        contacts,
+        supports,
+        volume_penalty_terms_3d(config, mesh),
+        constraints=constraints,
     )
     model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]
     return model

@@ -100,8 +100,6 @@ class Problem:
         self.load_pattern = np.where(self.prescribed, load_pattern, 0.0)
         self.loaded_dofs = np.asarray(loaded_dofs, dtype=np.int64)
         self.constraints = constraints if constraints is not None and len(constraints) else None
-        if self.constraints is not None and terms:
-            raise ValueError("global terms with DOF constraints are not supported")
         reduced = np.full(self.n_dofs, -1, dtype=np.int64)
         free = ~self.prescribed
         if self.constraints is not None:
@@ -241,7 +239,14 @@ class Problem:
             matrices = [b.element_stiffness(u) for b in self.bodies]
         if self.terms:
             return term_tangent(
-                self.assembler, self.reduce_columns, matrices, blocks, self.terms, u, convex
+                self.assembler,
+                self.reduce_columns,
+                matrices,
+                blocks,
+                self.terms,
+                u,
+                convex,
+                None if self._constrained_matrix is None else self._reduced_matrix,
             )
         return self._reduced_matrix(self.assembler.matrix(matrices, blocks=blocks))
 
