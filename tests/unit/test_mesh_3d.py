@@ -127,14 +127,59 @@ def test_the_configuration_describes_the_3d_mesh() -> None:
         base.with_updates({"geometry.symmetry": "octant"})
     with pytest.raises(ConfigError, match="no 3D resolution; use one of"):
         config_mesh_3d(base.with_updates({"mesh.preset": "seed"}))
-    with pytest.raises(ConfigError, match="attached hemisphere only"):
-        config_mesh_3d(base.with_updates({"geometry.cell_height": 0.3}))
+    with pytest.raises(ConfigError, match="the attached cell only"):
+        config_mesh_3d(base.with_updates({"geometry.cell_shape": "suspended_sphere"}))
+    with pytest.raises(ConfigError, match=r"h0 / D0 >= 0\.25"):
+        config_mesh_3d(base.with_updates({"geometry.cell_height": 0.2}))
+    cap = config_mesh_3d(base.with_updates({"geometry.cell_height": 0.3}))
+    assert np.isclose(cap.points[cap.boundaries["cell_surface"], 2].max(), 0.3)
+    assert np.isclose(cap.points[cap.boundaries["gel_bottom"], 2].min(), 0.3)
     # A culture's unit cell: the box's half-width is half the spacing.
     unit = config_mesh_3d(
         base.with_updates({"geometry.gel_radius": 50.0, "geometry.cell_spacing": 4.0})
     )
     assert np.isclose(np.abs(unit.points[:, :2]).max(), 2.0)
     assert Config().digest() == "96275f7f5926e7d2"  # the new key at its default
+
+
+@pytest.mark.parametrize("height", [0.25, 0.3, 0.4])
+def test_a_spherical_cap_is_valid_on_its_sphere_and_converges_to_its_volume(
+    height: float, record
+) -> None:
+    """The hemisphere's mesh laid on a cap (geometry.cell_height): valid elements, the
+    surface nodes on the cap's sphere, the base on the glass, the gel on the cap's top,
+    the surface area 2 pi Rc h / 4 and the volume pi h (3 a^2 + h^2) / 6 / 4 (the
+    quadratic geometry's error falling like h^4, as the hemisphere's)."""
+    from confiner.mesh._cap import cap_radius, cap_volume
+
+    Rc = cap_radius(height)
+    errors = []
+    for k in (1, 2, 4):
+        spec = MeshSpec3D(cell_core=k, cell_shell=k, shell_ratio=1.0, gel_size=1.0)
+        mesh = build_confiner_mesh_3d(spec, cell_height=height, **SMALL_GEL)
+        region = Region(mesh.points, mesh.regions["cell"], HEX27)  # raises on a bad Jacobian
+        errors.append(abs(np.sum(region.det * region.weights) / (cap_volume(height) / 4) - 1))
+        if k == 2:
+            quality = region.sample_det.min(axis=1) / region.sample_det.max(axis=1)
+            assert quality.min() > 0.1
+            p, b = mesh.points, mesh.boundaries
+            centre = np.array([0.0, 0.0, height - Rc])
+            assert np.allclose(np.linalg.norm(p[b["cell_surface"]] - centre, axis=1), Rc)
+            assert np.allclose(p[b["cell_base"], 2], 0.0)
+            assert np.allclose(p[b["gel_bottom"], 2], height)
+            area, normal = _face_areas_and_normals(p, mesh.faces["cell_surface"])
+            assert area == pytest.approx(2 * np.pi * Rc * height / 4, rel=1e-3)
+            faces = mesh.faces["cell_surface"]
+            assert np.all(np.einsum("fi,fi->f", normal, p[faces[:, -1]] - centre) > 0.0)
+            _, normal = _face_areas_and_normals(p, mesh.faces["cell_base"])
+            assert np.allclose(normal, [0, 0, -1])
+    rate = np.polyfit(np.log([1.0, 0.5, 0.25]), np.log(errors), 1)[0]
+    record(f"3D spherical cap h0 = {height} (quarter) volume vs pi h (3 a^2 + h^2) / 24",
+           f"errors {', '.join(f'{e:.1e}' for e in errors)}, rate {rate:.2f}",
+           "h^4 (quadratic geometry)", "rate in [3.5, 4.5], error < 1e-4 at 4 core elements",
+           "the hemisphere's mesh mapped along rays, smoothly near the base's centre")  # fmt: skip
+    assert 3.5 < rate < 4.5
+    assert errors[-1] < 1e-4
 
 
 def test_a_graded_cell_is_finer_at_the_pole_and_still_a_hemisphere() -> None:

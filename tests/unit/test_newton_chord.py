@@ -209,3 +209,31 @@ def test_krylov_step_that_meets_negative_curvature_convexifies_without_factorisi
     assert well.requests[:2] == [False, True]
     assert again.convexified >= 1 and again.krylov >= 1
     assert solver.factorisations - before < again.iterations
+
+
+class _FoldingProblem(_QuarticProblem):
+    """The quartic chain whose minimiser lies where an element would fold: min_jacobian
+    is 1 - max(q) / q_fold, so every state with a component at q_fold or beyond is out
+    of bounds, while the energy keeps falling towards the minimiser beyond it."""
+
+    def __init__(self, q_fold: float) -> None:
+        super().__init__(5, 5.0)
+        self.b = np.full(5, 5.0)
+        self.q_fold = q_fold
+
+    def min_jacobian(self, u: np.ndarray) -> float:
+        return 1.0 - float(np.max(u)) / self.q_fold
+
+
+def test_a_line_search_stopped_by_a_fold_says_so() -> None:
+    """Newton heads past the fold (the minimiser has q > q_fold): the line search shrinks
+    its steps to stay unfolded until none is left, and the reason names the fold."""
+    problem = _FoldingProblem(q_fold=0.5)
+    settings = NewtonSettings(residual_atol=1e-12, increment_atol=1e-14, max_iterations=200)
+    result = newton_solve(problem, np.zeros(5), 1.0, make_linear_solver("superlu"), settings)  # type: ignore[arg-type]
+    assert not result.converged
+    assert result.reason.startswith("line search failed: the shortest step still folds an element")
+    assert problem.min_jacobian(result.q) > settings.min_jacobian
+    # Without the fold the same problem converges: the message is the fold's alone.
+    free = _FoldingProblem(q_fold=1e9)
+    assert newton_solve(free, np.zeros(5), 1.0, make_linear_solver("superlu"), settings).converged  # type: ignore[arg-type]

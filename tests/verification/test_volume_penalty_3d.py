@@ -106,9 +106,10 @@ def test_penalised_gradient_and_tangent_through_the_hanging_nodes() -> None:
     faces = closed_boundary_faces(gel.cells[:, FACE_NODES].reshape(-1, 9))
     term = VolumePenalty(EnclosedVolume3D(gel.points, faces), 50.0, 1.0, "gel")
     assert term.reference_volume == pytest.approx(1.5**3, rel=1e-13)
+    constraints = DofConstraints.from_hanging(gel.hanging, 3, prescribed)
     problem = Problem(gel.points, [body], [], prescribed, values.ravel(),
                       loaded_dofs=np.array([], dtype=int), terms=[term],
-                      constraints=DofConstraints.from_hanging(gel.hanging, 3, prescribed))  # fmt: skip
+                      constraints=constraints)  # fmt: skip
     rng = np.random.default_rng(3)
     q = 0.01 * rng.standard_normal(problem.n_free)
     u = problem.displacement(q, 1.0)

@@ -23,6 +23,7 @@ from confiner.mesh._confiner_mesh import (
 from confiner.mesh._confiner_mesh3d import (
     GEL_LAYOUTS_3D,
     MESH_PRESETS_3D,
+    MIN_CAP_HEIGHT_3D,
     SYMMETRIES,
     TENSOR_PRESETS_3D,
     ConfinerMesh3D,
@@ -38,6 +39,7 @@ __all__ = [
     "GEL_LAYOUTS_3D",
     "MESH_PRESETS",
     "MESH_PRESETS_3D",
+    "MIN_CAP_HEIGHT_3D",
     "MIN_CORTEX_LAYERS",
     "SYMMETRIES",
     "TENSOR_PRESETS_3D",

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from confiner.fem._element import HEX27
 from confiner.mesh._confiner_mesh import CELL_RADIUS
 from confiner.mesh._grading import uniform_then_geometric, with_midpoints
-from confiner.mesh._hemisphere import hemisphere_octant_grids
+from confiner.mesh._hemisphere import hemisphere_octant_grids, hemisphere_to_cap
 from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored_with_map
 from confiner.mesh._nested_gel import HangingNodes, nested_boxes, nested_gel
 
@@ -126,6 +126,12 @@ class MeshSpec3D:
 #: of ~0.05 D0), finer than the gel's 0.0625 D0 at the cell: the weighted gaps' slave
 #: finer than their master, which the penetration checks need (its result on the
 #: seed's gel at E_cell/E_gel = 1 passes them, 6 / 3's does not; docs/3d.md, the contact).
+#: The flattest spherical cap (``geometry.cell_height``, h0 / D0) the 3D mesh is made for:
+#: the hemisphere's mesh laid on the cap keeps its elements' Jacobian ratio (min / max
+#: within an element) at 0.19 or more on the default preset down to 0.25, and 0.03 at
+#: 0.2 (near the axis, where the ray map flattens the core most).
+MIN_CAP_HEIGHT_3D = 0.25
+
 MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
     "coarse": MeshSpec3D(
         cell_core=2, cell_shell=2, gel_size=0.125, gel_near_depth=0.25, gel_layout="transition"
@@ -270,8 +276,9 @@ def build_confiner_mesh_3d(
     initial_gap: float = 0.0,
     cell_aspect: float = 1.0,
     neighbour_distance: float | None = None,
+    cell_height: float = CELL_RADIUS,
 ) -> ConfinerMesh3D:
-    """Mesh the hemispherical cell and the gel box in 3D.
+    """Mesh the hemispherical cell (or a spherical cap) and the gel box in 3D.
 
     Parameters
     ----------
@@ -294,6 +301,12 @@ def build_confiner_mesh_3d(
         gel ends at the mid-plane x = distance / 2, a symmetry plane (boundary
         ``gel_neighbour_plane``), and runs to x = -L on the other side; the gel is then
         the tensor grid.
+    cell_height : float
+        The attached cell's height at its centre (D0): 0.5 the hemisphere; below it a
+        spherical cap on the same footprint (``geometry.cell_height``, docs/cell_shape.md):
+        the hemisphere's mesh laid on it along the rays from the base's centre, smoothly
+        near it (:func:`~confiner.mesh._hemisphere.hemisphere_to_cap`), before the
+        stretch of ``cell_aspect``. The gel starts at its top.
 
     Examples
     --------
@@ -311,14 +324,21 @@ def build_confiner_mesh_3d(
     R = CELL_RADIUS
     if gel_half_width <= R:
         raise ValueError(f"gel_half_width must exceed the cell radius {R}, got {gel_half_width}")
+    if not 0.0 < cell_height <= R:
+        raise ValueError(f"cell_height must be in (0, {R}], got {cell_height!r}")
     cell_grids = hemisphere_octant_grids(
         R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio,
         spec.cell_grading,
     )  # fmt: skip
     cell_pts, cell_cells, _ = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
     stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
+    if cell_height != R:  # a spherical cap: the points moved along rays, smoothly in the core
+        cell_pts = hemisphere_to_cap(cell_pts, R, cell_height, inner=spec.core_fraction * R)
     cell_pts = cell_pts * stretch
-    bottom = R + initial_gap
+    # The cell's surface: on the sphere of the cap (the hemisphere's: centre 0, radius R).
+    sphere_radius = 0.5 * (R * R + cell_height * cell_height) / cell_height
+    sphere_centre = np.array([0.0, 0.0, cell_height - sphere_radius])
+    bottom = cell_height + initial_gap
     layout = spec.gel_layout
     if layout == "transition" and not _nested_fits(spec, gel_height, gel_half_width):
         layout = "tensor"  # a narrow box (a culture's unit cell): no room for the levels
@@ -356,7 +376,8 @@ def build_confiner_mesh_3d(
     is_cell = np.arange(len(points)) < offset
     sets = {
         "cell_base": is_cell & (np.abs(z) < tol),
-        "cell_surface": is_cell & (np.abs(np.linalg.norm(points / stretch, axis=1) - R) < tol),
+        "cell_surface": is_cell
+        & (np.abs(np.linalg.norm(points / stretch - sphere_centre, axis=1) - sphere_radius) < tol),
         "gel_bottom": ~is_cell & (np.abs(z - bottom) < tol),
         "gel_top": ~is_cell & (np.abs(z - bottom - gel_height) < tol),
         "gel_outer": ~is_cell

@@ -74,3 +74,38 @@ def hemisphere_octant_grids(
     y_shell = np.transpose(x_shell[..., [1, 0, 2]], (1, 0, 2, 3))
     z_shell = np.transpose(x_shell[..., [1, 2, 0]], (1, 2, 0, 3))
     return [core_grid, x_shell, y_shell, z_shell]
+
+
+def hemisphere_to_cap(points: Array, radius: float, height: float, inner: float = 0.0) -> Array:
+    """Lay a hemisphere's points on the spherical cap of the same footprint, moving
+    each along its ray from the base's centre.
+
+    The cap of height ``height`` <= ``radius`` on the footprint of radius ``radius``
+    is the part above z = 0 of the sphere of radius Rc = (radius^2 + height^2) /
+    (2 height) centred at (0, 0, height - Rc). A ray from the origin with unit
+    direction w meets it at t(w) = -(Rc - height) w_z + sqrt((Rc - height)^2 w_z^2 +
+    radius^2): ``radius`` at the rim (w_z = 0), ``height`` at the pole. A point x at
+    |x| >= ``inner`` goes to s x with s = t(w) / radius, w = x / |x|: the hemisphere's
+    surface lands on the cap, the base (z = 0) and the planes x = 0, y = 0 on
+    themselves, and the Jacobian determinant is s^3 > 0 (s is constant along a ray).
+    That scale is not smooth at the origin, so inside the ball |x| < ``inner`` it is
+    t(z / inner) / radius instead, a smooth function of z alone, which meets the
+    outer one on the sphere |x| = ``inner``; there the determinant is s^2 d(w t(w))/dw
+    / radius at w = z / inner, > 0 because the cap's height above the glass grows as
+    the ray steepens. So the map is valid everywhere, smooth inside and outside the
+    ball, continuous across it.
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0.0, 0.5], [0.5, 0.0, 0.0], [0.3, 0.0, 0.4]])
+    >>> q = hemisphere_to_cap(p, 0.5, 0.3, inner=0.2)
+    >>> q[:2].round(12).tolist(), round(float(np.linalg.norm(q[2] - [0, 0, 0.3 - 17 / 30])), 12)
+    ([[0.0, 0.0, 0.3], [0.5, 0.0, 0.0]], 0.566666666667)
+    """
+    if not 0.0 < height <= radius:
+        raise ValueError(f"the cap's height must be in (0, {radius}], got {height!r}")
+    offset = 0.5 * (radius * radius - height * height) / height  # Rc - height
+    length = np.maximum(np.linalg.norm(points, axis=-1, keepdims=True), inner)
+    wz = np.divide(points[..., 2:3], length, out=np.zeros_like(length), where=length > 0)
+    t = -offset * wz + np.sqrt(offset * offset * wz * wz + radius * radius)
+    return points * (t / radius)

@@ -6,6 +6,7 @@ from confiner._errors import ConfigError
 from confiner.config import Config
 from confiner.mesh import (
     MESH_PRESETS_3D,
+    MIN_CAP_HEIGHT_3D,
     TENSOR_PRESETS_3D,
     ConfinerMesh3D,
     build_confiner_mesh_3d,
@@ -22,8 +23,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     Raises
     ------
     ConfigError
-        For a setting the 3D mesh does not build yet (another cell shape or height,
-        a culture's unit cell, the seed preset), naming it and what to use.
+        For a setting the 3D mesh does not build yet (a cell shape other than the
+        attached cell, the seed preset), naming it and what to use.
 
     Examples
     --------
@@ -33,11 +34,17 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     ('quarter', 3)
     """
     geometry = config.geometry
-    if geometry.cell_shape != "attached_hemisphere" or geometry.cell_height != 0.5:
+    if geometry.cell_shape != "attached_hemisphere":
         raise ConfigError(
-            f"geometry.cell_shape = {geometry.cell_shape!r} with geometry.cell_height = "
-            f"{geometry.cell_height!r}: the 3D mesh has the attached hemisphere only so far; "
-            "use 'attached_hemisphere' with cell_height 0.5"
+            f"geometry.cell_shape = {geometry.cell_shape!r}: the 3D mesh has the attached "
+            "cell only so far (the hemisphere, or a spherical cap by geometry.cell_height); "
+            "use 'attached_hemisphere'"
+        )
+    if geometry.cell_height < MIN_CAP_HEIGHT_3D:
+        raise ConfigError(
+            f"geometry.cell_height = {geometry.cell_height!r}: the 3D mesh is made for caps "
+            f"of h0 / D0 >= {MIN_CAP_HEIGHT_3D:g} (its elements near the axis degrade below "
+            "it); use an axisymmetric model for a flatter cell"
         )
     if config.mesh.preset not in MESH_PRESETS_3D:
         raise ConfigError(
@@ -57,4 +64,5 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
         ),
         cell_aspect=geometry.cell_aspect,
         neighbour_distance=geometry.neighbour_distance,
+        cell_height=geometry.cell_height,
     )

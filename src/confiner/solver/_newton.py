@@ -370,6 +370,7 @@ def newton_solve(
                 )  # fmt: skip
         t0 = time.perf_counter()
         accepted = False
+        folds = False  # the last trial was rejected for a fold (det F at the floor)
         alpha = 1.0
         # A chord step is taken whole or not at all: if the old factorisation does not
         # give a full step that lowers the energy, a fresh tangent will do better.
@@ -383,7 +384,8 @@ def newton_solve(
             # 0.01 regression case while only the 5x5 samples were checked). The
             # energy guard stays for problems whose check is coarser.
             e_try = np.inf
-            if problem.min_jacobian(u_try) > settings.min_jacobian:
+            folds = problem.min_jacobian(u_try) <= settings.min_jacobian
+            if not folds:
                 e_try = problem.energy(u_try).total
             if np.isfinite(e_try):
                 roundoff = 1e-12 * max(1.0, abs(energy))
@@ -421,7 +423,12 @@ def newton_solve(
                 False,
                 iteration,
                 res_norm,
-                "line search failed",
+                (
+                    f"line search failed: the shortest step still folds an element (det F "
+                    f"<= {settings.min_jacobian:g} at a node or sample point)"
+                    if folds
+                    else "line search failed"
+                ),
                 timings,
                 chord_steps,
                 convexified,
