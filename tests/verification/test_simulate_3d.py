@@ -238,6 +238,36 @@ def test_coarse_3d_is_within_its_mesh_error_of_the_axisymmetric_model(record) ->
     assert -0.025 < error < 0.0
 
 
+def test_a_spherical_cap_in_3d_is_within_its_mesh_error_of_the_axisymmetric_cap(record) -> None:  # type: ignore[no-untyped-def]
+    """geometry.cell_height = 0.3 (a cap of contact angle 62 degrees), E_cell/E_gel = 1,
+    the comparison's gel (3 D0 thick, half-width 10 D0). The small 3D mesh's cell is too
+    stiff: its height after loading is 13.9 % above the axisymmetric cap's (measured;
+    +5.1 % on the coarse mesh, +1.4 % on the default one, whose lambda_d is within
+    0.013 % of the axisymmetric model's: docs/3d.md), so it must lie between 0 and
+    +20 %, its cell must start with the cap's volume and end lower than it began."""
+    from confiner.mesh._cap import cap_volume
+
+    base = {
+        "cell.modulus_ratio": 1.0,
+        "geometry.gel_height": 3.0,
+        "geometry.gel_radius": 10.0,
+        "geometry.cell_height": 0.3,
+    }
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    updates = base | {"model.kinematics": "3d", "mesh.preset": "coarse", "mesh.refinement": 0.5}
+    model = build_model(Config().with_updates(updates))
+    assert 4 * model.cell.reference_volume() == pytest.approx(cap_volume(0.3), rel=5e-3)
+    r = solve(model)
+    assert r.steps and r.newton_iterations > 0, r.reason
+    error = r.height / reference.height - 1.0
+    record("3D cap h0 = 0.3 (coarse, half resolution) against the axisymmetric cap: height",
+           f"{100 * error:+.1f} %", "axisymmetric default mesh", "0 .. +20 %",
+           "the small 3D mesh's stiffness, which falls under refinement (docs/3d.md)")  # fmt: skip
+    assert 0.0 < error < 0.2
+    assert r.height < 0.3
+
+
 @pytest.mark.slow
 def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
     """E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a cylinder of
