@@ -113,6 +113,9 @@ def run(args: argparse.Namespace) -> int:
         result = solve(model, callback=progress)
     finally:
         if bar is not None:
+            # tqdm redraws at most every 0.1 s, so a last step that follows quickly was
+            # counted but not drawn: draw the state reached before the bar goes.
+            bar.refresh()
             bar.close()
     if args.vtu and result.steps:
         write_vtu(result, args.vtu, fields=model)
