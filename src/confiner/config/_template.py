@@ -39,7 +39,7 @@ KEY_NOTES: dict[str, str] = {
     "y = 0, only y = 0, or the whole cell; the 2D models ignore it)",
     "geometry.cell_height": (
         "attached cell's height at its centre / footprint diameter D0, 0.2-0.5 "
-        "(0.5: hemisphere; below: spherical cap)"
+        "(0.5: hemisphere; below: spherical cap; 3D from 0.25)"
     ),
     "geometry.cell_aspect": (
         "3D only: the attached cell's footprint aspect ratio, 1-3 (1: hemisphere; above: a "
