@@ -14,6 +14,9 @@ import numpy as np
 import pytest
 
 from confiner.fem import HEX27, Region, SolidBody, ThreeD
+from confiner.fem._enclosed_volume_3d import EnclosedVolume3D, closed_boundary_faces
+from confiner.fem._hex27 import FACE_NODES
+from confiner.fem._volume_penalty import VolumePenalty
 from confiner.materials import NeoHooke
 from confiner.mesh._nested_gel import nested_gel
 from confiner.model import Problem
@@ -25,13 +28,19 @@ TOL = 1e-8
 BOTTOM, HEIGHT, WIDTH = 0.0, 1.5, 1.5
 
 
-def _problem(prescribed_nodes: np.ndarray, values: np.ndarray):  # type: ignore[no-untyped-def]
+def _problem(prescribed_nodes, values, penalty: float = 0.0):  # type: ignore[no-untyped-def]
+    """The nested gel box (hanging nodes) with the nodes ``prescribed_nodes`` picks held
+    at ``values``; with ``penalty`` > 0 the volume penalty on its closed boundary."""
     gel = nested_gel(BOTTOM, HEIGHT, WIDTH, 0.125, 0.25, 0.25, layers=1, growth=1.5)
     n = len(gel.points)
     prescribed = np.zeros(3 * n, dtype=bool)
     prescribed[(3 * prescribed_nodes(gel.points)[:, None] + np.arange(3)).ravel()] = True
     constraints = DofConstraints.from_hanging(gel.hanging, 3, prescribed)
     body = SolidBody(Region(gel.points, gel.cells, HEX27), ThreeD(), NeoHooke(mu=1.0, lmbda=4.0))
+    terms = []
+    if penalty:
+        faces = closed_boundary_faces(gel.cells[:, FACE_NODES].reshape(-1, 9))
+        terms.append(VolumePenalty(EnclosedVolume3D(gel.points, faces), penalty, 1.0, "gel"))
     problem = Problem(
         gel.points,
         [body],
@@ -39,9 +48,48 @@ def _problem(prescribed_nodes: np.ndarray, values: np.ndarray):  # type: ignore[
         prescribed,
         values(gel.points),
         loaded_dofs=np.array([], dtype=int),
+        terms=terms,
         constraints=constraints,
     )
     return gel, problem, body
+
+
+def pressed_box(penalty: float = 0.0):  # type: ignore[no-untyped-def]
+    """The box with its bottom fixed and its top pressed and sheared, at a finite
+    deformation with a random perturbation: (gel, problem, q, rng)."""
+
+    def bottom_top(points: np.ndarray) -> np.ndarray:
+        z = points[:, 2]
+        return np.flatnonzero((np.abs(z - BOTTOM) < 1e-12) | (np.abs(z - HEIGHT) < 1e-12))
+
+    def values(points: np.ndarray) -> np.ndarray:
+        u = np.zeros_like(points)
+        top = np.abs(points[:, 2] - HEIGHT) < 1e-12
+        u[top] = [0.1, -0.05, -0.2]
+        return u.ravel()
+
+    gel, problem, _ = _problem(bottom_top, values, penalty)
+    rng = np.random.default_rng(3)
+    q = 0.01 * rng.standard_normal(problem.n_free)
+    return gel, problem, q, rng
+
+
+def assert_derivatives_match_central_differences(problem, q, rng) -> None:  # type: ignore[no-untyped-def]
+    """The gradient against central differences of the energy, and the tangent's
+    products against central differences of the gradient, along 4 random directions."""
+    u = problem.displacement(q, 1.0)
+    g, _ = problem.gradient(u)
+    K = problem.tangent(u)
+    eps = 1e-6
+    for _k in range(4):
+        dq = rng.standard_normal(problem.n_free)
+        e_plus = problem.energy(problem.displacement(q + eps * dq, 1.0)).total
+        e_minus = problem.energy(problem.displacement(q - eps * dq, 1.0)).total
+        assert (e_plus - e_minus) / (2 * eps) == pytest.approx(g @ dq, rel=1e-6)
+        g_plus, _ = problem.gradient(problem.displacement(q + eps * dq, 1.0))
+        g_minus, _ = problem.gradient(problem.displacement(q - eps * dq, 1.0))
+        fd = (g_plus - g_minus) / (2 * eps)
+        assert np.abs(K @ dq - fd).max() < 1e-6 * np.abs(fd).max()
 
 
 def _outer(points: np.ndarray) -> np.ndarray:
@@ -83,36 +131,12 @@ def test_a_homogeneous_deformation_passes_the_hanging_nodes_exactly(scale: float
 def test_the_constrained_gradient_and_tangent_match_central_differences() -> None:
     """Bottom fixed, top pressed and sheared; interior (and hanging) nodes free, at a
     finite deformation with a random perturbation."""
-
-    def bottom_top(points: np.ndarray) -> np.ndarray:
-        z = points[:, 2]
-        return np.flatnonzero((np.abs(z - BOTTOM) < 1e-12) | (np.abs(z - HEIGHT) < 1e-12))
-
-    def values(points: np.ndarray) -> np.ndarray:
-        u = np.zeros_like(points)
-        top = np.abs(points[:, 2] - HEIGHT) < 1e-12
-        u[top] = [0.1, -0.05, -0.2]
-        return u.ravel()
-
-    gel, problem, _ = _problem(bottom_top, values)
-    rng = np.random.default_rng(3)
-    q = 0.01 * rng.standard_normal(problem.n_free)
+    gel, problem, q, rng = pressed_box()
     u = problem.displacement(q, 1.0)
-    X = gel.points
     h = gel.hanging
-    x = X + u.reshape(-1, 3)
+    x = gel.points + u.reshape(-1, 3)
     # The filled-in hanging nodes follow their masters.
     assert np.abs(np.einsum("sm,smi->si", h.weights, x[h.masters]) - x[h.nodes]).max() < 1e-13
-    g, _ = problem.gradient(u)
+    assert_derivatives_match_central_differences(problem, q, rng)
     K = problem.tangent(u)
-    eps = 1e-6
-    for _k in range(4):
-        dq = rng.standard_normal(problem.n_free)
-        e_plus = problem.energy(problem.displacement(q + eps * dq, 1.0)).total
-        e_minus = problem.energy(problem.displacement(q - eps * dq, 1.0)).total
-        assert (e_plus - e_minus) / (2 * eps) == pytest.approx(g @ dq, rel=1e-6)
-        g_plus, _ = problem.gradient(problem.displacement(q + eps * dq, 1.0))
-        g_minus, _ = problem.gradient(problem.displacement(q - eps * dq, 1.0))
-        fd = (g_plus - g_minus) / (2 * eps)
-        assert np.abs(K @ dq - fd).max() < 1e-6 * np.abs(fd).max()
     assert abs(K - K.T).max() < 1e-12 * abs(K).max()

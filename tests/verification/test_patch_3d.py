@@ -47,6 +47,19 @@ def solve_tightly(problem: Problem) -> np.ndarray:
     return problem.displacement(result.q, 1.0)
 
 
+def uniaxial_supports(points: np.ndarray, stretch: float) -> tuple[np.ndarray, np.ndarray]:
+    """[0, 1]^3 stretched to ``stretch`` along z: symmetry planes x = 0, y = 0, z = 0,
+    the top moved by stretch - 1, the sides free (prescribed DOFs and their values)."""
+    x, y, z = points.T
+    prescribed = np.zeros((len(points), 3), dtype=bool)
+    prescribed[:, 0] = np.abs(x) < 1e-12
+    prescribed[:, 1] = np.abs(y) < 1e-12
+    prescribed[:, 2] = (np.abs(z) < 1e-12) | (np.abs(z - 1.0) < 1e-12)
+    values = np.zeros((len(points), 3))
+    values[:, 2] = np.where(np.abs(z - 1.0) < 1e-12, stretch - 1.0, 0.0)
+    return prescribed.ravel(), values.ravel()
+
+
 def _on_boundary(points: np.ndarray) -> np.ndarray:
     return np.any((np.abs(points) < 1e-12) | (np.abs(points - 1.0) < 1e-12), axis=1)
 
@@ -99,13 +112,8 @@ def test_uniaxial_stress_of_a_block_against_closed_form_neo_hooke(s: float, reco
     pzz = mu * (s - 1.0 / s) + lam * np.log(a * a * s) / s
     points, cells = distorted_cube(n=2, seed=8)
     x, y, z = points.T
-    prescribed = np.zeros((len(points), 3), dtype=bool)
-    prescribed[:, 0] = np.abs(x) < 1e-12
-    prescribed[:, 1] = np.abs(y) < 1e-12
-    prescribed[:, 2] = (np.abs(z) < 1e-12) | (np.abs(z - 1.0) < 1e-12)
-    values = np.zeros((len(points), 3))
-    values[:, 2] = np.where(np.abs(z - 1.0) < 1e-12, s - 1.0, 0.0)
-    u, body = _solve(points, cells, law, prescribed.ravel(), values.ravel())
+    prescribed, values = uniaxial_supports(points, s)
+    u, body = _solve(points, cells, law, prescribed, values)
     exact = np.column_stack([(a - 1.0) * x, (a - 1.0) * y, (s - 1.0) * z]).ravel()
     err = np.abs(u - exact).max()
     P = law.stress(body.deformation_gradient(u))

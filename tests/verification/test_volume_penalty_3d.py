@@ -24,13 +24,18 @@ from confiner.fem._enclosed_volume_3d import EnclosedVolume3D, closed_boundary_f
 from confiner.fem._hex27 import FACE_NODES
 from confiner.fem._volume_penalty import VolumePenalty
 from confiner.materials import NeoHooke
-from confiner.mesh._nested_gel import nested_gel
 from confiner.model import Problem, build_model, solve
-from confiner.model._constraints import DofConstraints
 from confiner.solver import NewtonSettings, SteppingSettings, SuperLUSolver, ramp
 from confiner.solver._low_rank import LowRankSolver, LowRankTangent
 
 from ..unit.test_hex27 import distorted_cube
+from .test_hanging_patch_3d import (
+    HEIGHT,
+    WIDTH,
+    assert_derivatives_match_central_differences,
+    pressed_box,
+)
+from .test_patch_3d import uniaxial_supports
 
 NU, STRETCH = 0.3, 0.7
 PENALTIES = (1.0, 10.0, 100.0, 1000.0)
@@ -51,18 +56,13 @@ def _lateral_stretch(p: float) -> float:
 def test_homogeneous_block_with_penalty_matches_the_closed_form(record) -> None:  # type: ignore[no-untyped-def]
     points, cells = distorted_cube(n=2, seed=8)
     x, y, z = points.T
-    prescribed = np.zeros((len(points), 3), dtype=bool)
-    prescribed[:, 0] = np.abs(x) < 1e-12
-    prescribed[:, 1] = np.abs(y) < 1e-12
-    prescribed[:, 2] = (np.abs(z) < 1e-12) | (np.abs(z - 1.0) < 1e-12)
-    values = np.zeros((len(points), 3))
-    values[:, 2] = np.where(np.abs(z - 1.0) < 1e-12, STRETCH - 1.0, 0.0)
+    prescribed, values = uniaxial_supports(points, STRETCH)
     faces = closed_boundary_faces(cells[:, FACE_NODES].reshape(-1, 9))
     worst, strains = 0.0, []
     for p in PENALTIES:
         body = SolidBody(Region(points, cells, HEX27), ThreeD(), NeoHooke.from_youngs(1.0, NU))
         term = VolumePenalty(EnclosedVolume3D(points, faces), p, 1.0, "block")
-        problem = Problem(points, [body], [], prescribed.ravel(), values.ravel(),
+        problem = Problem(points, [body], [], prescribed, values,
                           loaded_dofs=np.array([], dtype=int), terms=[term])  # fmt: skip
         assert isinstance(problem.tangent(np.zeros(problem.n_dofs)), LowRankTangent)
         result = ramp(problem, 1.0, LowRankSolver(SuperLUSolver()), NEWTON,
@@ -94,39 +94,13 @@ def test_penalised_gradient_and_tangent_through_the_hanging_nodes() -> None:
     bottom fixed, top pressed and sheared, at a finite deformation with a random
     perturbation: the constrained gradient P^T g and the tangent P^T K P plus the
     penalty's rank-one part against central differences of the energy and gradient."""
-    gel = nested_gel(0.0, 1.5, 1.5, 0.125, 0.25, 0.25, layers=1, growth=1.5)
-    n = len(gel.points)
-    z = gel.points[:, 2]
-    ends = np.flatnonzero((np.abs(z) < 1e-12) | (np.abs(z - 1.5) < 1e-12))
-    prescribed = np.zeros(3 * n, dtype=bool)
-    prescribed[(3 * ends[:, None] + np.arange(3)).ravel()] = True
-    values = np.zeros((n, 3))
-    values[np.abs(z - 1.5) < 1e-12] = [0.1, -0.05, -0.2]
-    body = SolidBody(Region(gel.points, gel.cells, HEX27), ThreeD(), NeoHooke(mu=1.0, lmbda=4.0))
-    faces = closed_boundary_faces(gel.cells[:, FACE_NODES].reshape(-1, 9))
-    term = VolumePenalty(EnclosedVolume3D(gel.points, faces), 50.0, 1.0, "gel")
-    assert term.reference_volume == pytest.approx(1.5**3, rel=1e-13)
-    constraints = DofConstraints.from_hanging(gel.hanging, 3, prescribed)
-    problem = Problem(gel.points, [body], [], prescribed, values.ravel(),
-                      loaded_dofs=np.array([], dtype=int), terms=[term],
-                      constraints=constraints)  # fmt: skip
-    rng = np.random.default_rng(3)
-    q = 0.01 * rng.standard_normal(problem.n_free)
+    _, problem, q, rng = pressed_box(penalty=50.0)
+    (term,) = problem.terms
+    assert term.reference_volume == pytest.approx(HEIGHT * WIDTH**2, rel=1e-13)
     u = problem.displacement(q, 1.0)
     assert abs(term.volume_ratio(u) - 1.0) > 1e-3
-    g, _ = problem.gradient(u)
-    K = problem.tangent(u)
-    assert isinstance(K, LowRankTangent)
-    eps = 1e-6
-    for _ in range(4):
-        dq = rng.standard_normal(problem.n_free)
-        e_plus = problem.energy(problem.displacement(q + eps * dq, 1.0)).total
-        e_minus = problem.energy(problem.displacement(q - eps * dq, 1.0)).total
-        assert (e_plus - e_minus) / (2 * eps) == pytest.approx(g @ dq, rel=1e-6)
-        g_plus, _ = problem.gradient(problem.displacement(q + eps * dq, 1.0))
-        g_minus, _ = problem.gradient(problem.displacement(q - eps * dq, 1.0))
-        fd = (g_plus - g_minus) / (2 * eps)
-        assert np.abs(K @ dq - fd).max() < 1e-6 * np.abs(fd).max()
+    assert isinstance(problem.tangent(u), LowRankTangent)
+    assert_derivatives_match_central_differences(problem, q, rng)
 
 
 SMALL = {

@@ -384,7 +384,7 @@ def newton_solve(
             # 0.01 regression case while only the 5x5 samples were checked). The
             # energy guard stays for problems whose check is coarser.
             e_try = np.inf
-            folds = problem.min_jacobian(u_try) <= settings.min_jacobian
+            folds = not problem.min_jacobian(u_try) > settings.min_jacobian  # NaN folds too
             if not folds:
                 e_try = problem.energy(u_try).total
             if np.isfinite(e_try):
