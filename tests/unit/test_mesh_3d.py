@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from confiner.fem import HEX27, Region
+from confiner.fem._hex27 import FACE_NODES
 from confiner.mesh import MeshSpec3D, build_confiner_mesh_3d
 
 R = 0.5
@@ -28,19 +29,23 @@ def _face_areas_and_normals(points: np.ndarray, faces: np.ndarray) -> tuple[floa
     return area, nc / np.linalg.norm(nc, axis=1, keepdims=True)
 
 
-def test_hemisphere_volume_converges_at_fourth_order(record) -> None:
+@pytest.mark.parametrize("rim_split", [False, True])
+def test_hemisphere_volume_converges_at_fourth_order(record, rim_split: bool) -> None:
     """The quarter hemisphere's volume against pi R^3 / 6: the quadratic geometry's
-    error falls like h^4 (fitted rate), from 0.17 % at one core element."""
+    error falls like h^4 (fitted rate), from 0.17 % at one core element; with the rim
+    corner split as well."""
     exact = 2.0 * np.pi / 3.0 * R**3 / 4.0
     errors, sizes = [], []
-    for k in (1, 2, 4):
-        spec = MeshSpec3D(cell_core=k, cell_shell=k, shell_ratio=1.0, gel_size=1.0)
+    for k in (2, 4, 8) if rim_split else (1, 2, 4):
+        spec = MeshSpec3D(
+            cell_core=k, cell_shell=k, shell_ratio=1.0, gel_size=1.0, rim_split=rim_split
+        )
         mesh = build_confiner_mesh_3d(spec, **SMALL_GEL)
         region = Region(mesh.points, mesh.regions["cell"], HEX27)
         errors.append(abs(np.sum(region.det * region.weights) / exact - 1.0))
         sizes.append(1.0 / k)
     rate = np.polyfit(np.log(sizes), np.log(errors), 1)[0]
-    record("3D hemisphere (quarter) volume vs 2 pi R^3 / 3 / 4",
+    record(f"3D hemisphere (quarter) volume vs 2 pi R^3 / 3 / 4{', rim split' * rim_split}",
            f"errors {', '.join(f'{e:.1e}' for e in errors)}, rate {rate:.2f}",
            "h^4 (quadratic geometry)", "rate in [3.7, 4.3], error < 1e-5 at 4 core elements",
            "quadratic faces: surface error h^3, volume error h^4")  # fmt: skip
@@ -48,9 +53,14 @@ def test_hemisphere_volume_converges_at_fourth_order(record) -> None:
     assert errors[-1] < 1e-5
 
 
-@pytest.mark.parametrize("symmetry", ["quarter", "half", "none"])
-def test_mesh_is_valid_and_its_boundaries_are_where_they_belong(symmetry: str) -> None:
-    spec = MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.5)
+@pytest.mark.parametrize(
+    ("symmetry", "rim_split"),
+    [("quarter", False), ("half", False), ("none", False), ("quarter", True), ("none", True)],
+)
+def test_mesh_is_valid_and_its_boundaries_are_where_they_belong(
+    symmetry: str, rim_split: bool
+) -> None:
+    spec = MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.5, rim_split=rim_split)
     mesh = build_confiner_mesh_3d(spec, symmetry=symmetry, **SMALL_GEL)
     parts = {"quarter": 4, "half": 2, "none": 1}[symmetry]
     assert mesh.points.shape[1] == 3 and mesh.element == "hexahedron27"
@@ -78,6 +88,54 @@ def test_mesh_is_valid_and_its_boundaries_are_where_they_belong(symmetry: str) -
     assert np.allclose(normal, [0, 0, -1]) and area == pytest.approx(16.0 / parts, rel=1e-12)
     _, normal = _face_areas_and_normals(p, mesh.faces["gel_top"])
     assert np.allclose(normal, [0, 0, 1])
+
+
+@pytest.mark.parametrize(("core", "shell"), [(2, 2), (8, 4), (5, 3), (10, 5)])
+def test_the_split_rim_is_shared_by_two_elements_and_the_cell_stays_conforming(
+    core: int, shell: int
+) -> None:
+    """With ``rim_split`` every segment of the bonded rim (r = R, z = 0) lies on two
+    cell elements, not one, and the cell is still one conforming mesh: each of its
+    faces is shared by two elements or lies on its surface, its base or a symmetry
+    plane, and the corner's blocks meet the unsplit core and z shell node for node."""
+    counts = {}
+    for rim_split in (False, True):
+        spec = MeshSpec3D(cell_core=core, cell_shell=shell, gel_size=0.5, rim_split=rim_split)
+        mesh = build_confiner_mesh_3d(spec, **SMALL_GEL)
+        p, cells = mesh.points, mesh.regions["cell"]
+        faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
+        unique, count = np.unique(faces, axis=0, return_counts=True)
+        assert count.max() == 2
+        x, y, z = p[unique[count == 1]].transpose(2, 0, 1)
+        outer = np.all(np.abs(np.sqrt(x * x + y * y + z * z) - R) < 1e-9, axis=1)
+        on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for c in (x, y, z)]
+        assert np.all(outer | on_plane[0] | on_plane[1] | on_plane[2])
+        # The rim's mid-nodes away from the symmetry planes: each on how many elements?
+        r = np.hypot(p[:, 0], p[:, 1])
+        rim = np.flatnonzero((np.abs(r - R) < 1e-9) & (np.abs(p[:, 2]) < 1e-12))
+        counts[rim_split] = {int(np.sum(np.any(cells == node, axis=1))) for node in rim[1:-1]}
+        region = Region(p, cells, HEX27)
+        assert np.sum(region.det * region.weights) == pytest.approx(np.pi * R**3 / 6, rel=1e-3)
+        quality = region.sample_det.min(axis=1) / region.sample_det.max(axis=1)
+        # The unsplit cell's worst element is 0.16 (2 / 2) to 0.43 (10 / 5); the split
+        # corner's 0.11 (2 / 2) and 0.35 (8 / 4, 10 / 5) (an odd corner tangled: -0.12)
+        assert quality.min() > (0.1 if core == 2 else 0.2)
+    assert counts[False] <= {1, 2}  # a mid-node on one element, a corner node on two
+    assert 1 in counts[False] and min(counts[True]) == 2  # split: never on one element
+
+
+def test_the_rim_corner_must_be_even_and_fit_the_shell() -> None:
+    from confiner.mesh._hemisphere import hemisphere_octant_grids, rim_corner_blocks
+
+    with pytest.raises(ValueError, match="an even number from 2 to min"):
+        hemisphere_octant_grids(R, 8, 4, 0.45, rim_split=3)
+    with pytest.raises(ValueError, match="an even number from 2 to min"):
+        hemisphere_octant_grids(R, 8, 4, 0.45, rim_split=6)
+    with pytest.raises(ValueError, match="same even number"):
+        rim_corner_blocks(np.linspace(0, 1, 7), np.linspace(0, 1, 7))
+    with pytest.raises(ValueError, match="rim_split needs cell_core and cell_shell >= 2"):
+        MeshSpec3D(cell_core=4, cell_shell=1, rim_split=True)
+    assert not MeshSpec3D(cell_core=2, cell_shell=2, rim_split=True).refined(0.5).rim_split
 
 
 def test_half_and_whole_models_are_the_quarter_mirrored() -> None:
