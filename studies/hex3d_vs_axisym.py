@@ -51,13 +51,15 @@ def case(
 
 def mesh_of(preset: str, layout: str) -> tuple[str, float]:
     """The 3D mesh a preset (``name@r``) stands for now: "core/shell" and the gel's
-    element size at the cell (recorded, as the presets change between versions)."""
+    element size at the cell (recorded, as the presets change between versions);
+    "8/4 split" is the cell with its bonded rim's corner split (``rim_split``)."""
     from confiner.mesh import MESH_PRESETS_3D, TENSOR_PRESETS_3D
 
     name, _, refinement = preset.partition("@")
     spec = (TENSOR_PRESETS_3D if layout == "tensor" else MESH_PRESETS_3D)[name]
     spec = spec.refined(float(refinement or 1.0))
-    return f"{spec.cell_core}/{spec.cell_shell}", spec.gel_size
+    split = " split" if spec.rim_split else ""
+    return f"{spec.cell_core}/{spec.cell_shell}{split}", spec.gel_size
 
 
 def _layout(record: dict[str, object]) -> str:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from confiner import Config, simulate
-from confiner.mesh import CELL_SHAPES, spherical_cap
+from confiner.mesh import CELL_SHAPES, MESH_PRESETS, spherical_cap
 from confiner.verify._convergence import richardson
 
 # The range scan's small model (studies/range_scan.py): coarse cell, 10 x 10 D0 gel.
@@ -23,21 +23,40 @@ def _identity_check(monkeypatch, base: dict[str, object]) -> tuple[float, float]
     return hemisphere.lambda_d, cap.lambda_d
 
 
-def test_cap_of_half_height_gives_the_hemisphere_answer(monkeypatch, record):
-    hemi, cap = _identity_check(monkeypatch, SMALL)
-    record("cap builder at h0 = 0.5 vs hemisphere: lambda_d (small model)",
-           f"{abs(cap - hemi):.1e}", "the hemisphere's lambda_d", "1e-12",
-           "the same mesh to 2e-16 D0")  # fmt: skip
-    assert abs(cap - hemi) <= 1e-12
+#: How closely two converged solves of one problem agree in lambda_d: each stops once
+#: its contact residual is below ``contact.gap_tolerance`` (1e-7 D0), so a diameter is
+#: defined to twice that, whatever path Newton took. Meshes that differ by round-off
+#: (2e-16 D0) take different paths on the default model (51 and 55 iterations; 2.5e-9).
+SAME_PROBLEM = 2 * Config().contact.gap_tolerance
 
 
-@pytest.mark.slow
-def test_cap_of_half_height_gives_the_default_answer(monkeypatch, record):
-    hemi, cap = _identity_check(monkeypatch, {})
-    record("cap builder at h0 = 0.5 vs hemisphere: lambda_d (default model)",
-           f"{abs(cap - hemi):.1e}", "the hemisphere's lambda_d", "1e-12",
-           "the same mesh to 2e-16 D0")  # fmt: skip
-    assert abs(cap - hemi) <= 1e-12
+def _assert_same_mesh(preset: str) -> float:
+    """The cap builder at h0 = 0.5 and the hemisphere builder: the same cells, the same
+    boundaries, the same nodes to round-off; returns the largest node difference."""
+    spec = MESH_PRESETS[preset]
+    hemisphere, cap = CELL_SHAPES["attached_hemisphere"](spec), spherical_cap(spec, height=0.5)
+    assert np.array_equal(hemisphere.cells, cap.cells)
+    for name in ("surface", "base", "axis"):
+        assert np.array_equal(getattr(hemisphere, name), getattr(cap, name)), name
+    difference = float(np.abs(hemisphere.points - cap.points).max())
+    assert difference <= 1e-15
+    return difference
+
+
+@pytest.mark.parametrize(
+    ("preset", "base"),
+    [("coarse", SMALL), pytest.param("default", {}, marks=pytest.mark.slow)],
+)
+def test_cap_of_half_height_gives_the_hemisphere_answer(monkeypatch, record, preset, base):
+    """The cap builder at h0 = 0.5 is the hemisphere's mesh to round-off, and its
+    answer is the hemisphere's to the solver's own tolerance (``SAME_PROBLEM``)."""
+    difference = _assert_same_mesh(preset)
+    hemi, cap = _identity_check(monkeypatch, base)
+    record(f"cap builder at h0 = 0.5 vs hemisphere: lambda_d ({preset} model)",
+           f"{abs(cap - hemi):.1e} (nodes {difference:.0e} D0)", "the hemisphere's lambda_d",
+           f"{SAME_PROBLEM:.0e} (nodes 1e-15 D0)",
+           "two converged solves agree to twice the contact's gap tolerance")  # fmt: skip
+    assert abs(cap - hemi) <= SAME_PROBLEM
 
 
 def test_flat_cap_converges_valid(record):

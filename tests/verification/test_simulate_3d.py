@@ -219,8 +219,8 @@ def test_coarse_3d_is_within_its_mesh_error_of_the_axisymmetric_model(record) ->
     """The fast check of 3D against axisymmetric (the full one is the slow test below
     and the study): E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a
     cylinder of radius 10 D0. On the coarse 3D mesh at half resolution (2,100
-    unknowns) lambda_d lies 1.84 % below (measured; -0.57 % on the coarse mesh, -0.27 %
-    on 6 core elements, docs/3d.md: 3D approaches from below as the mesh is refined),
+    unknowns) lambda_d lies 1.84 % below (measured; -0.46 % on the coarse mesh, -0.09 %
+    on the default one, docs/3d.md: 3D approaches from below as the mesh is refined),
     so it must lie between -2.5 % and 0."""
     base = {"cell.modulus_ratio": 1.0, "geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}
     reference = simulate(Config().with_updates(base))
@@ -268,12 +268,36 @@ def test_a_spherical_cap_in_3d_is_within_its_mesh_error_of_the_axisymmetric_cap(
     assert r.height < 0.3
 
 
+def test_a_soft_cell_rolls_over_its_split_rim_in_3d(record) -> None:  # type: ignore[no-untyped-def]
+    """E_cell/E_gel = 0.3 on the comparison's gel (3 D0 thick, half-width 10 D0): the
+    soft cell's flank rolls onto the glass over its bonded rim, which the presets split
+    so that two elements share it (``MeshSpec3D.rim_split``; with one element there the
+    default mesh's rim folds before the full travel, docs/3d.md). The coarse mesh
+    reaches the full travel with every element valid, its lambda_d 0.005 % below the
+    axisymmetric model's (measured; the default mesh +0.03 %); its band, 1 %, is the
+    coarse mesh's error at E_cell/E_gel = 1 (-0.46 %) with room. Its contact points
+    end 0.011 D0 inside the gel (invalid: a coarse mesh cannot follow the edge)."""
+    base = {"cell.modulus_ratio": 0.3, "geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    r = simulate(Config().with_updates(base | {"model.kinematics": "3d", "mesh.preset": "coarse"}))
+    assert r.status in ("converged", "invalid") and r.steps, r.reason
+    assert r.status == "converged" or r.reason.startswith("penetration"), r.reason
+    assert r.min_jacobian > 0.05
+    error = r.lambda_d / reference.lambda_d - 1.0
+    record("3D (coarse, split rim) against axisymmetric, E_cell/E_gel = 0.3",
+           f"{100 * error:+.3f} %, min J {r.min_jacobian:.2f}", "axisymmetric default mesh",
+           "|error| < 1 %", "the coarse mesh's error at E_cell/E_gel = 1 is -0.46 %")  # fmt: skip
+    assert abs(error) < 0.01
+
+
 @pytest.mark.slow
 def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
     """E_cell/E_gel = 1, gel 3 D0 thick, box half-width 10 D0 against a cylinder of
     radius 10 D0 (11.28 D0, the box's area, changes 2D lambda_d by 1e-4): the 3D
     lambda_d rises towards the 2D one as both element sizes halve (measured with the
-    transition layout -1.84 % at refinement 0.5, -0.57 % on the coarse mesh; the tensor
+    transition layout -1.84 % at refinement 0.5, whose one-element shell has no split
+    rim, -0.46 % on the coarse mesh, -0.57 % before its rim was split; the tensor
     layout's -2.52 %, -0.56 %, -0.34 % on the default mesh, docs/3d.md; the default mesh
     is a 10-min solve, left to the study)."""
     base = {
@@ -300,10 +324,10 @@ def test_3d_approaches_the_axisymmetric_model_as_the_mesh_is_refined() -> None:
 @pytest.mark.slow
 def test_the_acceptance_command_is_valid_and_within_the_axisymmetric_model(record) -> None:  # type: ignore[no-untyped-def]
     """Issue 17's acceptance: ``confiner simulate --set model.kinematics=3d --set
-    cell.modulus_ratio=1`` (the seed's gel, the default 3D mesh, 70,904 unknowns; ~20
-    min, 6.6 GB) converges, passes every validity check and lies within 0.3 % of the
-    axisymmetric default. Measured: -0.196 %, deepest penetration 9.49e-4 D0 (bound
-    1e-3: the margin is 5 %, docs/3d.md)."""
+    cell.modulus_ratio=1`` (the seed's gel, the default 3D mesh with its split rim,
+    74,008 unknowns; ~8 min) converges, passes every validity check and lies within
+    0.3 % of the axisymmetric default. Measured: -0.097 %, deepest penetration 9.48e-4
+    D0 (bound 1e-3: the margin is 5 %, docs/3d.md; before the rim split -0.196 %)."""
     reference = simulate(Config().with_updates({"cell.modulus_ratio": 1.0}))
     assert reference.converged
     r = simulate(Config().with_updates({"model.kinematics": "3d", "cell.modulus_ratio": 1.0}))

@@ -75,6 +75,11 @@ class MeshSpec3D:
         Nested levels with hanging nodes, or the graded tensor grid (module).
     gel_layers : int
         Elements of each transition level beyond the level inside it.
+    rim_split : bool
+        Split the cell's bonded rim corner in the x and y shells, so that two
+        elements share the rim (:mod:`confiner.mesh._hemisphere`; the corner is k
+        elements square, k = min(cell_core, cell_shell) rounded down to even; needs
+        both >= 2): what lets a soft cell's flank roll onto the glass.
     """
 
     cell_core: int = 4
@@ -89,6 +94,7 @@ class MeshSpec3D:
     gel_layout: str = "tensor"
     gel_layers: int = 2
     cell_grading: float = 1.0
+    rim_split: bool = False
 
     def __post_init__(self) -> None:
         if self.gel_layout not in GEL_LAYOUTS_3D:
@@ -99,14 +105,21 @@ class MeshSpec3D:
             raise ValueError(
                 f"cell_core and cell_shell must be >= 1, got {self.cell_core}, {self.cell_shell}"
             )
+        if self.rim_split and min(self.cell_core, self.cell_shell) < 2:
+            raise ValueError(
+                "rim_split needs cell_core and cell_shell >= 2, got "
+                f"{self.cell_core}, {self.cell_shell}"
+            )
         if not 0.1 <= self.core_fraction <= 0.55:
             raise ValueError(f"core_fraction must be in [0.1, 0.55], got {self.core_fraction}")
 
     def refined(self, factor: float) -> MeshSpec3D:
         """A spec with element sizes divided by ``factor`` (counts multiplied)."""
+        core = max(1, round(self.cell_core * factor))
+        shell = max(1, round(self.cell_shell * factor))
         return MeshSpec3D(
-            cell_core=max(1, round(self.cell_core * factor)),
-            cell_shell=max(1, round(self.cell_shell * factor)),
+            cell_core=core,
+            cell_shell=shell,
             core_fraction=self.core_fraction,
             shell_ratio=self.shell_ratio ** (1.0 / factor),
             gel_size=self.gel_size / factor,
@@ -117,6 +130,7 @@ class MeshSpec3D:
             gel_layout=self.gel_layout,
             gel_layers=self.gel_layers,
             cell_grading=self.cell_grading ** (1.0 / factor),
+            rim_split=self.rim_split and min(core, shell) >= 2,
         )
 
 
@@ -132,12 +146,25 @@ class MeshSpec3D:
 #: 0.2 (near the axis, where the ray map flattens the core most).
 MIN_CAP_HEIGHT_3D = 0.25
 
+#: Every preset splits the cell's bonded rim (``rim_split``): with one element at the
+#: rim, a soft cell's flank rolling onto the glass folds it (E_cell/E_gel = 0.3 on the
+#: default mesh: the line search stops at 0.45 D0 of travel; split, it converges).
 MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
     "coarse": MeshSpec3D(
-        cell_core=2, cell_shell=2, gel_size=0.125, gel_near_depth=0.25, gel_layout="transition"
+        cell_core=2,
+        cell_shell=2,
+        gel_size=0.125,
+        gel_near_depth=0.25,
+        rim_split=True,
+        gel_layout="transition",
     ),
     "default": MeshSpec3D(
-        cell_core=8, cell_shell=4, gel_size=0.0625, gel_near_depth=0.125, gel_layout="transition"
+        cell_core=8,
+        cell_shell=4,
+        gel_size=0.0625,
+        gel_near_depth=0.125,
+        rim_split=True,
+        gel_layout="transition",
     ),
 }
 #: The fine cell (10 core / 5 shell elements) under the default's gel: 100,692 unknowns
@@ -213,6 +240,12 @@ class ConfinerMesh3D:
     def element(self) -> str:
         """The element type of every region."""
         return HEX27.name
+
+
+def _rim_corner(spec: MeshSpec3D) -> int:
+    """Elements across the split rim corner (0: not split): the largest even number
+    that fits the shell and the core."""
+    return 2 * (min(spec.cell_core, spec.cell_shell) // 2) if spec.rim_split else 0
 
 
 def _graded(spec: MeshSpec3D, length: float, near: float) -> Array:
@@ -328,7 +361,7 @@ def build_confiner_mesh_3d(
         raise ValueError(f"cell_height must be in (0, {R}], got {cell_height!r}")
     cell_grids = hemisphere_octant_grids(
         R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio,
-        spec.cell_grading,
+        spec.cell_grading, _rim_corner(spec),
     )  # fmt: skip
     cell_pts, cell_cells, _ = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
     stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
