@@ -167,9 +167,10 @@ MESH_PRESETS_3D: dict[str, MeshSpec3D] = {
         gel_layout="transition",
     ),
 }
-#: The fine cell (10 core / 5 shell elements) under the default's gel: 100,692 unknowns
-#: on the seed's gel, valid there at E_cell/E_gel = 1 with a third of the penetration
-#: bound to spare (6.7e-4 D0) against the default's 5 % (17 min, 6.2 GB; docs/3d.md).
+#: The fine cell (10 core / 5 shell elements) under the default's gel: 104,564 unknowns
+#: on the seed's gel with its rim split (100,692 before, valid there at E_cell/E_gel = 1
+#: with a third of the penetration bound to spare, 6.7e-4 D0, against the default's
+#: 5 %, in 17 min, 6.2 GB; docs/3d.md).
 #: (The default refined twice over, 16 / 8 under a 0.03125 gel, would have ~8x the
 #: default's unknowns: beyond 2 cores and 8 GB.)
 MESH_PRESETS_3D["fine"] = dataclasses.replace(
