@@ -13,7 +13,7 @@ rolls onto the glass, and the element degenerates first (the 2D model met the sa
 limit). ``rim_split`` cuts the corner of those shells' cross-section, as the 2D
 O-grid's lower region is cut: two triangles along the line from the rim to the
 opposite corner, each split into three quads through its centre, swept around the
-rim. The rim is then shared by two elements of about 45 degrees each.
+rim. The rim is then shared by two elements of about 40 and 50 degrees.
 """
 
 from __future__ import annotations
@@ -61,7 +61,6 @@ def hemisphere_octant_grids(
         Growth of the element sizes along the core's edges from the symmetry planes
         and the base outwards (> 1: finer at the axis, so at the pole, and at the
         base; the shells' patches take the same lines, so the blocks stay conforming).
-
     rim_split : int
         0: each shell one block. An even k >= 2: the k x k elements of the x and y
         shells' cross-section at the bonded rim (the outer k across the shell, the
