@@ -86,10 +86,8 @@ def hemisphere_octant_grids(
     gx, gy, gz = np.meshgrid(s, s, s, indexing="ij")
     core_grid = a * np.stack([gx, gy, gz], axis=-1)
     U, V = np.meshgrid(s, s, indexing="ij")
-    inner = np.stack([np.ones_like(U), U, V], axis=-1) * a  # on the face x = a
-    outer = _sphere_patch(U, V, radius)
     # The x-shell in (rho, u, v) order: radial, then along y, then along z.
-    x_shell = inner[None] + rho[:, None, None, None] * (outer - inner)[None]
+    x_shell = _x_shell_points(rho[:, None, None], U[None], V[None], a, radius)
     # The y and z shells are the x shell with the coordinates permuted, their grid
     # axes permuted to stay right-handed: y shell (x, rho, z), z shell (x, y, rho).
     z_shell = np.transpose(x_shell[..., [1, 2, 0]], (1, 2, 0, 3))
