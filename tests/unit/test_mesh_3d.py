@@ -185,8 +185,9 @@ def test_the_configuration_describes_the_3d_mesh() -> None:
         base.with_updates({"geometry.symmetry": "octant"})
     with pytest.raises(ConfigError, match="no 3D resolution; use one of"):
         config_mesh_3d(base.with_updates({"mesh.preset": "seed"}))
-    with pytest.raises(ConfigError, match="the attached cell only"):
-        config_mesh_3d(base.with_updates({"geometry.cell_shape": "suspended_sphere"}))
+    sphere = config_mesh_3d(base.with_updates({"geometry.cell_shape": "suspended_sphere"}))
+    assert np.isclose(sphere.points[sphere.boundaries["gel_bottom"], 2].min(), 1.0)
+    assert len(sphere.regions["cell"]) == 64  # twice the coarse hemisphere without its split
     with pytest.raises(ConfigError, match=r"h0 / D0 >= 0\.25"):
         config_mesh_3d(base.with_updates({"geometry.cell_height": 0.2}))
     cap = config_mesh_3d(base.with_updates({"geometry.cell_height": 0.3}))
@@ -257,3 +258,39 @@ def test_a_graded_cell_is_finer_at_the_pole_and_still_a_hemisphere() -> None:
         radial = np.sort(np.hypot(near_pole[:, 0], near_pole[:, 1]))
         sizes[grading] = radial[radial > 1e-12][0]  # the first node off the axis
     assert sizes[1.5] < 0.4 * sizes[1.0]
+
+
+def test_the_resting_sphere_is_the_hemisphere_and_its_mirror_image() -> None:
+    """``cell_shape = "suspended_sphere"``: the sphere of diameter 1 on the glass at its
+    south pole; its volume converges like the hemisphere's (twice it, exactly, on the
+    same O-grid); it is one conforming mesh bounded by its surface and the symmetry
+    planes; it has no base, only its axis and its equator's node on +x (for the
+    supports of a half or whole model); the gel starts at its top, z = 1."""
+    errors = []
+    for k in (1, 2, 4):
+        spec = MeshSpec3D(cell_core=k, cell_shell=k, shell_ratio=1.0, gel_size=1.0)
+        hemisphere = build_confiner_mesh_3d(spec, **SMALL_GEL)
+        mesh = build_confiner_mesh_3d(spec, cell_shape="suspended_sphere", **SMALL_GEL)
+        p, cells = mesh.points, mesh.regions["cell"]
+        region = Region(p, cells, HEX27)
+        assert region.det.min() > 0.0
+        volume = np.sum(region.det * region.weights)
+        half = Region(hemisphere.points, hemisphere.regions["cell"], HEX27)
+        assert volume == pytest.approx(2 * np.sum(half.det * half.weights), rel=1e-12)
+        errors.append(abs(volume / (np.pi * R**3 / 3) - 1.0))
+        faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
+        unique, count = np.unique(faces, axis=0, return_counts=True)
+        assert count.max() == 2
+        x, y, z = p[unique[count == 1]].transpose(2, 0, 1)
+        outer = np.all(np.abs(np.sqrt(x * x + y * y + (z - R) ** 2) - R) < 1e-9, axis=1)
+        on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for c in (x, y)]
+        assert np.all(outer | on_plane[0] | on_plane[1])
+        assert len(mesh.boundaries["cell_base"]) == 0 and len(mesh.faces["cell_base"]) == 0
+        axis = mesh.boundaries["cell_axis"]
+        assert np.allclose(p[axis, :2], 0.0) and p[axis, 2].min() == 0.0
+        assert p[axis, 2].max() == pytest.approx(1.0)
+        assert np.allclose(p[mesh.boundaries["cell_equator_x"]], [[R, 0.0, R]])
+        assert np.allclose(p[mesh.boundaries["gel_bottom"], 2], 1.0)
+    assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
+    with pytest.raises(ValueError, match="cell_shape must be one of"):
+        build_confiner_mesh_3d(spec, cell_shape="cube", **SMALL_GEL)

@@ -122,14 +122,47 @@ def test_pressure_mode_reaches_the_travel_of_the_same_force(solved) -> None:  # 
     assert result.status == travel_driven.status  # the same (coarse, invalid) state
 
 
-def test_unsupported_settings_are_refused_with_the_key() -> None:
-    """What the 3D model does not have yet is a ConfigError naming the key."""
-    for key, value in (
-        ("cell.model", "cortex_shell"),
-        ("geometry.cell_shape", "suspended_sphere"),
-    ):
-        with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
-            build_model(Config().with_updates({**SMALL, key: value}))
+SPHERE = {**SMALL, "geometry.cell_shape": "suspended_sphere", "contact.gap_tolerance": 1e-9}
+
+
+def test_the_resting_sphere_is_the_same_in_the_quarter_half_and_whole_models() -> None:
+    """The suspended sphere rests on the glass by contact alone; in the half and whole
+    models its axis is held sideways and its equator's node on +x along y (the rigid
+    motions no frictionless contact resists; their reactions are zero by symmetry),
+    so the three models give the same answer to the solver's tolerances (measured
+    1e-11 in lambda_d, 3e-11 in the height, 6e-10 in the piston force)."""
+    results = {}
+    for symmetry in ("quarter", "half", "none"):
+        model = build_model(Config().with_updates({**SPHERE, "geometry.symmetry": symmetry}))
+        results[symmetry] = solve(model)
+        assert results[symmetry].steps and results[symmetry].newton_iterations > 0
+    q = results["quarter"]
+    assert q.lambda_d > 1.01 and q.height < 0.9  # widened and flattened (the gel gives too)
+    for other in ("half", "none"):
+        for key in ("lambda_d", "height", "piston_force", "volume_ratio", "contact_radius"):
+            assert getattr(results[other], key) == pytest.approx(getattr(q, key), rel=1e-7), key
+
+
+def test_the_resting_sphere_in_3d_against_the_axisymmetric_sphere(record) -> None:  # type: ignore[no-untyped-def]
+    """The suspended sphere pressed by 0.5 D0 on the comparison's gel (3 D0 thick,
+    half-width 10 D0): the coarse 3D mesh's lambda_d within 0.3 % of the axisymmetric
+    default (measured -0.018 %; the default 3D mesh in docs/3d.md). No bonded rim
+    rolls over the glass here, so the coarse mesh is closer than for the hemisphere
+    (-0.46 % at E_cell/E_gel = 1); its contact points end 0.0078 D0 inside the gel
+    (invalid: a coarse mesh cannot follow the contact edge)."""
+    base = {"geometry.cell_shape": "suspended_sphere", "geometry.gel_height": 3.0,
+            "geometry.gel_radius": 10.0}  # fmt: skip
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    r = simulate(Config().with_updates(base | {"model.kinematics": "3d", "mesh.preset": "coarse"}))
+    assert r.status == "converged" or r.reason.startswith("penetration"), r.reason
+    assert r.displacement == pytest.approx(0.5)
+    error = r.lambda_d / reference.lambda_d - 1.0
+    record("3D (coarse) resting sphere against axisymmetric, E_cell/E_gel = 1",
+           f"{100 * error:+.3f} %", "axisymmetric default mesh", "|error| < 0.3 %",
+           "the issue's bound; measured -0.018 %")  # fmt: skip
+    assert abs(error) < 0.003
+    assert r.volume_ratio == pytest.approx(reference.volume_ratio, abs=1e-4)
 
 
 def test_cli_simulate_3d_json(solved, capsys: pytest.CaptureFixture[str]) -> None:  # type: ignore[no-untyped-def]

@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from confiner.fem._element import HEX27
 from confiner.mesh._confiner_mesh import CELL_RADIUS
+from confiner.mesh._cortex_3d import with_cortex_3d
 from confiner.mesh._grading import uniform_then_geometric, with_midpoints
 from confiner.mesh._hemisphere import hemisphere_octant_grids, hemisphere_to_cap
 from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored_with_map
@@ -40,6 +41,9 @@ IntArray = NDArray[np.int64]
 
 #: The symmetry of a 3D model: which planes bound it.
 SYMMETRIES = ("quarter", "half", "none")
+
+#: The cell shapes of the 3D mesh (``geometry.cell_shape``).
+CELL_SHAPES_3D = ("attached_hemisphere", "suspended_sphere")
 
 #: The 3D gel's layouts (``mesh.gel_layout``).
 GEL_LAYOUTS_3D = ("transition", "tensor")
@@ -195,7 +199,8 @@ class ConfinerMesh3D:
     points : ndarray, shape (n, 3)
         Node coordinates in D0.
     regions : mapping of str to ndarray
-        Hexahedron27 connectivity of ``"cell"`` and ``"gel"``.
+        Hexahedron27 connectivity of ``"cell"`` (or of the cortex-shell cell's
+        ``"interior"`` and ``"cortex"``) and ``"gel"``.
     boundaries : mapping of str to ndarray
         Node sets (sorted): ``cell_base``, ``cell_surface``, ``gel_bottom``,
         ``gel_top``, ``gel_outer`` and, where the model has that symmetry plane,
@@ -212,6 +217,8 @@ class ConfinerMesh3D:
         The gel's hanging nodes (transition layout), or None.
     gel_layout : str
         The layout the gel was built with.
+    cell_regions : tuple of str
+        The regions that make the cell.
     """
 
     points: Array
@@ -221,16 +228,12 @@ class ConfinerMesh3D:
     symmetry: str
     hanging: HangingNodes | None = None
     gel_layout: str = "tensor"
+    cell_regions: tuple[str, ...] = ("cell",)
 
     @property
     def n_points(self) -> int:
         """Number of nodes."""
         return len(self.points)
-
-    @property
-    def cell_regions(self) -> tuple[str, ...]:
-        """The regions that make the cell."""
-        return ("cell",)
 
     @property
     def cell_surface(self) -> IntArray:
@@ -311,6 +314,8 @@ def build_confiner_mesh_3d(
     cell_aspect: float = 1.0,
     neighbour_distance: float | None = None,
     cell_height: float = CELL_RADIUS,
+    cortex_thickness: float | None = None,
+    cell_shape: str = "attached_hemisphere",
 ) -> ConfinerMesh3D:
     """Mesh the hemispherical cell (or a spherical cap) and the gel box in 3D.
 
@@ -341,6 +346,18 @@ def build_confiner_mesh_3d(
         the hemisphere's mesh laid on it along the rays from the base's centre, smoothly
         near it (:func:`~confiner.mesh._hemisphere.hemisphere_to_cap`), before the
         stretch of ``cell_aspect``. The gel starts at its top.
+    cortex_thickness : float, optional
+        The cortex-shell cell (the hemisphere only): a layer of this thickness (D0) on
+        the free surface, the regions ``"cortex"`` (two hexahedra27 through it) and
+        ``"interior"`` instead of ``"cell"``
+        (:func:`~confiner.mesh._cortex_3d.with_cortex_3d`).
+    cell_shape : {"attached_hemisphere", "suspended_sphere"}
+        The attached cell (the hemisphere, or the cap of ``cell_height``), or the
+        sphere of diameter 1 resting on the glass at its south pole: the
+        hemisphere's O-grid (without a rim split) and its mirror image about the
+        equator, held by contact alone. The sphere has no ``cell_base``; its nodes on
+        the z axis are ``cell_axis``, its equator's node on +x ``cell_equator_x`` (the
+        supports that hold its rigid motions in a half or whole model).
 
     Examples
     --------
@@ -360,19 +377,40 @@ def build_confiner_mesh_3d(
         raise ValueError(f"gel_half_width must exceed the cell radius {R}, got {gel_half_width}")
     if not 0.0 < cell_height <= R:
         raise ValueError(f"cell_height must be in (0, {R}], got {cell_height!r}")
+    if cell_shape not in CELL_SHAPES_3D:
+        raise ValueError(
+            f"cell_shape must be one of {', '.join(CELL_SHAPES_3D)}, got {cell_shape!r}"
+        )
+    sphere = cell_shape == "suspended_sphere"
+    if sphere and cell_height != R:
+        raise ValueError("the suspended sphere has no cell_height (it is a sphere of diameter 1)")
     cell_grids = hemisphere_octant_grids(
         R, spec.cell_core, spec.cell_shell, spec.core_fraction, spec.shell_ratio,
-        spec.cell_grading, _rim_corner(spec),
+        spec.cell_grading, 0 if sphere else _rim_corner(spec),
     )  # fmt: skip
-    cell_pts, cell_cells, _ = _symmetric(*merge_hex_blocks(cell_grids), symmetry)
+    cell_pts, cell_cells = merge_hex_blocks(cell_grids)
+    if sphere:  # the lower half: the hemisphere's mirror image about its base
+        cell_pts, cell_cells, _ = mirrored_with_map(cell_pts, cell_cells, axis=2)
+    cell_pts, cell_cells, _ = _symmetric(cell_pts, cell_cells, symmetry)
+    cell_parts = {"cell": cell_cells}
+    if cortex_thickness is not None:
+        if cell_height != R or cell_aspect != 1.0:
+            raise ValueError("the 3D cortex layer is made for the hemisphere and the sphere only")
+        cell_pts, interior, cortex = with_cortex_3d(cell_pts, cell_cells, R, cortex_thickness)
+        cell_parts = {"cortex": cortex, "interior": interior}
+        cell_cells = np.concatenate([cortex, interior])
     stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
     if cell_height != R:  # a spherical cap: the points moved along rays, smoothly in the core
         cell_pts = hemisphere_to_cap(cell_pts, R, cell_height, inner=spec.core_fraction * R)
+    if sphere:  # resting on the glass at its south pole
+        cell_pts = cell_pts + np.array([0.0, 0.0, R])
     cell_pts = cell_pts * stretch
-    # The cell's surface: on the sphere of the cap (the hemisphere's: centre 0, radius R).
+    # The cell's surface: on the sphere of the cap (the hemisphere's: centre 0, radius R;
+    # the suspended sphere's: centre R above the glass).
     sphere_radius = 0.5 * (R * R + cell_height * cell_height) / cell_height
-    sphere_centre = np.array([0.0, 0.0, cell_height - sphere_radius])
-    bottom = cell_height + initial_gap
+    sphere_centre = np.array([0.0, 0.0, R if sphere else cell_height - sphere_radius])
+    top = 2.0 * R if sphere else cell_height
+    bottom = top + initial_gap
     layout = spec.gel_layout
     if layout == "transition" and not _nested_fits(spec, gel_height, gel_half_width):
         layout = "tensor"  # a narrow box (a culture's unit cell): no room for the levels
@@ -409,7 +447,7 @@ def build_confiner_mesh_3d(
     x, y, z = points.T
     is_cell = np.arange(len(points)) < offset
     sets = {
-        "cell_base": is_cell & (np.abs(z) < tol),
+        "cell_base": is_cell & (np.abs(z) < tol) & (not sphere),
         "cell_surface": is_cell
         & (np.abs(np.linalg.norm(points / stretch - sphere_centre, axis=1) - sphere_radius) < tol),
         "gel_bottom": ~is_cell & (np.abs(z - bottom) < tol),
@@ -419,6 +457,11 @@ def build_confiner_mesh_3d(
     }
     if plane is not None:
         sets["gel_neighbour_plane"] = ~is_cell & (np.abs(x - plane) < tol)
+    if sphere:  # the axis through the centre, and the equator's node on +x
+        sets["cell_axis"] = is_cell & (np.abs(x) < tol) & (np.abs(y) < tol)
+        sets["cell_equator_x"] = (
+            is_cell & (np.abs(y) < tol) & (np.abs(z - R) < tol) & (np.abs(x - R * stretch[0]) < tol)
+        )
     planes = {"quarter": ("x", "y"), "half": ("y",), "none": ()}[symmetry]
     for name in planes:
         on_plane = np.abs(points[:, "xyz".index(name)]) < tol
@@ -433,10 +476,11 @@ def build_confiner_mesh_3d(
     }
     return ConfinerMesh3D(
         points=points,
-        regions={"cell": cell_cells, "gel": gel_cells},
+        regions={**cell_parts, "gel": gel_cells},
         boundaries={k: np.flatnonzero(v) for k, v in sets.items()},
         faces=faces,
         symmetry=symmetry,
         hanging=hanging,
         gel_layout=layout,
+        cell_regions=tuple(cell_parts),
     )

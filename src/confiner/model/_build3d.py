@@ -13,11 +13,11 @@ the cell surface and the gel bottom rest on the glass z = 0
 
 from __future__ import annotations
 
+import functools
 from typing import cast
 
 import numpy as np
 
-from confiner._errors import ConfigError
 from confiner.config import Config
 from confiner.contact import ContactSet
 from confiner.contact._grid_surface import grid_surface
@@ -28,6 +28,13 @@ from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh, ConfinerMesh3D
 from confiner.model._constraints import DofConstraints
+from confiner.model._cortex import (
+    cell_stiffness,
+    cortex_bodies,
+    cortex_terms,
+    interior_pressure,
+    is_cortex_shell,
+)
 from confiner.model._global_terms import volume_penalty_terms_3d
 from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._model import Model, Supports
@@ -47,7 +54,10 @@ def confiner_supports_3d(
     ----------
     mesh : ConfinerMesh3D
     cell_base : {"bonded", "sliding"}
-        The base fixed on the glass, or free to slide along it (held vertically).
+        The base fixed on the glass, or free to slide along it (held vertically). The
+        suspended sphere has no base: it rests on the glass by contact, its nodes on
+        the z axis held sideways and its equator's node on +x along y (the rigid
+        motions that no frictionless contact resists).
     lateral : {"free", "roller"}
         The gel box's outer sides: free, or symmetry planes (normal displacement 0).
     """
@@ -62,6 +72,12 @@ def confiner_supports_3d(
     neighbour = mesh.boundaries.get("gel_neighbour_plane")
     if neighbour is not None:  # the mid-plane towards a neighbouring cell
         prescribed[dofs.node_dofs(neighbour, 0)] = True
+    on_axis = mesh.boundaries.get("cell_axis")
+    if on_axis is not None:  # the suspended sphere, held by contact: its rigid motions
+        # sideways and about the axis, which no contact resists (zero reactions by
+        # symmetry; the quarter model's symmetry planes hold them already)
+        prescribed[dofs.node_dofs(on_axis, 0)] = prescribed[dofs.node_dofs(on_axis, 1)] = True
+        prescribed[dofs.node_dofs(mesh.boundaries["cell_equator_x"], 1)] = True
     base = mesh.boundaries["cell_base"]
     prescribed[dofs.node_dofs(base, 2)] = True
     if cell_base == "bonded":
@@ -117,19 +133,6 @@ def model_mesh_3d(model: Model) -> ConfinerMesh3D:
     return model.mesh
 
 
-def _refuse_unsupported(config: Config) -> None:
-    """A clear error for what the 3D model does not do yet."""
-    refused = {
-        "cell.model": (config.cell.model, "homogeneous"),
-    }
-    for key, (value, supported) in refused.items():
-        if value != supported:
-            raise ConfigError(
-                f"{key} = {value!r} is not available with model.kinematics = '3d' yet; "
-                f"use {supported!r} (or an axisymmetric / plane-strain model)"
-            )
-
-
 def build_model_3d(config: Config) -> Model:
     """Build the 3D confiner model of ``config`` (dimensionless: D0 = 1, E_gel = 1).
 
@@ -147,25 +150,30 @@ def build_model_3d(config: Config) -> Model:
     >>> model.kinematics.dim, sorted(model.contacts)
     (3, ['cell-glass', 'gel-cell', 'gel-glass'])
     """
-    _refuse_unsupported(config)
     mesh = config_mesh_3d(config)
     kin = kinematics_from_name("3d")
-    bodies = {
-        "cell": SolidBody(
-            Region(mesh.points, mesh.regions["cell"], HEX27, name="cell"),
-            kin,
-            law_from_settings(config.modulus_ratio, config.cell),
-            formulation=config.cell.formulation,
-        ),
-        "gel": SolidBody(
-            Region(mesh.points, mesh.regions["gel"], HEX27, name="gel"),
-            kin,
-            law_from_settings(1.0, config.gel),
-            formulation=config.gel.formulation,
-        ),
-    }
+    if is_cortex_shell(config):
+        bodies = cortex_bodies(config, mesh, kin, HEX27)
+    else:
+        bodies = {
+            "cell": SolidBody(
+                Region(mesh.points, mesh.regions["cell"], HEX27, name="cell"),
+                kin,
+                law_from_settings(config.modulus_ratio, config.cell),
+                formulation=config.cell.formulation,
+            )
+        }
+    bodies["gel"] = SolidBody(
+        Region(mesh.points, mesh.regions["gel"], HEX27, name="gel"),
+        kin,
+        law_from_settings(1.0, config.gel),
+        formulation=config.gel.formulation,
+    )
     contacts = confiner_contacts_3d(
-        mesh, config.contact.penalty, max(config.modulus_ratio, 1.0), config.contact.master_curve
+        mesh,
+        config.contact.penalty,
+        max(cell_stiffness(config), 1.0),
+        config.contact.master_curve,
     )
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
     constraints = (
@@ -180,8 +188,12 @@ def build_model_3d(config: Config) -> Model:
         bodies,
         contacts,
         supports,
-        volume_penalty_terms_3d(config, mesh),
+        [*volume_penalty_terms_3d(config, mesh), *cortex_terms(config, mesh, kin)],
         constraints=constraints,
     )
     model.problem.force_scale = SYMMETRY_FACTOR[mesh.symmetry]
+    if "interior" in bodies:  # a cortex-shell cell: its interior's pressure over time
+        model.interior_pressure = functools.partial(
+            interior_pressure, model.bodies, model.problem.terms, mesh.points
+        )
     return model

@@ -1,15 +1,17 @@
 """The cortex-shell cell (``cell.model = "cortex_shell"``): its mesh parts, bodies,
 global terms and interior pressure.
 
-The cell is two bonded regions of one mesh (:func:`confiner.mesh.with_cortex`):
+The cell is two bonded regions of one mesh (:func:`confiner.mesh.with_cortex`; in 3D
+:func:`~confiner.mesh._cortex_3d.with_cortex_3d`):
 ``cortex``, a layer of ``cell.cortex_thickness`` on the free surface with the
 modulus ``cell.cortex_modulus_ratio``, and ``interior``, a solid of
 ``cell.interior_modulus_ratio`` (default: the cell's ratio) or an incompressible
 Newtonian liquid (:class:`confiner.materials.NewtonianFluid`). The cortical tension
 ``cell.cortex_tension`` is the surface energy T A(u) of the cell's free surface
-(:class:`confiner.fem.SurfaceTension`); the interior's volume is held by the
-seed's volume penalty (eq. 32-33) on its closed boundary when it is fluid or under
-tension. docs/cortex.md.
+(:class:`confiner.fem.SurfaceTension`; in 3D
+:class:`~confiner.fem._surface_tension_3d.SurfaceTension3D`); the interior's volume
+is held by the seed's volume penalty (eq. 32-33) on its closed boundary when it is
+fluid or under tension. docs/cortex.md.
 """
 
 from __future__ import annotations
@@ -22,14 +24,18 @@ from numpy.typing import NDArray
 
 from confiner.config import Config
 from confiner.fem import Region, SolidBody
+from confiner.fem._element import QUAD9, Element
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
+from confiner.fem._enclosed_volume_3d import EnclosedVolume3D, closed_boundary_faces
 from confiner.fem._global_term import GlobalTerm
+from confiner.fem._hex27 import FACE_NODES
 from confiner.fem._kinematics import Kinematics
 from confiner.fem._surface_tension import SurfaceTension
+from confiner.fem._surface_tension_3d import SurfaceTension3D
 from confiner.fem._volume_penalty import VolumePenalty
 from confiner.materials import Hyperelastic, NewtonianFluid, law_from_settings
 from confiner.materials._fluid import FLUID_BULK_FACTOR
-from confiner.mesh import CellMesh, ConfinerMesh, with_cortex
+from confiner.mesh import CellMesh, ConfinerMesh, ConfinerMesh3D, with_cortex
 
 Array = NDArray[np.float64]
 CellParts = Callable[[CellMesh], tuple[CellMesh, Mapping[str, NDArray[np.bool_]]]]
@@ -91,9 +97,12 @@ def cell_stiffness(config: Config) -> float:
 
 
 def cortex_bodies(
-    config: Config, mesh: ConfinerMesh, kinematics: Kinematics
+    config: Config,
+    mesh: ConfinerMesh | ConfinerMesh3D,
+    kinematics: Kinematics,
+    element: Element = QUAD9,
 ) -> dict[str, SolidBody]:
-    """The ``cortex`` and ``interior`` bodies of a cortex-shell cell."""
+    """The ``cortex`` and ``interior`` bodies of a cortex-shell cell (of ``element``s)."""
     cell = config.cell
     cortex = law_from_settings(cell.cortex_modulus_ratio, cell)
     interior: Hyperelastic
@@ -105,14 +114,14 @@ def cortex_bodies(
         formulation = cell.formulation
     return {
         "cortex": SolidBody(
-            Region(mesh.points, mesh.regions["cortex"], name="cortex"),
+            Region(mesh.points, mesh.regions["cortex"], element, name="cortex"),
             kinematics,
             cortex,
             name="cortex",
             formulation=cell.formulation,
         ),
         "interior": SolidBody(
-            Region(mesh.points, mesh.regions["interior"], name="interior"),
+            Region(mesh.points, mesh.regions["interior"], element, name="interior"),
             kinematics,
             interior,
             name="interior",
@@ -121,28 +130,27 @@ def cortex_bodies(
     }
 
 
-def cortex_terms(config: Config, mesh: ConfinerMesh, kinematics: Kinematics) -> list[GlobalTerm]:
+def cortex_terms(
+    config: Config, mesh: ConfinerMesh | ConfinerMesh3D, kinematics: Kinematics
+) -> list[GlobalTerm]:
     """The cortical tension on the free surface, and a fluid interior's volume penalty."""
     if not is_cortex_shell(config):
         return []
     terms: list[GlobalTerm] = []
-    if config.cell.cortex_tension > 0.0:
-        terms.append(
-            SurfaceTension(
-                mesh.points,
-                mesh.cell_surface_edges,
-                kinematics,
-                config.cell.cortex_tension,
-                name="cortex tension",
-            )
-        )
+    tension = config.cell.cortex_tension
+    if tension > 0.0 and isinstance(mesh, ConfinerMesh3D):
+        surface = mesh.faces["cell_surface"]
+        terms.append(SurfaceTension3D(mesh.points, surface, tension, name="cortex tension"))
+    elif tension > 0.0 and isinstance(mesh, ConfinerMesh):
+        edges = mesh.cell_surface_edges
+        terms.append(SurfaceTension(mesh.points, edges, kinematics, tension, name="cortex tension"))
     if config.cell.interior == "fluid" or config.cell.cortex_tension > 0.0:
         terms.append(interior_volume_penalty(config, mesh, kinematics))
     return terms
 
 
 def interior_volume_penalty(
-    config: Config, mesh: ConfinerMesh, kinematics: Kinematics
+    config: Config, mesh: ConfinerMesh | ConfinerMesh3D, kinematics: Kinematics
 ) -> VolumePenalty:
     """The interior's volume held by eq. 32-33 on its closed boundary.
 
@@ -150,10 +158,17 @@ def interior_volume_penalty(
     its volume, osmotically, while the tension pressurises it: a soft compressible
     interior would otherwise be crushed by the Laplace pressure 4T/D0). The
     penalty's modulus is K = 10 max(1, the cell's stiffest modulus), with p = 1e3.
+    In 3D the boundary is the interior's every boundary face
+    (:func:`~confiner.fem._enclosed_volume_3d.closed_boundary_faces`).
     """
-    volume = EnclosedVolume(
-        mesh.points, closed_boundary_edges(mesh.regions["interior"]), kinematics
-    )
+    volume: EnclosedVolume | EnclosedVolume3D
+    if kinematics.dim == 3:
+        cells = mesh.regions["interior"]
+        faces = closed_boundary_faces(cells[:, FACE_NODES].reshape(-1, 9))
+        volume = EnclosedVolume3D(mesh.points, faces)
+    else:
+        edges = closed_boundary_edges(mesh.regions["interior"])
+        volume = EnclosedVolume(mesh.points, edges, kinematics)
     bulk = FLUID_BULK_FACTOR * max(1.0, cell_stiffness(config))
     return VolumePenalty(volume, FLUID_VOLUME_PENALTY, bulk, name="interior")
 

@@ -23,8 +23,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     Raises
     ------
     ConfigError
-        For a setting the 3D mesh does not build yet (a cell shape other than the
-        attached cell, the seed preset), naming it and what to use.
+        For a setting the 3D mesh does not build yet (a cortex on a cap or an elongated
+        cell, a cap too flat for it, the seed preset), naming it and what to use.
 
     Examples
     --------
@@ -34,17 +34,18 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     ('quarter', 3)
     """
     geometry = config.geometry
-    if geometry.cell_shape != "attached_hemisphere":
-        raise ConfigError(
-            f"geometry.cell_shape = {geometry.cell_shape!r}: the 3D mesh has the attached "
-            "cell only so far (the hemisphere, or a spherical cap by geometry.cell_height); "
-            "use 'attached_hemisphere'"
-        )
     if geometry.cell_height < MIN_CAP_HEIGHT_3D:
         raise ConfigError(
             f"geometry.cell_height = {geometry.cell_height!r}: the 3D mesh is made for caps "
             f"of h0 / D0 >= {MIN_CAP_HEIGHT_3D:g} (its elements near the axis degrade below "
             "it); use an axisymmetric model for a flatter cell"
+        )
+    cortex = config.cell.model == "cortex_shell"
+    if cortex and (geometry.cell_height != 0.5 or geometry.cell_aspect != 1.0):
+        raise ConfigError(
+            "cell.model = 'cortex_shell' in 3D: the cortex layer is made for the hemisphere "
+            "and the sphere so far; leave geometry.cell_height at 0.5 and "
+            "geometry.cell_aspect at 1, or use an axisymmetric model for a cortex-shell cap"
         )
     if config.mesh.preset not in MESH_PRESETS_3D:
         raise ConfigError(
@@ -65,4 +66,6 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
         cell_aspect=geometry.cell_aspect,
         neighbour_distance=geometry.neighbour_distance,
         cell_height=geometry.cell_height,
+        cortex_thickness=config.cell.cortex_thickness if cortex else None,
+        cell_shape=geometry.cell_shape,
     )

@@ -184,7 +184,7 @@ def _measure_3d(model: Model, ramp_result: RampResult) -> tuple[dict[str, Any], 
         "max_penetration": penetration.depth,
         "lowest_point": lowest_point_3d(x, faces),
         "self_intersections": 0,
-        "interior_pressure": float("nan"),
+        "interior_pressure": interior_pressure(model.bodies, problem.terms, problem.points, u),
         "footprint": footprint_3d(x, problem.points, faces, mesh.symmetry),
         "beyond_the_master": beyond_the_master(x, gc),
     }, penetration
