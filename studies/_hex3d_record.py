@@ -10,7 +10,10 @@ from typing import Any
 
 def solve_record(config: Any, **fields: Any) -> dict[str, Any]:
     """Solve ``config`` (timed) and return ``fields`` followed by the result's measures:
-    status, widening, footprint (3D), height, contact, piston, volume, validity, cost."""
+    status, widening, footprint (3D), height, contact, piston, volume, a cortex-shell
+    cell's interior pressure, validity, cost."""
+    import math
+
     from confiner import simulate
 
     start = time.perf_counter()
@@ -26,6 +29,7 @@ def solve_record(config: Any, **fields: Any) -> dict[str, Any]:
         "piston_force": r.piston_force,
         "piston_pressure": r.piston_pressure,
         "volume_ratio": r.volume_ratio,
+        **({} if math.isnan(r.interior_pressure) else {"interior_pressure": r.interior_pressure}),
         "max_penetration": r.max_penetration,
         "newton_iterations": r.newton_iterations,
         "n_dofs": r.n_dofs,

@@ -200,3 +200,52 @@ def test_a_3d_fluid_interior_resists_a_fast_ramp_more_than_a_slow_one(record) ->
     for r in (fast, slow):
         assert abs(r.volume_ratio - 1.0) < 1e-3
         assert r.interior_pressure > 0.0
+
+
+COMPARISON_GEL = {"geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}
+
+
+def test_the_cortex_shell_sphere_in_3d_against_the_axisymmetric_one(record) -> None:  # type: ignore[no-untyped-def]
+    """The default cortex (E/E_gel = 10, 0.013 D0, a solid interior of E_cell/E_gel = 1)
+    on the resting sphere, pressed by 0.5 D0 on the comparison's gel: the coarse 3D mesh
+    against the axisymmetric default, lambda_d within 0.3 % (measured +0.045 %) and the
+    interior's pressure within 1 % (measured -0.25 %; 0.0965 E_gel). The cortex on the
+    hemisphere, whose bonded foot the coarse mesh resolves worse, is the slow test
+    below and docs/3d.md."""
+    base = {"cell.model": "cortex_shell", "geometry.cell_shape": "suspended_sphere",
+            **COMPARISON_GEL}  # fmt: skip
+    reference = simulate(Config().with_updates(base))
+    assert reference.converged
+    r = simulate(Config().with_updates(base | {"model.kinematics": "3d", "mesh.preset": "coarse"}))
+    assert r.status == "converged" or r.reason.startswith("penetration"), r.reason
+    assert r.displacement == pytest.approx(0.5)
+    error = r.lambda_d / reference.lambda_d - 1.0
+    pressure = r.interior_pressure / reference.interior_pressure - 1.0
+    record("3D (coarse) cortex-shell sphere against axisymmetric",
+           f"lambda_d {100 * error:+.3f} %, interior pressure {100 * pressure:+.2f} %",
+           "axisymmetric default mesh", "0.3 % and 1 %",
+           "the issue's bound; the pressure is a mean over the coarse interior")  # fmt: skip
+    assert abs(error) < 0.003
+    assert abs(pressure) < 0.01
+
+
+@pytest.mark.slow
+def test_the_3d_cortex_on_the_hemisphere_approaches_the_axisymmetric_one() -> None:
+    """The default cortex on the bonded hemisphere, the comparison's gel, 0.5 D0: the 3D
+    lambda_d rises towards the axisymmetric one (at the same mesh.refinement) as the
+    mesh is refined, -1.16 % on the coarse mesh, -0.57 % at refinement 1.5 (~3 min);
+    the default mesh, +0.12 % and valid, is a 25-min solve left to the study
+    (studies/hex3d_cortex_sphere.py, docs/3d.md)."""
+    base = {"cell.model": "cortex_shell", **COMPARISON_GEL}
+    errors = []
+    for refinement in (1.0, 1.5):
+        updates = {**base, "mesh.refinement": refinement}
+        reference = simulate(Config().with_updates(updates))
+        assert reference.converged
+        r = simulate(
+            Config().with_updates({**updates, "model.kinematics": "3d", "mesh.preset": "coarse"})
+        )
+        assert r.steps and r.displacement == pytest.approx(0.5), r.reason
+        errors.append(r.lambda_d / reference.lambda_d - 1.0)
+    assert errors[0] < errors[1] < 0.0
+    assert abs(errors[1]) < 0.007
