@@ -317,7 +317,8 @@ def build_confiner_mesh_3d(
     cortex_thickness: float | None = None,
     cell_shape: str = "attached_hemisphere",
 ) -> ConfinerMesh3D:
-    """Mesh the hemispherical cell (or a spherical cap) and the gel box in 3D.
+    """Mesh the hemispherical cell (or a spherical cap, or the resting sphere) and the
+    gel box in 3D.
 
     Parameters
     ----------
@@ -347,7 +348,7 @@ def build_confiner_mesh_3d(
         near it (:func:`~confiner.mesh._hemisphere.hemisphere_to_cap`), before the
         stretch of ``cell_aspect``. The gel starts at its top.
     cortex_thickness : float, optional
-        The cortex-shell cell (the hemisphere only): a layer of this thickness (D0) on
+        The cortex-shell cell (the hemisphere or the sphere): a layer of this thickness (D0) on
         the free surface, the regions ``"cortex"`` (two hexahedra27 through it) and
         ``"interior"`` instead of ``"cell"``
         (:func:`~confiner.mesh._cortex_3d.with_cortex_3d`).
