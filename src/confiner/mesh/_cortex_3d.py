@@ -1,9 +1,10 @@
-"""A conformal cortex layer on the 3D hemisphere's free surface (the cortex-shell cell).
+"""A conformal cortex layer on a 3D spherical free surface (the cortex-shell cell).
 
 The 3D counterpart of :func:`confiner.mesh.with_cortex` for the hemisphere (centre
-at the base's centre, radius R): the cell's mesh is scaled by (R - t) / R about the
-centre, so the interior fills the sphere of radius R - t with the same O-grid, the
-base stays on the glass and the symmetry planes on themselves; each of the
+at the base's centre, radius R) and the sphere (before it is lifted onto the glass):
+the cell's mesh is scaled by (R - t) / R about the centre, so the interior fills the
+sphere of radius R - t with the same O-grid, the hemisphere's base stays on the glass
+and the symmetry planes on themselves; each of the
 interior's surface faces (quad9) is then extruded along the rays from the centre
 into ``layers`` hexahedra27 through the thickness, up to the original surface. The
 layer's inner nodes are the interior's surface nodes (bonded, conformal), its outer
@@ -57,8 +58,9 @@ def with_cortex_3d(
     Parameters
     ----------
     points : ndarray, shape (n, 3)
-        The cell's nodes: a hemisphere (or a part of one bounded by symmetry planes
-        through the axis) of ``radius`` centred at the origin on the plane z = 0.
+        The cell's nodes: a sphere or a hemisphere on the plane z = 0 (or a part of
+        one bounded by symmetry planes through the axis) of ``radius`` centred at the
+        origin.
     cells : ndarray of int, shape (E, 27)
         Its hexahedra27, positively oriented.
     radius : float
