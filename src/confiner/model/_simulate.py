@@ -110,6 +110,7 @@ def solver_settings(config: Config) -> tuple[NewtonSettings, SteppingSettings]:
         max_time_step=float("inf") if sc.max_time_step is None else sc.max_time_step,
         engaged_stiffness=ENGAGED_SHARE * piston_area(config) / config.geometry.gel_height,
         predict_indefinite=three_d,
+        harden_on_failure=three_d,
     )
     return newton, stepping
 

@@ -85,6 +85,14 @@ class SteppingSettings:
         Take a load step's first Newton step with the convexified tangent straight
         away where the last step's first tangent was indefinite (saves the exact
         tangent's factorisation; the 3D models turn it on).
+    harden_on_failure : bool
+        With ``ramp_penalty`` < 1: the first load step that fails restores the full
+        penalties for the rest of the ramp and is retried at its size before it is
+        cut back (straight after its first attempt: not from the last state at the
+        softened penalties, as a failed step is otherwise). A soft cell under the gel
+        in 3D, E_cell/E_gel = 0.1: at 0.3 of the penalty the steps to 0.5 D0 of
+        travel crawled, the tangent indefinite; at the full penalty the ramp goes
+        through. The 3D models turn it on.
     """
 
     initial_step: float = 0.1
@@ -106,6 +114,7 @@ class SteppingSettings:
     max_time_step: float = float("inf")
     equilibrate_each_step: bool = False
     predict_indefinite: bool = False
+    harden_on_failure: bool = False
 
 
 @dataclass(frozen=True)
@@ -181,6 +190,9 @@ class _Solver:
     before_update: list[Array] | None = None
     #: Whether the last solve from a fresh tangent found its first tangent indefinite.
     first_indefinite: bool = False
+    #: The full penalties while the ramp runs at softened ones that a failed step may
+    #: restore (``SteppingSettings.harden_on_failure``), else None.
+    full_penalties: list[Array] | None = None
 
     def solve(self, start: Array, load: float, chord: bool = False):
         log = _LOG.debug if _LOG.isEnabledFor(logging.DEBUG) else None
@@ -269,7 +281,7 @@ class _Solver:
                 ):
                     start = guess
             result = self.solve(start, load)
-            if not result.converged and start is not q:
+            if not result.converged and start is not q and self.full_penalties is None:
                 result = self.solve(q, load)
             failure = None if result.converged else result.reason
             q_new = result.q
@@ -278,6 +290,14 @@ class _Solver:
                 q_new, failure = self.equilibrate(q_new, load)
             if failure is not None:
                 problem.restore(saved)
+                if self.full_penalties is not None:
+                    _LOG.info(
+                        "load %.6g: %s; the full contact penalties from here on, the step "
+                        "retried", load, failure,
+                    )  # fmt: skip
+                    problem.set_penalties(self.full_penalties)
+                    self.full_penalties = None
+                    continue
                 dt *= 0.5
                 if dt < smallest:
                     reached = time0 + t * span
@@ -416,6 +436,8 @@ def ramp(
     softened = stepping.ramp_penalty != 1.0 and not stepping.equilibrate_each_step
     if softened:
         problem.set_penalties([stepping.ramp_penalty * p for p in full])
+        if stepping.harden_on_failure:
+            s.full_penalties = full
     q = np.zeros(problem.n_free)
     try:
         for time0, time1 in program.segments():
