@@ -426,11 +426,17 @@ class MasterSurface(Protocol):
     def candidates(self, p: Array, x: Array) -> IntArray: ...
 
 
+#: How far beyond a patch's edge (a share of its parameter range) a projection still
+#: counts as on the patch for :func:`surface_projection`'s ``nearest`` choice.
+NEAREST_TOLERANCE = 0.01
+
+
 def surface_projection(
     p: Array,
     x: Array,
     master: MasterSurface,
     hint: tuple[IntArray, Array] | None = None,
+    nearest: bool = False,
 ) -> tuple[IntArray, Array, Array]:
     """Patch, projection and signed gap of each point on a master surface.
 
@@ -444,6 +450,15 @@ def surface_projection(
     hint : (faces, xi), optional
         A patch and start per point (the last projection; face -1 for none): a point
         whose projection stays inside its hinted patch keeps it, the others search.
+    nearest : bool
+        Among the candidates whose projection lies on their patch, the one of the
+        smallest |gap| wins instead (the most interior one where none does), "on"
+        to :data:`NEAREST_TOLERANCE` of the patch: for a surface that folds over
+        itself, such as a soft cell's flank rolled onto the glass under its own top,
+        where a point on one side also projects inside a patch of the other (the
+        validity checks; the contact keeps the default). The tolerance lets a point
+        on a symmetry plane, whose projection on the curved patch there lands a
+        little beyond the plane (8e-4 of the patch measured), keep that patch.
     """
     lo, hi = master.box
     centre = 0.5 * (lo + hi)
@@ -478,6 +493,11 @@ def surface_projection(
         )
         xi_s, gap_s = xi_s.reshape(len(search), k, 2), gap_s.reshape(len(search), k)
         best = np.argmin(np.abs(xi_s - centre).max(axis=2), axis=1)
+        if nearest:
+            tol = NEAREST_TOLERANCE * (hi - lo)
+            inside = np.all((xi_s >= lo - tol) & (xi_s <= hi + tol), axis=2)
+            distance = np.where(inside, np.abs(gap_s), np.inf)
+            best = np.where(np.isfinite(distance.min(axis=1)), np.argmin(distance, axis=1), best)
         rows = np.arange(len(search))
         face[search], xi[search], gap[search] = (
             cand[rows, best],

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.contact._mortar3d import FaceSurface, surface_projection
+from confiner.contact._mortar3d import NEAREST_TOLERANCE, FaceSurface, surface_projection
 from confiner.fem._quad9 import sample_grid
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
 from confiner.mesh import ConfinerMesh3D
@@ -115,12 +115,14 @@ def deepest_penetration_3d(
 def _depth_below(p: Array, x: Array, surface: Any) -> float:
     """The deepest of points ``p`` below ``surface`` (>= 0): the signed gaps along its
     outward normal, of the points whose projection lies on a patch (not beyond the
-    surface's edge, where the gap of an extrapolated patch means nothing)."""
+    surface's edge, where the gap of an extrapolated patch means nothing), each on
+    the nearest such patch (a point on a soft cell's top also projects inside the
+    faces of its flank rolled onto the glass beneath, at a gap of minus its height)."""
     if not len(p):
         return 0.0
-    _, xi, gap = surface_projection(p, x, surface)
+    _, xi, gap = surface_projection(p, x, surface, nearest=True)
     lo, hi = surface.box
-    tol = 1e-6 * (hi - lo)
+    tol = NEAREST_TOLERANCE * (hi - lo)
     on = np.all((xi >= lo - tol) & (xi <= hi + tol), axis=1)
     return max(0.0, -float(gap[on].min())) if np.any(on) else 0.0
 
