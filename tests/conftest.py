@@ -22,6 +22,18 @@ from confiner.results import Result
 SMALL = {"mesh.preset": "coarse", "geometry.gel_radius": 10.0, "geometry.gel_height": 10.0}
 
 
+#: The small 3D model (the coarse 3D preset at refinement 0.5: one core and one shell
+#: element across the cell, a 2 x 2 x 2 D0 gel quarter, pressed by 0.2 D0): seconds.
+SMALL_3D = {
+    "model.kinematics": "3d",
+    "mesh.preset": "coarse",
+    "mesh.refinement": 0.5,
+    "geometry.gel_height": 2.0,
+    "geometry.gel_radius": 2.0,
+    "load.displacement": 0.2,
+}
+
+
 def small_config(**updates: object) -> Config:
     """The small model with dotted-key overrides."""
     return Config().with_updates({**SMALL, **updates})

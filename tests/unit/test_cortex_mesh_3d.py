@@ -9,10 +9,11 @@ import pytest
 from confiner import Config
 from confiner._errors import ConfigError
 from confiner.fem import HEX27, Region
-from confiner.fem._hex27 import FACE_NODES
 from confiner.mesh import MeshSpec3D, build_confiner_mesh_3d
 from confiner.mesh._cortex_3d import with_cortex_3d
 from confiner.model import build_model
+from tests.conftest import SMALL_3D
+from tests.unit.test_mesh_3d import assert_conforming
 
 R = 0.5
 SMALL_GEL = {"gel_height": 1.0, "gel_half_width": 1.0}
@@ -61,14 +62,7 @@ def test_the_layer_is_bonded_to_the_interior_and_the_cell_conforming() -> None:
     spec = MeshSpec3D(cell_core=2, cell_shell=2, gel_size=0.5, rim_split=True)
     mesh = build_confiner_mesh_3d(spec, cortex_thickness=t, **SMALL_GEL)
     p = mesh.points
-    cells = np.concatenate([mesh.regions["cortex"], mesh.regions["interior"]])
-    faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
-    unique, count = np.unique(faces, axis=0, return_counts=True)
-    assert count.max() == 2
-    x, y, z = p[unique[count == 1]].transpose(2, 0, 1)
-    outer = np.all(np.abs(np.sqrt(x * x + y * y + z * z) - R) < 1e-9, axis=1)
-    on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for c in (x, y, z)]
-    assert np.all(outer | on_plane[0] | on_plane[1] | on_plane[2])
+    assert_conforming(p, np.concatenate([mesh.regions["cortex"], mesh.regions["interior"]]))
     cortex_nodes = np.unique(mesh.regions["cortex"])
     interior_nodes = np.unique(mesh.regions["interior"])
     shared = np.intersect1d(cortex_nodes, interior_nodes)
@@ -106,9 +100,7 @@ def test_the_3d_cortex_shell_configuration() -> None:
     bodies (a fluid interior with its volume penalty, a tension with its surface energy
     and the volume penalty); what 3D does not have (a cortex on a cap or an elongated
     cell) is a ConfigError naming the key."""
-    small = {"model.kinematics": "3d", "mesh.preset": "coarse", "mesh.refinement": 0.5,
-             "geometry.gel_height": 2.0, "geometry.gel_radius": 2.0,
-             "cell.model": "cortex_shell"}  # fmt: skip
+    small = {**SMALL_3D, "cell.model": "cortex_shell"}
     model = build_model(Config().with_updates(small))
     assert sorted(model.bodies) == ["cortex", "gel", "interior"]
     assert [b.name for b in model.cell_bodies] == ["cortex", "interior"]

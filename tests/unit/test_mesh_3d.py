@@ -29,6 +29,23 @@ def _face_areas_and_normals(points: np.ndarray, faces: np.ndarray) -> tuple[floa
     return area, nc / np.linalg.norm(nc, axis=1, keepdims=True)
 
 
+def assert_conforming(
+    points: np.ndarray,
+    cells: np.ndarray,
+    centre_z: float = 0.0,
+    planes: tuple[int, ...] = (0, 1, 2),
+) -> None:
+    """Each face of ``cells`` is shared by two elements or lies on the sphere of radius R
+    centred on the axis at height ``centre_z``, or on one of the coordinate ``planes``."""
+    faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
+    unique, count = np.unique(faces, axis=0, return_counts=True)
+    assert count.max() == 2
+    x, y, z = points[unique[count == 1]].transpose(2, 0, 1)
+    outer = np.all(np.abs(np.sqrt(x * x + y * y + (z - centre_z) ** 2) - R) < 1e-9, axis=1)
+    on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for k, c in enumerate((x, y, z)) if k in planes]
+    assert np.all(np.logical_or.reduce([outer, *on_plane]))
+
+
 @pytest.mark.parametrize("rim_split", [False, True])
 def test_hemisphere_volume_converges_at_fourth_order(record, rim_split: bool) -> None:
     """The quarter hemisphere's volume against pi R^3 / 6: the quadratic geometry's
@@ -103,13 +120,7 @@ def test_the_split_rim_is_shared_by_two_elements_and_the_cell_stays_conforming(
         spec = MeshSpec3D(cell_core=core, cell_shell=shell, gel_size=0.5, rim_split=rim_split)
         mesh = build_confiner_mesh_3d(spec, **SMALL_GEL)
         p, cells = mesh.points, mesh.regions["cell"]
-        faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
-        unique, count = np.unique(faces, axis=0, return_counts=True)
-        assert count.max() == 2
-        x, y, z = p[unique[count == 1]].transpose(2, 0, 1)
-        outer = np.all(np.abs(np.sqrt(x * x + y * y + z * z) - R) < 1e-9, axis=1)
-        on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for c in (x, y, z)]
-        assert np.all(outer | on_plane[0] | on_plane[1] | on_plane[2])
+        assert_conforming(p, cells)
         # The rim's mid-nodes away from the symmetry planes: each on how many elements?
         r = np.hypot(p[:, 0], p[:, 1])
         rim = np.flatnonzero((np.abs(r - R) < 1e-9) & (np.abs(p[:, 2]) < 1e-12))
@@ -278,13 +289,7 @@ def test_the_resting_sphere_is_the_hemisphere_and_its_mirror_image() -> None:
         half = Region(hemisphere.points, hemisphere.regions["cell"], HEX27)
         assert volume == pytest.approx(2 * np.sum(half.det * half.weights), rel=1e-12)
         errors.append(abs(volume / (np.pi * R**3 / 3) - 1.0))
-        faces = np.sort(cells[:, FACE_NODES].reshape(-1, 9), axis=1)
-        unique, count = np.unique(faces, axis=0, return_counts=True)
-        assert count.max() == 2
-        x, y, z = p[unique[count == 1]].transpose(2, 0, 1)
-        outer = np.all(np.abs(np.sqrt(x * x + y * y + (z - R) ** 2) - R) < 1e-9, axis=1)
-        on_plane = [np.all(np.abs(c) < 1e-12, axis=1) for c in (x, y)]
-        assert np.all(outer | on_plane[0] | on_plane[1])
+        assert_conforming(p, cells, centre_z=R, planes=(0, 1))
         assert len(mesh.boundaries["cell_base"]) == 0 and len(mesh.faces["cell_base"]) == 0
         axis = mesh.boundaries["cell_axis"]
         assert np.allclose(p[axis, :2], 0.0) and p[axis, 2].min() == 0.0

@@ -18,15 +18,9 @@ from confiner.materials import law_from_settings
 from confiner.mesh import ConfinerMesh3D
 from confiner.model import Model, build_model, solve
 from confiner.model._build3d import SYMMETRY_FACTOR, confiner_supports_3d
+from tests.conftest import SMALL_3D
 
-SMALL = {
-    "model.kinematics": "3d",
-    "mesh.preset": "coarse",
-    "mesh.refinement": 0.5,
-    "geometry.gel_height": 2.0,
-    "geometry.gel_radius": 2.0,
-    "load.displacement": 0.2,
-}
+SMALL = SMALL_3D
 SHELL = {"cell.model": "cortex_shell", "cell.cortex_modulus_ratio": 1.0}
 
 

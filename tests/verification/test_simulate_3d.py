@@ -19,15 +19,9 @@ from confiner import Config, simulate
 from confiner._errors import ConfigError
 from confiner.cli import main
 from confiner.model import build_model, solve
+from tests.conftest import SMALL_3D
 
-SMALL = {
-    "model.kinematics": "3d",
-    "mesh.preset": "coarse",
-    "mesh.refinement": 0.5,
-    "geometry.gel_height": 2.0,
-    "geometry.gel_radius": 2.0,
-    "load.displacement": 0.2,
-}
+SMALL = SMALL_3D
 
 
 @pytest.fixture(scope="module")

@@ -39,6 +39,7 @@ from confiner.contact._mortar import MortarContact, MortarSurface
 from confiner.contact._terms import ContactContribution, stencil_dofs
 from confiner.fem._quad9 import NODE_XI, _lagrange_1d, gauss_legendre_2d
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
+from confiner.materials._tensor import skew
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -84,15 +85,6 @@ def quad9_jets(xi: Array) -> tuple[Array, Array, Array, Array]:
         axis=-3,
     )
     return N, dN, d2N, d3N
-
-
-def _skew(v: Array) -> Array:
-    """[v]x with [v]x w = v x w, for v of shape (k, 3)."""
-    out = np.zeros((*v.shape[:-1], 3, 3))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
 
 
 def project_on_surface(
@@ -249,7 +241,7 @@ def point_surface_gap_factored(
     P = eye - n[:, :, None] * n[:, None, :]
     q = np.einsum("kij,kj->ki", P, r) / s[:, None]
     # Derivatives of G = r . n(t1 x t2) in v = (r, t1, t2).
-    Ja = np.concatenate([-_skew(t[:, 1]), _skew(t[:, 0])], axis=2)  # (k, 3, 6) = da/dt
+    Ja = np.concatenate([-skew(t[:, 1]), skew(t[:, 0])], axis=2)  # (k, 3, 6) = da/dt
     f_v = np.concatenate([n, np.cross(t[:, 1], q), np.cross(q, t[:, 0])], axis=1)
     # G_w = L^T f_v, L = dv/dw: v's rows are (p - c, c_,1, c_,2) = (p, 0, 0) plus the
     # basis (-N, dN_1, dN_2) times the controls.
@@ -277,7 +269,7 @@ def point_surface_gap_factored(
     f_vv[:, :3, 3:] = G_rt
     f_vv[:, 3:, :3] = np.swapaxes(G_rt, 1, 2)
     G_tt = np.einsum("kji,kjl,klm->kim", Ja, Gaa, Ja)
-    M = -_skew(q)
+    M = -skew(q)
     G_tt[:, :3, 3:] += M
     G_tt[:, 3:, :3] += np.swapaxes(M, 1, 2)
     f_vv[:, 3:, 3:] = G_tt

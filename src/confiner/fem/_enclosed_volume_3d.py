@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from confiner.fem._quad9 import gauss_legendre_2d, shape_functions
+from confiner.fem._face_loop import FaceLoop
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -52,7 +52,7 @@ def closed_boundary_faces(faces: IntArray) -> IntArray:
     return faces[counts[inverse.ravel()] == 1]
 
 
-class EnclosedVolume3D:
+class EnclosedVolume3D(FaceLoop):
     """Volume enclosed by a set of outward quad9 faces, with exact derivatives.
 
     Parameters
@@ -81,28 +81,17 @@ class EnclosedVolume3D:
     """
 
     def __init__(self, points: Array, faces: IntArray, component: int = 2) -> None:
-        self.points = np.asarray(points, dtype=float)
-        self.faces = np.asarray(faces, dtype=np.int64).reshape(-1, 9)
         if component not in (0, 1, 2):
             raise ValueError(f"component must be 0, 1 or 2, got {component!r}")
+        super().__init__(points, faces, order=FACE_QUADRATURE_ORDER)
         self.component = component
         # (c, i, j) cyclic: (x_,xi x x_,eta)_c = i_,xi j_,eta - j_,xi i_,eta
         self._i, self._j = (component + 1) % 3, (component + 2) % 3
-        xi, self._w = gauss_legendre_2d(FACE_QUADRATURE_ORDER)
-        N, dN = shape_functions(xi)
-        self._N, self._Nxi, self._Neta = N, dN[:, :, 0], dN[:, :, 1]  # each (Q, 9)
-        #: Global DOFs of each face, shape (m, 27): node-major, (x, y, z) per node.
-        self.dofs = (3 * self.faces[:, :, None] + np.arange(3)).reshape(-1, 27)
-
-    @property
-    def n_dofs(self) -> int:
-        """Length of the global displacement vector (3 n_points)."""
-        return 3 * len(self.points)
 
     def _face_values(self, u: Array) -> tuple[Array, Array, Array, Array, Array, Array]:
         """At the Gauss points, each (m, Q): x_c, and the tangents' i, j components
         (i_,xi, i_,eta, j_,xi, j_,eta), and the normal's c component."""
-        x = (self.points + u.reshape(-1, 3))[self.faces]  # (m, 9, 3)
+        x = self.positions(u)  # (m, 9, 3)
         c, i, j = self.component, self._i, self._j
         xc = x[:, :, c] @ self._N.T
         ixi, ieta = x[:, :, i] @ self._Nxi.T, x[:, :, i] @ self._Neta.T
@@ -127,9 +116,7 @@ class EnclosedVolume3D:
 
     def gradient(self, u: Array) -> Array:
         """dV/du, the global vector of length 3 n_points (zero off the faces' DOFs)."""
-        out = np.zeros(self.n_dofs)
-        np.add.at(out, self.dofs, self.face_gradients(u))
-        return out
+        return self.assemble(self.face_gradients(u))
 
     def face_hessians(self, u: Array) -> Array:
         """d2V/dx2 of every face, local blocks of shape (m, 27, 27) over :attr:`dofs`.

@@ -24,8 +24,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from confiner.fem._face_loop import FaceLoop
 from confiner.fem._global_term import TermHessian, psd_blocks
-from confiner.fem._quad9 import gauss_legendre_2d, shape_functions
+from confiner.materials._tensor import skew
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -34,16 +35,7 @@ IntArray = NDArray[np.int64]
 SURFACE_QUADRATURE_ORDER_3D = 5
 
 
-def _skew(v: Array) -> Array:
-    """[v], the matrix of the cross product v x . (shape (..., 3, 3))."""
-    out = np.zeros((*v.shape[:-1], 3, 3))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
-
-
-class SurfaceTension3D:
+class SurfaceTension3D(FaceLoop):
     """Pi = T A(u): an isotropic tension ``T`` on a surface of quad9 faces.
 
     Parameters
@@ -76,24 +68,13 @@ class SurfaceTension3D:
     ) -> None:
         if not tension >= 0.0:
             raise ValueError(f"{name}: the tension must be >= 0, got {tension!r}")
-        self.points = np.asarray(points, dtype=float)
-        self.faces = np.asarray(faces, dtype=np.int64).reshape(-1, 9)
+        super().__init__(points, faces, order=SURFACE_QUADRATURE_ORDER_3D)
         self.tension = float(tension)
         self.name = name
-        xi, self._w = gauss_legendre_2d(SURFACE_QUADRATURE_ORDER_3D)
-        _, dN = shape_functions(xi)
-        self._Nxi, self._Neta = dN[:, :, 0], dN[:, :, 1]  # each (Q, 9)
-        #: Global DOFs of each face, shape (m, 27): node-major, (x, y, z) per node.
-        self.dofs = (3 * self.faces[:, :, None] + np.arange(3)).reshape(-1, 27)
-
-    @property
-    def n_dofs(self) -> int:
-        """Length of the global displacement vector (3 n_points)."""
-        return 3 * len(self.points)
 
     def _at_points(self, u: Array) -> tuple[Array, Array, Array, Array]:
         """The tangents x_,xi and x_,eta, the unit normal n (each (m, Q, 3)) and L."""
-        x = (self.points + u.reshape(-1, 3))[self.faces]  # (m, 9, 3)
+        x = self.positions(u)  # (m, 9, 3)
         a = np.einsum("qa,mac->mqc", self._Nxi, x)
         b = np.einsum("qa,mac->mqc", self._Neta, x)
         c = np.cross(a, b)
@@ -119,9 +100,7 @@ class SurfaceTension3D:
 
     def gradient(self, u: Array) -> Array:
         """d(T A)/du, the global vector of length 3 n_points."""
-        out = np.zeros(self.n_dofs)
-        np.add.at(out, self.dofs, self.face_gradients(u))
-        return out
+        return self.assemble(self.face_gradients(u))
 
     def face_hessians(self, u: Array) -> Array:
         """d2(T A)/dx2 of every face, local blocks of shape (m, 27, 27) over :attr:`dofs`."""
@@ -129,15 +108,13 @@ class SurfaceTension3D:
         w = self.tension * self._w
         Nxi, Neta = self._Nxi, self._Neta
         # D_a = -Nxi_a [b] + Neta_a [a]: (m, Q, 9, 3, 3)
-        D = -np.einsum("qa,mqij->mqaij", Nxi, _skew(b)) + np.einsum(
-            "qa,mqij->mqaij", Neta, _skew(a)
-        )
+        D = -np.einsum("qa,mqij->mqaij", Nxi, skew(b)) + np.einsum("qa,mqij->mqaij", Neta, skew(a))
         proj = np.eye(3) - n[..., :, None] * n[..., None, :]
         PD = np.einsum("mqik,mqbkj->mqbij", proj, D)
         H = np.einsum("mq,mqaki,mqbkj->maibj", w / length, D, PD)
         anti = np.einsum("qa,qb->qab", Nxi, Neta)
         anti = anti - np.swapaxes(anti, 1, 2)
-        H -= np.einsum("q,qab,mqij->maibj", w, anti, _skew(n))
+        H -= np.einsum("q,qab,mqij->maibj", w, anti, skew(n))
         return H.reshape(-1, 27, 27)
 
     def hessian(self, u: Array, convex: bool = False) -> TermHessian:

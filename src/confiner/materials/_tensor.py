@@ -1,4 +1,5 @@
-"""Closed-form determinants and inverses of batches of small matrices.
+"""Closed-form determinants and inverses of batches of small matrices, and the
+cross product's matrix.
 
 ``numpy.linalg`` calls LAPACK once per 3x3 matrix, which dominates the cost of
 element routines with ~10^5 quadrature points; these formulas are vectorised.
@@ -81,3 +82,20 @@ def inv2(A: Array) -> tuple[Array, Array]:
     out[..., 1, 0] = -A[..., 1, 0]
     out[..., 1, 1] = A[..., 0, 0]
     return out / det[..., None, None], det
+
+
+def skew(v: Array) -> Array:
+    """[v], the matrix of the cross product: [v] w = v x w, for v of shape (..., 3).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v, w = np.array([1.0, 2.0, 3.0]), np.array([-1.0, 0.5, 2.0])
+    >>> bool(np.allclose(skew(v) @ w, np.cross(v, w)))
+    True
+    """
+    out = np.zeros((*v.shape[:-1], 3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
+    return out
