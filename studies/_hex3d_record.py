@@ -11,7 +11,8 @@ from typing import Any
 def solve_record(config: Any, **fields: Any) -> dict[str, Any]:
     """Solve ``config`` (timed) and return ``fields`` followed by the result's measures:
     status, widening, footprint (3D), height, contact, piston, volume, a cortex-shell
-    cell's interior pressure, validity, cost."""
+    cell's interior pressure, validity (the deepest penetration and each check's),
+    cost."""
     import math
 
     from confiner import simulate
@@ -31,6 +32,7 @@ def solve_record(config: Any, **fields: Any) -> dict[str, Any]:
         "volume_ratio": r.volume_ratio,
         **({} if math.isnan(r.interior_pressure) else {"interior_pressure": r.interior_pressure}),
         "max_penetration": r.max_penetration,
+        **({"penetrations": r.penetrations} if r.penetrations else {}),
         "newton_iterations": r.newton_iterations,
         "n_dofs": r.n_dofs,
         "wall_s": time.perf_counter() - start,

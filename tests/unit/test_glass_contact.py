@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from confiner.contact import (
-    EdgePlaneContact,
     PlaneContact,
+    SampledPlaneContact,
     bernstein_samples,
     edge_samples,
     surface_nodes,
@@ -62,7 +62,7 @@ def test_nodal_contact_misses_the_dip_that_the_edge_contact_sees() -> None:
     kin = Axisymmetric()
     nodal = PlaneContact("glass", surface_nodes(points, edges, kin), np.ones(9))
     samples = edge_samples(points, edges, kin)
-    along = EdgePlaneContact("glass", samples, np.ones(len(samples)))
+    along = SampledPlaneContact("glass", samples, np.ones(len(samples)))
     assert nodal.gaps(points).min() == 0.0  # every node on or above the glass
     assert along.gaps(points).min() == pytest.approx(-rise / 8, rel=1e-12)  # s = -1/2 sampled
 
@@ -97,7 +97,7 @@ def test_bernstein_points_hold_the_whole_edge_above_the_glass() -> None:
     # glass (the convex hull property, checked on random edges).
     rise = 0.02
     points, edges = _dipping_chain(rise)
-    contact = EdgePlaneContact(
+    contact = SampledPlaneContact(
         "glass", bernstein_samples(points, edges, Axisymmetric()), np.ones(9)
     )
     assert contact.gaps(points).min() == pytest.approx(-rise / 2, rel=1e-12)
@@ -144,7 +144,7 @@ def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
     rng = np.random.default_rng(3)
     points, edges = _dipping_chain(0.02)
     samples = edge_samples(points, edges, kin)
-    contact = EdgePlaneContact("glass", samples, 10.0 / samples.size)
+    contact = SampledPlaneContact("glass", samples, 10.0 / samples.size)
     contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
     # Move the nodes about, keeping every point clear of its kink (zeta = 0) by > 1e-6.
     x = points + rng.normal(scale=2e-3, size=points.shape)

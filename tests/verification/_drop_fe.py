@@ -2,7 +2,7 @@
 
 Half the drop, by its mid-plane symmetry: the hemisphere's mesh mirrored (z -> 1/2 - z),
 so that its pole rests on a rigid frictionless plate at z = 0 (the glass contact along
-the edges, :class:`confiner.contact.EdgePlaneContact`, 4 points per edge) and its flat
+the edges, :class:`confiner.contact.SampledPlaneContact`, 4 points per edge) and its flat
 face is the mid-plane, z prescribed (it travels down by ``d``: h = 1 - 2 d), r free. The
 drop is a Newtonian liquid (:class:`confiner.materials.NewtonianFluid`: the step's
 viscous potential from the committed state, a Gauss-point bulk modulus and a tiny
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from confiner.contact import EdgePlaneContact, edge_samples
+from confiner.contact import SampledPlaneContact, edge_samples
 from confiner.fem import Axisymmetric, Region, SolidBody, SurfaceTension
 from confiner.fem._enclosed_volume import EnclosedVolume, closed_boundary_edges
 from confiner.fem._volume_penalty import VolumePenalty
@@ -66,7 +66,7 @@ class FEDrop:
     problem: Problem
     points: np.ndarray
     surface: np.ndarray
-    plate: EdgePlaneContact
+    plate: SampledPlaneContact
     body: SolidBody
     enclosed: EnclosedVolume
     surface_edges: int
@@ -130,7 +130,7 @@ def fe_drop(
         name="interior",
     )
     samples = edge_samples(points, edges, kin, per_edge=4)
-    plate = EdgePlaneContact("drop-plate", samples, PLATE_PENALTY / samples.size)
+    plate = SampledPlaneContact("drop-plate", samples, PLATE_PENALTY / samples.size)
     n = len(points)
     prescribed = np.zeros(2 * n, dtype=bool)
     pattern = np.zeros(2 * n)

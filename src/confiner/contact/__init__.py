@@ -10,11 +10,12 @@ from confiner.contact._mortar import MortarContact, MortarSurface, mortar_surfac
 from confiner.contact._pairs import ContactSet, PlaneContact
 from confiner.contact._plane3d import PlaneContact3D, face_points
 from confiner.contact._plane_edges import (
-    EdgePlaneContact,
-    EdgeSamples,
+    SampledPlaneContact,
+    SampledSurface,
     bernstein_samples,
     edge_samples,
 )
+from confiner.contact._plane_faces import face_samples
 from confiner.contact._surface import SurfacePoints, surface_nodes
 from confiner.contact._terms import ContactContribution
 
@@ -22,17 +23,18 @@ __all__ = [
     "ContactContribution",
     "ContactSet",
     "CurveGap",
-    "EdgePlaneContact",
-    "EdgeSamples",
     "MortarContact",
     "MortarSurface",
     "PlaneContact",
     "PlaneContact3D",
+    "SampledPlaneContact",
+    "SampledSurface",
     "SmoothMasterCurve",
     "SurfacePoints",
     "bernstein_samples",
     "edge_samples",
     "face_points",
+    "face_samples",
     "mortar_surface",
     "point_curve_gap",
     "smooth_master_curve",

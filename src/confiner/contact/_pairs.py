@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.contact._mortar import MortarContact
-from confiner.contact._plane_edges import EdgePlaneContact
+from confiner.contact._plane_edges import SampledPlaneContact
 from confiner.contact._surface import SurfacePoints
 from confiner.contact._terms import ContactContribution, al_terms, stencil_dofs
 
@@ -102,4 +102,4 @@ class PlaneContact:
         self.multiplier = self.pressure(x)
 
 
-ContactSet = PlaneContact | MortarContact | EdgePlaneContact
+ContactSet = PlaneContact | MortarContact | SampledPlaneContact

@@ -43,21 +43,23 @@ GLASS_POINTS_PER_EDGE = 4
 
 
 @dataclass(frozen=True)
-class EdgeSamples:
-    """Equally spaced points along a chain of quadratic edges, with their hat weights.
+class SampledSurface:
+    """Points of a surface (a chain of quadratic edges in 2D, quad9 faces in 3D), each
+    with the nodes of its edge or face, their shape functions there, and its hat weight.
 
     Attributes
     ----------
-    point_nodes : ndarray of int, shape (q, 3)
-        The edge nodes of each point, in order along the chain (shared edge ends
-        appear once).
-    point_shape : ndarray, shape (q, 3)
-        The edge shape functions at each point.
+    point_nodes : ndarray of int, shape (q, k)
+        The edge's (k = 3) or face's (k = 9) nodes of each point; points shared by
+        two edges or faces appear once.
+    point_shape : ndarray, shape (q, k)
+        The edge's or face's shape functions at each point.
     weight : ndarray, shape (q,)
-        Reference area of each point's hat along the sampled chain
+        Reference area of each point's hat on the sampled surface
         (axisymmetric: integral of 2 pi r ds; plane strain: per unit depth).
     size : ndarray, shape (q,)
-        Reference length of each point's hat (penalty scaling).
+        Reference length of each point's hat (penalty scaling; in 3D the square
+        root of its area).
     node_point : ndarray of int, shape (q,)
         The mesh node at the point where the point is a node, else -1.
     """
@@ -69,17 +71,17 @@ class EdgeSamples:
     node_point: IntArray
 
     def positions(self, x: Array) -> Array:
-        """Current positions of the points from nodal positions ``x`` (q, 2)."""
+        """Current positions of the points from nodal positions ``x`` (n_points, dim)."""
         return np.einsum("qk,qki->qi", self.point_shape, x[self.point_nodes])
 
     def __len__(self) -> int:
         return len(self.weight)
 
 
-def _weighted(samples: EdgeSamples) -> EdgeSamples:
+def _weighted(samples: SampledSurface) -> SampledSurface:
     """``samples`` without its points of zero weight (none on the confiner's chains)."""
     keep = samples.weight > 1e-14 * samples.weight.max()
-    return EdgeSamples(
+    return SampledSurface(
         point_nodes=samples.point_nodes[keep],
         point_shape=samples.point_shape[keep],
         weight=samples.weight[keep],
@@ -90,7 +92,7 @@ def _weighted(samples: EdgeSamples) -> EdgeSamples:
 
 def edge_samples(
     points: Array, edges: IntArray, kinematics: Kinematics, per_edge: int = GLASS_POINTS_PER_EDGE
-) -> EdgeSamples:
+) -> SampledSurface:
     """Sample a chain of 3-node edges at ``per_edge + 1`` points each (ends shared).
 
     Each point's weight integrates its piecewise-linear hat over the two
@@ -137,10 +139,10 @@ def edge_samples(
     for hat, offset in ((1.0 - frac, 0), (frac, 1)):
         np.add.at(weight, left + offset, dA @ hat)
         np.add.at(size, left + offset, dS @ hat)
-    return _weighted(EdgeSamples(point_nodes, point_shape, weight, size, node_point))
+    return _weighted(SampledSurface(point_nodes, point_shape, weight, size, node_point))
 
 
-def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) -> EdgeSamples:
+def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) -> SampledSurface:
     """The Bernstein control points of a chain of 3-node edges, as constrained points.
 
     An edge's quadratic z(t) = b0 (1 - t)^2 + 2 b1 t (1 - t) + b2 t^2 lies above the
@@ -192,31 +194,35 @@ def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) ->
     for k in range(3):
         np.add.at(weight, first + k, dA @ bern[:, k])
         np.add.at(size, first + k, dS @ bern[:, k])
-    return _weighted(EdgeSamples(point_nodes, point_shape, weight, size, node_point))
+    return _weighted(SampledSurface(point_nodes, point_shape, weight, size, node_point))
 
 
 @dataclass
-class EdgePlaneContact:
-    """Contact of sampled edge points with the rigid plane ``x[axis] >= level``.
+class SampledPlaneContact:
+    """Contact of sampled surface points with the rigid plane ``x[axis] >= level``.
 
     Parameters
     ----------
     name : str
-    surface : EdgeSamples
+    surface : SampledSurface
         Slave points along the edges.
     penalty : ndarray, shape (q,)
         Augmented-Lagrangian penalty per point (pressure per length).
     axis : int
-        The plane's normal direction (1: z, the glass).
+        The plane's normal direction (1: z, the glass in 2D; 2 in 3D).
     level : float
         The plane's position along ``axis`` (D0).
+    dim : int
+        Coordinates per node (2, or 3 for a surface of quad9 faces,
+        :func:`confiner.contact.face_samples`).
     """
 
     name: str
-    surface: EdgeSamples
+    surface: SampledSurface
     penalty: Array
     axis: int = 1
     level: float = 0.0
+    dim: int = 2
     multiplier: Array = field(init=False)
 
     def __post_init__(self) -> None:
@@ -224,7 +230,7 @@ class EdgePlaneContact:
 
     def coupled_dofs(self) -> IntArray:
         """Every DOF this contact can couple (the normal DOFs of its edge nodes)."""
-        return 2 * np.unique(self.surface.point_nodes) + self.axis
+        return self.dim * np.unique(self.surface.point_nodes) + self.axis
 
     def gaps(self, x: Array) -> Array:
         """Gap of every point (the constrained quantity, D0)."""
@@ -235,7 +241,7 @@ class EdgePlaneContact:
         return self.gaps(x)
 
     def _dofs(self, rows: NDArray[np.bool_]) -> IntArray:
-        return 2 * self.surface.point_nodes[rows] + self.axis
+        return self.dim * self.surface.point_nodes[rows] + self.axis
 
     def contribution(
         self, x: Array, geometric: bool = True, convex: bool = False

@@ -7,8 +7,10 @@ piston; the cell's surface is the weighted-gap slave on the gel's C1 bottom
 (:class:`~confiner.contact._mortar3d.MortarContact3D`; the master is the structured
 grid of the gel's fine box over the cell, ``faces["gel_contact"]``); the gel's hanging
 nodes follow their coarse faces (:class:`~confiner.model._constraints.DofConstraints`);
-the cell surface and the gel bottom rest on the glass z = 0
-(:class:`~confiner.contact.PlaneContact3D`, at nodes).
+the cell surface rests on the glass z = 0 at a grid of points on each of its faces
+(:class:`~confiner.contact.SampledPlaneContact`, :func:`~confiner.contact.face_samples`;
+``contact.glass = "nodes"``: at its nodes), the gel bottom at its nodes
+(:class:`~confiner.contact.PlaneContact3D`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from confiner.contact import ContactSet
 from confiner.contact._grid_surface import grid_surface
 from confiner.contact._mortar3d import MortarContact3D, mortar_surface_3d
 from confiner.contact._plane3d import PlaneContact3D, face_points
+from confiner.contact._plane_edges import SampledPlaneContact
+from confiner.contact._plane_faces import face_samples
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
@@ -35,6 +39,7 @@ from confiner.model._cortex import (
     interior_pressure,
     is_cortex_shell,
 )
+from confiner.model._glass import PER_EDGE
 from confiner.model._global_terms import volume_penalty_terms_3d
 from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._model import Model, Supports
@@ -95,7 +100,12 @@ def confiner_supports_3d(
 
 
 def confiner_contacts_3d(
-    mesh: ConfinerMesh3D, penalty: float, stiffness: float = 1.0, master_curve: str = "quartic"
+    mesh: ConfinerMesh3D,
+    penalty: float,
+    stiffness: float = 1.0,
+    master_curve: str = "quartic",
+    glass: str = "edges",
+    suspended: bool = False,
 ) -> dict[str, ContactSet]:
     """The three frictionless pairs of the 3D model, by name (see the module).
 
@@ -111,17 +121,29 @@ def confiner_contacts_3d(
     master_curve : {"quartic", "consistent"}
         ``contact.master_curve``: the gel surface's tangent corrections
         (:func:`confiner.contact._grid_surface.grid_surface`).
+    glass : {"edges", "nodes"}
+        ``contact.glass``: the glass holds the cell surface at a grid of points on
+        each face (:func:`~confiner.contact.face_samples`; the 3D form of 2D's
+        points along the edges), or at its nodes only (confiner <= 0.4 in 3D).
     """
     kappa = penalty * stiffness
     slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
     master = grid_surface(
         mesh.points, mesh.faces["gel_contact"], consistent=master_curve == "consistent"
     )
-    cell_glass = face_points(mesh.points, mesh.faces["cell_surface"])
+    cell_faces = mesh.faces["cell_surface"]
+    cell_glass: ContactSet
+    if glass == "nodes":
+        nodal = face_points(mesh.points, cell_faces)
+        cell_glass = PlaneContact3D("cell-glass", nodal, kappa / nodal.size)
+    else:
+        per_edge = PER_EDGE["suspended_sphere" if suspended else "attached"]
+        sampled = face_samples(mesh.points, cell_faces, per_edge)
+        cell_glass = SampledPlaneContact("cell-glass", sampled, kappa / sampled.size, axis=2, dim=3)
     gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
     return {
         "gel-cell": MortarContact3D("gel-cell", slave, master, kappa / slave.size, near=0.25),
-        "cell-glass": PlaneContact3D("cell-glass", cell_glass, kappa / cell_glass.size),
+        "cell-glass": cell_glass,
         "gel-glass": PlaneContact3D("gel-glass", gel_glass, kappa / gel_glass.size),
     }
 
@@ -174,6 +196,8 @@ def build_model_3d(config: Config) -> Model:
         config.contact.penalty,
         max(cell_stiffness(config), 1.0),
         config.contact.master_curve,
+        config.contact.glass,
+        suspended=config.geometry.cell_shape == "suspended_sphere",
     )
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
     constraints = (

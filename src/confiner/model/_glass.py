@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from confiner.contact import (
-    EdgePlaneContact,
     PlaneContact,
+    SampledPlaneContact,
     bernstein_samples,
     edge_samples,
     surface_nodes,
@@ -23,7 +23,10 @@ GLASS_POINTS = ("edges", "nodes")
 #: sphere's pole). The gel's bottom is held at its edges' Bernstein control points
 #: (:func:`confiner.contact.bernstein_samples`): with 4 intervals its long far-field
 #: edges (3.25 D0 on the plane-strain gel) sagged 1.1-1.4e-3 D0 below the glass between
-#: the points as the gel landed under a pressure (issue 20).
+#: the points as the gel landed under a pressure (issue 20). The 3D cell surface takes
+#: the same counts along each face edge (:func:`confiner.contact.face_samples`): on the
+#: coarse 3D sphere at E_cell/E_gel = 1, 8 left the Uzawa loop above the KKT tolerance
+#: after 30 updates, 4 converged in 17.
 PER_EDGE = {"attached": 8, "suspended_sphere": 4}
 
 
@@ -33,7 +36,7 @@ def glass_contacts(
     stiffness: float,
     glass: str = "edges",
     suspended: bool = False,
-) -> tuple[EdgePlaneContact | PlaneContact, EdgePlaneContact | PlaneContact]:
+) -> tuple[SampledPlaneContact | PlaneContact, SampledPlaneContact | PlaneContact]:
     """Cell-glass and gel-glass contact sets against the rigid plane z = 0.
 
     Parameters
@@ -54,7 +57,7 @@ def glass_contacts(
     Returns
     -------
     tuple
-        ``(cell_glass, gel_glass)``: :class:`~confiner.contact.EdgePlaneContact`
+        ``(cell_glass, gel_glass)``: :class:`~confiner.contact.SampledPlaneContact`
         sets, or :class:`~confiner.contact.PlaneContact` sets of the nodes.
     """
     if glass not in GLASS_POINTS:
@@ -69,5 +72,5 @@ def glass_contacts(
         "cell-glass": edge_samples(mesh.points, edges["cell-glass"], kinematics, cell_per),
         "gel-glass": bernstein_samples(mesh.points, edges["gel-glass"], kinematics),
     }
-    cell_pts, gel_pts = (EdgePlaneContact(k, s, stiffness / s.size) for k, s in samples.items())
+    cell_pts, gel_pts = (SampledPlaneContact(k, s, stiffness / s.size) for k, s in samples.items())
     return cell_pts, gel_pts

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.config import Config
-from confiner.contact import ContactSet, EdgePlaneContact, MortarContact, PlaneContact
+from confiner.contact import ContactSet, MortarContact, PlaneContact, SampledPlaneContact
 from confiner.fem import SolidBody
 from confiner.fem._global_term import GlobalTerm
 from confiner.fem._kinematics import Kinematics
@@ -137,17 +137,17 @@ class Model:
         return pair
 
     @property
-    def cell_glass(self) -> EdgePlaneContact | PlaneContact:
+    def cell_glass(self) -> SampledPlaneContact | PlaneContact:
         """The cell-glass contact pair."""
         pair = self.contacts["cell-glass"]
-        assert isinstance(pair, EdgePlaneContact | PlaneContact)
+        assert isinstance(pair, SampledPlaneContact | PlaneContact)
         return pair
 
     @property
-    def gel_glass(self) -> EdgePlaneContact | PlaneContact:
+    def gel_glass(self) -> SampledPlaneContact | PlaneContact:
         """The gel-glass contact pair."""
         pair = self.contacts["gel-glass"]
-        assert isinstance(pair, EdgePlaneContact | PlaneContact)
+        assert isinstance(pair, SampledPlaneContact | PlaneContact)
         return pair
 
     def cell_volume_ratio(self, u: Array) -> float:
