@@ -6,7 +6,8 @@ default] [--layout transition] [--out docs/data/hex3d_vs_axisym.jsonl]`` (a pres
 the 3D gel's ``mesh.gel_layout``, recorded as ``gel_layout``: records without it are
 the tensor layout's, confiner 0.3's first 3D table; ``cell`` and ``gel_size`` the 3D
 mesh the preset stood for, as the presets change: a rerun solves a preset again when
-its mesh has changed). The attached bonded hemisphere
+its mesh has changed; ``glass`` what the glass holds of the 3D cell, ``GLASS``: records
+without it held its nodes). The attached bonded hemisphere
 under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel box of
 half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
 box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
@@ -22,6 +23,9 @@ from pathlib import Path
 from _hex3d_record import append_record, solve_record
 
 GEL_HEIGHT, HALF_WIDTH, AREA_RADIUS = 3.0, 10.0, 11.28
+
+#: What the glass holds of the 3D cell, by ``contact.glass`` (the records' ``glass``).
+GLASS = {"edges": "control points", "nodes": "nodes"}
 
 
 def case(
@@ -46,6 +50,7 @@ def case(
     if kinematics == "3d":
         fields["gel_layout"] = layout
         fields["cell"], fields["gel_size"] = mesh_of(preset, layout)
+        fields["glass"] = GLASS[config.contact.glass]
     return solve_record(config, **fields)
 
 
@@ -64,6 +69,12 @@ def mesh_of(preset: str, layout: str) -> tuple[str, float]:
 
 def _layout(record: dict[str, object]) -> str:
     return str(record.get("gel_layout", "tensor"))
+
+
+def _mesh(record: dict[str, object]) -> str:
+    """The 3D mesh's label: preset (cell, gel size), the glass where recorded."""
+    glass = f"; glass: {record['glass']}" if "glass" in record else ""
+    return f"{record['preset']} ({record['cell']}, {record['gel_size']:g}{glass})"
 
 
 def table(records: list[dict[str, object]]) -> str:
@@ -90,15 +101,14 @@ def table(records: list[dict[str, object]]) -> str:
             if r["status"] == "failed":  # its last state is not the full travel's
                 rows.append(
                     f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | "
-                    f"{r['preset']} ({r['cell']}, {r['gel_size']:g}) | {r['n_dofs']} | "
+                    f"{_mesh(r)} | {r['n_dofs']} | "
                     f"- | - | - | - | - | failed: {r['reason']} | {r['newton_iterations']} | "
                     f"{float(r['wall_s']):.0f} s |"  # type: ignore[arg-type]
                 )
                 continue
             rows.append(
                 f"| {ratio:g} | {lo:.5f} .. {hi:.5f} | {_layout(r)} | "
-                f"{r['preset']} ({r['cell']}, {r['gel_size']:g}) | "
-                f"{r['n_dofs']} | "
+                f"{_mesh(r)} | {r['n_dofs']} | "
                 f"{lam:.5f} | {100 * (lam - mid) / mid:+.2f} % | {(lam - 1) / (mid - 1):.3f} | "
                 f"{float(r['height']):.4f} "  # type: ignore[arg-type]
                 f"({h2:.4f}) | {float(r['max_penetration']):.1e} | {r['status']} | "  # type: ignore[arg-type]

@@ -1,4 +1,4 @@
-"""The 3D glass at a grid of points on each quad9 face (``face_samples``).
+"""The 3D glass at each quad9 face's Bernstein control points (``face_bernstein_samples``).
 
 Node-to-plane contact holds a quad9 face's nodes on the glass but not the face
 between them: a face whose nodes along s run through z = 0, 0, h dips h / 8 below the
@@ -14,8 +14,8 @@ from confiner import Config
 from confiner.contact import (
     PlaneContact3D,
     SampledPlaneContact,
+    face_bernstein_samples,
     face_points,
-    face_samples,
 )
 from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d, shape_functions
 from confiner.model._build3d import build_model_3d
@@ -39,26 +39,6 @@ def _patch(n: int, z_of_s=None) -> tuple[np.ndarray, np.ndarray]:
     return points, np.array(faces, dtype=np.int64)
 
 
-@pytest.mark.parametrize("per_edge", [2, 4, 8])
-def test_face_samples_cover_the_surface_once(per_edge: int) -> None:
-    points, faces = _patch(2)
-    s = face_samples(points, faces, per_edge)
-    # Shared edges and corners once: a (2 per_edge + 1)^2 grid on the 2 x 2 patch.
-    assert len(s) == (2 * per_edge + 1) ** 2
-    assert s.weight.sum() == pytest.approx(1.0, rel=1e-13)
-    assert s.size.min() > 0.0
-    # Every mesh node is a point, once; the points are the validity check's samples
-    # (every other of its 9 per direction at 4 intervals, all of them at 8).
-    assert sorted(s.node_point[s.node_point >= 0].tolist()) == list(range(len(points)))
-    check = sample_faces(points, faces, per_direction=per_edge + 1)
-    assert np.allclose(
-        np.sort(np.unique(check.round(12), axis=0), axis=0),
-        np.sort(s.positions(points), axis=0),
-    )
-    # The interior points' hats are 1 / (2 per_edge)^2 of the square.
-    assert s.weight.max() == pytest.approx(1.0 / (2 * per_edge) ** 2, rel=1e-13)
-
-
 def _area(points: np.ndarray, faces: np.ndarray, order: int) -> float:
     st, w = gauss_legendre_2d(order)
     _, dN = shape_functions(st)
@@ -68,33 +48,35 @@ def _area(points: np.ndarray, faces: np.ndarray, order: int) -> float:
     return float((np.linalg.norm(np.cross(t1, t2), axis=-1) * w).sum())
 
 
-def test_face_sample_weights_integrate_a_curved_surface() -> None:
+def test_face_point_weights_integrate_a_curved_surface() -> None:
     """On the 3D cell's quarter hemisphere the weights sum to the faces' area."""
     model = build_model_3d(Config().with_updates(SMALL_3D))
     points, faces = model.mesh.points, model.mesh.faces["cell_surface"]
     exact = _area(points, faces, 20)  # 12 x 12 Gauss points agree with it to 1e-15
-    # 3 x 3 Gauss points in each sub-cell: the error falls as the sub-cells shrink
-    # (measured 2.6e-7, 4.1e-9, 6.9e-11 at 2, 4 and 8; 3 x 3 on the whole face: 1.8e-5).
-    errors = [abs(face_samples(points, faces, m).weight.sum() / exact - 1) for m in (2, 4, 8)]
-    assert errors[2] < errors[1] < errors[0] < 1e-6
+    s = face_bernstein_samples(points, faces)
+    assert len(s) == len(np.unique(faces))
+    # 4 x 4 Gauss points per face (measured 9.1e-8; the nodal weights' 3 x 3: 1.8e-5).
+    assert s.weight.sum() == pytest.approx(exact, rel=1e-6)
     assert face_points(points, faces).weight.sum() == pytest.approx(exact, rel=3e-5)
 
 
-def test_nodal_contact_misses_the_dip_that_the_face_points_see() -> None:
+def test_nodal_contact_misses_the_dip_that_the_control_points_see() -> None:
     rise = 0.02
-    # Along x the last face's nodes run through z = 0, 0, rise (x = 0.5, 0.75, 1).
+    # Along x the last faces' nodes run through z = 0, 0, rise (x = 0.5, 0.75, 1).
     points, faces = _patch(2, lambda x: np.where(x > 0.99, rise, 0.0))
     nodal = PlaneContact3D("glass", face_points(points, faces), np.ones(len(points)))
-    samples = face_samples(points, faces, 4)
-    sampled = SampledPlaneContact("glass", samples, np.ones(len(samples)), axis=2, dim=3)
+    samples = face_bernstein_samples(points, faces)
+    held = SampledPlaneContact("glass", samples, np.ones(len(samples)), axis=2, dim=3)
     assert nodal.gaps(points).min() == 0.0  # every node on the glass or above it
-    assert sampled.gaps(points).min() == pytest.approx(-rise / 8, rel=1e-12)  # s = -1/2
+    assert sample_faces(points, faces, per_direction=5)[:, 2].min() == pytest.approx(-rise / 8)
+    # The net is conservative: its edge points b1 = 2 * 0 - (0 + rise) / 2.
+    assert held.gaps(points).min() == pytest.approx(-rise / 2, rel=1e-12)
 
 
 def test_face_contact_derivatives_match_finite_differences() -> None:
     rng = np.random.default_rng(5)
     points, faces = _patch(2, lambda x: np.where(x > 0.99, 0.02, 0.0))
-    samples = face_samples(points, faces, 4)
+    samples = face_bernstein_samples(points, faces)
     contact = SampledPlaneContact("glass", samples, 10.0 / samples.size, axis=2, dim=3)
     contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
     x = points + rng.normal(scale=2e-3, size=points.shape)
@@ -127,19 +109,88 @@ def test_face_contact_derivatives_match_finite_differences() -> None:
 
 
 @pytest.mark.parametrize(
-    ("updates", "kind", "per_edge"),
+    ("updates", "kind"),
     [
-        ({}, SampledPlaneContact, 8),
-        ({"geometry.cell_shape": "suspended_sphere"}, SampledPlaneContact, 4),
-        ({"contact.glass": "nodes"}, PlaneContact3D, None),
+        ({}, SampledPlaneContact),
+        ({"geometry.cell_shape": "suspended_sphere"}, SampledPlaneContact),
+        ({"contact.glass": "nodes"}, PlaneContact3D),
     ],
 )
-def test_the_model_holds_the_cell_at_its_shapes_points(updates, kind, per_edge) -> None:
+def test_the_model_holds_the_cell_at_its_control_points(updates, kind) -> None:
     model = build_model_3d(Config().with_updates({**SMALL_3D, **updates}))
     pair = model.contacts["cell-glass"]
     assert type(pair) is kind
     faces = model.mesh.faces["cell_surface"]
-    if per_edge is not None:
-        assert isinstance(pair, SampledPlaneContact)
-        assert len(pair.surface) == len(face_samples(model.mesh.points, faces, per_edge))
+    if isinstance(pair, SampledPlaneContact):
+        assert len(pair.surface) == len(np.unique(faces))  # one per surface node
         assert pair.coupled_dofs().tolist() == (3 * np.unique(faces) + 2).tolist()
+
+
+def test_bernstein_face_points_represent_the_face_exactly() -> None:
+    """The control net's values are the biquadratic's Bernstein coefficients."""
+    rng = np.random.default_rng(2)
+    points = np.column_stack([(NODE_XI + 1.0) / 2.0, rng.normal(size=9)])
+    s = face_bernstein_samples(points, np.arange(9)[None, :])
+    b = np.einsum("qk,qk->q", s.point_shape, points[s.point_nodes, 2])
+    st = rng.uniform(-1.0, 1.0, (50, 2))
+    N, _ = shape_functions(st)
+    t = 0.5 * (st + 1.0)
+    ix = np.rint(NODE_XI[:, 0] + 1.0).astype(int)
+    iy = np.rint(NODE_XI[:, 1] + 1.0).astype(int)
+
+    def bern(c: np.ndarray) -> np.ndarray:
+        return np.stack([(1 - c) ** 2, 2 * c * (1 - c), c**2], axis=1)
+
+    # The points come in node order, and node a of this face is its local node a.
+    basis = bern(t[:, 0])[:, ix] * bern(t[:, 1])[:, iy]
+    assert np.abs(basis @ b - N @ points[:, 2]).max() < 1e-14
+
+
+def test_bernstein_face_points_load_the_nodes_as_the_faces_do() -> None:
+    """One point per surface node; equal multipliers give the consistent nodal loads."""
+    points, faces = _patch(2)
+    s = face_bernstein_samples(points, faces)
+    assert len(s) == len(points) and s.weight.sum() == pytest.approx(1.0, rel=1e-13)
+    contact = SampledPlaneContact("glass", s, np.ones(len(s)), axis=2, dim=3)
+    contact.multiplier = np.full(len(s), 1.0)
+    # Each point at its plane's gap 0: pressure 1 everywhere, the reaction of a uniform
+    # unit pressure on the faces: the nodes' consistent shares int N_a dA.
+    load = np.zeros(3 * len(points))
+    for dofs, g in contact.force_blocks(points):
+        load += np.bincount(dofs.ravel(), weights=g.ravel(), minlength=len(load))
+    consistent = face_points(points, faces).weight
+    assert np.allclose(-load[2::3][np.unique(faces)], consistent, atol=1e-14)
+
+
+def test_bernstein_face_points_hold_the_whole_face_above_the_glass() -> None:
+    rise = 0.02
+    points, faces = _patch(2, lambda x: np.where(x > 0.99, rise, 0.0))
+    s = face_bernstein_samples(points, faces)
+    contact = SampledPlaneContact("glass", s, np.ones(len(s)), axis=2, dim=3)
+    # The dipping faces' edge control points see more than the dip (-rise / 8): the
+    # net is conservative, b1 = 2 * 0 - (0 + rise) / 2.
+    assert contact.gaps(points).min() == pytest.approx(-rise / 2, rel=1e-12)
+    # Faces whose control points are all on or above the glass lie above it everywhere.
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        b = rng.uniform(0.0, 1.0, 9) * (rng.uniform(size=9) < 0.6)  # some on the glass
+        ix = np.rint(NODE_XI[:, 0] + 1.0).astype(int)
+        iy = np.rint(NODE_XI[:, 1] + 1.0).astype(int)
+        to_b = np.array([[1.0, 0.0, 0.0], [-0.5, 2.0, -0.5], [0.0, 0.0, 1.0]])
+        transform = to_b[ix][:, ix] * to_b[iy][:, iy]
+        face = np.column_stack([(NODE_XI + 1.0) / 2.0, np.linalg.solve(transform, b)])
+        one = face_bernstein_samples(face, np.arange(9)[None, :])
+        gaps = SampledPlaneContact("g", one, np.ones(9), axis=2, dim=3).gaps(face)
+        assert gaps.min() >= -1e-14
+        assert sample_faces(face, np.arange(9)[None, :], per_direction=41)[:, 2].min() >= -1e-14
+
+
+def test_bernstein_face_points_refuse_hanging_nodes() -> None:
+    """A node that is one face's corner and another's edge middle (a hanging node)."""
+    points, faces = _patch(1)
+    fine_points, fine_faces = _patch(2)
+    # A second face whose corner (local node 0) is the first face's edge middle (5).
+    mixed = np.vstack([faces, faces[0, [5, 1, 2, 6, 0, 3, 4, 7, 8]]])
+    with pytest.raises(ValueError, match="do not conform"):
+        face_bernstein_samples(points, mixed)
+    assert len(face_bernstein_samples(fine_points, fine_faces)) == len(fine_points)

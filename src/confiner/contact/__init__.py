@@ -15,7 +15,7 @@ from confiner.contact._plane_edges import (
     bernstein_samples,
     edge_samples,
 )
-from confiner.contact._plane_faces import face_samples
+from confiner.contact._plane_faces import face_bernstein_samples
 from confiner.contact._surface import SurfacePoints, surface_nodes
 from confiner.contact._terms import ContactContribution
 
@@ -33,8 +33,8 @@ __all__ = [
     "SurfacePoints",
     "bernstein_samples",
     "edge_samples",
+    "face_bernstein_samples",
     "face_points",
-    "face_samples",
     "mortar_surface",
     "point_curve_gap",
     "smooth_master_curve",

@@ -214,7 +214,7 @@ class SampledPlaneContact:
         The plane's position along ``axis`` (D0).
     dim : int
         Coordinates per node (2, or 3 for a surface of quad9 faces,
-        :func:`confiner.contact.face_samples`).
+        :func:`confiner.contact.face_bernstein_samples`).
     """
 
     name: str

@@ -1,18 +1,20 @@
-"""Points on a surface of quad9 faces at which the glass holds it (3D).
+"""The points of a surface of quad9 faces at which the glass holds it (3D).
 
 Node-to-plane constraints hold the nodes of a quad9 face on the glass but not the
 face between them: where a soft cell's flank rolls onto the glass, a face with some
 nodes on the glass and some above it dips below the plane between them (1.7e-3 D0 at
-E_cell/E_gel = 0.1 on the default 3D mesh, docs/3d.md). As in 2D
-(:func:`confiner.contact.edge_samples`), every face is sampled on a regular grid of
-``(per_edge + 1)^2`` points (its 9 nodes among them for an even ``per_edge``), the
-points on shared edges and corners once, and each point q gets its own constraint
-g_q = sum_k N_k(xi_q) x_k,z - level >= 0 (:class:`confiner.contact.SampledPlaneContact`
-with ``dim = 3``): linear in the face's 9 nodal z, so the contact's Hessian blocks
-are d2Phi N N^T, positive semi-definite. Each point's weight is the integral of its
-bilinear hat over the grid's sub-cells around it (3 x 3 Gauss points in each, on
-the curved face), so the weights sum to the surface's area; its size (the penalty's
-length) is the weight's square root.
+E_cell/E_gel = 0.1 on the default 3D mesh, docs/3d.md). Here the glass holds each
+face's Bernstein control net (:func:`face_bernstein_samples`, the 3D form of 2D's
+:func:`confiner.contact.bernstein_samples`): every control point q gets its own
+constraint g_q = sum_k T_qk x_k,z - level >= 0
+(:class:`confiner.contact.SampledPlaneContact` with ``dim = 3``), linear in the
+face's 9 nodal z, so the contact's Hessian blocks are d2Phi T T^T, positive
+semi-definite, and by the convex hull property no point of a face is below the
+glass when none of its control points is. A grid of points on each face (the 3D
+form of 2D's points along the edges) was measured against it and left out
+(docs/3d.md, the glass under the 3D cell): with 9 x 9 points per face the Uzawa loop
+stalled at E_cell/E_gel = 0.3, with 5 x 5 it left the surface 2.7e-4 D0 below the
+glass between its points, in more Newton iterations.
 """
 
 from __future__ import annotations
@@ -21,122 +23,89 @@ import numpy as np
 from numpy.typing import NDArray
 
 from confiner.contact._plane_edges import SampledSurface
-from confiner.fem._quad9 import gauss_legendre_1d
+from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d
 from confiner.fem._quad9 import shape_functions as quad9_shape_functions
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-#: Intervals per face edge by default: the points s, t = -1, -1/2, 0, 1/2, 1. The
-#: model takes 2D's choice per cell shape (:data:`confiner.model._glass.PER_EDGE`):
-#: the attached cell at the validity check's 8, the resting sphere at 4.
-GLASS_POINTS_PER_FACE_EDGE = 4
+#: Lagrange nodal values (s = -1, 0, 1) to the quadratic's Bernstein coefficients.
+_TO_BERNSTEIN = np.array([[1.0, 0.0, 0.0], [-0.5, 2.0, -0.5], [0.0, 0.0, 1.0]])
 
 
-def _hat_matrix(per_edge: int) -> tuple[Array, Array, Array]:
-    """The sub-cells' Gauss points on a face, their weights, and the grid's hats there.
+def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
+    """The Bernstein control points of a surface of quad9 faces, as constrained points.
 
-    Returns
-    -------
-    xi : ndarray, shape (per_edge^2 * 9, 2)
-        Reference coordinates of the Gauss points (3 x 3 in each sub-cell).
-    w : ndarray, shape (per_edge^2 * 9,)
-        Their Gauss weights (the sub-cell's Jacobian (h/2)^2 included).
-    hats : ndarray, shape (per_edge^2 * 9, (per_edge + 1)^2)
-        Each grid point's bilinear hat at each Gauss point.
-    """
-    m = per_edge
-    s_grid = np.linspace(-1.0, 1.0, m + 1)
-    half = 0.5 * (s_grid[1] - s_grid[0])
-    g, gw = gauss_legendre_1d(3)
-    frac = 0.5 * (g + 1.0)
-    xi, w, rows, cols, vals = [], [], [], [], []
-    k = 0
-    for ci in range(m):
-        for cj in range(m):
-            for a, wa in zip(frac, gw, strict=True):
-                for b, wb in zip(frac, gw, strict=True):
-                    xi.append((s_grid[ci] + 2.0 * half * a, s_grid[cj] + 2.0 * half * b))
-                    w.append(wa * wb * half * half)
-                    for di, hi in ((0, 1.0 - a), (1, a)):
-                        for dj, hj in ((0, 1.0 - b), (1, b)):
-                            rows.append(k)
-                            cols.append((ci + di) * (m + 1) + (cj + dj))
-                            vals.append(hi * hj)
-                    k += 1
-    hats = np.zeros((k, (m + 1) ** 2))
-    np.add.at(hats, (np.array(rows), np.array(cols)), np.array(vals))
-    return np.array(xi), np.array(w), hats
-
-
-def face_samples(
-    points: Array, faces: IntArray, per_edge: int = GLASS_POINTS_PER_FACE_EDGE
-) -> SampledSurface:
-    """Sample a surface of quad9 faces on a ``(per_edge + 1)^2`` grid per face.
+    A biquadratic face z(s, t) = sum_ij b_ij B_i(s) B_j(t) lies above the plane
+    wherever its nine Bernstein coefficients do (the convex hull property, 2D's
+    :func:`confiner.contact.bernstein_samples` in both directions): the corner nodes'
+    values, b1 = 2 z_M - (z_A + z_B) / 2 of each edge, and the centre's
+    4 z_C - sum z_mid + sum z_corner / 4. Each control point belongs to one node of
+    the face (a corner, an edge's middle, the centre) and is shared by the faces that
+    share that node, so there are as many constraints as the surface has nodes, none
+    of them redundant on a flat contact zone. Each point's weight is the integral of
+    its Bernstein function over its faces (4 x 4 Gauss points, on the curved face):
+    with every multiplier equal to a pressure p the nodal forces are the faces'
+    consistent ones. The price, as in 2D: a face that touches the glass between
+    its nodes is held off it by its control net's distance below it.
 
     Parameters
     ----------
     points : ndarray, shape (n_points, 3)
         Reference node coordinates (D0).
     faces : ndarray of int, shape (F, 9)
-        The faces' nodes in quad9 order (a conforming surface: the points on a
-        shared edge coincide and are kept once).
-    per_edge : int
-        Intervals along each face edge.
+        The faces' nodes in quad9 order, a conforming surface (no hanging nodes).
 
     Returns
     -------
     SampledSurface
-        The points with their faces' nodes and shape functions, their hat areas
-        (D0^2; summing to the surface's area) and sizes (square roots of the areas),
-        and the mesh node at each point that is one (else -1).
+        One point per surface node; ``node_point`` names the corner nodes (the
+        edge and centre control points lie off the surface: -1).
+
+    Raises
+    ------
+    ValueError
+        Where a node plays different roles in two faces (a non-conforming surface).
 
     Examples
     --------
     >>> import numpy as np
     >>> from confiner.fem._quad9 import NODE_XI
     >>> pts = np.column_stack([(NODE_XI + 1.0) / 2.0, np.zeros(9)])  # the unit square
-    >>> s = face_samples(pts, np.arange(9)[None, :], per_edge=2)
-    >>> len(s), round(float(s.weight.sum()), 12), sorted(s.node_point.tolist())
-    (9, 1.0, [0, 1, 2, 3, 4, 5, 6, 7, 8])
+    >>> s = face_bernstein_samples(pts, np.arange(9)[None, :])
+    >>> (9 * s.weight).round(12).tolist()  # each Bernstein function's ninth
+    [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     """
-    if per_edge < 1:
-        raise ValueError(f"per_edge must be >= 1, got {per_edge}")
     faces = np.asarray(faces, dtype=np.int64)
-    m = per_edge
-    s_grid = np.linspace(-1.0, 1.0, m + 1)
-    grid = np.array([(s, t) for s in s_grid for t in s_grid])
-    grid_shape, _ = quad9_shape_functions(grid)  # (G, 9)
-    xi_g, w_g, hats = _hat_matrix(m)
-    _, dN = quad9_shape_functions(xi_g)
-    X = points[faces]  # (F, 9, 3)
+    ix = np.rint(NODE_XI[:, 0] + 1.0).astype(np.int64)  # 1D index of each local node
+    iy = np.rint(NODE_XI[:, 1] + 1.0).astype(np.int64)
+    # Control point of local node a: the Lagrange coefficients T[ix_a] x T[iy_a].
+    local_shape = _TO_BERNSTEIN[ix][:, ix] * _TO_BERNSTEIN[iy][:, iy]  # (9 points, 9 nodes)
+    g, gw = gauss_legendre_2d(4)
+    _, dN = quad9_shape_functions(g)
+    X = points[faces]
     t1 = np.einsum("ga,fai->fgi", dN[:, :, 0], X)
     t2 = np.einsum("ga,fai->fgi", dN[:, :, 1], X)
-    dA = np.linalg.norm(np.cross(t1, t2), axis=-1) * w_g  # (F, gauss)
-    face_weight = dA @ hats  # (F, G)
-    # Every face's grid points, then the shared ones merged by position.
-    position = np.einsum("ga,fai->fgi", grid_shape, X).reshape(-1, 3)
-    scale = max(float(np.ptp(points, axis=0).max()), 1.0)
-    key = np.round(position / (1e-9 * scale)).astype(np.int64)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.ravel()
-    weight = np.bincount(inverse, weights=face_weight.ravel(), minlength=len(first)).astype(
-        np.float64
-    )
-    n_grid = len(grid)
-    face_of = first // n_grid
-    local = first % n_grid
-    point_nodes = faces[face_of]
-    point_shape = grid_shape[local]
-    at_node = np.isclose(point_shape.max(axis=1), 1.0, atol=1e-12)
-    node_point = np.full(len(first), -1, dtype=np.int64)
-    node_point[at_node] = point_nodes[at_node, np.argmax(point_shape[at_node], axis=1)]
-    # Drop exact zeros of the shape functions' round-off (a point's face nodes stay).
-    point_shape = np.where(np.abs(point_shape) < 1e-14, 0.0, point_shape)
+    dA = np.linalg.norm(np.cross(t1, t2), axis=-1) * gw  # (F, gauss)
+    t = 0.5 * (g + 1.0)
+    bern_1d = [np.stack([(1 - c) ** 2, 2 * c * (1 - c), c**2], axis=1) for c in t.T]
+    bern = bern_1d[0][:, ix] * bern_1d[1][:, iy]  # (gauss, 9 control points)
+    per_face = dA @ bern  # (F, 9)
+    nodes, first, inverse = np.unique(faces.ravel(), return_index=True, return_inverse=True)
+    role = np.minimum(np.arange(faces.size) % 9 // 4, 2)  # corner 0, edge 1, centre 2
+    if np.any(role != role[first][inverse.ravel()]):
+        raise ValueError(
+            "the faces do not conform: a node is a corner of one face and an edge's or "
+            "a centre's node of another (hanging nodes)"
+        )
+    weight = np.bincount(inverse.ravel(), weights=per_face.ravel(), minlength=len(nodes))
+    face_of, local = np.divmod(first, 9)
+    corner = local < 4
+    node_point = np.where(corner, nodes, -1).astype(np.int64)
     return SampledSurface(
-        point_nodes=point_nodes,
-        point_shape=point_shape,
-        weight=weight,
-        size=np.sqrt(weight),
+        point_nodes=faces[face_of],
+        point_shape=local_shape[local],
+        weight=weight.astype(np.float64),
+        size=np.sqrt(weight).astype(np.float64),
         node_point=node_point,
     )

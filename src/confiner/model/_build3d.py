@@ -7,10 +7,10 @@ piston; the cell's surface is the weighted-gap slave on the gel's C1 bottom
 (:class:`~confiner.contact._mortar3d.MortarContact3D`; the master is the structured
 grid of the gel's fine box over the cell, ``faces["gel_contact"]``); the gel's hanging
 nodes follow their coarse faces (:class:`~confiner.model._constraints.DofConstraints`);
-the cell surface rests on the glass z = 0 at a grid of points on each of its faces
-(:class:`~confiner.contact.SampledPlaneContact`, :func:`~confiner.contact.face_samples`;
-``contact.glass = "nodes"``: at its nodes), the gel bottom at its nodes
-(:class:`~confiner.contact.PlaneContact3D`).
+the cell surface rests on the glass z = 0 at its faces' Bernstein control points
+(:class:`~confiner.contact.SampledPlaneContact`,
+:func:`~confiner.contact.face_bernstein_samples`; ``contact.glass = "nodes"``: at its
+nodes), the gel bottom at its nodes (:class:`~confiner.contact.PlaneContact3D`).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from confiner.contact._grid_surface import grid_surface
 from confiner.contact._mortar3d import MortarContact3D, mortar_surface_3d
 from confiner.contact._plane3d import PlaneContact3D, face_points
 from confiner.contact._plane_edges import SampledPlaneContact
-from confiner.contact._plane_faces import face_samples
+from confiner.contact._plane_faces import face_bernstein_samples
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
@@ -39,7 +39,6 @@ from confiner.model._cortex import (
     interior_pressure,
     is_cortex_shell,
 )
-from confiner.model._glass import PER_EDGE
 from confiner.model._global_terms import volume_penalty_terms_3d
 from confiner.model._mesh3d import config_mesh_3d
 from confiner.model._model import Model, Supports
@@ -105,7 +104,6 @@ def confiner_contacts_3d(
     stiffness: float = 1.0,
     master_curve: str = "quartic",
     glass: str = "edges",
-    suspended: bool = False,
 ) -> dict[str, ContactSet]:
     """The three frictionless pairs of the 3D model, by name (see the module).
 
@@ -122,9 +120,10 @@ def confiner_contacts_3d(
         ``contact.master_curve``: the gel surface's tangent corrections
         (:func:`confiner.contact._grid_surface.grid_surface`).
     glass : {"edges", "nodes"}
-        ``contact.glass``: the glass holds the cell surface at a grid of points on
-        each face (:func:`~confiner.contact.face_samples`; the 3D form of 2D's
-        points along the edges), or at its nodes only (confiner <= 0.4 in 3D).
+        ``contact.glass``: the glass holds the cell surface at its faces' Bernstein
+        control points (:func:`~confiner.contact.face_bernstein_samples`: no point
+        of a face below the glass), or at its nodes only (the 3D model's glass before
+        the control points, docs/3d.md).
     """
     kappa = penalty * stiffness
     slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
@@ -137,8 +136,7 @@ def confiner_contacts_3d(
         nodal = face_points(mesh.points, cell_faces)
         cell_glass = PlaneContact3D("cell-glass", nodal, kappa / nodal.size)
     else:
-        per_edge = PER_EDGE["suspended_sphere" if suspended else "attached"]
-        sampled = face_samples(mesh.points, cell_faces, per_edge)
+        sampled = face_bernstein_samples(mesh.points, cell_faces)
         cell_glass = SampledPlaneContact("cell-glass", sampled, kappa / sampled.size, axis=2, dim=3)
     gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
     return {
@@ -197,7 +195,6 @@ def build_model_3d(config: Config) -> Model:
         max(cell_stiffness(config), 1.0),
         config.contact.master_curve,
         config.contact.glass,
-        suspended=config.geometry.cell_shape == "suspended_sphere",
     )
     supports = confiner_supports_3d(mesh, config.geometry.cell_base, lateral_boundary(config))
     constraints = (

@@ -23,10 +23,8 @@ GLASS_POINTS = ("edges", "nodes")
 #: sphere's pole). The gel's bottom is held at its edges' Bernstein control points
 #: (:func:`confiner.contact.bernstein_samples`): with 4 intervals its long far-field
 #: edges (3.25 D0 on the plane-strain gel) sagged 1.1-1.4e-3 D0 below the glass between
-#: the points as the gel landed under a pressure (issue 20). The 3D cell surface takes
-#: the same counts along each face edge (:func:`confiner.contact.face_samples`): on the
-#: coarse 3D sphere at E_cell/E_gel = 1, 8 left the Uzawa loop above the KKT tolerance
-#: after 30 updates, 4 converged in 17.
+#: the points as the gel landed under a pressure (issue 20). (The 3D cell surface rests
+#: on its faces' Bernstein control points, :func:`confiner.contact.face_bernstein_samples`.)
 PER_EDGE = {"attached": 8, "suspended_sphere": 4}
 
 
