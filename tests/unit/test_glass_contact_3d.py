@@ -160,6 +160,9 @@ def test_bernstein_face_points_load_the_nodes_as_the_faces_do() -> None:
         load += np.bincount(dofs.ravel(), weights=g.ravel(), minlength=len(load))
     consistent = face_points(points, faces).weight
     assert np.allclose(-load[2::3][np.unique(faces)], consistent, atol=1e-14)
+    # The output (VTU) reports each control point's pressure at its own node: all of them.
+    nodes, pressure = contact.nodal_pressure(points)
+    assert sorted(nodes.tolist()) == list(range(len(points))) and np.all(pressure == 1.0)
 
 
 def test_bernstein_face_points_hold_the_whole_face_above_the_glass() -> None:

@@ -202,8 +202,8 @@ COMPARISON_GEL = {"geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}
 def test_the_cortex_shell_sphere_in_3d_against_the_axisymmetric_one(record) -> None:  # type: ignore[no-untyped-def]
     """The default cortex (E/E_gel = 10, 0.013 D0, a solid interior of E_cell/E_gel = 1)
     on the resting sphere, pressed by 0.5 D0 on the comparison's gel: the coarse 3D mesh
-    against the axisymmetric default, lambda_d within 0.3 % (measured +0.045 %) and the
-    interior's pressure within 1 % (measured -0.25 %; 0.0965 E_gel). The cortex on the
+    against the axisymmetric default, lambda_d within 0.3 % (measured +0.017 %) and the
+    interior's pressure within 1 % (measured -0.60 %; 0.0961 E_gel). The cortex on the
     hemisphere, whose bonded foot the coarse mesh resolves worse, is the slow test
     below and docs/3d.md."""
     base = {"cell.model": "cortex_shell", "geometry.cell_shape": "suspended_sphere",

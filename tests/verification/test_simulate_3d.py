@@ -140,7 +140,8 @@ def test_the_resting_sphere_is_the_same_in_the_quarter_half_and_whole_models() -
 def test_the_resting_sphere_in_3d_against_the_axisymmetric_sphere(record) -> None:  # type: ignore[no-untyped-def]
     """The suspended sphere pressed by 0.5 D0 on the comparison's gel (3 D0 thick,
     half-width 10 D0): the coarse 3D mesh's lambda_d within 0.3 % of the axisymmetric
-    default (measured -0.018 %; the default 3D mesh in docs/3d.md). No bonded rim
+    default (measured -0.043 %, -0.018 % with the glass at the nodes; the default 3D
+    mesh in docs/3d.md). No bonded rim
     rolls over the glass here, so the coarse mesh is closer than for the hemisphere
     (-0.46 % at E_cell/E_gel = 1); its contact points end 0.0078 D0 inside the gel
     (invalid: a coarse mesh cannot follow the contact edge)."""
@@ -154,7 +155,7 @@ def test_the_resting_sphere_in_3d_against_the_axisymmetric_sphere(record) -> Non
     error = r.lambda_d / reference.lambda_d - 1.0
     record("3D (coarse) resting sphere against axisymmetric, E_cell/E_gel = 1",
            f"{100 * error:+.3f} %", "axisymmetric default mesh", "|error| < 0.3 %",
-           "the issue's bound; measured -0.018 %")  # fmt: skip
+           "the issue's bound; measured -0.043 %")  # fmt: skip
     assert abs(error) < 0.003
     assert r.volume_ratio == pytest.approx(reference.volume_ratio, abs=1e-4)
 
@@ -300,8 +301,9 @@ def test_a_soft_cell_rolls_over_its_split_rim_in_3d(record) -> None:  # type: ig
     soft cell's flank rolls onto the glass over its bonded rim, which the presets split
     so that two elements share it (``MeshSpec3D.rim_split``; with one element there the
     default mesh's rim folds before the full travel, docs/3d.md). The coarse mesh
-    reaches the full travel with every element valid, its lambda_d 0.005 % below the
-    axisymmetric model's (measured; the default mesh +0.03 %); its band, 1 %, is the
+    reaches the full travel with every element valid, its lambda_d 0.067 % above the
+    axisymmetric model's (measured, the glass on the faces' control points; at the
+    nodes -0.005 %; the default mesh +0.074 %, the fine +0.018 %); its band, 1 %, is the
     coarse mesh's error at E_cell/E_gel = 1 (-0.46 %) with room. Its contact points
     end 0.011 D0 inside the gel (invalid: a coarse mesh cannot follow the edge)."""
     base = {"cell.modulus_ratio": 0.3, "geometry.gel_height": 3.0, "geometry.gel_radius": 10.0}

@@ -61,7 +61,9 @@ class SampledSurface:
         Reference length of each point's hat (penalty scaling; in 3D the square
         root of its area).
     node_point : ndarray of int, shape (q,)
-        The mesh node at the point where the point is a node, else -1.
+        The mesh node at which the point's pressure is reported (output only): the
+        node at the point where the point is a node; a Bernstein control point's own
+        node (an edge's middle, a face's centre); else -1.
     """
 
     point_nodes: IntArray
@@ -164,7 +166,7 @@ def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) ->
     >>> pts = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0], [2.0, 0.0]])
     >>> s = bernstein_samples(pts, np.array([[0, 1, 2], [2, 3, 4]]), PlaneStrain())
     >>> s.weight.round(4).tolist(), s.node_point.tolist()
-    ([0.3333, 0.3333, 0.6667, 0.3333, 0.3333], [0, -1, 2, -1, 4])
+    ([0.3333, 0.3333, 0.6667, 0.3333, 0.3333], [0, 1, 2, 3, 4])
     """
     edges = np.asarray(edges, dtype=np.int64)
     m = len(edges)
@@ -179,6 +181,7 @@ def bernstein_samples(points: Array, edges: IntArray, kinematics: Kinematics) ->
     point_shape[-1, 2] = 1.0
     node_point = np.full(n_chain, -1, dtype=np.int64)
     node_point[0:-1:2] = edges[:, 0]
+    node_point[1::2] = edges[:, 1]  # each edge's control point reports at its middle node
     node_point[-1] = edges[-1, 2]
     g, gw = gauss_legendre_1d(4)
     N, dN = edge_shape_functions(g)
@@ -281,7 +284,7 @@ class SampledPlaneContact:
         return np.maximum(self.multiplier - self.penalty * self.gaps(x), 0.0)
 
     def nodal_pressure(self, x: Array) -> tuple[IntArray, Array]:
-        """Pressure at the points that are mesh nodes: (node ids, pressure)."""
+        """Pressure at the points' report nodes (``node_point``): (node ids, pressure)."""
         at = self.surface.node_point >= 0
         return self.surface.node_point[at], self.pressure(x)[at]
 

@@ -59,8 +59,8 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
     Returns
     -------
     SampledSurface
-        One point per surface node; ``node_point`` names the corner nodes (the
-        edge and centre control points lie off the surface: -1).
+        One point per surface node, whose pressure it reports (``node_point``; the
+        edge and centre control points lie off the surface, near their node).
 
     Raises
     ------
@@ -100,12 +100,10 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
         )
     weight = np.bincount(inverse.ravel(), weights=per_face.ravel(), minlength=len(nodes))
     face_of, local = np.divmod(first, 9)
-    corner = local < 4
-    node_point = np.where(corner, nodes, -1).astype(np.int64)
     return SampledSurface(
         point_nodes=faces[face_of],
         point_shape=local_shape[local],
         weight=weight.astype(np.float64),
         size=np.sqrt(weight).astype(np.float64),
-        node_point=node_point,
+        node_point=nodes.astype(np.int64),
     )
