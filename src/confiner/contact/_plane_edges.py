@@ -21,7 +21,9 @@ rigid plane cannot lock); only the split of the contact force between the points
 of an edge is not unique, which the Uzawa updates leave as it comes. Twice as
 many points (8 per edge) left the Uzawa loop short of the KKT tolerance on the
 coarse suspended sphere (residual stalled at 8e-6 D0 after 30 updates): the more
-redundant the constraints, the worse the accelerated updates do.
+redundant the constraints, the worse the accelerated updates do. With ``dim = 3`` the
+same contact holds the 3D cell surface's points (its faces' Bernstein control points,
+:mod:`confiner.contact._plane_faces`).
 """
 
 from __future__ import annotations
