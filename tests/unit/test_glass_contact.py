@@ -138,17 +138,14 @@ def test_validity_measures_the_cell_inside_the_gel() -> None:
     assert clear["the cell surface inside the gel"] == 0.0
 
 
-@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
-def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
-    """Gradient and Hessian blocks against central differences of the energy and gradient."""
-    rng = np.random.default_rng(3)
-    points, edges = _dipping_chain(0.02)
-    samples = edge_samples(points, edges, kin)
-    contact = SampledPlaneContact("glass", samples, 10.0 / samples.size)
-    contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
-    # Move the nodes about, keeping every point clear of its kink (zeta = 0) by > 1e-6.
-    x = points + rng.normal(scale=2e-3, size=points.shape)
-    n_dofs = 2 * len(points)
+def assert_plane_contact_derivatives(
+    contact: SampledPlaneContact, x: np.ndarray, rng: np.random.Generator
+) -> None:
+    """A sampled plane contact's gradient and Hessian blocks against central differences
+    of its energy and gradient at ``x`` (points active and open, clear of their kinks);
+    the residual path's gradient is the same; the reaction is the pressures' sum."""
+    dim = contact.dim
+    n_dofs = dim * len(x)
 
     def grad(xx: np.ndarray, direction: np.ndarray | None = None) -> np.ndarray:
         out = np.zeros(n_dofs)
@@ -161,19 +158,34 @@ def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
     assert np.abs(zeta).min() > 1e-6 and 0 < np.count_nonzero(zeta > 0) < len(zeta)
     d = rng.normal(size=n_dofs)
     h = 1e-7  # the energy is quadratic where the active set holds: FD exact to round-off
-    e_plus = contact.energy(x + h * d.reshape(-1, 2))
-    e_minus = contact.energy(x - h * d.reshape(-1, 2))
+    e_plus = contact.energy(x + h * d.reshape(-1, dim))
+    e_minus = contact.energy(x - h * d.reshape(-1, dim))
     assert (e_plus - e_minus) / (2 * h) == pytest.approx(grad(x) @ d, rel=1e-7)
-    fd = (grad(x + h * d.reshape(-1, 2)) - grad(x - h * d.reshape(-1, 2))) / (2 * h)
+    fd = (grad(x + h * d.reshape(-1, dim)) - grad(x - h * d.reshape(-1, dim))) / (2 * h)
     exact = grad(x, d)
     assert np.abs(fd - exact).max() < 1e-6 * np.abs(exact).max()
-    # The residual path's gradient is the same.
     fast = np.zeros(n_dofs)
     for dofs, g in contact.force_blocks(x):
         fast += np.bincount(dofs.ravel(), weights=g.ravel(), minlength=n_dofs)
     assert np.array_equal(fast, grad(x))
-    # Each point's reaction is its pressure times its weight, along the normal.
-    assert grad(x)[1::2].sum() == pytest.approx(-np.sum(samples.weight * contact.pressure(x)))
+    # Only the plane's normal is loaded; each point's reaction is its pressure x weight.
+    normal = grad(x).reshape(-1, dim)
+    assert np.all(np.delete(normal, contact.axis, axis=1) == 0.0)
+    reaction = -np.sum(contact.surface.weight * contact.pressure(x))
+    assert normal[:, contact.axis].sum() == pytest.approx(reaction)
+
+
+@pytest.mark.parametrize("kin", [Axisymmetric(), PlaneStrain()])
+def test_edge_contact_derivatives_match_finite_differences(kin) -> None:
+    """Gradient and Hessian blocks against central differences of the energy and gradient."""
+    rng = np.random.default_rng(3)
+    points, edges = _dipping_chain(0.02)
+    samples = edge_samples(points, edges, kin)
+    contact = SampledPlaneContact("glass", samples, 10.0 / samples.size)
+    contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
+    # Move the nodes about, keeping every point clear of its kink (zeta = 0) by > 1e-6.
+    x = points + rng.normal(scale=2e-3, size=points.shape)
+    assert_plane_contact_derivatives(contact, x, rng)
 
 
 def test_reason_names_the_surface_and_the_depth() -> None:

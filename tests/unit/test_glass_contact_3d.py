@@ -21,6 +21,7 @@ from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d, shape_functions
 from confiner.model._build3d import build_model_3d
 from confiner.model._measure3d import sample_faces
 from tests.conftest import SMALL_3D
+from tests.unit.test_glass_contact import assert_plane_contact_derivatives
 
 
 def _patch(n: int, z_of_s=None) -> tuple[np.ndarray, np.ndarray]:
@@ -80,32 +81,7 @@ def test_face_contact_derivatives_match_finite_differences() -> None:
     contact = SampledPlaneContact("glass", samples, 10.0 / samples.size, axis=2, dim=3)
     contact.multiplier = rng.uniform(0.0, 0.05, len(samples))
     x = points + rng.normal(scale=2e-3, size=points.shape)
-    n_dofs = 3 * len(points)
-
-    def grad(xx: np.ndarray, direction: np.ndarray | None = None) -> np.ndarray:
-        out = np.zeros(n_dofs)
-        for dofs, g, h in contact.contribution(xx).blocks:
-            values = g if direction is None else np.einsum("kab,kb->ka", h, direction[dofs])
-            out += np.bincount(dofs.ravel(), weights=values.ravel(), minlength=n_dofs)
-        return out
-
-    zeta = contact.multiplier - contact.penalty * contact.gaps(x)
-    assert np.abs(zeta).min() > 1e-6 and 0 < np.count_nonzero(zeta > 0) < len(zeta)
-    d = rng.normal(size=n_dofs)
-    h = 1e-7  # quadratic where the active set holds: the differences exact to round-off
-    e_plus = contact.energy(x + h * d.reshape(-1, 3))
-    e_minus = contact.energy(x - h * d.reshape(-1, 3))
-    assert (e_plus - e_minus) / (2 * h) == pytest.approx(grad(x) @ d, rel=1e-7)
-    fd = (grad(x + h * d.reshape(-1, 3)) - grad(x - h * d.reshape(-1, 3))) / (2 * h)
-    exact = grad(x, d)
-    assert np.abs(fd - exact).max() < 1e-6 * np.abs(exact).max()
-    fast = np.zeros(n_dofs)
-    for dofs, g in contact.force_blocks(x):
-        fast += np.bincount(dofs.ravel(), weights=g.ravel(), minlength=n_dofs)
-    assert np.array_equal(fast, grad(x))
-    # Only z is loaded, and the reaction is the pressures times the weights.
-    assert np.all(grad(x)[0::3] == 0.0) and np.all(grad(x)[1::3] == 0.0)
-    assert grad(x)[2::3].sum() == pytest.approx(-np.sum(samples.weight * contact.pressure(x)))
+    assert_plane_contact_derivatives(contact, x, rng)
 
 
 @pytest.mark.parametrize(
