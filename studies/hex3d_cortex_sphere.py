@@ -1,12 +1,12 @@
 """The cortex-shell cell and the resting sphere in 3D against the axisymmetric model.
 
 Usage: ``python studies/hex3d_cortex_sphere.py CASE PRESET [REFINEMENT] [--out FILE]``,
-CASE one of :data:`CASES`. The comparison's gel (3 D0 thick; axisymmetric radius / 3D
-box half-width 10 D0) pressed by 0.5 D0 over unit time (the default ramp): the
-axisymmetric model (default mesh, at the same ``mesh.refinement``) and the 3D quarter
-model on PRESET; one JSON line per solve, appended to FILE (docs/data/hex3d_cortex_sphere.jsonl
-holds the runs of docs/3d.md). The default 3D mesh takes ~25 min for the cortex on one
-thread beside another solve.
+CASE one of :data:`CASES` (the elongated cell in 3D alone). The comparison's gel
+(3 D0 thick; axisymmetric radius / 3D box half-width 10 D0) pressed by 0.5 D0 over
+unit time (the default ramp): the axisymmetric model (default mesh, at the same
+``mesh.refinement``) and the 3D quarter model on PRESET; one JSON line per solve,
+appended to FILE (docs/data/hex3d_cortex_sphere.jsonl holds the runs of docs/3d.md).
+The default 3D mesh takes ~25 min for the cortex on one thread beside another solve.
 """
 
 from __future__ import annotations
@@ -28,7 +28,12 @@ CASES: dict[str, dict[str, Any]] = {
         "geometry.cell_shape": "suspended_sphere",
     },
     "sphere": {"geometry.cell_shape": "suspended_sphere"},
+    "cortex_cap": {"cell.model": "cortex_shell", "geometry.cell_height": 0.3},
+    "cortex_elongated": {"cell.model": "cortex_shell", "geometry.cell_aspect": 2.0},
 }
+
+#: Cases the axisymmetric model cannot describe (3D only).
+THREE_D_ONLY = frozenset({"cortex_elongated"})
 
 
 def main() -> None:
@@ -45,7 +50,10 @@ def main() -> None:
         "geometry.gel_radius": 10.0,
         "mesh.refinement": args.refinement,
     }
-    for kin, preset in (("axisymmetric", "default"), ("3d", args.preset)):
+    runs = [("axisymmetric", "default"), ("3d", args.preset)]
+    if args.case in THREE_D_ONLY:
+        runs = runs[1:]
+    for kin, preset in runs:
         config = Config().with_updates({**base, "model.kinematics": kin, "mesh.preset": preset})
         record = solve_record(
             config, case=args.case, kinematics=kin, preset=preset, refinement=args.refinement

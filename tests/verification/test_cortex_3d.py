@@ -58,32 +58,52 @@ def _merged(model: Model) -> Model:
     return out
 
 
-def test_a_3d_cortex_of_the_interiors_law_is_the_homogeneous_cell(record) -> None:  # type: ignore[no-untyped-def]
-    config = Config().with_updates({**SMALL, **SHELL})
+#: The cell shapes a 3D cortex is laid on, with the small model's measured mesh
+#: difference (the cortex mesh against the plain mesh: lambda_d, piston force).
+CORTEX_SHAPES = {
+    "hemisphere": {},
+    "cap": {"geometry.cell_height": 0.35},
+    "elongated": {"geometry.cell_aspect": 2.0},
+}
+
+
+@pytest.mark.parametrize("shape", sorted(CORTEX_SHAPES))
+def test_a_3d_cortex_of_the_interiors_law_is_the_homogeneous_cell(record, shape: str) -> None:  # type: ignore[no-untyped-def]
+    """On the hemisphere, a cap (h0 = 0.35) and the elongated cell (aspect 2): the
+    cortex-shell cell of one law is the homogeneous cell, to round-off on its own mesh
+    and within the mesh difference on the plain one (lambda_d within 3e-3, the
+    piston force within 1 %: measured at most 9e-4 and 0.36 %; the lambdas along both
+    axes and the projected area of the elongated cell within 3e-3)."""
+    extra = CORTEX_SHAPES[shape]
+    config = Config().with_updates({**SMALL, **SHELL, **extra})
     shell = solve(build_model(config))
     same_mesh = solve(_merged(build_model(config)))
-    plain = simulate(Config().with_updates(SMALL))
+    plain = simulate(Config().with_updates({**SMALL, **extra}))
     for r in (shell, same_mesh, plain):
         assert r.steps and r.newton_iterations > 0, r.reason
     split = abs(shell.lambda_d / same_mesh.lambda_d - 1)
     mesh_difference = shell.lambda_d / plain.lambda_d - 1
+    force_difference = shell.piston_force / plain.piston_force - 1
     record(
-        "3D cortex shell with the interior's law vs one body on the same mesh",
+        f"3D cortex shell ({shape}) with the interior's law vs one body on the same mesh",
         f"{split:.1e}",
         "homogeneous, same mesh",
         "1e-9",
         "the same equations, assembled in two bodies",
     )
     record(
-        "3D cortex shell with the interior's law vs the plain 3D mesh",
-        f"lambda_d {mesh_difference:+.1e}",
+        f"3D cortex shell ({shape}) with the interior's law vs the plain 3D mesh",
+        f"lambda_d {mesh_difference:+.1e}, force {force_difference:+.1e}",
         "homogeneous 3D, the same preset",
-        "3e-3",
+        "3e-3, 1e-2",
         "mesh difference (the small 3D model: coarse at refinement 0.5)",
     )
     assert split < 1e-9
     assert shell.piston_force == pytest.approx(same_mesh.piston_force, rel=1e-8)
     assert abs(mesh_difference) < 3e-3
+    assert abs(force_difference) < 1e-2
+    for key in ("lambda_x", "lambda_y", "lambda_area"):
+        assert shell.footprint[key] == pytest.approx(plain.footprint[key], rel=3e-3)
     assert np.isfinite(shell.interior_pressure) and np.isnan(plain.interior_pressure)
 
 

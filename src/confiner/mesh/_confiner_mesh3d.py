@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from confiner.fem._element import HEX27
 from confiner.mesh._confiner_mesh import CELL_RADIUS
 from confiner.mesh._cortex_3d import with_cortex_3d
+from confiner.mesh._ellipsoid import Ellipsoid
 from confiner.mesh._grading import uniform_then_geometric, with_midpoints
 from confiner.mesh._hemisphere import hemisphere_octant_grids, hemisphere_to_cap
 from confiner.mesh._hex_block import boundary_faces, merge_hex_blocks, mirrored_with_map
@@ -348,9 +349,10 @@ def build_confiner_mesh_3d(
         near it (:func:`~confiner.mesh._hemisphere.hemisphere_to_cap`), before the
         stretch of ``cell_aspect``. The gel starts at its top.
     cortex_thickness : float, optional
-        The cortex-shell cell (the hemisphere or the sphere): a layer of this thickness (D0) on
-        the free surface, the regions ``"cortex"`` (two hexahedra27 through it) and
-        ``"interior"`` instead of ``"cell"``
+        The cortex-shell cell (any of the shapes above): a layer of this normal
+        thickness (D0) on the free surface, the regions ``"cortex"`` (two hexahedra27
+        through it) and ``"interior"`` instead of ``"cell"``, laid along the rays from
+        the base's centre (the sphere's centre) after the cap and the stretch
         (:func:`~confiner.mesh._cortex_3d.with_cortex_3d`).
     cell_shape : {"attached_hemisphere", "suspended_sphere"}
         The attached cell (the hemisphere, or the cap of ``cell_height``), or the
@@ -394,12 +396,6 @@ def build_confiner_mesh_3d(
         cell_pts, cell_cells, _ = mirrored_with_map(cell_pts, cell_cells, axis=2)
     cell_pts, cell_cells, _ = _symmetric(cell_pts, cell_cells, symmetry)
     cell_parts = {"cell": cell_cells}
-    if cortex_thickness is not None:
-        if cell_height != R or cell_aspect != 1.0:
-            raise ValueError("the 3D cortex layer is made for the hemisphere and the sphere only")
-        cell_pts, interior, cortex = with_cortex_3d(cell_pts, cell_cells, R, cortex_thickness)
-        cell_parts = {"cortex": cortex, "interior": interior}
-        cell_cells = np.concatenate([cortex, interior])
     stretch = np.array([np.sqrt(cell_aspect), 1.0 / np.sqrt(cell_aspect), 1.0])
     if cell_height != R:  # a spherical cap: the points moved along rays, smoothly in the core
         cell_pts = hemisphere_to_cap(cell_pts, R, cell_height, inner=spec.core_fraction * R)
@@ -407,9 +403,17 @@ def build_confiner_mesh_3d(
         cell_pts = cell_pts + np.array([0.0, 0.0, R])
     cell_pts = cell_pts * stretch
     # The cell's surface: on the sphere of the cap (the hemisphere's: centre 0, radius R;
-    # the suspended sphere's: centre R above the glass).
+    # the suspended sphere's: centre R above the glass), stretched.
     sphere_radius = 0.5 * (R * R + cell_height * cell_height) / cell_height
     sphere_centre = np.array([0.0, 0.0, R if sphere else cell_height - sphere_radius])
+    if cortex_thickness is not None:  # along the rays from the base's (sphere's) centre
+        free_surface = Ellipsoid.sphere(sphere_radius, float(sphere_centre[2])).stretched(stretch)
+        ray_origin = np.array([0.0, 0.0, R if sphere else 0.0])
+        cell_pts, interior, cortex = with_cortex_3d(
+            cell_pts, cell_cells, free_surface, cortex_thickness, origin=ray_origin
+        )
+        cell_parts = {"cortex": cortex, "interior": interior}
+        cell_cells = np.concatenate([cortex, interior])
     top = 2.0 * R if sphere else cell_height
     bottom = top + initial_gap
     layout = spec.gel_layout

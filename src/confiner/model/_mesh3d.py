@@ -23,8 +23,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     Raises
     ------
     ConfigError
-        For a setting the 3D mesh does not build yet (a cortex on a cap or an elongated
-        cell, a cap too flat for it, the seed preset), naming it and what to use.
+        For a setting the 3D mesh does not build (a cap too flat for it, the seed
+        preset, a cortex thicker than the cell's room), naming it and what to use.
 
     Examples
     --------
@@ -41,12 +41,6 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
             "it); use an axisymmetric model for a flatter cell"
         )
     cortex = config.cell.model == "cortex_shell"
-    if cortex and (geometry.cell_height != 0.5 or geometry.cell_aspect != 1.0):
-        raise ConfigError(
-            "cell.model = 'cortex_shell' in 3D: the cortex layer is made for the hemisphere "
-            "and the sphere so far; leave geometry.cell_height at 0.5 and "
-            "geometry.cell_aspect at 1, or use an axisymmetric model for a cortex-shell cap"
-        )
     if config.mesh.preset not in MESH_PRESETS_3D:
         raise ConfigError(
             f"mesh.preset = {config.mesh.preset!r} has no 3D resolution; use one of "
@@ -56,16 +50,26 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
     spec = presets[config.mesh.preset]
     if config.mesh.refinement != 1.0:
         spec = spec.refined(config.mesh.refinement)
-    return build_confiner_mesh_3d(
-        spec,
-        symmetry=geometry.symmetry,
-        gel_height=geometry.gel_height,
-        gel_half_width=(
-            geometry.gel_radius if geometry.cell_spacing is None else 0.5 * geometry.cell_spacing
-        ),
-        cell_aspect=geometry.cell_aspect,
-        neighbour_distance=geometry.neighbour_distance,
-        cell_height=geometry.cell_height,
-        cortex_thickness=config.cell.cortex_thickness if cortex else None,
-        cell_shape=geometry.cell_shape,
-    )
+    try:
+        return build_confiner_mesh_3d(
+            spec,
+            symmetry=geometry.symmetry,
+            gel_height=geometry.gel_height,
+            gel_half_width=(
+                geometry.gel_radius
+                if geometry.cell_spacing is None
+                else 0.5 * geometry.cell_spacing
+            ),
+            cell_aspect=geometry.cell_aspect,
+            neighbour_distance=geometry.neighbour_distance,
+            cell_height=geometry.cell_height,
+            cortex_thickness=config.cell.cortex_thickness if cortex else None,
+            cell_shape=geometry.cell_shape,
+        )
+    except ValueError as error:
+        if cortex and "cortex thickness" in str(error):
+            raise ConfigError(
+                f"cell.cortex_thickness = {config.cell.cortex_thickness!r}: {error} "
+                "(a thinner cortex, or a rounder cell: geometry.cell_aspect)"
+            ) from None
+        raise
