@@ -100,3 +100,24 @@ def test_simulate_progress_bar_on_a_terminal(capsys, monkeypatch) -> None:
     assert main(["simulate", *SMALL]) == 0
     err = capsys.readouterr().err
     assert "load:" in err and "100/100" in err
+
+
+def test_simulate_3d_elongated_text_output(capsys) -> None:
+    """The text summary of a 3D elongated cell prints its footprint (what a microscope
+    measures of a non-round cell) and says what lambda_d is for it; a converged solve
+    outside the model's validity (the small coarse model fails the penetration check)
+    is named as such, not as "not converged", and prints no number as the answer."""
+    from tests.conftest import SMALL_3D
+
+    settings = {**SMALL_3D, "geometry.cell_aspect": 1.5}
+    code = main(["simulate", *[f"--set={k}={v}" for k, v in settings.items()]])
+    out = capsys.readouterr().out
+    footprint = next(line for line in out.splitlines() if line.startswith("footprint"))
+    assert "lambda_x" in footprint and "lambda_area" in footprint
+    if code == 0:
+        assert "see the footprint" in out and "(seen from above)" in footprint
+    else:
+        assert "status          invalid" in out
+        assert "lambda_d        none: the solve converged to a result outside" in out
+        assert "none: not an answer" in footprint
+        assert "not converged" not in out

@@ -142,13 +142,33 @@ def run(args: argparse.Namespace) -> int:
         print("(dimensionless: lengths in initial cell diameters D0, stresses in E_gel)")
         print(f"status          {result.status} ({result.reason})")
         print(f"cell            {cell_summary(config)}")
+        from confiner.results import STATUS_INVALID
+
+        elongated = config.geometry.cell_aspect != 1.0
         if result.converged:
-            print(f"lambda_d        {result.lambda_d:.6f}  (Df/D0)")
+            what = "twice the largest distance from the axis / D0: see the footprint"
+            print(f"lambda_d        {result.lambda_d:.6f}  ({what if elongated else 'Df/D0'})")
+        elif result.status == STATUS_INVALID:
+            print(
+                f"lambda_d        none: the solve converged to a result outside the model's "
+                f"validity (it gave {result.lambda_d:.6f}; not an answer)"
+            )
         else:
             print(
                 f"lambda_d        none: not converged (the last converged step had "
                 f"{result.lambda_d:.6f}; not an answer)"
             )
+        if result.footprint:
+            fp = result.footprint
+            outline = (
+                f"lambda_x {fp['lambda_x']:.6f} (long axis), lambda_y {fp['lambda_y']:.6f} "
+                f"(short), area ratio {fp['area_ratio']:.6f}, lambda_area "
+                f"{fp['lambda_area']:.6f}"
+            )
+            if result.converged:
+                print(f"footprint       {outline} (seen from above)")
+            else:
+                print(f"footprint       none: not an answer (it gave {outline})")
         print(f"height / D0     {result.height:.6f} (highest point above the glass)")
         print(f"lowest point    {result.lowest_point:.3g} D0 (the glass: z = 0)")
         print(f"contact radius  {result.contact_radius:.6f} D0")
