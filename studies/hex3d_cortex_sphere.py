@@ -30,10 +30,11 @@ CASES: dict[str, dict[str, Any]] = {
     "sphere": {"geometry.cell_shape": "suspended_sphere"},
     "cortex_cap": {"cell.model": "cortex_shell", "geometry.cell_height": 0.3},
     "cortex_elongated": {"cell.model": "cortex_shell", "geometry.cell_aspect": 2.0},
+    "cortex_elongated_1.5": {"cell.model": "cortex_shell", "geometry.cell_aspect": 1.5},
 }
 
 #: Cases the axisymmetric model cannot describe (3D only).
-THREE_D_ONLY = frozenset({"cortex_elongated"})
+THREE_D_ONLY = frozenset({"cortex_elongated", "cortex_elongated_1.5"})
 
 
 def main() -> None:
