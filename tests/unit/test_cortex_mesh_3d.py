@@ -10,7 +10,7 @@ from confiner import Config
 from confiner._errors import ConfigError
 from confiner.fem import HEX27, Region
 from confiner.mesh import MeshSpec3D, build_confiner_mesh_3d
-from confiner.mesh._cortex_3d import with_cortex_3d
+from confiner.mesh._cortex_3d import CortexThicknessError, with_cortex_3d
 from confiner.mesh._ellipsoid import Ellipsoid
 from confiner.model import build_model
 from tests.conftest import SMALL_3D
@@ -155,7 +155,7 @@ def test_bad_cortex_layers_are_refused() -> None:
     spec = MeshSpec3D(cell_core=1, cell_shell=1, gel_size=0.5)
     with pytest.raises(ValueError, match=r"must be in \(0, 0\.25\)"):
         build_confiner_mesh_3d(spec, cortex_thickness=0.25, cell_height=0.25, **SMALL_GEL)
-    with pytest.raises(ValueError, match=r"must be in \(0, 0\.0962\)"):
+    with pytest.raises(CortexThicknessError, match=r"must be in \(0, 0\.0962\)"):
         build_confiner_mesh_3d(spec, cortex_thickness=0.1, cell_aspect=3.0, **SMALL_GEL)
 
 

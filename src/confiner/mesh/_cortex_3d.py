@@ -45,6 +45,10 @@ IntArray = NDArray[np.int64]
 MIN_CORTEX_LAYERS_3D = 2
 
 
+class CortexThicknessError(ValueError):
+    """A cortex thicker than the cell has room for (the message gives the range)."""
+
+
 def _face_to_hex() -> IntArray:
     """Local hex27 node of (face node a, level b): the face's quad9 node a (corners
     counter-clockwise seen from outside, as :data:`FACE_NODES`) at the element's
@@ -106,9 +110,10 @@ def with_cortex_3d(
 
     Raises
     ------
+    CortexThicknessError
+        For a thickness that does not fit the cell (the message gives the range).
     ValueError
-        For a thickness that does not fit the cell (the message gives the range),
-        fewer than two layers, or a cell with no faces on ``surface``.
+        For fewer than two layers, or a cell with no faces on ``surface``.
 
     Examples
     --------
@@ -124,7 +129,7 @@ def with_cortex_3d(
     o = np.array(surface.centre) if origin is None else np.asarray(origin, dtype=float)
     room = min(axis_point_depth(surface, float(o[2])), surface.min_curvature_radius)
     if not 0.0 < thickness < room:
-        raise ValueError(
+        raise CortexThicknessError(
             f"cortex thickness {thickness!r} D0 does not fit this cell: it must be in "
             f"(0, {room:.3g}) D0"
         )

@@ -11,6 +11,7 @@ from confiner.mesh import (
     ConfinerMesh3D,
     build_confiner_mesh_3d,
 )
+from confiner.mesh._cortex_3d import CortexThicknessError
 
 
 def config_mesh_3d(config: Config) -> ConfinerMesh3D:
@@ -66,10 +67,8 @@ def config_mesh_3d(config: Config) -> ConfinerMesh3D:
             cortex_thickness=config.cell.cortex_thickness if cortex else None,
             cell_shape=geometry.cell_shape,
         )
-    except ValueError as error:
-        if cortex and "cortex thickness" in str(error):
-            raise ConfigError(
-                f"cell.cortex_thickness = {config.cell.cortex_thickness!r}: {error} "
-                "(a thinner cortex, or a rounder cell: geometry.cell_aspect)"
-            ) from None
-        raise
+    except CortexThicknessError as error:
+        raise ConfigError(
+            f"cell.cortex_thickness = {config.cell.cortex_thickness!r}: {error} "
+            "(a thinner cortex, or a rounder cell: geometry.cell_aspect)"
+        ) from None
