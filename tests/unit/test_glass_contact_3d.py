@@ -17,6 +17,7 @@ from confiner.contact import (
     face_bernstein_samples,
     face_points,
 )
+from confiner.contact._plane_faces import is_conforming
 from confiner.fem._quad9 import NODE_XI, gauss_legendre_2d, shape_functions
 from confiner.model._build3d import build_model_3d
 from confiner.model._measure3d import sample_faces
@@ -173,3 +174,70 @@ def test_bernstein_face_points_refuse_hanging_nodes() -> None:
     with pytest.raises(ValueError, match="do not conform"):
         face_bernstein_samples(points, mixed)
     assert len(face_bernstein_samples(fine_points, fine_faces)) == len(fine_points)
+
+
+def test_the_nested_gel_bottom_has_its_net_on_the_fine_box_and_its_nodes_elsewhere() -> None:
+    """The transition layout's bottom meets its coarser levels at hanging nodes: its
+    fine box (``gel_contact``) carries the control net, every other bottom node is a
+    point of its own at the node, each node once, the weights the bottom's area."""
+    model = build_model_3d(Config().with_updates(SMALL_3D))
+    points, faces = model.mesh.points, model.mesh.faces
+    bottom, box = faces["gel_bottom"], faces["gel_contact"]
+    assert not is_conforming(bottom) and is_conforming(box)
+    pair = model.contacts["gel-glass"]
+    assert isinstance(pair, SampledPlaneContact)
+    s = pair.surface
+    assert sorted(s.node_point.tolist()) == np.unique(bottom).tolist()
+    assert pair.coupled_dofs().tolist() == (3 * np.unique(bottom) + 2).tolist()
+    # The bottom is flat: 3 x 3 and 4 x 4 Gauss points integrate its faces exactly.
+    assert s.weight.sum() == pytest.approx(_area(points, bottom, 4), rel=1e-12)
+    net = face_bernstein_samples(points, box)
+    assert np.array_equal(s.point_shape[: len(net)], net.point_shape)
+    assert np.array_equal(s.point_nodes[: len(net)], net.point_nodes)
+    # A node of the box's border adds its share of the coarse faces to its point.
+    assert s.weight[: len(net)].sum() > net.weight.sum()
+    own = s.point_nodes[len(net) :]
+    assert np.all(own == s.node_point[len(net) :, None])
+    shape = s.point_shape[len(net) :]
+    assert np.all(shape[:, 0] == 1.0) and shape.sum() == len(own)
+    assert not np.isin(own[:, 0], np.unique(box)).any()
+    assert np.allclose(s.positions(points)[len(net) :], points[own[:, 0]], atol=0.0)
+
+
+def test_a_dip_of_the_fine_box_is_seen_at_its_control_points() -> None:
+    """The nested gel's bottom with one fine face's edge bent down: the control net
+    sees the dip between its nodes, which the nodal points (the bottom's glass before)
+    do not."""
+    model = build_model_3d(Config().with_updates(SMALL_3D))
+    points, faces = model.mesh.points.copy(), model.mesh.faces
+    points[:, 2] -= points[:, 2][np.unique(faces["gel_bottom"])].min()  # on the glass
+    face = faces["gel_contact"][0]
+    rise = 0.01
+    points[face[[1, 2, 5]], 2] += rise  # nodes along one edge: z = 0, 0, rise
+    samples = face_bernstein_samples(points, faces["gel_bottom"], net=faces["gel_contact"])
+    nodal = face_points(points, faces["gel_bottom"])
+    assert points[nodal.nodes, 2].min() == 0.0
+    held = SampledPlaneContact("g", samples, np.ones(len(samples)), axis=2, dim=3)
+    assert held.gaps(points).min() < -rise / 4
+
+
+def test_a_conforming_gel_bottom_is_all_net() -> None:
+    """The tensor layout's bottom has no hanging nodes: every face carries the net."""
+    model = build_model_3d(Config().with_updates({**SMALL_3D, "mesh.gel_layout": "tensor"}))
+    bottom = model.mesh.faces["gel_bottom"]
+    assert is_conforming(bottom)
+    pair = model.contacts["gel-glass"]
+    assert isinstance(pair, SampledPlaneContact)
+    whole = face_bernstein_samples(model.mesh.points, bottom)
+    assert np.array_equal(pair.surface.point_shape, whole.point_shape)
+    nodes = build_model_3d(Config().with_updates({**SMALL_3D, "contact.glass": "nodes"})).contacts[
+        "gel-glass"
+    ]
+    assert type(nodes) is PlaneContact3D
+
+
+def test_a_net_that_is_not_part_of_the_surface_is_refused() -> None:
+    points, faces = _patch(2)
+    other = faces[:1] + 100
+    with pytest.raises(ValueError, match="faces of the surface"):
+        face_bernstein_samples(points, faces, net=other)

@@ -272,7 +272,8 @@ def test_a_spherical_cap_in_3d_is_within_its_mesh_error_of_the_axisymmetric_cap(
     stiff: its height after loading is 13.9 % above the axisymmetric cap's (measured;
     +5.1 % on the coarse mesh, +1.4 % on the default one, whose lambda_d is within
     0.013 % of the axisymmetric model's: docs/3d.md), so it must lie between 0 and
-    +20 %, its cell must start with the cap's volume and end lower than it began."""
+    +20 %, its cell must start with the cap's volume and end lower than it began, and
+    the gel that lands beside it must not dip below the glass."""
     from confiner.mesh._cap import cap_volume
 
     base = {
@@ -294,6 +295,10 @@ def test_a_spherical_cap_in_3d_is_within_its_mesh_error_of_the_axisymmetric_cap(
            "the small 3D mesh's stiffness, which falls under refinement (docs/3d.md)")  # fmt: skip
     assert 0.0 < error < 0.2
     assert r.height < 0.3
+    # The gel lands on the glass around the cap: its fine box's faces are held at their
+    # control points, so none of them dips below the glass between its nodes (measured
+    # 9e-9 D0, the KKT tolerance's order; 1.35e-3 when they were held at their nodes).
+    assert r.penetrations["the gel surface below the glass"] < 1e-6
 
 
 def test_a_soft_cell_rolls_over_its_split_rim_in_3d(record) -> None:  # type: ignore[no-untyped-def]

@@ -33,7 +33,9 @@ IntArray = NDArray[np.int64]
 _TO_BERNSTEIN = np.array([[1.0, 0.0, 0.0], [-0.5, 2.0, -0.5], [0.0, 0.0, 1.0]])
 
 
-def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
+def face_bernstein_samples(
+    points: Array, faces: IntArray, net: IntArray | None = None
+) -> SampledSurface:
     """The Bernstein control points of a surface of quad9 faces, as constrained points.
 
     A biquadratic face z(s, t) = sum_ij b_ij B_i(s) B_j(t) lies above the plane
@@ -54,7 +56,16 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
     points : ndarray, shape (n_points, 3)
         Reference node coordinates (D0).
     faces : ndarray of int, shape (F, 9)
-        The faces' nodes in quad9 order, a conforming surface (no hanging nodes).
+        The faces' nodes in quad9 order, a conforming surface (no hanging nodes)
+        unless ``net`` is given.
+    net : ndarray of int, shape (F_net, 9), optional
+        The faces of ``faces`` (the same rows, in any order) that carry the control
+        net, a conforming part of the surface. Every other face is held at its
+        nodes: each node not in ``net`` is a point of its own (``point_shape`` 1 at
+        the node, its stencil the node repeated) weighted by its tributary area on
+        those faces (:func:`confiner.contact.face_points`); a node on the border
+        adds its share of them to its control point. Without it every face carries
+        the net.
 
     Returns
     -------
@@ -65,7 +76,8 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
     Raises
     ------
     ValueError
-        Where a node plays different roles in two faces (a non-conforming surface).
+        Where a node plays different roles in two faces of the net (a
+        non-conforming surface), or a face of ``net`` is not one of ``faces``.
 
     Examples
     --------
@@ -77,6 +89,8 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
     [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     """
     faces = np.asarray(faces, dtype=np.int64)
+    if net is not None:
+        return _net_and_nodes(points, faces, np.asarray(net, dtype=np.int64))
     ix = np.rint(NODE_XI[:, 0] + 1.0).astype(np.int64)  # 1D index of each local node
     iy = np.rint(NODE_XI[:, 1] + 1.0).astype(np.int64)
     # Control point of local node a: the Lagrange coefficients T[ix_a] x T[iy_a].
@@ -91,13 +105,12 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
     bern_1d = [np.stack([(1 - c) ** 2, 2 * c * (1 - c), c**2], axis=1) for c in t.T]
     bern = bern_1d[0][:, ix] * bern_1d[1][:, iy]  # (gauss, 9 control points)
     per_face = dA @ bern  # (F, 9)
-    nodes, first, inverse = np.unique(faces.ravel(), return_index=True, return_inverse=True)
-    role = np.minimum(np.arange(faces.size) % 9 // 4, 2)  # corner 0, edge 1, centre 2
-    if np.any(role != role[first][inverse.ravel()]):
+    if not is_conforming(faces):
         raise ValueError(
             "the faces do not conform: a node is a corner of one face and an edge's or "
             "a centre's node of another (hanging nodes)"
         )
+    nodes, first, inverse = np.unique(faces.ravel(), return_index=True, return_inverse=True)
     weight = np.bincount(inverse.ravel(), weights=per_face.ravel(), minlength=len(nodes))
     face_of, local = np.divmod(first, 9)
     return SampledSurface(
@@ -106,4 +119,54 @@ def face_bernstein_samples(points: Array, faces: IntArray) -> SampledSurface:
         weight=weight.astype(np.float64),
         size=np.sqrt(weight).astype(np.float64),
         node_point=nodes.astype(np.int64),
+    )
+
+
+def is_conforming(faces: IntArray) -> bool:
+    """Whether every node of the quad9 ``faces`` plays one role (corner, edge's middle,
+    centre) in all the faces it belongs to: no hanging nodes, so that
+    :func:`face_bernstein_samples` can hold all of them by their control net.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_conforming(np.arange(9)[None, :])
+    True
+    >>> # a second face whose corner is the first one's edge-middle node 4
+    >>> is_conforming(np.array([np.arange(9), [4, 9, 10, 11, 12, 13, 14, 15, 16]]))
+    False
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    _, first, inverse = np.unique(faces.ravel(), return_index=True, return_inverse=True)
+    role = np.minimum(np.arange(faces.size) % 9 // 4, 2)  # corner 0, edge 1, centre 2
+    return bool(np.all(role == role[first][inverse.ravel()]))
+
+
+def _net_and_nodes(points: Array, faces: IntArray, net: IntArray) -> SampledSurface:
+    """The control net of the faces ``net`` and the nodes of the others (see
+    :func:`face_bernstein_samples`)."""
+    from confiner.contact._plane3d import face_points
+
+    in_net = np.isin(faces[:, 8], net[:, 8])  # a quad9 face is its centre node's
+    if in_net.sum() != len(net):
+        raise ValueError("the net's faces must be faces of the surface")
+    samples = face_bernstein_samples(points, net)
+    rest = faces[~in_net]
+    if len(rest) == 0:
+        return samples
+    nodal = face_points(points, rest)
+    weight = samples.weight.copy()
+    on_net = np.isin(nodal.nodes, samples.node_point)
+    point_of = np.searchsorted(samples.node_point, nodal.nodes[on_net])  # node_point is sorted
+    np.add.at(weight, point_of, nodal.weight[on_net])
+    own_nodes, own_weight = nodal.nodes[~on_net], nodal.weight[~on_net]
+    own_shape = np.zeros((len(own_nodes), 9))
+    own_shape[:, 0] = 1.0
+    weight = np.concatenate([weight, own_weight])
+    return SampledSurface(
+        point_nodes=np.concatenate([samples.point_nodes, np.repeat(own_nodes[:, None], 9, axis=1)]),
+        point_shape=np.concatenate([samples.point_shape, own_shape]),
+        weight=weight,
+        size=np.sqrt(weight),
+        node_point=np.concatenate([samples.node_point, own_nodes]),
     )

@@ -9,8 +9,10 @@ grid of the gel's fine box over the cell, ``faces["gel_contact"]``); the gel's h
 nodes follow their coarse faces (:class:`~confiner.model._constraints.DofConstraints`);
 the cell surface rests on the glass z = 0 at its faces' Bernstein control points
 (:class:`~confiner.contact.SampledPlaneContact`,
-:func:`~confiner.contact.face_bernstein_samples`; ``contact.glass = "nodes"``: at its
-nodes), the gel bottom at its nodes (:class:`~confiner.contact.PlaneContact3D`).
+:func:`~confiner.contact.face_bernstein_samples`), the gel bottom at those of its fine
+box's faces and at the nodes of its coarser levels, whose faces meet at hanging nodes
+(``contact.glass = "nodes"``: both at their nodes,
+:class:`~confiner.contact.PlaneContact3D`).
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from confiner.contact._grid_surface import grid_surface
 from confiner.contact._mortar3d import MortarContact3D, mortar_surface_3d
 from confiner.contact._plane3d import PlaneContact3D, face_points
 from confiner.contact._plane_edges import SampledPlaneContact
-from confiner.contact._plane_faces import face_bernstein_samples
+from confiner.contact._plane_faces import face_bernstein_samples, is_conforming
 from confiner.fem import DofMap, Region, SolidBody, kinematics_from_name
 from confiner.fem._element import HEX27
 from confiner.materials import law_from_settings
@@ -120,10 +122,12 @@ def confiner_contacts_3d(
         ``contact.master_curve``: the gel surface's tangent corrections
         (:func:`confiner.contact._grid_surface.grid_surface`).
     glass : {"edges", "nodes"}
-        ``contact.glass``: the glass holds the cell surface at its faces' Bernstein
-        control points (:func:`~confiner.contact.face_bernstein_samples`: no point
-        of a face below the glass), or at its nodes only (the 3D model's glass before
-        the control points, docs/3d.md).
+        ``contact.glass``: the glass holds the cell surface and the gel bottom at
+        their faces' Bernstein control points
+        (:func:`~confiner.contact.face_bernstein_samples`: no point of a face below
+        the glass; the nested gel's coarser levels, which meet at hanging nodes, at
+        their nodes), or both at their nodes only (the 3D model's glass before the
+        control points, docs/3d.md).
     """
     kappa = penalty * stiffness
     slave = mortar_surface_3d(mesh.points, mesh.faces["cell_surface"])
@@ -138,11 +142,23 @@ def confiner_contacts_3d(
     else:
         sampled = face_bernstein_samples(mesh.points, cell_faces)
         cell_glass = SampledPlaneContact("cell-glass", sampled, kappa / sampled.size, axis=2, dim=3)
-    gel_glass = face_points(mesh.points, mesh.faces["gel_bottom"])
+    gel_glass: ContactSet
+    bottom = mesh.faces["gel_bottom"]
+    if glass == "nodes":
+        gel_nodal = face_points(mesh.points, bottom)
+        gel_glass = PlaneContact3D("gel-glass", gel_nodal, kappa / gel_nodal.size)
+    else:
+        # The nested gel's levels meet at hanging nodes: the net covers its fine box
+        # (where it lands beside a cap), the coarser levels are held at their nodes.
+        net = None if is_conforming(bottom) else mesh.faces["gel_contact"]
+        gel_sampled = face_bernstein_samples(mesh.points, bottom, net=net)
+        gel_glass = SampledPlaneContact(
+            "gel-glass", gel_sampled, kappa / gel_sampled.size, axis=2, dim=3
+        )
     return {
         "gel-cell": MortarContact3D("gel-cell", slave, master, kappa / slave.size, near=0.25),
         "cell-glass": cell_glass,
-        "gel-glass": PlaneContact3D("gel-glass", gel_glass, kappa / gel_glass.size),
+        "gel-glass": gel_glass,
     }
 
 
