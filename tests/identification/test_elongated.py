@@ -146,6 +146,38 @@ def test_elongated_cells_need_the_round_axisymmetric_curve(tmp_path, capsys):
     assert "round attached cell's axisymmetric master curve" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    "args",
+    [["--parameter", "cortex_tension"], ["--curve", "CORTEX"]],
+)
+def test_elongated_cells_are_refused_on_a_curve_their_correction_is_not_for(tmp_path, capsys, args):
+    """The cortex-shell cell's curve: the homogeneous cell's k would be read at its
+    tension as if it were E_cell/E_gel (it gave k = 1.0004 and status ok before)."""
+    from importlib import resources
+
+    from confiner.cli import main
+
+    rows = {
+        "d0_major_um": [14.0],
+        "d0_minor_um": [10.0],
+        "df_major_um": [14.6],
+        "df_minor_um": [11.2],
+        "e_gel_kpa": [1.0],
+    }
+    table = _elongated_table(tmp_path, rows)
+    out = tmp_path / "out.csv"
+    if args[-1] == "CORTEX":  # the shipped cortex curve passed as a file
+        name = "axisymmetric-bonded-hemisphere-d0.5-cortex_shell-solid-cortex_tension.tsv"
+        curve = tmp_path / name
+        curve.write_text(resources.files("confiner.data.curves").joinpath(name).read_text())
+        args = ["--curve", str(curve)]
+    assert main(["identify", str(table), "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert "measured for the homogeneous neo-Hookean cell" in err
+    assert "cortex_shell" in err and "Traceback" not in err
+    assert not out.exists()
+
+
 def test_the_shipped_table_is_one_for_round_cells_and_above_one_when_elongated():
     from confiner.identify._elongated import elongation_table
 
@@ -154,3 +186,98 @@ def test_the_shipped_table_is_one_for_round_cells_and_above_one_when_elongated()
     np.testing.assert_allclose(table.k[0], 1.0)
     assert np.all(table.k[-1] > 1.0)
     assert table.source["study"] == "studies/hex3d_elongated.py"
+
+
+def _oval_rows():
+    return {
+        "cell_id": ["oval", "long"],
+        "d0_major_um": [18.0, 24.0],
+        "d0_minor_um": [12.5, 9.0],
+        "df_major_um": [19.4, 25.0],
+        "df_minor_um": [14.3, 10.5],
+        "e_gel_kpa": [5.0, 5.0],
+        "dish": ["A", "B"],
+    }
+
+
+def test_a_fiji_export_of_fitted_ellipses_is_read_as_elongated_cells(tmp_path):
+    """--fiji-diameter ellipse: Major and Minor are the outline's axes, read with the
+    elongation's correction exactly as the axis table is (before, sqrt(Major x Minor)
+    was read as a round cell's diameter, uncorrected, and an aspect 2.7 cell was ok)."""
+    from confiner.identify import identify_file
+
+    rows = _oval_rows()
+    lines = [" ,Label,X,Y,Major,Minor,Slice"]
+    for s, (maj, mnr) in enumerate(
+        (("d0_major_um", "d0_minor_um"), ("df_major_um", "df_minor_um"))
+    ):
+        for n, cell in enumerate(rows["cell_id"]):
+            lines.append(
+                f"{len(lines)},img.tif:{cell}:{s + 1},{40.0 * n:.1f},10.0,"
+                f"{rows[maj][n]},{rows[mnr][n]},{s + 1}"
+            )
+    fiji = tmp_path / "Results.csv"
+    fiji.write_text("\n".join(lines) + "\n")
+    frame, report = identify_file(fiji, e_gel_kpa=5.0, fiji={"diameter": "ellipse"})
+    table = _elongated_table(tmp_path, rows)
+    expected, _ = identify_file(table)
+    assert report.counts == {"ok": 1, "out_of_range": 1}
+    got = frame.set_index("cell_id")
+    want = expected.set_index("cell_id")
+    assert got.loc["oval", "elongation_factor"] == pytest.approx(
+        want.loc["oval", "elongation_factor"], rel=1e-12
+    )
+    assert got.loc["oval", "elongation_factor"] > 1.0
+    assert got.loc["oval", "e_cell_pa"] == pytest.approx(want.loc["oval", "e_cell_pa"], rel=1e-12)
+    assert got.loc["long", "status"] == "out_of_range"
+    assert "Major_before" in frame.columns and "Minor_after" in frame.columns
+
+
+def test_diameters_and_axes_together_are_refused(tmp_path, capsys):
+    """A table with d0_um, df_um and the four axes: which to read is not guessed (the
+    axes were silently ignored before)."""
+    from confiner.cli import main
+
+    rows = _oval_rows() | {"d0_um": [15.0, 14.7], "df_um": [16.6, 16.2]}
+    out = tmp_path / "out.csv"
+    assert main(["identify", str(_elongated_table(tmp_path, rows)), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "both d0_um and df_um and an elongated cell's outline axes" in err
+    assert not out.exists()
+    # One diameter column beside the axes: the same refusal, not "df_um missing".
+    del rows["df_um"]
+    assert main(["identify", str(_elongated_table(tmp_path, rows))]) == 2
+    err = capsys.readouterr().err
+    assert "both d0_um and an elongated" in err and "missing" not in err
+    # Three axes and a diameter: the missing axis is named.
+    rows = _oval_rows() | {"df_um": [16.6, 16.2]}
+    del rows["df_minor_um"]
+    assert main(["identify", str(_elongated_table(tmp_path, rows))]) == 2
+    assert "but not df_minor_um" in capsys.readouterr().err
+
+
+def test_axes_in_pixels_are_scaled_and_kept(tmp_path):
+    from confiner.identify import identify_file
+
+    rows = _oval_rows()
+    microns, _ = identify_file(_elongated_table(tmp_path, rows))
+    pixels = {k: (np.asarray(v) * 2.0 if k.endswith("_um") else v) for k, v in rows.items()}
+    path = tmp_path / "px.csv"
+    import pandas as pd
+
+    pd.DataFrame(pixels).to_csv(path, index=False)
+    frame, _ = identify_file(path, pixel_size_um=0.5)
+    assert frame["d0_major_px"].astype(float).tolist() == pytest.approx(pixels["d0_major_um"])
+    assert frame["d0_major_um"].tolist() == pytest.approx(rows["d0_major_um"], rel=1e-12)
+    assert frame["e_cell_pa"].iloc[0] == pytest.approx(microns["e_cell_pa"].iloc[0], rel=1e-12)
+
+
+def test_json_without_an_output_file_carries_the_rows(tmp_path, capsys):
+    import json
+
+    from confiner.cli import main
+
+    assert main(["identify", str(_elongated_table(tmp_path, _oval_rows())), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [r["cell_id"] for r in out["results"]] == ["oval", "long"]
+    assert out["results"][0]["status"] == "ok" and out["results"][0]["elongation_factor"] > 1.0

@@ -103,6 +103,7 @@ def test_all_rows_invalid_writes_nothing(tmp_path, curve):
     [
         (15.0, 1.0, 5000.0, "typed in Pa?"),
         (0.015, 1.0, 5.0, "in mm?"),
+        (1.5e-5, 1.0, 5.0, "in m?"),
         (150.0, 1.0, 5.0, "in pixels?"),
     ],
 )

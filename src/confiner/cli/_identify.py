@@ -51,9 +51,11 @@ def add_parser(subparsers: Any) -> None:
         description=(
             "Identify E_cell (Pa) from the initial and confined diameters (µm) and the gel "
             "modulus (kPa). Give a measurement table (columns cell_id, d0_um, df_um, "
-            "e_gel_kpa; optional sigma_d_um, sigma_e_gel_rel, group, dish, pressure_kpa, "
-            "h0_um; any other columns are kept) or a Fiji Results export (one row per "
-            "object per slice), "
+            "e_gel_kpa; for an elongated cell d0_major_um, d0_minor_um, df_major_um, "
+            "df_minor_um instead of d0_um, df_um; optional sigma_d_um, sigma_e_gel_rel, "
+            "group, dish, pressure_kpa, h0_um; any other columns are kept) or a Fiji "
+            "Results export (one row per object per slice; --fiji-diameter ellipse reads "
+            "Major and Minor as an elongated cell's axes), "
             "or one cell with --d0-um, --df-um and --e-gel-kpa. Uses the master curve "
             "(instant); --exact runs forward FE solves for one cell instead."
         ),
@@ -384,6 +386,8 @@ def _run_table(args: argparse.Namespace) -> int:
         summary["output"] = str(report.output)
     problems = frame[frame["status"].astype(str) != "ok"]
     if args.json:
+        if report.output is None:  # no file: the rows are the answer
+            summary["results"] = json.loads(frame.to_json(orient="records"))
         print(json.dumps(clean_json(summary)))
     else:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(report.counts.items()))

@@ -30,7 +30,7 @@ import pandas as pd
 from confiner._errors import MeasurementTableError, UsageError
 from confiner._version import __version__
 from confiner.curves import CurveInterpolant, MasterCurve, MasterSurface, SurfaceInterpolant
-from confiner.identify._elongated import area_equivalent_columns, has_axes
+from confiner.identify._elongated import ELONGATED_COLUMNS, area_equivalent_columns, has_axes
 from confiner.identify._fiji import fiji_measurements, is_fiji_results
 from confiner.identify._lookup import _is_surface, identify_cells
 from confiner.identify._read import empty_cells, numeric_column, read_table
@@ -172,8 +172,8 @@ def read_measurements(
         except MeasurementTableError as exc:
             raise MeasurementTableError(f"{path}: {exc}") from None
     missing = [c for c in REQUIRED if c not in frame.columns and c not in supplied]
-    if {"d0_um", "df_um"} <= set(missing) and has_axes(frame.columns):
-        missing = [c for c in missing if c not in ("d0_um", "df_um")]  # an elongated cell's
+    if has_axes(frame.columns):  # an elongated cell's axes (some of them alone: refused)
+        missing = [c for c in missing if c not in ("d0_um", "df_um")]
     if missing:
         raise MeasurementTableError(
             f"{path}: required column(s) {', '.join(missing)} missing; the file has "
@@ -261,7 +261,8 @@ def identify_frame(
     work = _fill(work, "sigma_d_um", sigma_d_um, "--sigma-d-um")
     work = _fill(work, "sigma_e_gel_rel", sigma_e_gel_rel, "--sigma-e-gel-rel")
     if scale is not None and scale != 1.0:
-        for name in ("d0", "df"):
+        lengths = ("d0", "df", *(c.removesuffix("_um") for c in ELONGATED_COLUMNS))
+        for name in (n for n in lengths if f"{n}_um" in work.columns):
             if f"{name}_px" in work.columns:
                 raise UsageError(f"the table has a {name}_px column already; rename it")
             px = work[f"{name}_um"]
@@ -273,7 +274,14 @@ def identify_frame(
     work = _fill(work, "h0_um", h0_um, "--h0-um")
     work = _fill(work, "sigma_h0_um", sigma_h0_um, "--sigma-h0-um")
     elongated = None
-    if "d0_um" not in work.columns and "df_um" not in work.columns and has_axes(work.columns):
+    if has_axes(work.columns):  # all four axes (some of them alone: a UsageError)
+        both = [c for c in ("d0_um", "df_um") if c in work.columns]
+        if both:
+            raise UsageError(
+                f"the table has both {' and '.join(both)} and an elongated cell's outline "
+                f"axes ({', '.join(ELONGATED_COLUMNS)}); give either d0_um, df_um (a round "
+                "cell's diameters) or the four axes, not both: drop or rename the others"
+            )
         work, elongated = area_equivalent_columns(work, curve)
     ident: Any
     if _is_surface(curve):
@@ -433,6 +441,10 @@ def identify_file(
             "lambda_d": "Df/D0",
         },
     }
+    if "elongation_factor" in result.columns:
+        provenance["units"].update(
+            {c: "µm" for c in ELONGATED_COLUMNS}, elongation_factor="1 (k, dimensionless)"
+        )
     if _is_surface(curve):
         provenance.update(_surface_provenance(cast(MasterSurface, curve)))
     elif curve.metadata.get("parameter") == "cell.cortex_tension":

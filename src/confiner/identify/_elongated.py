@@ -197,6 +197,11 @@ class ElongatedCells:
                 f"elongated footprint (aspect {self.aspect[i]:.3g}): area-equivalent "
                 f"diameters, widening divided by k = {self.k[i]:.4g}"
             )
+            if "sigma_d_um = " in notes[i]:  # the checked sigma is the diameter's, not the axis'
+                text += (
+                    "; sigma_d_um is one axis' uncertainty, carried to the area-equivalent "
+                    f"d0_um as {self.sigma_scale[i]:.4g} of it"
+                )
             notes[i] = f"{notes[i]}; {text}" if notes[i] else text
         out["note"] = notes
         # A missing axis is named, not the derived diameter.
@@ -216,12 +221,16 @@ def area_equivalent_columns(work: pd.DataFrame, curve: Any) -> tuple[pd.DataFram
     Raises
     ------
     UsageError
-        When ``curve`` is not the round attached cell's axisymmetric curve.
+        When ``curve`` is not the round attached cell's axisymmetric curve, or not
+        over E_cell/E_gel of the homogeneous neo-Hookean cell, the cell the
+        correction was measured for (a cortex-shell cell's k differs: 1.040 at aspect
+        1.5 and 1.121 at 2 with the default cortex, docs/3d.md).
     """
     from confiner.curves import CurveInterpolant, default_curve
 
     curve = curve if curve is not None else default_curve()
-    config = curve.metadata.get("config", {}) if hasattr(curve, "metadata") else {}
+    metadata = curve.metadata if hasattr(curve, "metadata") else {}
+    config = metadata.get("config", {})
     kinematics = config.get("model", {}).get("kinematics")
     shape = config.get("geometry", {}).get("cell_shape")
     surface = type(curve).__name__ in ("MasterSurface", "SurfaceInterpolant")
@@ -230,6 +239,18 @@ def area_equivalent_columns(work: pd.DataFrame, curve: Any) -> tuple[pd.DataFram
             "elongated cells (d0_major_um, ...) are read on the round attached cell's "
             "axisymmetric master curve, the one their correction is measured against; "
             f"{curve.table_id!r} is not one"
+        )
+    cell = config.get("cell", {})
+    model, material = cell.get("model", "homogeneous"), cell.get("material", "neo_hooke")
+    parameter = metadata.get("parameter", "cell.modulus_ratio")
+    if (model, material, parameter) != ("homogeneous", "neo_hooke", "cell.modulus_ratio"):
+        raise UsageError(
+            "elongated cells (d0_major_um, ...): their correction k(aspect, E_cell/E_gel) "
+            "was measured for the homogeneous neo-Hookean cell over E_cell/E_gel, and "
+            f"{curve.table_id!r} is a curve of a {model} cell ({material}) over "
+            f"{parameter}. Area-equivalent diameters sqrt(major x minor) given as d0_um, "
+            "df_um are read as a round cell's, uncorrected (the default cortex-shell "
+            "cell of aspect 2 widens 12 % more than a round one, docs/3d.md)"
         )
     axes = {c: numeric_column(work, c) for c in ELONGATED_COLUMNS}
     d0, aspect = area_equivalent(axes["d0_major_um"], axes["d0_minor_um"])

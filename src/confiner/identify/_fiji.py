@@ -29,7 +29,8 @@ from confiner._errors import MeasurementTableError
 from confiner.identify._read import numeric_column
 
 DIAMETERS = ("Feret", "MinFeret", "ellipse", "area")
-"""Diameter measures: max caliper, min caliper, sqrt(Major*Minor), 2 sqrt(Area/pi)."""
+"""Diameter measures: max caliper, min caliper, the fitted ellipse's axes (an elongated
+cell's, read through sqrt(Major*Minor) with the elongation's correction), 2 sqrt(Area/pi)."""
 
 FRAME_COLUMNS = ("Slice", "Frame", "T")
 
@@ -135,7 +136,10 @@ def fiji_measurements(
     Returns
     -------
     pandas.DataFrame
-        One row per cell: ``cell_id, d0_um, df_um`` then ``label``,
+        One row per cell: ``cell_id, d0_um, df_um`` (with ``diameter="ellipse"``
+        the fitted ellipse's axes instead, ``d0_major_um, d0_minor_um, df_major_um,
+        df_minor_um``, which are read as an elongated cell's: the area-equivalent
+        diameter sqrt(Major x Minor) with the elongation's correction) then ``label``,
         ``pairing`` (how it was paired, or why not), ``pair_distance``, every other
         Fiji column of both slices as ``<column>_before``/``<column>_after``, and
         ``x0, y0, x1, y1``. Unpaired objects keep a row with the other diameter
@@ -213,12 +217,20 @@ def fiji_measurements(
         if label_of is not None:
             src = before if i is not None else after
             label = str(src["Label"].iloc[i if i is not None else j])
-        rec = {
+        rec: dict[str, object] = {
             "cell_id": _roi_names(pd.Series([label])).iloc[0]
             if label and how == "label"
             else str(n),
-            "d0_um": dias[0][i] if i is not None else np.nan,
-            "df_um": dias[1][j] if j is not None else np.nan,
+        }
+        if diameter == "ellipse":  # an oval cell's axes: read as an elongated cell
+            for stage, part, k in (("d0", before, i), ("df", after, j)):
+                for axis in ("major", "minor"):
+                    column = numeric_column(part, axis.capitalize())
+                    rec[f"{stage}_{axis}_um"] = column[k] if k is not None else np.nan
+        else:
+            rec["d0_um"] = dias[0][i] if i is not None else np.nan
+            rec["df_um"] = dias[1][j] if j is not None else np.nan
+        rec |= {
             "label": label,
             "pairing": note,
             "pair_distance": distance[i] if i is not None else np.nan,

@@ -27,7 +27,10 @@ PLAUSIBLE_SIGMA_E_GEL_REL = 1.0
 def _hint_length(value: float) -> str:
     lo, hi = PLAUSIBLE_D_UM
     if value < lo:
-        return "in mm?" if lo <= value * 1e3 <= hi else "not a cell diameter?"
+        for unit, factor in (("mm", 1e3), ("m", 1e6)):
+            if lo <= value * factor <= hi:
+                return f"in {unit}?"
+        return "not a cell diameter?"
     return "in pixels? give --pixel-size-um" if value > hi else ""
 
 

@@ -45,6 +45,8 @@ def check_results_path(
     out = check_output(
         path, inputs=inputs, force=force, suffixes=RESULT_SUFFIXES, what="results table"
     )
+    if out.suffix.lower() not in EXCEL_SUFFIXES:  # an earlier run's sidecar is kept too
+        check_output(provenance_path(out), inputs=inputs, force=force, what="provenance file")
     if out.suffix.lower() == ".xlsx":
         try:
             import openpyxl  # noqa: F401
