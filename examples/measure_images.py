@@ -10,7 +10,13 @@ docs/img/measure_overlay.png (the figure of docs/measuring_images.md).
 import pandas as pd
 
 from confiner.identify import identify_frame
-from confiner.measure import SyntheticCell, as_micrograph, measure_pair, synthetic_image
+from confiner.measure import (
+    MeasureOptions,
+    SyntheticCell,
+    as_micrograph,
+    measure_pair,
+    synthetic_image,
+)
 
 PIXEL_UM = 0.4  # µm per pixel (a 20x objective): cells of 14-19 µm
 E_GEL_KPA = 5.0
@@ -38,6 +44,12 @@ measured = measure_pair(before, after)
 table = pd.DataFrame(measured.rows).assign(e_gel_kpa=E_GEL_KPA)
 results = identify_frame(table)  # the measured table is identify's input as it is
 
+# The oval cell (2, aspect 1.4) is flagged ``elongated``: read by one diameter, as a
+# round cell, its widening misses the elongation's correction. Measured by its axes,
+# identify reads it through the area-equivalent diameter with that correction.
+by_axes = measure_pair(before, after, MeasureOptions(diameter="axes"))
+axes_results = identify_frame(pd.DataFrame(by_axes.rows).assign(e_gel_kpa=E_GEL_KPA))
+
 if __name__ == "__main__":
     from pathlib import Path
 
@@ -45,6 +57,8 @@ if __name__ == "__main__":
 
     columns = ["cell_id", "d0_um", "df_um", "sigma_d_um", "measure_flag", "e_cell_pa", "status"]
     print(results[columns].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    columns = ["cell_id", "d0_um", "lambda_d", "elongation_factor", "e_cell_pa", "status"]
+    print(axes_results[columns].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     out = Path(__file__).resolve().parents[1] / "docs" / "img" / "measure_overlay.png"
     out.parent.mkdir(parents=True, exist_ok=True)
     overlay_figure(measured.frames[1], width_in=4.0).savefig(out, dpi=80)

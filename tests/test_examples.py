@@ -43,7 +43,7 @@ def test_measure_images() -> None:
     pytest.importorskip("skimage")
     ex = _load("measure_images")
     flags = dict(zip(ex.results["cell_id"], ex.results["measure_flag"], strict=True))
-    assert flags == {"1": "ok", "2": "ok", "3": "touching", "4": "touching", "5": "border"}
+    assert flags == {"1": "ok", "2": "elongated", "3": "touching", "4": "touching", "5": "border"}
     ok = ex.results[ex.results["measure_flag"] != "border"]
     for cid, (cell, lam) in zip(["1", "2", "3", "4"], ex.CELLS, strict=False):
         row = ok[ok["cell_id"] == cid].iloc[0]
@@ -52,6 +52,13 @@ def test_measure_images() -> None:
         assert row["df_um"] == pytest.approx(cell.diameter_px * lam * ex.PIXEL_UM, rel=0.01)
     assert (ok["status"] == "ok").all()
     assert ex.results.loc[ex.results["cell_id"] == "5", "status"].item().startswith("invalid")
+    # By its axes the oval cell is corrected for its elongation: a smaller round-cell
+    # widening, so a stiffer cell than its one-diameter reading; the round ones agree.
+    by_id = ex.axes_results.set_index("cell_id")
+    one = ex.results.set_index("cell_id")
+    assert by_id.loc["2", "status"] == "ok" and by_id.loc["2", "elongation_factor"] > 1.0
+    assert by_id.loc["2", "e_cell_pa"] > one.loc["2", "e_cell_pa"]
+    assert by_id.loc["1", "e_cell_pa"] == pytest.approx(one.loc["1", "e_cell_pa"], rel=0.01)
 
 
 def test_two_region_cell() -> None:

@@ -27,19 +27,27 @@ def test_the_factor_reproduces_its_nodes_and_is_one_for_a_round_cell():
     a, x = np.meshgrid(TABLE.aspects, TABLE.log10_ratios, indexing="ij")
     np.testing.assert_allclose(TABLE.factor(a, x), TABLE.k, rtol=0, atol=1e-14)
     assert np.all(TABLE.factor(np.ones(5), np.linspace(-2, 2, 5)) == 1.0)
-    # Between the aspects: the quadratic through the three; beyond the ratios: held.
-    assert TABLE.factor(1.75, 0.0) == pytest.approx(1.0 + _lagrange(1.75, 0.0), rel=1e-14)
+    # Between the aspects: linear in (ln aspect)^2; beyond the ratios: held.
+    s = np.log([1.5, 1.75, 2.0]) ** 2
+    between = 1.02 + (1.1 - 1.02) * (s[1] - s[0]) / (s[2] - s[0])  # at E_cell/E_gel = 10
+    assert TABLE.factor(1.75, 1.0) == pytest.approx(between, rel=1e-14)
     assert TABLE.factor(1.5, 3.0) == pytest.approx(1.02) and TABLE.factor(1.5, -3.0) == 1.01
 
 
-def _lagrange(a: float, x: float) -> float:
-    col = [np.interp(x, TABLE.log10_ratios, row) for row in TABLE.k]
-    nodes = TABLE.aspects
-    total = 0.0
-    for i in range(3):
-        basis = np.prod([(a - nodes[j]) / (nodes[i] - nodes[j]) for j in range(3) if j != i])
-        total += basis * col[i]
-    return total - 1.0
+def test_the_shipped_factor_is_even_in_the_aspect_monotone_and_never_below_one():
+    """k(a) = k(1/a) (the outline turned by 90 degrees): zero slope at the round cell,
+    k - 1 ~ (ln a)^2; and between its measured aspects it stays within their values,
+    so never below 1 (the quadratic in the aspect it replaced dipped to 0.9985 at
+    aspect 1.19 for soft cells)."""
+    from confiner.identify._elongated import elongation_table
+
+    table = elongation_table()
+    aspects = np.linspace(1.0, 2.0, 201)
+    for x in np.linspace(table.log10_ratios[0] - 0.5, table.log10_ratios[-1] + 0.5, 13):
+        k = table.factor(aspects, np.full_like(aspects, x))
+        assert np.all(k >= 1.0) and np.all(np.diff(k) >= 0.0)
+        small = table.factor(np.array([1.001, 1.002]), np.full(2, x)) - 1.0
+        assert small[1] == pytest.approx(4.0 * small[0], rel=1e-2)  # quadratic start
 
 
 def test_area_equivalent_diameter_and_aspect():

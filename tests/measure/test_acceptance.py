@@ -79,7 +79,16 @@ def test_touching_pair_and_border_cell_flagged(result) -> None:
     assert "image border" in border["measure_note"]
     # A truncated cell gives no diameters to identify (empty -> invalid_input there).
     assert math.isnan(border["d0_um"]) and math.isnan(border["df_um"])
-    others = [r for n, r in by_name.items() if n not in ("pair_left", "pair_right", "border")]
+    # The oval cell (26 x 16 px, aspect 1.63) is flagged: read by one diameter it
+    # misses the elongation's correction (--diameter axes gives identify its axes).
+    oval = by_name["ellipse"]
+    assert oval["measure_flag"] == "elongated"
+    assert (
+        "moment-ellipse aspect 1.6" in oval["measure_note"]
+        and "--diameter axes" in oval["measure_note"]
+    )
+    named = ("pair_left", "pair_right", "border", "ellipse")
+    others = [r for n, r in by_name.items() if n not in named]
     assert all(r["measure_flag"] == "ok" and r["measure_note"] == "" for r in others)
 
 

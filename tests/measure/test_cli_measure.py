@@ -39,7 +39,7 @@ def test_pair_to_identify(tmp_path, capsys) -> None:
     assert "#" not in text  # plain CSV, one header line
     table = pd.read_csv(out)
     assert len(table) == len(_scene.BEFORE)
-    assert set(table["measure_flag"]) == {"ok", "touching", "border"}
+    assert set(table["measure_flag"]) == {"ok", "touching", "border", "elongated"}
     prov = json.loads((tmp_path / "cells.csv.provenance.json").read_text())
     assert prov["pixel_size_source"] == ["ImageJ metadata", "ImageJ metadata"]
     assert [i["path"] for i in prov["inputs"]] == [str(before), str(after)]
@@ -167,3 +167,42 @@ def test_labels_option(tmp_path, capsys) -> None:
     # Written onto a label image: refused.
     assert main([*args, "--pixel-size-um", "0.1", "--out", str(files[1]), "--force"]) == 2
     assert "is also the input" in capsys.readouterr().err
+
+
+def test_oval_cells_measured_by_their_axes_are_corrected_in_identify(tmp_path, capsys) -> None:
+    """--diameter axes: the moment ellipse's axes as d0_major_um ... instead of d0_um,
+    df_um, so that identify reads each cell through its area-equivalent diameter with
+    the elongation's correction (the oval cell of the scene: aspect 1.63, k > 1), and
+    no cell is flagged elongated; a stack refuses it."""
+    before, after = _write_pair(tmp_path)
+    out, axes = tmp_path / "cells.csv", tmp_path / "axes.csv"
+    assert main(["measure", str(before), str(after), "--out", str(out), "--no-qc"]) == 0
+    assert main(["measure", str(before), str(after), "--out", str(axes), "--no-qc",
+                 "--diameter", "axes"]) == 0  # fmt: skip
+    capsys.readouterr()
+    by_one, by_axes = pd.read_csv(out), pd.read_csv(axes)
+    assert "d0_um" not in by_axes.columns
+    columns = ["d0_major_um", "d0_minor_um", "df_major_um", "df_minor_um"]
+    assert list(by_axes.columns[1:5]) == columns
+    assert "elongated" not in ";".join(by_axes["measure_flag"])
+    oval = (by_axes["d0_major_um"] / by_axes["d0_minor_um"] > 1.5).to_numpy()
+    assert oval.sum() == 1
+    res = tmp_path / "res.csv"
+    assert main(["identify", str(axes), "--e-gel-kpa", "5", "--out", str(res)]) == 0
+    results = pd.read_csv(res)
+    assert results.loc[oval, "elongation_factor"].item() > 1.01
+    assert "elongated footprint (aspect 1.6" in results.loc[oval, "note"].item()
+    # The area-equivalent diameter identify derives is the measured one (the moment
+    # ellipse of an elliptic outline has its area), within the diameters' 1 %.
+    derived = results.set_index("cell_id")["d0_um"].rename("d0_from_axes")
+    measured = by_one.set_index("cell_id").join(derived).dropna(subset=["d0_um", "d0_from_axes"])
+    assert len(measured) == 6  # all but the truncated border cell
+    assert np.allclose(measured["d0_from_axes"], measured["d0_um"], rtol=0.01)
+    stack = tmp_path / "stack.tif"
+    b, a = _scene.images()
+    tifffile.imwrite(
+        stack, (np.stack([b, a, a]) * 4000).astype(np.uint16), imagej=True,
+        resolution=(10.0, 10.0), metadata={"unit": "um", "axes": "TYX"},
+    )  # fmt: skip
+    assert main(["measure", str(stack), "--diameter", "axes"]) == 2
+    assert "a stack's diameter series is read as a round cell's" in capsys.readouterr().err

@@ -56,7 +56,7 @@ def test_user_labels_decide_cells_and_pairs() -> None:
         labels=(labels(CELLS, [7, 3]), labels(moved, [7, 3])),
     )  # fmt: skip
     by_x = sorted(res.rows, key=lambda r: r["x0_um"])
-    assert [r["measure_flag"] for r in by_x] == ["ok", "ok"]
+    assert [r["measure_flag"] for r in by_x] == ["ok", "elongated"]  # the 22 x 15 px oval
     assert [r["cell_id"] for r in by_x] == ["7", "3"]  # the user's numbers are the ids
     for row, c, m in zip(by_x, CELLS, moved, strict=True):
         # The edge is still found on the image inside the user's (larger) mask.
@@ -69,15 +69,15 @@ def test_user_labels_decide_cells_and_pairs() -> None:
         labels=(labels(CELLS, [7, 3]), labels(moved[:1], [7])),
     )  # fmt: skip
     row = next(r for r in lost.rows if r["cell_id"] == "3")
-    assert row["measure_flag"] == "unpaired"
-    assert row["measure_note"] == "label 3 missing in the after labels"
+    assert row["measure_flag"] == "unpaired;elongated"  # the oval, as above
+    assert row["measure_note"].endswith("; label 3 missing in the after labels")
 
 
 def test_blurred_cell_flagged_out_of_focus() -> None:
     sharp = synthetic_image(CELLS, (140, 240), blur_px=1.5, noise=0.02)
     soft = synthetic_image(CELLS, (140, 240), blur_px=5.0, noise=0.02, seed=3)
     res = measure_pair(as_micrograph(sharp, 0.1), as_micrograph(soft, 0.1))
-    assert {r["measure_flag"] for r in res.rows} == {"out_of_focus"}
+    assert {r["measure_flag"] for r in res.rows} == {"out_of_focus", "out_of_focus;elongated"}
     assert all("in the after frame" in r["measure_note"] for r in res.rows)
     # Out of focus is a warning: the curvature-corrected diameters are still given.
     assert all(r["df_um"] == pytest.approx(r["d0_um"], rel=0.02) for r in res.rows)

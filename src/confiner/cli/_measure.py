@@ -54,9 +54,12 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--no-split", action="store_true", help="no watershed split of touching cells")
     p.add_argument(
         "--diameter",
-        choices=("area", "feret_mean", "ellipse_mean"),
+        choices=("area", "feret_mean", "ellipse_mean", "axes"),
         default="area",
-        help="diameter written to d0_um/df_um: area-equivalent, mean Feret or mean ellipse axis",
+        help="diameter written to d0_um/df_um: area-equivalent, mean Feret or mean ellipse "
+        "axis; or axes: the ellipse's axes as d0_major_um, d0_minor_um, df_major_um, "
+        "df_minor_um, which identify reads as an elongated cell's (oval cells, before/after "
+        "pairs)",
     )
     p.add_argument("--max-blur-px", type=float, default=3.5, help="out-of-focus limit (px)")
     p.add_argument("--max-offset", type=float, default=0.5, help="pairing gate (before-diameters)")
@@ -181,7 +184,7 @@ def _run(args: argparse.Namespace) -> int:
     from confiner.cli._common import clean_json
     from confiner.measure import chart_figure, check_outputs, overlay_figure, write_table
     from confiner.measure._qc import png_bytes
-    from confiner.measure._table import provenance
+    from confiner.measure._table import diameters_of, provenance
 
     _check_values(args)
     options = _options(args)
@@ -194,7 +197,7 @@ def _run(args: argparse.Namespace) -> int:
             row["e_gel_kpa"] = args.e_gel_kpa
     qc_dir, qc_files = _qc_paths(args, result)
     check_outputs(args.out, qc_files, files, force=args.force)
-    both = [r for r in result.rows if math.isfinite(r["d0_um"]) and math.isfinite(r["df_um"])]
+    both = [r for r in result.rows if all(math.isfinite(d) for d in diameters_of(r))]
     counts: dict[str, int] = {}
     for row in result.rows:
         counts[row["measure_flag"]] = counts.get(row["measure_flag"], 0) + 1
@@ -236,7 +239,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _print_rows(rows: list[dict[str, Any]]) -> None:
-    cols = ["cell_id", "d0_um", "df_um", "sigma_d_um", "measure_flag"]
+    from confiner.measure._pipeline import AXES_COLUMNS
+
+    sizes = ["d0_um", "df_um"] if rows and "d0_um" in rows[0] else list(AXES_COLUMNS)
+    cols = ["cell_id", *sizes, "sigma_d_um", "measure_flag"]
     print("\t".join(cols))
     for row in rows:
         cells = [f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c]) for c in cols]

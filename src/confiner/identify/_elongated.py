@@ -12,9 +12,10 @@ the round curve is read its widening is divided by the factor
 
 measured by 3D solves (``studies/hex3d_elongated.py``, the coarse 3D mesh on which
 the mesh error cancels in the ratio; the table is ``confiner/data/elongation.json``).
-k is interpolated quadratically in the aspect through its three measured aspects
-(1, where k = 1, 1.5 and 2) and linearly in log10(E_cell/E_gel) between its ratios
-(held at the end values beyond them). The ratio is not known before the look-up, so
+k is interpolated linearly in (ln aspect)^2 through its three measured aspects (1,
+where k = 1, 1.5 and 2; k is even in ln aspect, an outline of aspect a being one of 1 / a
+turned by 90 degrees) and linearly in log10(E_cell/E_gel) between its ratios (held at
+the end values beyond them). The ratio is not known before the look-up, so
 the correction is a fixed point: read the ratio with the current corrected
 lambda_d, update k, three passes (k changes by < 1e-4 after the second).
 
@@ -70,21 +71,40 @@ class ElongationTable:
     source: dict[str, Any]
 
     def factor(self, aspect: Array, log10_ratio: Array) -> Array:
-        """k at each (aspect, log10 ratio): quadratic in the aspect through the three
-        tabulated aspects, linear in log10 ratio, held beyond the ratio range."""
+        """k at each (aspect, log10 ratio): piecewise linear in (ln aspect)^2 through
+        the tabulated aspects (held beyond the last), linear in log10 ratio (held
+        beyond the ratio range).
+
+        An outline of aspect a is one of aspect 1 / a turned by 90 degrees, so k is
+        even in ln a: its slope at the round cell is zero and its first term is
+        (ln a)^2. Linear in that variable between the nodes, k stays between the
+        nodes' values (>= 1 where they are; the quadratic in the aspect that this
+        replaced dipped to 0.9985 at aspect 1.19 for soft cells, and rose linearly
+        from the round cell).
+
+        Examples
+        --------
+        >>> t = ElongationTable(np.array([1.0, 1.5, 2.0]), np.array([0.0]),
+        ...                     np.array([[1.0], [1.03], [1.08]]), {})
+        >>> [round(float(v), 4) for v in t.factor(np.array([1.0, 1.5, 2.0]), 0.0)]
+        [1.0, 1.03, 1.08]
+        >>> f"{float(t.factor(1.01, 0.0)) - 1.0:.2e}"  # (ln 1.01 / ln 1.5)^2 x 0.03
+        '1.81e-05'
+        """
         aspect = np.asarray(aspect, dtype=float)
         lo, hi = self.log10_ratios[0], self.log10_ratios[-1]
         x = np.clip(np.asarray(log10_ratio, dtype=float), lo, hi)
         rows = np.array([np.interp(x, self.log10_ratios, row) for row in self.k])  # (A, n)
-        a = self.aspects
-        out = np.zeros(np.broadcast(aspect, x).shape)
-        for i in range(len(a)):  # Lagrange basis in the aspect
-            basis = np.ones_like(out)
-            for j in range(len(a)):
-                if j != i:
-                    basis = basis * (aspect - a[j]) / (a[i] - a[j])
-            out = out + basis * rows[i]
-        return out
+        nodes = np.log(self.aspects) ** 2
+        with np.errstate(invalid="ignore"):
+            s = np.clip(np.log(np.maximum(aspect, 1.0)) ** 2, nodes[0], nodes[-1])
+        shape = np.broadcast(s, x).shape
+        s, rows = np.broadcast_to(s, shape), np.broadcast_to(rows, (len(nodes), *shape))
+        i = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, len(nodes) - 2)
+        left = np.take_along_axis(rows, i[None], axis=0)[0]
+        right = np.take_along_axis(rows, (i + 1)[None], axis=0)[0]
+        t = (s - nodes[i]) / (nodes[i + 1] - nodes[i])
+        return np.asarray(left + t * (right - left))
 
 
 @cache

@@ -8,7 +8,14 @@ from confiner._errors import ConfigError
 from confiner.measure._shape import CellShape
 
 #: Flag codes, in the order they are written to ``measure_flag``.
-FLAGS = ("border", "touching", "out_of_focus", "saturated", "unpaired")
+FLAGS = ("border", "touching", "out_of_focus", "saturated", "unpaired", "elongated")
+
+#: The moment ellipse's aspect (major / minor) above which a cell read by one diameter
+#: is flagged ``elongated``: read as a round cell of that diameter, its widening misses
+#: the elongation's correction (k - 1 of 0.1-5 % at this aspect, more beyond;
+#: docs/3d.md, the elongated cell). ``--diameter axes`` writes its axes instead, which
+#: ``confiner identify`` corrects with.
+ELONGATED_ASPECT = 1.2
 
 
 @dataclass(frozen=True)
@@ -65,6 +72,8 @@ def flag_cell(
     flags: Flags,
     options: FlagOptions,
     names: dict[int, str] | None = None,
+    *,
+    aspect: bool = True,
 ) -> None:
     """Add the flags one frame's measurement of a cell deserves.
 
@@ -78,6 +87,9 @@ def flag_cell(
     options : FlagOptions
     names : dict, optional
         Label -> cell id in that frame, to name touching neighbours.
+    aspect : bool
+        Flag an oval outline (:data:`ELONGATED_ASPECT`); off when the cell's axes
+        are written (``--diameter axes``).
     """
     if shape.touches_border:
         flags.add("border", f"touches the image border in the {frame} frame (size truncated)")
@@ -88,6 +100,15 @@ def flag_cell(
         flags.add(
             "out_of_focus",
             f"edge blur {shape.blur_px:.1f} px > {options.max_blur_px:g} px in the {frame} frame",
+        )
+    ratio = shape.ellipse_major_px / shape.ellipse_minor_px if shape.ellipse_minor_px > 0 else 1.0
+    # (a cut outline's aspect is not the cell's: the border flag says it already)
+    if aspect and not shape.touches_border and ratio > ELONGATED_ASPECT:
+        flags.add(
+            "elongated",
+            f"oval in the {frame} frame (moment-ellipse aspect {ratio:.2f}): read as a round "
+            "cell of its diameter, without the elongation's correction; --diameter axes "
+            "writes its axes, which identify corrects with",
         )
     if shape.saturated_fraction > options.max_saturated_fraction:
         flags.add(

@@ -18,7 +18,12 @@ from confiner.measure._segment import Segmentation, SegmentOptions, segment
 from confiner.measure._shape import CellShape, measure_cells
 from confiner.measure._uncertainty import diameter_sigma_um
 
-Diameter = Literal["area", "feret_mean", "ellipse_mean"]
+Diameter = Literal["area", "feret_mean", "ellipse_mean", "axes"]
+DIAMETERS = ("area", "feret_mean", "ellipse_mean", "axes")
+
+#: The axis columns ``diameter = "axes"`` writes instead of ``d0_um, df_um`` (the
+#: names ``confiner identify`` reads as an elongated cell's outline).
+AXES_COLUMNS = ("d0_major_um", "d0_minor_um", "df_major_um", "df_minor_um")
 
 
 @dataclass(frozen=True)
@@ -29,9 +34,12 @@ class MeasureOptions:
     ----------
     segment : SegmentOptions
     flags : FlagOptions
-    diameter : {"area", "feret_mean", "ellipse_mean"}
+    diameter : {"area", "feret_mean", "ellipse_mean", "axes"}
         Which diameter goes into ``d0_um``/``df_um``: area-equivalent (default), the
-        mean of the min and max Feret widths, or the mean of the ellipse axes.
+        mean of the min and max Feret widths, or the mean of the ellipse axes; or
+        ``"axes"``: the moment ellipse's axes as :data:`AXES_COLUMNS` instead of
+        ``d0_um``/``df_um``, which ``confiner identify`` reads as an elongated
+        cell's (the area-equivalent diameter with the elongation's correction).
     max_offset : float
         Pairing gate: centroids, drift removed, at most this many before-diameters apart.
     margin_px : int
@@ -45,10 +53,8 @@ class MeasureOptions:
     margin_px: int = 10
 
     def __post_init__(self) -> None:
-        if self.diameter not in ("area", "feret_mean", "ellipse_mean"):
-            raise ConfigError(
-                f"diameter {self.diameter!r}: choose area, feret_mean or ellipse_mean"
-            )
+        if self.diameter not in DIAMETERS:
+            raise ConfigError(f"diameter {self.diameter!r}: choose {', '.join(DIAMETERS)}")
         if not 0 < self.max_offset <= 5:
             raise ConfigError(f"max_offset {self.max_offset}: allowed (0, 5] diameters")
         if not 2 <= self.margin_px <= 100:
@@ -146,11 +152,19 @@ def _row(
     options: MeasureOptions,
 ) -> dict[str, Any]:
     truncated = "border" in flags.codes
-    d0 = _diameter(s0, options.diameter) * p if s0 is not None and not truncated else math.nan
-    df = _diameter(s1, options.diameter) * p if s1 is not None and not truncated else math.nan
     blurs = [s.blur_px for s in (s0, s1) if s is not None]
     sigma = float(np.max(diameter_sigma_um(p, blurs))) if blurs else math.nan
-    row: dict[str, Any] = {"cell_id": cell_id, "d0_um": d0, "df_um": df, "sigma_d_um": sigma}
+    row: dict[str, Any] = {"cell_id": cell_id}
+    if options.diameter == "axes":
+        for stage, shape in (("d0", s0), ("df", s1)):
+            for axis in ("major", "minor"):
+                value = getattr(shape, f"ellipse_{axis}_px") * p if shape else math.nan
+                row[f"{stage}_{axis}_um"] = math.nan if truncated else value
+    else:
+        d0 = _diameter(s0, options.diameter) * p if s0 is not None and not truncated else math.nan
+        df = _diameter(s1, options.diameter) * p if s1 is not None and not truncated else math.nan
+        row |= {"d0_um": d0, "df_um": df}
+    row["sigma_d_um"] = sigma
     row |= {"measure_flag": flags.flag, "measure_note": flags.note}
     return row | _side(s0, "d0", p) | _side(s1, "df", p)
 
@@ -187,10 +201,11 @@ def _pair_rows(
         s0 = f0.shapes[i] if i is not None else None
         s1 = f1.shapes[j] if j is not None else None
         flags = Flags()
+        round_read = options.diameter != "axes"  # one diameter: an oval cell is flagged
         if s0 is not None:
-            flag_cell(s0, f0.name, flags, options.flags, ids0)
+            flag_cell(s0, f0.name, flags, options.flags, ids0, aspect=round_read)
         if s1 is not None:
-            flag_cell(s1, f1.name, flags, options.flags, ids1)
+            flag_cell(s1, f1.name, flags, options.flags, ids1, aspect=round_read)
         if s1 is None:
             flags.add(
                 "unpaired",
@@ -316,6 +331,12 @@ def measure_stack(stack: Micrograph, options: MeasureOptions | None = None) -> M
         If the stack has fewer than 2 frames.
     """
     opts = options or MeasureOptions()
+    if opts.diameter == "axes":
+        raise ConfigError(
+            "diameter 'axes' is for a before/after pair or a folder of pairs: a stack's "
+            "diameter series is read as a round cell's (choose area, feret_mean or "
+            "ellipse_mean)"
+        )
     n = len(stack.frames)
     if n < 2:
         raise ImageError(

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from confiner.measure._table import diameters_of
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
@@ -66,9 +68,9 @@ def chart_figure(rows: Sequence[Mapping[str, Any]]) -> Figure:
     fig = _new_figure(4.5, 4.0)
     ax = fig.add_subplot()
     pts = [
-        (r["d0_um"], r["df_um"], r.get("sigma_d_um", math.nan), r["measure_flag"] == "ok")
+        (*diameters_of(r), r.get("sigma_d_um", math.nan), r["measure_flag"] == "ok")
         for r in rows
-        if math.isfinite(r["d0_um"]) and math.isfinite(r["df_um"])
+        if all(math.isfinite(d) for d in diameters_of(r))
     ]
     for ok, colour, label in ((True, "tab:blue", "accepted"), (False, FLAG_COLOUR, "flagged")):
         sel = [p for p in pts if p[3] is ok]

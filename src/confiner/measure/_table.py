@@ -21,9 +21,15 @@ COLUMNS: dict[str, str] = {
     "cell_id": "cell identifier (frame-0 numbering; '<image>-<n>' for a folder of pairs)",
     "d0_um": "initial diameter (µm; empty when truncated by the border or unpaired)",
     "df_um": "confined diameter (µm; same rule)",
+    "d0_major_um": "major axis of the moment ellipse before (µm; --diameter axes, instead "
+    "of d0_um: identify reads the four axes as an elongated cell's)",
+    "d0_minor_um": "minor axis of the moment ellipse before (µm; --diameter axes)",
+    "df_major_um": "major axis of the moment ellipse after (µm; --diameter axes)",
+    "df_minor_um": "minor axis of the moment ellipse after (µm; --diameter axes)",
     "sigma_d_um": "standard uncertainty of each diameter (µm; the larger of the two frames')",
     "e_gel_kpa": "gel Young's modulus (kPa; from --e-gel-kpa)",
-    "measure_flag": "ok, or ';'-joined codes: border, touching, out_of_focus, saturated, unpaired",
+    "measure_flag": "ok, or ';'-joined codes: border, touching, out_of_focus, saturated, "
+    "unpaired, elongated",
     "measure_note": "the reasons for the flags",
     "d0_feret_min_um": "smallest caliper width before (µm)",
     "d0_feret_max_um": "largest caliper width before (µm)",
@@ -43,6 +49,25 @@ COLUMNS: dict[str, str] = {
     "frame": "frame index of a stack (df_um is measured there, d0_um in frame 0)",
     "time_s": "time of that frame (s, from the stack's metadata)",
 }
+
+
+def diameters_of(row: Mapping[str, Any]) -> tuple[float, float]:
+    """A row's D0 and Df (µm): ``d0_um``, ``df_um``, or for a row of axes
+    (``--diameter axes``) the area-equivalent sqrt(major x minor) of each frame.
+
+    Examples
+    --------
+    >>> diameters_of({"d0_um": 15.0, "df_um": 16.5})
+    (15.0, 16.5)
+    >>> diameters_of({"d0_major_um": 18.0, "d0_minor_um": 8.0,
+    ...               "df_major_um": 20.0, "df_minor_um": 5.0})
+    (12.0, 10.0)
+    """
+    if "d0_um" in row:
+        return float(row["d0_um"]), float(row["df_um"])
+    return tuple(  # type: ignore[return-value]
+        math.sqrt(float(row[f"{s}_major_um"]) * float(row[f"{s}_minor_um"])) for s in ("d0", "df")
+    )
 
 
 def sidecar_path(path: str | os.PathLike[str]) -> Path:
