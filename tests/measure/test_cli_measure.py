@@ -60,6 +60,13 @@ def test_pair_to_identify(tmp_path, capsys) -> None:
     assert status.pop(border).startswith("invalid_input")
     assert set(status.values()) == {"ok"}
     assert (results["measure_flag"] == table["measure_flag"]).all()  # carried through
+    # The oval cell, read by one diameter as a round one, says so in identify too.
+    oval = results["measure_flag"] == "elongated"
+    assert (
+        oval.sum() == 1
+        and "without the elongation's correction" in results.loc[oval, "note"].item()
+    )
+    assert "without the elongation's correction" in capsys.readouterr().err
 
 
 def test_overwrite_rules(tmp_path, capsys) -> None:

@@ -384,7 +384,8 @@ def _run_table(args: argparse.Namespace) -> int:
     }
     if report.output is not None:
         summary["output"] = str(report.output)
-    problems = frame[frame["status"].astype(str) != "ok"]
+    oval = frame["note"].astype(str).str.contains("measured oval", regex=False)
+    problems = frame[(frame["status"].astype(str) != "ok") | oval]  # oval: read as round
     if args.json:
         if report.output is None:  # no file: the rows are the answer
             summary["results"] = json.loads(frame.to_json(orient="records"))

@@ -317,8 +317,29 @@ def identify_frame(
         out[name] = values
     if elongated is not None:
         out = elongated.finish(out)
+    elif "measure_flag" in out.columns:
+        out = _note_oval_cells(out)
     out.attrs["identification"] = ident.metadata
     out.attrs["renamed"] = renamed
+    return out
+
+
+def _note_oval_cells(out: pd.DataFrame) -> pd.DataFrame:
+    """Say so where ``confiner measure`` flagged a cell ``elongated``: its one diameter
+    is read as a round cell's, without the elongation's correction."""
+    oval = out["measure_flag"].astype(str).str.contains("elongated").to_numpy()
+    computed = out["status"].astype(str).isin(["ok", "implausible", "extrapolated"]).to_numpy()
+    if not np.any(oval & computed):
+        return out
+    out = out.copy()
+    text = (
+        "measured oval (measure_flag elongated): read as a round cell of this diameter, "
+        "without the elongation's correction; measure --diameter axes gives identify its axes"
+    )
+    notes = out["note"].astype(str).to_numpy(dtype=object)
+    for i in np.flatnonzero(oval & computed):
+        notes[i] = f"{notes[i]}; {text}" if notes[i] else text
+    out["note"] = notes
     return out
 
 
