@@ -12,6 +12,11 @@ under a gel of height 3 D0, free sides, pressed by 0.5 D0: in 3D a square gel bo
 half-width 10 D0 (quarter model), in 2D a cylinder of radius 10 and 11.28 D0 (the
 box's area; the two 2D radii bracket the box, and differ by 1e-4 in lambda_d). One
 JSON line per solve, appended as it finishes (a rerun skips the cases on file).
+
+``--cell CORE/SHELL`` solves the 3D model only, on a study cell of that many core and
+shell elements under the default preset's gel (recorded as the preset ``study
+(C/S split cell)``), with ``--set KEY=VALUE`` settings of its own (recorded with
+``.`` as ``_``), e.g. ``--cell 12/5 --ratios 0.1 --set contact.ramp_penalty=1``.
 """
 
 from __future__ import annotations
@@ -118,6 +123,54 @@ def table(records: list[dict[str, object]]) -> str:
     return "\n".join(rows)
 
 
+def study_cell_case(ratio: float, cell: str, extra: dict[str, object]) -> dict[str, object]:
+    """The 3D model on the default preset's gel with a study cell ``"CORE/SHELL"``."""
+    import dataclasses
+
+    from confiner import Config
+    from confiner.mesh import _confiner_mesh3d
+
+    core, shell = (int(n) for n in cell.split("/"))
+    presets = _confiner_mesh3d.MESH_PRESETS_3D
+    saved = presets["fine"]
+    presets["fine"] = dataclasses.replace(presets["default"], cell_core=core, cell_shell=shell)
+    try:
+        config = Config().with_updates(
+            {
+                "model.kinematics": "3d",
+                "cell.modulus_ratio": ratio,
+                "mesh.preset": "fine",
+                "geometry.gel_height": GEL_HEIGHT,
+                "geometry.gel_radius": HALF_WIDTH,
+                "mesh.gel_layout": "transition",
+                **extra,
+            }
+        )
+        label, gel = mesh_of("fine", "transition")
+        fields: dict[str, object] = {
+            "kinematics": "3d",
+            "modulus_ratio": ratio,
+            "preset": f"study ({label} cell)",
+            "gel_radius": HALF_WIDTH,
+            "gel_layout": "transition",
+            "cell": label,
+            "gel_size": gel,
+            "glass": GLASS[config.contact.glass],
+            **{k.replace(".", "_"): v for k, v in extra.items()},
+        }
+        return solve_record(config, **fields)
+    finally:
+        presets["fine"] = saved
+
+
+def _setting(text: str) -> tuple[str, object]:
+    key, _, value = text.partition("=")
+    try:
+        return key, float(value)
+    except ValueError:
+        return key, value
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--ratios", type=float, nargs="+", default=[1.0, 10.0, 0.3, 0.1])
@@ -125,10 +178,17 @@ def main() -> None:
     parser.add_argument("--out", default="docs/data/hex3d_vs_axisym.jsonl")
     parser.add_argument("--layout", default="transition", choices=["transition", "tensor"])
     parser.add_argument("--table", action="store_true", help="print the markdown table only")
+    parser.add_argument("--cell", metavar="CORE/SHELL", help="a study cell, 3D only")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     args = parser.parse_args()
     out = Path(args.out)
     if args.table:
         print(table([json.loads(line) for line in out.read_text().splitlines()]))
+        return
+    if args.cell:
+        extra = dict(_setting(text) for text in args.set)
+        for ratio in args.ratios:
+            append_record(study_cell_case(ratio, args.cell, extra), out)
         return
     done = set()
     if out.exists():
