@@ -384,8 +384,9 @@ def _run_table(args: argparse.Namespace) -> int:
     }
     if report.output is not None:
         summary["output"] = str(report.output)
-    oval = frame["note"].astype(str).str.contains("measured oval", regex=False)
-    problems = frame[(frame["status"].astype(str) != "ok") | oval]  # oval: read as round
+    from confiner.identify._batch import read_as_round_ovals
+
+    problems = frame[(frame["status"].astype(str) != "ok") | read_as_round_ovals(frame)]
     if args.json:
         if report.output is None:  # no file: the rows are the answer
             summary["results"] = json.loads(frame.to_json(orient="records"))

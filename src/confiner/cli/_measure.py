@@ -239,9 +239,9 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _print_rows(rows: list[dict[str, Any]]) -> None:
-    from confiner.measure._pipeline import AXES_COLUMNS
+    from confiner.identify._elongated import ELONGATED_COLUMNS
 
-    sizes = ["d0_um", "df_um"] if rows and "d0_um" in rows[0] else list(AXES_COLUMNS)
+    sizes = ["d0_um", "df_um"] if rows and "d0_um" in rows[0] else list(ELONGATED_COLUMNS)
     cols = ["cell_id", *sizes, "sigma_d_um", "measure_flag"]
     print("\t".join(cols))
     for row in rows:

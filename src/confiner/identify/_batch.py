@@ -26,6 +26,7 @@ from typing import Any, cast
 
 import numpy as np
 import pandas as pd
+from numpy.typing import NDArray
 
 from confiner._errors import MeasurementTableError, UsageError
 from confiner._version import __version__
@@ -324,12 +325,21 @@ def identify_frame(
     return out
 
 
+def read_as_round_ovals(out: pd.DataFrame) -> NDArray[np.bool_]:
+    """The rows identified with a number that ``confiner measure`` flagged
+    ``elongated``: one diameter of an oval cell, read as a round cell's."""
+    if "measure_flag" not in out.columns:
+        return np.zeros(len(out), dtype=bool)
+    oval = out["measure_flag"].astype(str).str.contains("elongated").to_numpy()
+    computed = out["status"].astype(str).isin(["ok", "implausible", "extrapolated"]).to_numpy()
+    return np.asarray(oval & computed)
+
+
 def _note_oval_cells(out: pd.DataFrame) -> pd.DataFrame:
     """Say so where ``confiner measure`` flagged a cell ``elongated``: its one diameter
     is read as a round cell's, without the elongation's correction."""
-    oval = out["measure_flag"].astype(str).str.contains("elongated").to_numpy()
-    computed = out["status"].astype(str).isin(["ok", "implausible", "extrapolated"]).to_numpy()
-    if not np.any(oval & computed):
+    rows = read_as_round_ovals(out)
+    if not np.any(rows):
         return out
     out = out.copy()
     text = (
@@ -337,7 +347,7 @@ def _note_oval_cells(out: pd.DataFrame) -> pd.DataFrame:
         "without the elongation's correction; measure --diameter axes gives identify its axes"
     )
     notes = out["note"].astype(str).to_numpy(dtype=object)
-    for i in np.flatnonzero(oval & computed):
+    for i in np.flatnonzero(rows):
         notes[i] = f"{notes[i]}; {text}" if notes[i] else text
     out["note"] = notes
     return out

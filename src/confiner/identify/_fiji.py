@@ -211,6 +211,15 @@ def fiji_measurements(
         rows.append((a, None, f"unpaired: no object in slice {frames[1]} matches"))
     for b in sorted(set(range(len(after))) - matched_after):
         rows.append((None, b, f"unpaired: no object in slice {frames[0]} matches"))
+    axes = (
+        {
+            f"{stage}_{axis}_um": numeric_column(part, axis.capitalize())
+            for stage, part in (("d0", before), ("df", after))
+            for axis in ("major", "minor")
+        }
+        if diameter == "ellipse"
+        else {}
+    )
     out = []
     for n, (i, j, note) in enumerate(rows, start=1):
         label = ""
@@ -222,11 +231,10 @@ def fiji_measurements(
             if label and how == "label"
             else str(n),
         }
-        if diameter == "ellipse":  # an oval cell's axes: read as an elongated cell
-            for stage, part, k in (("d0", before, i), ("df", after, j)):
-                for axis in ("major", "minor"):
-                    column = numeric_column(part, axis.capitalize())
-                    rec[f"{stage}_{axis}_um"] = column[k] if k is not None else np.nan
+        if axes:  # an oval cell's axes: read as an elongated cell
+            for name, column in axes.items():
+                k = i if name.startswith("d0") else j
+                rec[name] = column[k] if k is not None else np.nan
         else:
             rec["d0_um"] = dias[0][i] if i is not None else np.nan
             rec["df_um"] = dias[1][j] if j is not None else np.nan

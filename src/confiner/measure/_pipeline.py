@@ -21,10 +21,6 @@ from confiner.measure._uncertainty import diameter_sigma_um
 Diameter = Literal["area", "feret_mean", "ellipse_mean", "axes"]
 DIAMETERS = ("area", "feret_mean", "ellipse_mean", "axes")
 
-#: The axis columns ``diameter = "axes"`` writes instead of ``d0_um, df_um`` (the
-#: names ``confiner identify`` reads as an elongated cell's outline).
-AXES_COLUMNS = ("d0_major_um", "d0_minor_um", "df_major_um", "df_minor_um")
-
 
 @dataclass(frozen=True)
 class MeasureOptions:
@@ -37,9 +33,10 @@ class MeasureOptions:
     diameter : {"area", "feret_mean", "ellipse_mean", "axes"}
         Which diameter goes into ``d0_um``/``df_um``: area-equivalent (default), the
         mean of the min and max Feret widths, or the mean of the ellipse axes; or
-        ``"axes"``: the moment ellipse's axes as :data:`AXES_COLUMNS` instead of
-        ``d0_um``/``df_um``, which ``confiner identify`` reads as an elongated
-        cell's (the area-equivalent diameter with the elongation's correction).
+        ``"axes"``: the moment ellipse's axes as ``d0_major_um, d0_minor_um,
+        df_major_um, df_minor_um`` instead of ``d0_um``/``df_um``, which ``confiner
+        identify`` reads as an elongated cell's (the area-equivalent diameter with the
+        elongation's correction).
     max_offset : float
         Pairing gate: centroids, drift removed, at most this many before-diameters apart.
     margin_px : int
